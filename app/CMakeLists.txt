@@ -1,0 +1,13 @@
+# The `lanemap` CLI.
+add_executable(lanemap
+  main.cpp
+  cli.cpp
+  commands/common.cpp
+  commands/registry.cpp
+  commands/generate.cpp
+  commands/lanes.cpp
+  commands/export.cpp
+  commands/info.cpp)
+target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::map nlohmann_json::nlohmann_json)
+set_target_properties(lanemap PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+lanemap_warnings(lanemap)

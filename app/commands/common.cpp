@@ -1,0 +1,49 @@
+#include "common.hpp"
+
+#include <charconv>
+#include <vector>
+
+namespace lanemap::cli {
+
+DrivingSide parse_driving_side(const std::string& v) {
+    if (auto s = driving_side_from(v)) return *s;
+    throw UsageError("--driving-side must be 'left' or 'right', not '" + v + "'");
+}
+
+Box parse_bbox(const std::string& v) {
+    std::vector<double> parts;
+    std::size_t start = 0;
+    while (start <= v.size()) {
+        const auto comma = v.find(',', start);
+        const std::string p = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        double d = 0.0;
+        auto [ptr, ec] = std::from_chars(p.data(), p.data() + p.size(), d);
+        if (p.empty() || ec != std::errc{} || ptr != p.data() + p.size()) {
+            throw UsageError("--bbox '" + v + "': '" + p + "' is not a number");
+        }
+        parts.push_back(d);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (parts.size() != 4) throw UsageError("--bbox '" + v + "' needs 4 numbers: minlon,minlat,maxlon,maxlat");
+    Box b{parts[0], parts[1], parts[2], parts[3]};
+    if (!b.valid() || b.min_lon < -180 || b.max_lon > 180 || b.min_lat < -90 || b.max_lat > 90) {
+        throw UsageError("--bbox '" + v + "' is empty or out of range");
+    }
+    return b;
+}
+
+std::string one_positional(const Args& args, const std::string& what) {
+    const auto& p = args.positional();
+    if (p.empty()) throw UsageError("missing " + what + " (see --help)");
+    if (p.size() > 1) throw UsageError("unexpected argument '" + p[1] + "'");
+    return p[0];
+}
+
+OptionSpec driving_side_option() {
+    return {"driving-side", 0, "left|right", "which side traffic keeps to (default: right)"};
+}
+OptionSpec quiet_option() { return {"quiet", 'q', "", "no progress bar and no summary"}; }
+OptionSpec json_option(const std::string& what) { return {"json", 0, "", "print " + what + " as JSON"}; }
+
+} // namespace lanemap::cli

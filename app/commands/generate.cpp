@@ -1,0 +1,87 @@
+// lanemap generate: OSM extract -> SpatiaLite lane-marking map.
+#include "../cli.hpp"
+#include "common.hpp"
+#include "lanemap/generator/generate.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace lanemap::cli {
+namespace {
+
+class GenerateCommand : public Command {
+public:
+    std::string name() const override { return "generate"; }
+    std::string synopsis() const override { return "INPUT -o MAP.sqlite [OPTIONS]"; }
+    std::string description() const override {
+        return "Generate lane markings from an OSM extract into a SpatiaLite map.\n\n"
+               "INPUT is any file libosmium reads (.osm.pbf, .osm, .osm.bz2, .osm.gz, .opl). Each drivable\n"
+               "road gets lanes+1 marking lines (marking=middle|border, with a style). Output is written\n"
+               "to a temporary file and renamed into place only when complete. By default the map is cut\n"
+               "to the extract's bounds from the file header.";
+    }
+    std::vector<OptionSpec> options() const override {
+        return {{"output", 'o', "MAP.sqlite", "the map to write (required)"},
+                driving_side_option(),
+                {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
+                {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
+                {"service", 0, "", "include highway=service"},
+                {"overwrite", 0, "", "replace MAP.sqlite if it exists"},
+                quiet_option(),
+                json_option("the summary")};
+    }
+    void setup(const Args& args) override {
+        opt_.input = one_positional(args, "INPUT");
+        auto out = args.get("output");
+        if (!out) throw UsageError("missing -o MAP.sqlite");
+        opt_.output = *out;
+        if (auto s = args.get("driving-side")) opt_.driving_side = parse_driving_side(*s);
+        if (auto b = args.get("bbox")) opt_.bbox = parse_bbox(*b);
+        if (args.has("no-clip") && opt_.bbox) throw UsageError("--bbox and --no-clip exclude each other");
+        opt_.clip = !args.has("no-clip");
+        opt_.include_service = args.has("service");
+        opt_.overwrite = args.has("overwrite");
+        opt_.progress = show_progress(args);
+        quiet_ = args.has("quiet");
+        json_ = args.has("json");
+    }
+    int run() override {
+        const auto s = gen::generate(opt_);
+        if (json_) {
+            nlohmann::ordered_json j{{"output", opt_.output},       {"ways_read", s.ways_read},
+                                     {"highways", s.highways},      {"roads_used", s.roads_used},
+                                     {"roads_written", s.roads_written}, {"markings_written", s.markings_written},
+                                     {"outside_bounds", s.outside_bounds}, {"seconds", s.seconds}};
+            j["warnings"] = s.warnings.by_kind;
+            std::cout << j.dump(2) << "\n";
+        } else if (!quiet_) {
+            std::fprintf(stderr,
+                         "lanemap: %s: %lld ways read, %lld drivable, %lld roads used (%lld rows), "
+                         "%lld markings written in %.2f s\n",
+                         opt_.output.c_str(), static_cast<long long>(s.ways_read), static_cast<long long>(s.highways),
+                         static_cast<long long>(s.roads_used), static_cast<long long>(s.roads_written),
+                         static_cast<long long>(s.markings_written), s.seconds);
+            if (s.outside_bounds) {
+                std::fprintf(stderr, "lanemap: %lld ways outside the bounds skipped\n",
+                             static_cast<long long>(s.outside_bounds));
+            }
+            for (const auto& [kind, n] : s.warnings.by_kind) {
+                std::fprintf(stderr, "lanemap: warning: %lld x %s\n", static_cast<long long>(n), kind.c_str());
+            }
+        }
+        return 0;
+    }
+
+private:
+    gen::GenerateOptions opt_;
+    bool quiet_ = false;
+    bool json_ = false;
+};
+
+} // namespace
+
+std::unique_ptr<Command> make_generate_command() { return std::make_unique<GenerateCommand>(); }
+
+} // namespace lanemap::cli

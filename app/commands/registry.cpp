@@ -1,0 +1,20 @@
+// The factory of subcommands, in the order `lanemap --help` lists them.
+#include "../cli.hpp"
+
+namespace lanemap::cli {
+
+std::unique_ptr<Command> make_generate_command();
+std::unique_ptr<Command> make_lanes_command();
+std::unique_ptr<Command> make_export_command();
+std::unique_ptr<Command> make_info_command();
+
+std::vector<std::unique_ptr<Command>> all_commands() {
+    std::vector<std::unique_ptr<Command>> out;
+    out.push_back(make_generate_command());
+    out.push_back(make_lanes_command());
+    out.push_back(make_export_command());
+    out.push_back(make_info_command());
+    return out;
+}
+
+} // namespace lanemap::cli

@@ -1,0 +1,14 @@
+# lanemap::generator: tag interpretation, road building, the OSM reader and exporters.
+add_library(lanemap_generator
+  src/tags.cpp
+  src/highway_defaults.cpp
+  src/lanes.cpp
+  src/road_builder.cpp
+  src/generate.cpp
+  src/export.cpp)
+add_library(lanemap::generator ALIAS lanemap_generator)
+target_include_directories(lanemap_generator PUBLIC include)
+target_link_libraries(lanemap_generator
+  PUBLIC lanemap::map
+  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json)
+lanemap_warnings(lanemap_generator)

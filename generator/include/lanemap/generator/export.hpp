@@ -1,0 +1,32 @@
+#pragma once
+// `lanemap export`: a map as OSM XML (for JOSM) or RFC 7946 GeoJSON, written atomically.
+#include <cstdint>
+#include <string>
+
+namespace lanemap {
+class Store;
+}
+
+namespace lanemap::gen {
+
+enum class ExportFormat { osm_xml, geojson };
+
+struct ExportOptions {
+    std::string output;
+    ExportFormat format = ExportFormat::geojson;
+    bool roads = false;    ///< also the OSM centrelines
+    bool markings = true;
+};
+
+struct ExportSummary {
+    std::int64_t markings = 0;
+    std::int64_t roads = 0;
+    std::int64_t nodes = 0; ///< OSM XML only
+};
+
+/// Format from the file name: .osm -> OSM XML, .geojson/.json -> GeoJSON; InputError otherwise.
+ExportFormat export_format_for(const std::string& path);
+
+ExportSummary export_map(const Store& store, const ExportOptions& options);
+
+} // namespace lanemap::gen

@@ -1,0 +1,39 @@
+#pragma once
+// `lanemap generate`: an OSM extract in, a SpatiaLite lane-marking map out, atomically.
+#include "lanemap/generator/tags.hpp"
+#include "lanemap/map/model.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace lanemap::gen {
+
+struct GenerateOptions {
+    std::string input;  ///< any file libosmium reads (.osm, .osm.pbf, .osm.bz2, .osm.gz, .opl)
+    std::string output; ///< the .sqlite map to write
+    DrivingSide driving_side = DrivingSide::right;
+    std::optional<Box> bbox;   ///< clip box; default: the file header's bounds
+    bool clip = true;          ///< false: keep whole ways even beyond the bounds
+    bool overwrite = false;    ///< replace an existing output (atomically)
+    bool include_service = false;
+    bool progress = false;     ///< draw osmium's progress bar on stderr
+};
+
+struct GenerateSummary {
+    std::int64_t ways_read = 0;
+    std::int64_t highways = 0;      ///< ways with a drivable highway tag
+    std::int64_t roads_used = 0;    ///< of those, ways that gave at least one road
+    std::int64_t roads_written = 0; ///< road rows (a way cut by the bounds gives several)
+    std::int64_t markings_written = 0;
+    std::int64_t outside_bounds = 0;
+    Warnings warnings;
+    std::optional<Box> clip;
+    double seconds = 0.0;
+};
+
+/// Throws InputError for bad options or input (before or during reading); on any error the output
+/// path is left untouched and no temporary file remains.
+GenerateSummary generate(const GenerateOptions& options);
+
+} // namespace lanemap::gen

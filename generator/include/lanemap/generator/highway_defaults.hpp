@@ -1,0 +1,22 @@
+#pragma once
+// What a road of a given highway type is assumed to have when its tags are silent.
+#include <string_view>
+
+namespace lanemap::gen {
+
+struct HighwayDefaults {
+    double lane_width;     ///< metres per travel lane
+    int two_way_lanes;     ///< lanes of an untagged two-way road (1 = a single shared lane)
+    int oneway_lanes;      ///< lanes of an untagged one-way road
+    bool implied_oneway;   ///< motorway, motorway_link
+    double shoulder_width; ///< metres, where a shoulder is tagged without a width
+};
+
+/// The table is documented in generator/README.md. Unknown types get highway=road's values.
+const HighwayDefaults& highway_defaults(std::string_view highway);
+
+/// Types the generator draws: motorway..residential and their links, living_street, unclassified;
+/// service only with `include_service`.
+bool is_drivable(std::string_view highway, bool include_service);
+
+} // namespace lanemap::gen

@@ -1,0 +1,181 @@
+#include "lanemap/generator/export.hpp"
+
+#include "lanemap/map/atomic_file.hpp"
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+namespace lanemap::gen {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string xml_escape(const std::string& s) {
+    std::string out;
+    out.reserve(s.size());
+    for (char c : s) {
+        switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        case '\'': out += "&apos;"; break;
+        default: out += c;
+        }
+    }
+    return out;
+}
+
+/// 7 decimals: 1.1 cm at the equator, the precision of OSM itself.
+std::string coord(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.7f", v);
+    return buf;
+}
+
+nlohmann::ordered_json line_coords(const std::vector<LonLat>& g) {
+    auto a = nlohmann::ordered_json::array();
+    for (const auto& p : g) {
+        // Rounded through the same 7-decimal text as the XML, so both exports agree.
+        a.push_back({std::stod(coord(p.lon)), std::stod(coord(p.lat))});
+    }
+    return a;
+}
+
+ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::ostream& os) {
+    ExportSummary sum;
+    const auto box = store.bounds();
+    os << "{\"type\":\"FeatureCollection\",";
+    if (box.valid()) {
+        os << "\"bbox\":[" << coord(box.min_lon) << "," << coord(box.min_lat) << "," << coord(box.max_lon) << ","
+           << coord(box.max_lat) << "],";
+    }
+    os << "\"attribution\":\"© OpenStreetMap contributors\",\"features\":[\n";
+    bool first = true;
+    auto feature = [&](const nlohmann::ordered_json& props, const std::vector<LonLat>& g) {
+        nlohmann::ordered_json f;
+        f["type"] = "Feature";
+        f["properties"] = props;
+        f["geometry"] = {{"type", "LineString"}, {"coordinates", line_coords(g)}};
+        os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        first = false;
+    };
+    if (opt.roads) {
+        store.for_each_road([&](const Road& r) {
+            nlohmann::ordered_json p{{"layer", "road"},
+                                     {"road_id", r.id},
+                                     {"osm_way_id", r.osm_way_id},
+                                     {"highway", r.highway},
+                                     {"lanes", r.layout.lanes.size()},
+                                     {"width", r.layout.width}};
+            if (!r.name.empty()) p["name"] = r.name;
+            feature(p, r.geometry);
+            ++sum.roads;
+        });
+    }
+    if (opt.markings) {
+        store.for_each_marking([&](const Marking& m) {
+            feature({{"layer", "marking"},
+                     {"marking", to_string(m.kind)},
+                     {"style", to_string(m.style)},
+                     {"position", m.position},
+                     {"offset", m.offset},
+                     {"road_id", m.road_id},
+                     {"osm_way_id", m.osm_way_id}},
+                    m.geometry);
+            ++sum.markings;
+        });
+    }
+    os << "\n]}\n";
+    return sum;
+}
+
+ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::ostream& os) {
+    ExportSummary sum;
+    os << "<?xml version='1.0' encoding='UTF-8'?>\n"
+          "<!-- lanemap export. Data © OpenStreetMap contributors, ODbL. -->\n"
+          "<osm version='0.6' generator='lanemap export' upload='never'>\n";
+    const auto box = store.bounds();
+    if (box.valid()) {
+        os << "  <bounds minlat='" << coord(box.min_lat) << "' minlon='" << coord(box.min_lon) << "' maxlat='"
+           << coord(box.max_lat) << "' maxlon='" << coord(box.max_lon) << "'/>\n";
+    }
+    // JOSM treats negative ids as new objects: nodes and ways count down separately.
+    std::int64_t next_node = -1;
+    std::int64_t next_way = -1;
+    std::string way_text;
+    auto way = [&](const std::vector<LonLat>& g, const std::vector<std::pair<std::string, std::string>>& tags) {
+        way_text.clear();
+        way_text += "  <way id='" + std::to_string(next_way--) + "'>\n";
+        std::int64_t first_id = 0;
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            const bool closes = i + 1 == g.size() && g.size() > 2 && g[i].lon == g[0].lon && g[i].lat == g[0].lat;
+            std::int64_t id = first_id;
+            if (!closes) {
+                id = next_node--;
+                if (i == 0) first_id = id;
+                os << "  <node id='" << id << "' lat='" << coord(g[i].lat) << "' lon='" << coord(g[i].lon) << "'/>\n";
+                ++sum.nodes;
+            }
+            way_text += "    <nd ref='" + std::to_string(id) + "'/>\n";
+        }
+        for (const auto& [k, v] : tags) way_text += "    <tag k='" + xml_escape(k) + "' v='" + xml_escape(v) + "'/>\n";
+        way_text += "  </way>\n";
+        os << way_text;
+    };
+    if (opt.roads) {
+        store.for_each_road([&](const Road& r) {
+            std::vector<std::pair<std::string, std::string>> tags{{"highway", r.highway},
+                                                                  {"lanemap:road_id", std::to_string(r.id)},
+                                                                  {"source:osm_way_id", std::to_string(r.osm_way_id)}};
+            if (!r.name.empty()) tags.emplace_back("name", r.name);
+            way(r.geometry, tags);
+            ++sum.roads;
+        });
+    }
+    if (opt.markings) {
+        store.for_each_marking([&](const Marking& m) {
+            char off[32];
+            std::snprintf(off, sizeof off, "%.2f", m.offset);
+            way(m.geometry, {{"marking", std::string(to_string(m.kind))},
+                             {"style", std::string(to_string(m.style))},
+                             {"lanemap:position", std::to_string(m.position)},
+                             {"lanemap:offset", off},
+                             {"lanemap:road_id", std::to_string(m.road_id)},
+                             {"source:osm_way_id", std::to_string(m.osm_way_id)}});
+            ++sum.markings;
+        });
+    }
+    os << "</osm>\n";
+    return sum;
+}
+
+} // namespace
+
+ExportFormat export_format_for(const std::string& path) {
+    if (ends_with(path, ".osm")) return ExportFormat::osm_xml;
+    if (ends_with(path, ".geojson") || ends_with(path, ".json")) return ExportFormat::geojson;
+    throw InputError("cannot tell the export format of '" + path + "' (use .osm, .geojson or .json)");
+}
+
+ExportSummary export_map(const Store& store, const ExportOptions& opt) {
+    AtomicFile out(opt.output);
+    ExportSummary sum;
+    {
+        std::ofstream os(out.temp_path(), std::ios::binary);
+        if (!os) throw InputError("cannot write '" + out.temp_path() + "'");
+        sum = opt.format == ExportFormat::osm_xml ? write_osm_xml(store, opt, os) : write_geojson(store, opt, os);
+        os.flush();
+        if (!os) throw Error("write to '" + out.temp_path() + "' failed");
+    }
+    out.commit();
+    return sum;
+}
+
+} // namespace lanemap::gen

@@ -1,0 +1,540 @@
+#include "lanemap/generator/lanes.hpp"
+
+#include "lanemap/generator/highway_defaults.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace lanemap::gen {
+namespace {
+
+enum class Side { left, right };
+
+bool is_motor(LaneType t) { return t == LaneType::travel || t == LaneType::bus; }
+
+/// A lane being built, with what the markings need to know about it.
+struct Slot {
+    Lane lane;
+    bool can_left = true;  ///< may change to the lane on its own left (change:lanes)
+    bool can_right = true; ///< ... on its own right
+    bool change_tagged = false;
+    bool advisory = false; ///< a bicycle lane with an advisory (dashed) line
+};
+
+/// Context shared by the steps of one interpretation.
+struct Ctx {
+    const Tags& t;
+    DrivingSide side;
+    Warnings& w;
+    const HighwayDefaults& def;
+
+    std::optional<std::string_view> get(const std::string& key) const { return t.get(key); }
+
+    std::optional<int> count(const std::string& key) const {
+        auto v = t.get(key);
+        if (!v) return std::nullopt;
+        auto n = parse_count(*v);
+        if (!n) w.add(key + ": malformed value", std::string(*v) + " (ignored)");
+        return n;
+    }
+
+    std::optional<double> width(const std::string& key) const {
+        auto v = t.get(key);
+        if (!v) return std::nullopt;
+        auto m = parse_width(*v);
+        if (!m) w.add(key + ": malformed value", std::string(*v) + " (ignored)");
+        return m;
+    }
+};
+
+const char* side_name(Side s) { return s == Side::left ? "left" : "right"; }
+
+/// The first of key:side, key:both, key that is set.
+std::optional<std::string_view> sided(const Ctx& c, const std::string& key, Side s) {
+    if (auto v = c.get(key + ":" + side_name(s))) return v;
+    if (auto v = c.get(key + ":both")) return v;
+    return c.get(key);
+}
+
+int parse_oneway(const Ctx& c, bool& reversible) {
+    reversible = false;
+    const bool implied = c.t.is("junction", "roundabout") || c.t.is("junction", "circular") || c.def.implied_oneway;
+    auto v = c.get("oneway");
+    if (!v) return implied ? 1 : 0;
+    if (*v == "yes" || *v == "true" || *v == "1") return 1;
+    if (*v == "-1" || *v == "reverse") return -1;
+    if (*v == "no" || *v == "false" || *v == "0") return 0;
+    if (*v == "reversible" || *v == "alternating") {
+        reversible = true;
+        return 1;
+    }
+    c.w.add("oneway: unknown value", std::string(*v) + " (taken as " + (implied ? "yes" : "no") + ")");
+    return implied ? 1 : 0;
+}
+
+/// Direction of traffic on one side of the carriageway.
+Direction side_direction(int oneway, DrivingSide ds, Side s) {
+    if (oneway == 1) return Direction::forward;
+    if (oneway == -1) return Direction::backward;
+    const bool left_is_backward = ds == DrivingSide::right;
+    return (s == Side::left) == left_is_backward ? Direction::backward : Direction::forward;
+}
+
+bool busway_on(const Ctx& c, Side s) {
+    auto v = sided(c, "busway", s);
+    return v && *v == "lane";
+}
+
+/// Indices into `motor` of the lanes of one direction, listed as that direction's own
+/// left-to-right (so backward lanes come reversed against the frame).
+std::vector<std::size_t> group(const std::vector<Slot>& motor, Direction d) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < motor.size(); ++i) {
+        if (motor[i].lane.direction == d) idx.push_back(i);
+    }
+    if (d == Direction::backward) std::reverse(idx.begin(), idx.end());
+    return idx;
+}
+
+/// Applies a per-lane tag (`base`, `base:forward`, `base:backward`) entry by entry.
+template <typename Fn>
+void per_lane(const Ctx& c, std::vector<Slot>& motor, int oneway, const std::string& base, Fn&& fn) {
+    auto apply = [&](const std::string& key, std::vector<std::size_t> idx) {
+        auto v = c.get(key);
+        if (!v) return;
+        const auto parts = split_lanes(*v);
+        if (parts.size() != idx.size()) {
+            c.w.add(base + ": wrong number of lanes",
+                    key + "=" + std::string(*v) + " lists " + std::to_string(parts.size()) + " for " +
+                        std::to_string(idx.size()) + " lanes (ignored)");
+            return;
+        }
+        for (std::size_t k = 0; k < idx.size(); ++k) fn(motor[idx[k]], parts[k], key);
+    };
+    if (oneway != 0) {
+        // On a one-way road the plain key covers the lanes in the direction of traffic.
+        const Direction d = oneway == 1 ? Direction::forward : Direction::backward;
+        apply(base, group(motor, d));
+    } else {
+        std::vector<std::size_t> all(motor.size());
+        std::iota(all.begin(), all.end(), 0);
+        apply(base, all);
+    }
+    apply(base + ":forward", group(motor, Direction::forward));
+    apply(base + ":backward", group(motor, Direction::backward));
+}
+
+/// Motor lane counts by direction, from lanes/lanes:forward/lanes:backward/lanes:both_ways.
+struct Counts {
+    int forward = 0, backward = 0, both = 0;
+};
+
+Counts motor_counts(const Ctx& c, int oneway, int bus_left, int bus_right) {
+    Counts n;
+    auto lanes = c.count("lanes");
+    if (lanes && *lanes == 0) {
+        c.w.add("lanes: zero", "lanes=0 (ignored)");
+        lanes.reset();
+    }
+    auto lf = c.count("lanes:forward");
+    auto lb = c.count("lanes:backward");
+    int both_counted = 0; // the part of n.both that `lanes` includes
+    if (auto lbw = c.count("lanes:both_ways")) {
+        if (*lbw <= 1) n.both = both_counted = *lbw;
+        else c.w.add("lanes:both_ways: more than one", std::to_string(*lbw) + " (ignored)");
+    } else if (oneway == 0 && c.t.is("centre_turn_lane", "yes")) {
+        n.both = 1; // the legacy tag describes a lane that `lanes` did not count
+    }
+    const Direction left_dir = side_direction(oneway, c.side, Side::left);
+    const int bus_fwd = (left_dir == Direction::forward ? bus_left : 0) +
+                        (side_direction(oneway, c.side, Side::right) == Direction::forward ? bus_right : 0);
+    const int bus_bwd = bus_left + bus_right - bus_fwd;
+
+    if (oneway != 0) {
+        // Explicit lanes:backward on a one-way road is a contraflow lane (usually for buses).
+        const int contra = lb ? *lb : 0;
+        int f = 0;
+        if (lf) f = *lf;
+        else if (lanes) f = *lanes - contra - both_counted;
+        else f = c.def.oneway_lanes + bus_left + bus_right;
+        if (lanes && lf && *lf + contra + both_counted != *lanes) {
+            c.w.add("lanes: inconsistent", "lanes=" + std::to_string(*lanes) + " but lanes:forward=" +
+                                               std::to_string(*lf) + " (lanes:forward used)");
+        }
+        if (f < 1) {
+            c.w.add("lanes: inconsistent", "no lane left in the direction of traffic (default used)");
+            f = c.def.oneway_lanes;
+        }
+        n.forward = f;
+        n.backward = contra;
+        if (oneway == -1) std::swap(n.forward, n.backward);
+        return n;
+    }
+
+    if (lf && lb) {
+        n.forward = *lf;
+        n.backward = *lb;
+        if (lanes && *lanes != n.forward + n.backward + both_counted) {
+            c.w.add("lanes: inconsistent", "lanes=" + std::to_string(*lanes) + " but lanes:forward+backward+both_ways=" +
+                                               std::to_string(n.forward + n.backward + both_counted) +
+                                               " (directional counts used)");
+        }
+    } else if (lanes && (lf || lb)) {
+        const int given = lf ? *lf : *lb;
+        int rest = *lanes - both_counted - given;
+        if (rest < 0) {
+            c.w.add("lanes: inconsistent", "lanes=" + std::to_string(*lanes) + " is less than its parts (other direction taken as 1)");
+            rest = 1;
+        }
+        n.forward = lf ? given : rest;
+        n.backward = lf ? rest : given;
+    } else if (lanes) {
+        const int general = *lanes - both_counted - bus_left - bus_right;
+        if (general <= 1 && n.both == 0 && bus_left + bus_right == 0) {
+            n.both = 1; // a single lane shared by both directions
+        } else {
+            const int g = std::max(general, 0);
+            // An odd lane goes to the forward direction, as osm2lanes does.
+            n.forward = (g + 1) / 2 + bus_fwd;
+            n.backward = g / 2 + bus_bwd;
+        }
+    } else if (lf || lb) {
+        n.forward = lf ? *lf : 1;
+        n.backward = lb ? *lb : 1;
+    } else if (c.def.two_way_lanes == 1 && n.both == 0 && bus_left + bus_right == 0) {
+        n.both = 1;
+    } else {
+        const int g = c.def.two_way_lanes;
+        n.forward = (g + 1) / 2 + bus_fwd;
+        n.backward = g / 2 + bus_bwd;
+    }
+    if (n.forward + n.backward + n.both == 0) n.both = 1;
+    return n;
+}
+
+/// The motor lanes in frame order: the side the driving rule puts the other direction on first.
+std::vector<Slot> motor_lanes(const Counts& n, DrivingSide ds, double width) {
+    std::vector<Slot> out;
+    auto push = [&](Direction d, int k) {
+        for (int i = 0; i < k; ++i) out.push_back(Slot{Lane{LaneType::travel, d, width}});
+    };
+    const bool right = ds == DrivingSide::right;
+    push(right ? Direction::backward : Direction::forward, right ? n.backward : n.forward);
+    push(Direction::both, n.both);
+    push(right ? Direction::forward : Direction::backward, right ? n.forward : n.backward);
+    return out;
+}
+
+/// Kerb-side lane of one direction: the frame-outermost of its group.
+std::optional<std::size_t> kerb_lane(const std::vector<Slot>& motor, Direction d, DrivingSide ds, int k) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < motor.size(); ++i) {
+        if (motor[i].lane.direction == d) idx.push_back(i);
+    }
+    if (idx.empty()) return std::nullopt;
+    // Forward traffic keeps to the driving side, so its kerb is on that side of the frame.
+    const bool kerb_right = (d == Direction::forward) == (ds == DrivingSide::right);
+    if (static_cast<std::size_t>(k) >= idx.size()) return std::nullopt;
+    return kerb_right ? idx[idx.size() - 1 - k] : idx[k];
+}
+
+void designate_bus(const Ctx& c, std::vector<Slot>& motor, int oneway, bool bus_left, bool bus_right) {
+    if (motor.empty()) return;
+    if (bus_left) motor.front().lane.type = LaneType::bus;
+    if (bus_right) motor.back().lane.type = LaneType::bus;
+    for (const char* base : {"bus:lanes", "psv:lanes"}) {
+        per_lane(c, motor, oneway, base, [](Slot& s, std::string_view v, const std::string&) {
+            if (v == "designated") s.lane.type = LaneType::bus;
+        });
+    }
+    for (const char* base : {"lanes:bus", "lanes:psv"}) {
+        auto mark = [&](const std::string& key, Direction d) {
+            if (auto k = c.count(key)) {
+                for (int i = 0; i < *k; ++i) {
+                    if (auto at = kerb_lane(motor, d, c.side, i)) motor[*at].lane.type = LaneType::bus;
+                }
+            }
+        };
+        if (oneway != 0) mark(base, oneway == 1 ? Direction::forward : Direction::backward);
+        mark(std::string(base) + ":forward", Direction::forward);
+        mark(std::string(base) + ":backward", Direction::backward);
+    }
+}
+
+void apply_change_lanes(const Ctx& c, std::vector<Slot>& motor, int oneway) {
+    per_lane(c, motor, oneway, "change:lanes", [&](Slot& s, std::string_view v, const std::string& key) {
+        s.change_tagged = true;
+        if (v == "yes" || v.empty()) s.can_left = s.can_right = true;
+        else if (v == "no") s.can_left = s.can_right = false;
+        else if (v == "not_left" || v == "only_right") s.can_left = false, s.can_right = true;
+        else if (v == "not_right" || v == "only_left") s.can_left = true, s.can_right = false;
+        else c.w.add("change:lanes: unknown value", key + "=" + std::string(v) + " (ignored)");
+    });
+}
+
+void apply_lane_widths(const Ctx& c, std::vector<Slot>& motor, int oneway, bool& any) {
+    per_lane(c, motor, oneway, "width:lanes", [&](Slot& s, std::string_view v, const std::string& key) {
+        if (v.empty()) return;
+        if (auto m = parse_width(v)) {
+            s.lane.width = *m;
+            any = true;
+        } else {
+            c.w.add("width:lanes: malformed value", key + "=" + std::string(v) + " (ignored)");
+        }
+    });
+}
+
+/// Bicycle, parking and shoulder lanes on one side, kerb outward last: [shoulder][parking][bicycle].
+std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s) {
+    std::vector<Slot> out; // from the carriageway's edge inward
+    const Direction dir = side_direction(oneway, c.side, s);
+    const std::string sn = side_name(s);
+
+    // Shoulder.
+    bool shoulder = false;
+    if (auto v = c.get("shoulder:" + sn)) shoulder = *v == "yes";
+    else if (auto b = c.get("shoulder:both")) shoulder = *b == "yes";
+    else if (auto v2 = c.get("shoulder")) shoulder = *v2 == "yes" || *v2 == "both" || *v2 == sn;
+    if (shoulder) {
+        double w = c.def.shoulder_width;
+        if (auto m = c.width("shoulder:" + sn + ":width")) w = *m;
+        else if (auto m2 = c.width("shoulder:width")) w = *m2;
+        out.push_back(Slot{Lane{LaneType::shoulder, dir, w}});
+    }
+
+    // Parking on the carriageway: the old parking:lane:* scheme and the newer parking:*.
+    std::optional<std::string> orientation;
+    if (auto v = sided(c, "parking:lane", s)) {
+        if (*v == "parallel" || *v == "diagonal" || *v == "perpendicular" || *v == "marked") {
+            orientation = std::string(*v == "marked" ? "parallel" : *v);
+        }
+    } else if (auto n = sided(c, "parking", s)) {
+        if (*n == "lane") {
+            auto ov = c.get("parking:" + sn + ":orientation");
+            if (!ov) ov = c.get("parking:both:orientation");
+            orientation = std::string(ov ? *ov : "parallel");
+        }
+    }
+    if (orientation) {
+        double w = *orientation == "diagonal" ? 4.5 : *orientation == "perpendicular" ? 5.0 : 2.2;
+        if (auto m = c.width("parking:lane:" + sn + ":width")) w = *m;
+        else if (auto m2 = c.width("parking:" + sn + ":width")) w = *m2;
+        out.push_back(Slot{Lane{LaneType::parking, dir, w}});
+    }
+
+    // Painted bicycle lane.
+    bool lane = false;
+    bool opposite = false;
+    if (auto v = c.get("cycleway:" + sn)) {
+        lane = *v == "lane" || *v == "opposite_lane";
+        opposite = *v == "opposite_lane";
+    } else if (auto b = c.get("cycleway:both")) {
+        lane = *b == "lane";
+    } else if (auto p = c.get("cycleway")) {
+        if (*p == "lane") lane = true;
+        // A contraflow lane lies where the other direction would drive.
+        if (*p == "opposite_lane" && oneway != 0 &&
+            s == (c.side == DrivingSide::right ? Side::left : Side::right)) {
+            lane = opposite = true;
+        }
+    }
+    if (lane) {
+        Direction bdir = dir;
+        const bool contraflow_side = s == (c.side == DrivingSide::right ? Side::left : Side::right);
+        if (oneway != 0 && (opposite || (contraflow_side && c.t.is("oneway:bicycle", "no")))) {
+            bdir = oneway == 1 ? Direction::backward : Direction::forward;
+        }
+        auto ow = c.get("cycleway:" + sn + ":oneway");
+        if (ow && *ow == "no") bdir = Direction::both;
+        else if (ow && *ow == "-1") bdir = Direction::backward;
+        double w = 1.5;
+        if (auto m = c.width("cycleway:" + sn + ":width")) w = *m;
+        else if (auto m2 = c.width("cycleway:both:width")) w = *m2;
+        else if (auto m3 = c.width("cycleway:width")) w = *m3;
+        Slot slot{Lane{LaneType::bicycle, bdir, w}};
+        auto kind = c.get("cycleway:" + sn + ":lane");
+        if (!kind) kind = c.get("cycleway:lane");
+        slot.advisory = kind && (*kind == "advisory" || *kind == "pictogram");
+        out.push_back(slot);
+    }
+    return out;
+}
+
+/// Scales the lanes to a tagged carriageway width.
+void apply_carriageway_width(const Ctx& c, std::vector<Slot>& lanes, bool lane_widths_tagged) {
+    if (lane_widths_tagged) return; // width:lanes is the more specific statement
+    std::optional<double> w = c.width("width:carriageway");
+    if (!w) w = c.width("width");
+    if (!w) w = c.width("est_width");
+    if (!w) return;
+    double motor = 0.0, fixed = 0.0;
+    int nmotor = 0;
+    for (const auto& s : lanes) {
+        if (is_motor(s.lane.type)) motor += s.lane.width, ++nmotor;
+        else fixed += s.lane.width;
+    }
+    if (nmotor > 0 && *w - fixed >= 1.5 * nmotor) {
+        const double k = (*w - fixed) / motor;
+        for (auto& s : lanes) {
+            if (is_motor(s.lane.type)) s.lane.width *= k;
+        }
+        return;
+    }
+    c.w.add("width: narrower than its lanes", "width=" + std::to_string(*w) + " m (lanes scaled to fit)");
+    const double k = *w / (motor + fixed);
+    for (auto& s : lanes) s.lane.width *= k;
+}
+
+/// Offset of the OSM line from the carriageway's left edge; placement honoured where tagged.
+double centre_offset(const Ctx& c, const std::vector<Slot>& lanes, const std::vector<double>& edge, int oneway,
+                     std::string& used) {
+    const double middle = edge.back() / 2.0;
+    struct Source {
+        std::string key;
+        Direction dir;
+    };
+    std::vector<Source> sources;
+    const Direction traffic = oneway == -1 ? Direction::backward : Direction::forward;
+    sources.push_back({"placement:forward", Direction::forward});
+    sources.push_back({"placement:backward", Direction::backward});
+    sources.push_back({"placement", traffic});
+    for (const auto& src : sources) {
+        auto v = c.get(src.key);
+        if (!v) continue;
+        if (*v == "transition") return middle; // placement:start/end belong to the road graph
+        const auto colon = v->find(':');
+        const std::string_view where = v->substr(0, colon);
+        const auto n = colon == std::string_view::npos ? std::nullopt : parse_count(v->substr(colon + 1));
+        if ((where != "left_of" && where != "middle_of" && where != "right_of") || !n || *n < 1) {
+            c.w.add("placement: malformed value", src.key + "=" + std::string(*v) + " (middle used)");
+            return middle;
+        }
+        // Lanes of that direction (both-ways lanes count for either), in its own left-to-right order.
+        std::vector<std::size_t> idx;
+        for (std::size_t i = 0; i < lanes.size(); ++i) {
+            const auto& l = lanes[i].lane;
+            if (is_motor(l.type) && (l.direction == src.dir || l.direction == Direction::both)) idx.push_back(i);
+        }
+        if (src.dir == Direction::backward) std::reverse(idx.begin(), idx.end());
+        if (static_cast<std::size_t>(*n) > idx.size()) {
+            c.w.add("placement: no such lane", src.key + "=" + std::string(*v) + " (middle used)");
+            return middle;
+        }
+        const std::size_t i = idx[*n - 1];
+        const double left = edge[i], right = edge[i + 1];
+        used = src.key + "=" + std::string(*v);
+        if (where == "middle_of") return (left + right) / 2.0;
+        // "left" is seen along the lane's direction; a backward lane's left is the frame's right.
+        const bool frame_left = (where == "left_of") == (src.dir != Direction::backward);
+        return frame_left ? left : right;
+    }
+    return middle;
+}
+
+/// Whether traffic in `d` may overtake across the centre line (overtaking*).
+bool may_overtake(const Ctx& c, Direction d) {
+    const std::string key = d == Direction::backward ? "overtaking:backward" : "overtaking:forward";
+    auto v = c.get(key);
+    if (!v) v = c.get("overtaking");
+    return v && *v == "yes";
+}
+
+MarkingStyle combine(bool left_dashed, bool right_dashed) {
+    if (left_dashed && right_dashed) return MarkingStyle::dashed;
+    if (!left_dashed && !right_dashed) return MarkingStyle::solid;
+    return left_dashed ? MarkingStyle::dashed_solid : MarkingStyle::solid_dashed;
+}
+
+/// Style of the line between lane a (left) and b (right).
+MarkingStyle between(const Ctx& c, const Slot& a, const Slot& b) {
+    const LaneType ta = a.lane.type, tb = b.lane.type;
+    if (!is_motor(ta) || !is_motor(tb)) {
+        const bool advisory = (ta == LaneType::bicycle && a.advisory) || (tb == LaneType::bicycle && b.advisory);
+        return advisory ? MarkingStyle::dashed : MarkingStyle::solid;
+    }
+    const Direction da = a.lane.direction, db = b.lane.direction;
+    if (da == Direction::both || db == Direction::both) {
+        // A shared centre lane: dashed on its own side, solid on the through lane's side.
+        if (da == db) return MarkingStyle::dashed;
+        return combine(da == Direction::both, db == Direction::both);
+    }
+    if (da != db) return combine(may_overtake(c, da), may_overtake(c, db));
+    // Same direction. Crossing from a means a moves to the frame's right.
+    const bool bus_edge = ta != tb;
+    auto crosses_right = [&](const Slot& s) {
+        if (!s.change_tagged && bus_edge) return false;
+        return s.lane.direction == Direction::forward ? s.can_right : s.can_left;
+    };
+    auto crosses_left = [&](const Slot& s) {
+        if (!s.change_tagged && bus_edge) return false;
+        return s.lane.direction == Direction::forward ? s.can_left : s.can_right;
+    };
+    return combine(crosses_right(a), crosses_left(b));
+}
+
+} // namespace
+
+LaneLayout interpret_lanes(const Tags& tags, DrivingSide side, Warnings& warnings) {
+    const std::string highway(tags.get("highway").value_or("road"));
+    const Ctx c{tags, side, warnings, highway_defaults(highway)};
+
+    bool reversible = false;
+    const int oneway = parse_oneway(c, reversible);
+    const bool bus_left = busway_on(c, Side::left);
+    const bool bus_right = busway_on(c, Side::right);
+
+    const Counts n = motor_counts(c, oneway, bus_left ? 1 : 0, bus_right ? 1 : 0);
+    std::vector<Slot> motor = motor_lanes(n, side, c.def.lane_width);
+    designate_bus(c, motor, oneway, bus_left, bus_right);
+    apply_change_lanes(c, motor, oneway);
+    bool lane_widths = false;
+    apply_lane_widths(c, motor, oneway, lane_widths);
+    if (reversible) {
+        for (auto& s : motor) s.lane.direction = Direction::both;
+    }
+
+    // The whole cross-section, left to right.
+    std::vector<Slot> lanes = side_lanes(c, oneway, Side::left);
+    lanes.insert(lanes.end(), motor.begin(), motor.end());
+    auto right = side_lanes(c, oneway, Side::right);
+    lanes.insert(lanes.end(), right.rbegin(), right.rend());
+    apply_carriageway_width(c, lanes, lane_widths);
+
+    std::vector<double> edge{0.0};
+    for (const auto& s : lanes) edge.push_back(edge.back() + s.lane.width);
+
+    LaneLayout out;
+    out.oneway = reversible ? 0 : oneway;
+    out.forward = n.forward;
+    out.backward = n.backward;
+    out.both_ways = n.both;
+    out.width = edge.back();
+    out.centre_offset = centre_offset(c, lanes, edge, oneway, out.placement);
+
+    // Living streets are shared spaces without paint unless tagged otherwise.
+    const bool unmarked =
+        tags.is("lane_markings", "no") || (highway == "living_street" && !tags.is("lane_markings", "yes"));
+    for (const auto& s : lanes) out.lanes.push_back(s.lane);
+    for (std::size_t k = 0; k <= lanes.size(); ++k) {
+        MarkingLine line;
+        // Tenth-of-a-millimetre rounding drops float noise like 8.9e-16 from sums of widths.
+        line.offset = std::round((edge[k] - out.centre_offset) * 1e4) / 1e4;
+        if (k == 0 || k == lanes.size()) {
+            line.kind = MarkingKind::border;
+            const auto& outer = lanes[k == 0 ? 0 : k - 1].lane;
+            // Beside a motor lane the edge line is painted; beyond parking, a bicycle lane or a
+            // shoulder lies the unpainted edge of the pavement.
+            line.style = is_motor(outer.type) ? MarkingStyle::solid : MarkingStyle::none;
+        } else {
+            line.kind = MarkingKind::middle;
+            line.style = between(c, lanes[k - 1], lanes[k]);
+        }
+        if (unmarked) line.style = MarkingStyle::none;
+        out.markings.push_back(line);
+    }
+    return out;
+}
+
+} // namespace lanemap::gen

@@ -1,0 +1,24 @@
+# lanemap::map: the shared map library (model, projection, geometry, SpatiaLite store).
+include(EmbedSql)
+file(GLOB LANEMAP_SQL CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/sql/*.sql")
+lanemap_embed_sql("${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp" ${LANEMAP_SQL})
+
+add_library(lanemap_map
+  src/model.cpp
+  src/projection.cpp
+  src/geometry.cpp
+  src/wkb.cpp
+  src/layout_json.cpp
+  src/store.cpp
+  src/atomic_file.cpp
+  "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
+add_library(lanemap::map ALIAS lanemap_map)
+target_include_directories(lanemap_map
+  PUBLIC include
+  PRIVATE src)
+target_link_libraries(lanemap_map
+  PUBLIC ${GeographicLib_LIBRARIES}
+  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json)
+target_include_directories(lanemap_map PUBLIC ${GeographicLib_INCLUDE_DIRS})
+target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")
+lanemap_warnings(lanemap_map)

@@ -1,0 +1,30 @@
+#pragma once
+// Output written under a temporary name beside the target and renamed over it only when complete, so
+// a failed, interrupted or killed run never leaves a partial file or damages an existing one.
+#include <string>
+
+namespace lanemap {
+
+class AtomicFile {
+public:
+    /// @param path the final output path; its directory must exist and be writable.
+    explicit AtomicFile(std::string path);
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+    /// Removes the temporary file unless commit() ran.
+    ~AtomicFile();
+
+    /// Where to write: ".NAME.tmp-PID" in the target's directory (same file system, so rename is atomic).
+    const std::string& temp_path() const { return temp_; }
+    const std::string& path() const { return path_; }
+
+    /// fsyncs the temporary file and renames it over the target. Throws lanemap::Error on failure.
+    void commit();
+
+private:
+    std::string path_;
+    std::string temp_;
+    bool committed_ = false;
+};
+
+} // namespace lanemap

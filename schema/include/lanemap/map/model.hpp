@@ -1,0 +1,100 @@
+#pragma once
+// The map model shared by generator, editor and localizer: lanes, marking lines, roads.
+// Offsets are metres from the OSM centreline, negative to the left looking along the way.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lanemap {
+
+enum class LaneType { travel, bus, bicycle, parking, shoulder };
+enum class Direction { forward, backward, both };
+enum class MarkingKind { middle, border };
+/// Line styles. Two-part names read left to right looking along the way: `solid_dashed` is solid on
+/// its left half and dashed on its right (traffic on the right may cross it).
+enum class MarkingStyle { solid, dashed, double_solid, solid_dashed, dashed_solid, none };
+enum class DrivingSide { right, left };
+
+std::string_view to_string(LaneType v);
+std::string_view to_string(Direction v);
+std::string_view to_string(MarkingKind v);
+std::string_view to_string(MarkingStyle v);
+std::string_view to_string(DrivingSide v);
+
+std::optional<LaneType> lane_type_from(std::string_view s);
+std::optional<Direction> direction_from(std::string_view s);
+std::optional<MarkingKind> marking_kind_from(std::string_view s);
+std::optional<MarkingStyle> marking_style_from(std::string_view s);
+std::optional<DrivingSide> driving_side_from(std::string_view s);
+
+/// One lane of a carriageway.
+struct Lane {
+    LaneType type = LaneType::travel;
+    Direction direction = Direction::forward;
+    double width = 3.0; ///< metres, > 0
+};
+
+/// One marking line of a carriageway, at `offset` metres from the OSM centreline.
+struct MarkingLine {
+    MarkingKind kind = MarkingKind::middle;
+    MarkingStyle style = MarkingStyle::solid;
+    double offset = 0.0; ///< metres, negative left
+};
+
+/// The interpreted cross-section of a road: lanes left to right looking along the way, and the
+/// lanes+1 marking lines that bound them.
+struct LaneLayout {
+    std::vector<Lane> lanes;
+    std::vector<MarkingLine> markings; ///< lanes.size()+1 entries, left to right
+    int forward = 0;   ///< motor lanes (travel+bus) in the way's direction
+    int backward = 0;  ///< motor lanes against it
+    int both_ways = 0; ///< shared centre lanes
+    int oneway = 0;    ///< 1 in the way's direction, -1 against it, 0 two-way
+    double width = 0.0;          ///< carriageway width, metres
+    double centre_offset = 0.0;  ///< where the OSM line lies, metres from the carriageway's left edge
+    std::string placement;       ///< the placement tag honoured, empty for the default (middle)
+
+    double max_abs_offset() const;
+};
+
+/// A geographic position, degrees WGS84.
+struct LonLat {
+    double lon = 0.0; ///< degrees, [-180, 180]
+    double lat = 0.0; ///< degrees, [-90, 90]
+};
+
+/// An axis-aligned box in degrees.
+struct Box {
+    double min_lon = 0, min_lat = 0, max_lon = 0, max_lat = 0;
+    bool valid() const { return min_lon < max_lon && min_lat < max_lat; }
+    bool contains(const LonLat& p) const {
+        return p.lon >= min_lon && p.lon <= max_lon && p.lat >= min_lat && p.lat <= max_lat;
+    }
+};
+
+/// A road as stored: its OSM centreline and the layout read from its tags.
+struct Road {
+    std::int64_t id = 0; ///< row id, assigned by the store
+    std::int64_t osm_way_id = 0;
+    std::string highway;
+    std::string name;
+    std::string tags_json; ///< every source tag, as a JSON object
+    LaneLayout layout;
+    std::vector<LonLat> geometry;
+};
+
+/// A marking line as stored.
+struct Marking {
+    std::int64_t id = 0;
+    std::int64_t road_id = 0;
+    std::int64_t osm_way_id = 0;
+    MarkingKind kind = MarkingKind::border;
+    MarkingStyle style = MarkingStyle::solid;
+    int position = 0; ///< 0 = leftmost line of the carriageway
+    double offset = 0.0;
+    std::vector<LonLat> geometry;
+};
+
+} // namespace lanemap

@@ -1,0 +1,104 @@
+#pragma once
+// The SpatiaLite map database: open/create, migrations, transactions, reads and writes.
+// The only place in lanemap that speaks SQL.
+#include "lanemap/map/model.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+struct sqlite3;
+
+namespace lanemap {
+
+/// The schema version this build writes and reads (the highest migration in schema/sql).
+int latest_schema_version();
+/// The library version, written into meta.generator_version.
+const char* library_version();
+
+struct StoreCounts {
+    std::int64_t roads = 0;
+    std::int64_t markings = 0;
+    std::map<std::string, std::int64_t> markings_by_kind;  ///< 'middle', 'border'
+    std::map<std::string, std::int64_t> markings_by_style; ///< 'solid', ...
+};
+
+class Store {
+public:
+    enum class Mode { read_only, read_write };
+
+    /// Creates a new database at `path` (the file must not exist) with the latest schema.
+    static Store create(const std::string& path);
+    /// Opens an existing map. In read_write mode older schemas are migrated; a newer schema than this
+    /// build knows, or a file that is not a lanemap map, throws InputError.
+    static Store open(const std::string& path, Mode mode = Mode::read_only);
+
+    Store(Store&&) noexcept;
+    Store& operator=(Store&&) noexcept;
+    ~Store();
+
+    int schema_version() const;
+
+    /// Speed settings for a throw-away file written in one go (no journal, no fsync until close).
+    void set_bulk_mode();
+    /// For bulk loads: drops the spatial indexes (SpatiaLite's per-row index triggers prepare SQL on
+    /// every insert) ...
+    void suspend_spatial_indexes();
+    /// ... and builds them again in one pass over the tables.
+    void restore_spatial_indexes();
+
+    void begin();
+    void commit();
+    void rollback();
+
+    void set_meta(const std::string& key, const std::string& value);
+    std::optional<std::string> meta(const std::string& key) const;
+    std::map<std::string, std::string> all_meta() const;
+
+    /// Inserts and returns the new row id (also stored into road.id / marking.id).
+    std::int64_t insert_road(Road& road);
+    std::int64_t insert_marking(Marking& marking);
+
+    void for_each_road(const std::function<void(const Road&)>& fn) const;
+    void for_each_marking(const std::function<void(const Marking&)>& fn) const;
+
+    StoreCounts counts() const;
+    /// Bounds of all marking and road geometry; invalid Box when empty.
+    Box bounds() const;
+
+    /// Runs a query returning one integer (for checks and tests), e.g. "SELECT count(*) FROM markings".
+    std::int64_t query_int(const std::string& sql) const;
+
+    sqlite3* handle() const;
+
+private:
+    struct Impl;
+    explicit Store(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Commits on commit(), rolls back if destroyed without it.
+class Transaction {
+public:
+    explicit Transaction(Store& store) : store_(store) { store_.begin(); }
+    Transaction(const Transaction&) = delete;
+    Transaction& operator=(const Transaction&) = delete;
+    ~Transaction() {
+        if (!done_) {
+            try { store_.rollback(); } catch (...) {}
+        }
+    }
+    void commit() {
+        store_.commit();
+        done_ = true;
+    }
+
+private:
+    Store& store_;
+    bool done_ = false;
+};
+
+} // namespace lanemap

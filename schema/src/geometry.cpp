@@ -1,0 +1,245 @@
+#include "lanemap/map/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace lanemap {
+namespace {
+
+Point2 sub(Point2 a, Point2 b) { return {a.x - b.x, a.y - b.y}; }
+Point2 add(Point2 a, Point2 b) { return {a.x + b.x, a.y + b.y}; }
+Point2 mul(Point2 a, double k) { return {a.x * k, a.y * k}; }
+double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
+double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
+double norm(Point2 a) { return std::hypot(a.x, a.y); }
+double dist(Point2 a, Point2 b) { return norm(sub(a, b)); }
+
+/// Unit normal to the right of the direction a->b.
+Point2 right_normal(Point2 a, Point2 b) {
+    const Point2 t = sub(b, a);
+    const double l = norm(t);
+    return {t.y / l, -t.x / l};
+}
+
+/// Where segment cd meets segment ab, if it does: the crossing point, or for collinear overlapping
+/// segments the first point of cd that lies on ab (else the first point of ab on cd).
+std::optional<Point2> intersect(Point2 a, Point2 b, Point2 c, Point2 d) {
+    const Point2 r = sub(b, a);
+    const Point2 s = sub(d, c);
+    const double den = cross(r, s);
+    const Point2 ac = sub(c, a);
+    const double rr = dot(r, r);
+    if (std::abs(den) <= 1e-12 * std::max(1.0, rr)) {
+        // Parallel. Only collinear overlaps count (the loop of a reversal along a straight road).
+        if (rr <= 0.0 || std::abs(cross(ac, r)) > 1e-9 * std::sqrt(rr) * std::max(1.0, norm(ac))) return std::nullopt;
+        const double tc = dot(ac, r) / rr;
+        const double td = dot(sub(d, a), r) / rr;
+        if (std::max(tc, td) < 0.0 || std::min(tc, td) > 1.0) return std::nullopt;
+        if (tc >= 0.0 && tc <= 1.0) return c;
+        return (std::min(tc, td) <= 0.0) ? a : b;
+    }
+    const double t = cross(ac, s) / den;
+    const double u = cross(ac, r) / den;
+    if (t < 0.0 || t > 1.0 || u < 0.0 || u > 1.0) return std::nullopt;
+    return add(a, mul(r, t));
+}
+
+/// Offset vertex with the source arclength it came from, for loop detection.
+struct Vertex {
+    Point2 p;
+    double s;
+};
+
+/// Emits the join at vertex p between the incoming right normal n0 and outgoing n1.
+void emit_join(std::vector<Vertex>& out, Point2 p, Point2 n0, Point2 n1, double d, double s,
+               double miter_limit) {
+    const Point2 m = add(n0, n1);
+    const double mlen = norm(m);
+    const double cos_half = mlen / 2.0; // cos of half the turning angle between the normals
+    if (cos_half > 1.0 - 1e-12) {
+        out.push_back({add(p, mul(n1, d)), s});
+        return;
+    }
+    if (mlen > 1e-9 && 1.0 / cos_half <= miter_limit) {
+        out.push_back({add(p, mul(m, d / (mlen * cos_half))), s});
+        return;
+    }
+    out.push_back({add(p, mul(n0, d)), s});
+    out.push_back({add(p, mul(n1, d)), s});
+}
+
+/// Drops offset vertices that lie closer to the source line than the offset (the inner side of bends
+/// tighter than the offset folds back over the source). Source segments are searched within the
+/// arclength window a fold can span. First and last vertices stay.
+std::vector<Vertex> drop_too_close(const std::vector<Vertex>& v, const Polyline& src, const std::vector<double>& s,
+                                   double d) {
+    const double window = std::numbers::pi * std::abs(d) + 1e-6;
+    const double limit = std::abs(d) * (1.0 - 1e-6) - 1e-9;
+    std::vector<Vertex> out;
+    out.reserve(v.size());
+    std::size_t lo = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+        if (k == 0 || k + 1 == v.size()) {
+            out.push_back(v[k]);
+            continue;
+        }
+        while (lo + 1 < src.size() && s[lo + 1] < v[k].s - window) ++lo;
+        bool close = false;
+        for (std::size_t i = lo; i + 1 < src.size() && s[i] <= v[k].s + window; ++i) {
+            if (distance_to_segment(v[k].p, src[i], src[i + 1]) < limit) {
+                close = true;
+                break;
+            }
+        }
+        if (!close) out.push_back(v[k]);
+    }
+    return out;
+}
+
+/// Cuts out the loops the inner side of a tight bend makes: where two segments close together along
+/// the source cross, the vertices between them go and the crossing point stays.
+std::vector<Vertex> cut_loops(std::vector<Vertex> v, double d) {
+    const double window = 2.0 * std::numbers::pi * std::abs(d) + 1e-6;
+    std::vector<Vertex> out;
+    out.reserve(v.size());
+    std::size_t i = 0;
+    while (i + 1 < v.size()) {
+        out.push_back(v[i]);
+        bool cut = false;
+        // Farthest crossing first, so nested loops go in one cut.
+        std::size_t jmax = i + 2;
+        while (jmax + 1 < v.size() && v[jmax + 1].s - v[i + 1].s <= window) ++jmax;
+        for (std::size_t j = jmax; j >= i + 2 && j + 1 < v.size(); --j) {
+            if (auto x = intersect(v[i].p, v[i + 1].p, v[j].p, v[j + 1].p)) {
+                out.push_back({*x, v[i].s});
+                i = j + 1;
+                cut = true;
+                break;
+            }
+        }
+        if (!cut) ++i;
+    }
+    if (i < v.size()) out.push_back(v[i]);
+    return out;
+}
+
+} // namespace
+
+Polyline remove_duplicates(const Polyline& line, double tolerance) {
+    Polyline out;
+    out.reserve(line.size());
+    for (const auto& p : line) {
+        if (out.empty() || dist(out.back(), p) >= tolerance) out.push_back(p);
+    }
+    // A ring whose closing node fell within tolerance of its predecessor keeps its exact closure.
+    if (line.size() >= 4 && dist(line.front(), line.back()) < tolerance && out.size() >= 2) {
+        out.back() = out.front();
+    }
+    return out;
+}
+
+double length(const Polyline& line) {
+    double l = 0.0;
+    for (std::size_t i = 1; i < line.size(); ++i) l += dist(line[i - 1], line[i]);
+    return l;
+}
+
+bool is_closed(const Polyline& line) { return line.size() >= 4 && dist(line.front(), line.back()) < 1e-3; }
+
+Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& options) {
+    if (line.size() < 2) return line;
+    if (d == 0.0) return line;
+    const bool closed = is_closed(line);
+    const std::size_t n = line.size();
+    std::vector<Vertex> v;
+    v.reserve(n + n / 4 + 2);
+    std::vector<double> s(n, 0.0);
+    for (std::size_t i = 1; i < n; ++i) s[i] = s[i - 1] + dist(line[i - 1], line[i]);
+
+    if (closed) {
+        emit_join(v, line[0], right_normal(line[n - 2], line[n - 1]), right_normal(line[0], line[1]), d, 0.0,
+                  options.miter_limit);
+    } else {
+        v.push_back({add(line[0], mul(right_normal(line[0], line[1]), d)), 0.0});
+    }
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        emit_join(v, line[i], right_normal(line[i - 1], line[i]), right_normal(line[i], line[i + 1]), d, s[i],
+                  options.miter_limit);
+    }
+    if (closed) {
+        // Close on the very point the ring started from (the join, or the first bevel point).
+        const Point2 start = v.front().p;
+        v.push_back({start, s[n - 1]});
+    } else {
+        v.push_back({add(line[n - 1], mul(right_normal(line[n - 2], line[n - 1]), d)), s[n - 1]});
+    }
+    if (options.remove_loops) {
+        v = drop_too_close(v, line, s, d);
+        if (v.size() >= 4) v = cut_loops(std::move(v), d);
+    }
+
+    Polyline out;
+    out.reserve(v.size());
+    for (const auto& x : v) {
+        if (out.empty() || dist(out.back(), x.p) >= 1e-6) out.push_back(x.p);
+    }
+    if (out.size() < 2) { // everything collapsed: keep a degenerate but two-point line
+        out = {v.front().p, v.back().p};
+    }
+    return out;
+}
+
+std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 mn, Point2 mx) {
+    std::vector<Polyline> parts;
+    Polyline cur;
+    auto flush = [&] {
+        if (cur.size() >= 2) parts.push_back(std::move(cur));
+        cur.clear();
+    };
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Point2 a = line[i];
+        const Point2 b = line[i + 1];
+        double t0 = 0.0, t1 = 1.0;
+        const double dx = b.x - a.x, dy = b.y - a.y;
+        const double p[4] = {-dx, dx, -dy, dy};
+        const double q[4] = {a.x - mn.x, mx.x - a.x, a.y - mn.y, mx.y - a.y};
+        bool inside = true;
+        for (int k = 0; k < 4 && inside; ++k) {
+            if (p[k] == 0.0) {
+                if (q[k] < 0.0) inside = false;
+            } else {
+                const double t = q[k] / p[k];
+                if (p[k] < 0.0) t0 = std::max(t0, t);
+                else t1 = std::min(t1, t);
+                if (t0 > t1) inside = false;
+            }
+        }
+        if (!inside) {
+            flush();
+            continue;
+        }
+        const Point2 c0{a.x + t0 * dx, a.y + t0 * dy};
+        const Point2 c1{a.x + t1 * dx, a.y + t1 * dy};
+        if (cur.empty()) cur.push_back(c0);
+        else if (t0 > 0.0) { // re-entered: a new part
+            flush();
+            cur.push_back(c0);
+        }
+        cur.push_back(c1);
+        if (t1 < 1.0) flush();
+    }
+    flush();
+    return parts;
+}
+
+double distance_to_segment(Point2 p, Point2 a, Point2 b) {
+    const Point2 ab = sub(b, a);
+    const double l2 = dot(ab, ab);
+    double t = l2 > 0.0 ? dot(sub(p, a), ab) / l2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return dist(p, add(a, mul(ab, t)));
+}
+
+} // namespace lanemap

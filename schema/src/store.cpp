@@ -1,0 +1,362 @@
+#include "lanemap/map/store.hpp"
+
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/layout_json.hpp"
+#include "migrations.hpp"
+#include "wkb.hpp"
+
+#include <sqlite3.h>
+// spatialite.h uses sqlite3 types without including sqlite3.h.
+#include <spatialite.h>
+
+#include <filesystem>
+#include <utility>
+
+namespace lanemap {
+namespace {
+
+/// A prepared statement, finalized on destruction.
+class Stmt {
+public:
+    Stmt() = default;
+    Stmt(sqlite3* db, const std::string& sql) : db_(db) {
+        if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) {
+            throw DatabaseError("cannot prepare '" + sql + "': " + sqlite3_errmsg(db));
+        }
+    }
+    Stmt(const Stmt&) = delete;
+    Stmt& operator=(const Stmt&) = delete;
+    Stmt(Stmt&& o) noexcept : db_(o.db_), s_(std::exchange(o.s_, nullptr)) {}
+    Stmt& operator=(Stmt&& o) noexcept {
+        std::swap(db_, o.db_);
+        std::swap(s_, o.s_);
+        return *this;
+    }
+    ~Stmt() { sqlite3_finalize(s_); }
+    bool prepared() const { return s_ != nullptr; }
+
+    Stmt& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(s_, i, v)); }
+    Stmt& bind(int i, int v) { return check(sqlite3_bind_int(s_, i, v)); }
+    Stmt& bind(int i, double v) { return check(sqlite3_bind_double(s_, i, v)); }
+    Stmt& bind(int i, const std::string& v) {
+        return check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    }
+    Stmt& bind_blob(int i, const std::string& v) {
+        return check(sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    }
+    Stmt& bind_null(int i) { return check(sqlite3_bind_null(s_, i)); }
+
+    /// True while a row is available.
+    bool step() {
+        const int rc = sqlite3_step(s_);
+        if (rc == SQLITE_ROW) return true;
+        if (rc == SQLITE_DONE) return false;
+        throw DatabaseError(std::string("query failed: ") + sqlite3_errmsg(db_));
+    }
+    void run() {
+        while (step()) {
+        }
+        reset();
+    }
+    void reset() {
+        sqlite3_reset(s_);
+        sqlite3_clear_bindings(s_);
+    }
+
+    std::int64_t col_int(int i) const { return sqlite3_column_int64(s_, i); }
+    double col_double(int i) const { return sqlite3_column_double(s_, i); }
+    bool col_null(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL; }
+    std::string col_text(int i) const {
+        const auto* t = sqlite3_column_text(s_, i);
+        return t ? std::string(reinterpret_cast<const char*>(t), sqlite3_column_bytes(s_, i)) : std::string{};
+    }
+    std::vector<LonLat> col_linestring(int i) const {
+        return detail::parse_linestring_wkb(sqlite3_column_blob(s_, i), sqlite3_column_bytes(s_, i));
+    }
+
+private:
+    Stmt& check(int rc) {
+        if (rc != SQLITE_OK) throw DatabaseError(std::string("bind failed: ") + sqlite3_errmsg(db_));
+        return *this;
+    }
+    sqlite3* db_ = nullptr;
+    sqlite3_stmt* s_ = nullptr;
+};
+
+void exec(sqlite3* db, const std::string& sql, const std::string& what) {
+    char* err = nullptr;
+    if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+        std::string msg = err ? err : sqlite3_errmsg(db);
+        sqlite3_free(err);
+        throw DatabaseError(what + ": " + msg);
+    }
+}
+
+} // namespace
+
+int latest_schema_version() { return detail::kMigrations.empty() ? 0 : detail::kMigrations.back().version; }
+const char* library_version() { return LANEMAP_VERSION; }
+
+struct Store::Impl {
+    sqlite3* db = nullptr;
+    void* splite_cache = nullptr;
+    std::string path;
+    Stmt insert_road;
+    Stmt insert_marking;
+
+    ~Impl() {
+        insert_road = Stmt{};
+        insert_marking = Stmt{};
+        if (db) sqlite3_close_v2(db);
+        if (splite_cache) spatialite_cleanup_ex(splite_cache);
+    }
+
+    void open(const std::string& p, int flags) {
+        path = p;
+        if (sqlite3_open_v2(p.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+            std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+            throw InputError("cannot open database '" + p + "': " + msg);
+        }
+        sqlite3_extended_result_codes(db, 1);
+        splite_cache = spatialite_alloc_connection();
+        spatialite_init_ex(db, splite_cache, 0);
+        exec(db, "PRAGMA foreign_keys = ON", "pragma");
+    }
+
+    int user_version() const {
+        Stmt s(db, "PRAGMA user_version");
+        s.step();
+        return static_cast<int>(s.col_int(0));
+    }
+
+    void migrate() {
+        int version = user_version();
+        if (version == 0) {
+            // A fresh file: SpatiaLite's metadata with only the WGS84 reference systems (fast; the full
+            // EPSG table adds seconds and megabytes we do not use).
+            Stmt check(db, "SELECT CheckSpatialMetaData()");
+            check.step();
+            if (check.col_int(0) == 0) {
+                Stmt init(db, "SELECT InitSpatialMetadata(1, 'WGS84')");
+                init.step();
+            }
+        }
+        for (const auto& m : detail::kMigrations) {
+            if (m.version <= version) continue;
+            exec(db, "BEGIN", "begin migration");
+            try {
+                exec(db, m.sql, std::string("migration ") + m.name);
+                exec(db, "PRAGMA user_version = " + std::to_string(m.version), "set version");
+                exec(db,
+                     "INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', '" +
+                         std::to_string(m.version) + "')",
+                     "record version");
+                exec(db, "COMMIT", "commit migration");
+            } catch (...) {
+                sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+                throw;
+            }
+            version = m.version;
+        }
+    }
+
+    void check_is_map() const {
+        Stmt s(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN ('meta','roads','markings')");
+        s.step();
+        if (s.col_int(0) != 3) throw InputError("'" + path + "' is not a lanemap map (no meta/roads/markings tables)");
+    }
+};
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+Store Store::create(const std::string& path) {
+    if (std::filesystem::exists(path)) throw InputError("'" + path + "' already exists");
+    auto impl = std::make_unique<Impl>();
+    impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
+    impl->migrate();
+    return Store(std::move(impl));
+}
+
+Store Store::open(const std::string& path, Mode mode) {
+    if (!std::filesystem::exists(path)) throw InputError("'" + path + "' does not exist");
+    auto impl = std::make_unique<Impl>();
+    impl->open(path, (mode == Mode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_NOMUTEX);
+    int version = 0;
+    try {
+        version = impl->user_version();
+    } catch (const DatabaseError&) {
+        throw InputError("'" + path + "' is not an SQLite database");
+    }
+    if (version > latest_schema_version()) {
+        throw InputError("'" + path + "' has schema version " + std::to_string(version) +
+                         ", newer than this lanemap knows (" + std::to_string(latest_schema_version()) + ")");
+    }
+    if (version == 0) throw InputError("'" + path + "' is not a lanemap map (schema version 0)");
+    if (mode == Mode::read_write) impl->migrate();
+    impl->check_is_map();
+    return Store(std::move(impl));
+}
+
+int Store::schema_version() const { return impl_->user_version(); }
+
+void Store::set_bulk_mode() {
+    exec(impl_->db, "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA cache_size = -200000",
+         "bulk pragmas");
+}
+
+namespace {
+constexpr const char* kSpatialTables[] = {"roads", "markings"};
+}
+
+void Store::suspend_spatial_indexes() {
+    for (const char* t : kSpatialTables) {
+        const std::string table(t);
+        Stmt s(impl_->db, "SELECT DisableSpatialIndex('" + table + "', 'geom')");
+        s.step();
+        exec(impl_->db, "DROP TABLE IF EXISTS \"idx_" + table + "_geom\"", "drop spatial index");
+    }
+}
+
+void Store::restore_spatial_indexes() {
+    for (const char* t : kSpatialTables) {
+        Stmt s(impl_->db, "SELECT CreateSpatialIndex('" + std::string(t) + "', 'geom')");
+        s.step();
+        if (s.col_int(0) != 1) throw DatabaseError("cannot build the spatial index of " + std::string(t));
+    }
+}
+
+void Store::begin() { exec(impl_->db, "BEGIN", "begin"); }
+void Store::commit() { exec(impl_->db, "COMMIT", "commit"); }
+void Store::rollback() { exec(impl_->db, "ROLLBACK", "rollback"); }
+
+void Store::set_meta(const std::string& key, const std::string& value) {
+    Stmt s(impl_->db, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+    s.bind(1, key).bind(2, value).run();
+}
+
+std::optional<std::string> Store::meta(const std::string& key) const {
+    Stmt s(impl_->db, "SELECT value FROM meta WHERE key = ?");
+    s.bind(1, key);
+    if (s.step()) return s.col_text(0);
+    return std::nullopt;
+}
+
+std::map<std::string, std::string> Store::all_meta() const {
+    std::map<std::string, std::string> out;
+    Stmt s(impl_->db, "SELECT key, value FROM meta ORDER BY key");
+    while (s.step()) out[s.col_text(0)] = s.col_text(1);
+    return out;
+}
+
+std::int64_t Store::insert_road(Road& road) {
+    auto& s = impl_->insert_road;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "INSERT INTO roads (osm_way_id, highway, name, oneway, lanes_forward, lanes_backward, "
+                 "lanes_both_ways, lane_count, width, centre_offset, placement, layout, tags, geom) "
+                 "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?, GeomFromWKB(?, 4326))");
+    }
+    const auto& l = road.layout;
+    s.bind(1, road.osm_way_id).bind(2, road.highway);
+    if (road.name.empty()) s.bind_null(3);
+    else s.bind(3, road.name);
+    s.bind(4, l.oneway).bind(5, l.forward).bind(6, l.backward).bind(7, l.both_ways);
+    s.bind(8, static_cast<int>(l.lanes.size())).bind(9, l.width).bind(10, l.centre_offset);
+    if (l.placement.empty()) s.bind_null(11);
+    else s.bind(11, l.placement);
+    s.bind(12, layout_to_json(l)).bind(13, road.tags_json.empty() ? std::string("{}") : road.tags_json);
+    s.bind_blob(14, detail::linestring_wkb(road.geometry));
+    s.run();
+    road.id = sqlite3_last_insert_rowid(impl_->db);
+    return road.id;
+}
+
+std::int64_t Store::insert_marking(Marking& m) {
+    auto& s = impl_->insert_marking;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom) "
+                 "VALUES (?,?,?,?,?,?, GeomFromWKB(?, 4326))");
+    }
+    s.bind(1, m.road_id).bind(2, m.osm_way_id).bind(3, std::string(to_string(m.kind)));
+    s.bind(4, std::string(to_string(m.style))).bind(5, m.position).bind(6, m.offset);
+    s.bind_blob(7, detail::linestring_wkb(m.geometry));
+    s.run();
+    m.id = sqlite3_last_insert_rowid(impl_->db);
+    return m.id;
+}
+
+void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
+    Stmt s(impl_->db,
+           "SELECT id, osm_way_id, highway, name, layout, tags, AsBinary(geom) FROM roads ORDER BY id");
+    while (s.step()) {
+        Road r;
+        r.id = s.col_int(0);
+        r.osm_way_id = s.col_int(1);
+        r.highway = s.col_text(2);
+        r.name = s.col_text(3);
+        r.layout = layout_from_json(s.col_text(4));
+        r.tags_json = s.col_text(5);
+        r.geometry = s.col_linestring(6);
+        fn(r);
+    }
+}
+
+void Store::for_each_marking(const std::function<void(const Marking&)>& fn) const {
+    Stmt s(impl_->db,
+           "SELECT id, road_id, osm_way_id, marking, style, position, offset_m, AsBinary(geom) "
+           "FROM markings ORDER BY id");
+    while (s.step()) {
+        Marking m;
+        m.id = s.col_int(0);
+        m.road_id = s.col_int(1);
+        m.osm_way_id = s.col_int(2);
+        const auto kind = s.col_text(3);
+        const auto style = s.col_text(4);
+        auto k = marking_kind_from(kind);
+        auto st = marking_style_from(style);
+        if (!k || !st) throw DatabaseError("marking " + std::to_string(m.id) + " has unknown marking/style '" +
+                                           kind + "'/'" + style + "'");
+        m.kind = *k;
+        m.style = *st;
+        m.position = static_cast<int>(s.col_int(5));
+        m.offset = s.col_double(6);
+        m.geometry = s.col_linestring(7);
+        fn(m);
+    }
+}
+
+StoreCounts Store::counts() const {
+    StoreCounts c;
+    c.roads = query_int("SELECT count(*) FROM roads");
+    c.markings = query_int("SELECT count(*) FROM markings");
+    Stmt k(impl_->db, "SELECT marking, count(*) FROM markings GROUP BY marking ORDER BY marking");
+    while (k.step()) c.markings_by_kind[k.col_text(0)] = k.col_int(1);
+    Stmt st(impl_->db, "SELECT style, count(*) FROM markings GROUP BY style ORDER BY style");
+    while (st.step()) c.markings_by_style[st.col_text(0)] = st.col_int(1);
+    return c;
+}
+
+Box Store::bounds() const {
+    Stmt s(impl_->db,
+           "SELECT min(MbrMinX(geom)), min(MbrMinY(geom)), max(MbrMaxX(geom)), max(MbrMaxY(geom)) FROM "
+           "(SELECT geom FROM roads UNION ALL SELECT geom FROM markings)");
+    Box b;
+    if (s.step() && !s.col_null(0)) {
+        b = {s.col_double(0), s.col_double(1), s.col_double(2), s.col_double(3)};
+    }
+    return b;
+}
+
+std::int64_t Store::query_int(const std::string& sql) const {
+    Stmt s(impl_->db, sql);
+    if (!s.step()) throw DatabaseError("no result from '" + sql + "'");
+    return s.col_int(0);
+}
+
+sqlite3* Store::handle() const { return impl_->db; }
+
+} // namespace lanemap

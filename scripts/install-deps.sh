@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs lanemap's build and test dependencies from Debian 12 packages.
+# Idempotent: packages already present are skipped. Runs as root, or through sudo.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config ccache git python3
+  libosmium2-dev libprotozero-dev zlib1g-dev libbz2-dev libexpat1-dev
+  libgeographiclib-dev
+  libsqlite3-dev sqlite3 libspatialite-dev libsqlite3-mod-spatialite spatialite-bin
+  gdal-bin libgdal-dev
+  libeigen3-dev nlohmann-json3-dev
+  libgtest-dev libyaml-cpp-dev
+  osmium-tool time bc
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "lanemap: all ${#PACKAGES[@]} dependencies are installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "lanemap: error: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+  SUDO="sudo"
+fi
+echo "lanemap: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

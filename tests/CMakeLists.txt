@@ -1,0 +1,43 @@
+# Unit tests (GoogleTest), data-driven tests over ../shared/data (skipped when absent) and CLI tests.
+find_package(GTest REQUIRED)
+find_package(yaml-cpp REQUIRED)
+include(GoogleTest)
+
+# Where the shared data lives: ../shared/data beside the checkout, or LANEMAP_DATA.
+set(LANEMAP_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real data for tests")
+
+function(lanemap_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE lanemap::generator lanemap::map GTest::gtest GTest::gtest_main PkgConfig::SQLITE3)
+  target_compile_definitions(${name} PRIVATE
+    LANEMAP_DATA_DIR="${LANEMAP_DATA_DIR}"
+    LANEMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  lanemap_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+lanemap_unit_test(test_tags unit/test_tags.cpp)
+lanemap_unit_test(test_lanes unit/test_lanes.cpp)
+lanemap_unit_test(test_geometry unit/test_geometry.cpp)
+lanemap_unit_test(test_store unit/test_store.cpp)
+lanemap_unit_test(test_osm2lanes unit/test_osm2lanes.cpp)
+target_link_libraries(test_osm2lanes PRIVATE yaml-cpp)
+
+# CLI tests: shell scripts run against the built binary, real files, real SpatiaLite.
+function(lanemap_cli_test name script)
+  add_test(NAME cli.${name}
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}" $<TARGET_FILE:lanemap> "${LANEMAP_DATA_DIR}" "${PROJECT_SOURCE_DIR}" ${ARGN})
+  # Exit code 77 means "skipped: data missing".
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endfunction()
+
+lanemap_cli_test(usage usage.sh)
+lanemap_cli_test(lanes_golden lanes_golden.sh)
+lanemap_cli_test(sample_town extract.sh samples/town.osm)
+lanemap_cli_test(liechtenstein extract.sh osm/liechtenstein-2022-07.osm.pbf)
+lanemap_cli_test(monaco extract.sh osm/monaco-2016.osm.pbf)
+lanemap_cli_test(baltimore extract.sh osm/baltimore.osm.pbf)
+lanemap_cli_test(bad_input bad_input.sh)
+lanemap_cli_test(export export.sh)
+lanemap_cli_test(atomic atomic.sh)
+lanemap_cli_test(sample_derived sample_derived.sh)

@@ -1,0 +1,143 @@
+// Projection and polyline geometry.
+#include "lanemap/map/geometry.hpp"
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/projection.hpp"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace lanemap;
+
+namespace {
+double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+double min_distance(const Polyline& line, Point2 p) {
+    double d = 1e18;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) d = std::min(d, distance_to_segment(p, line[i], line[i + 1]));
+    return d;
+}
+
+bool segments_cross(Point2 a, Point2 b, Point2 c, Point2 d) {
+    auto orient = [](Point2 p, Point2 q, Point2 r) { return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x); };
+    const double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+    return ((d1 > 1e-9 && d2 < -1e-9) || (d1 < -1e-9 && d2 > 1e-9)) && ((d3 > 1e-9 && d4 < -1e-9) || (d3 < -1e-9 && d4 > 1e-9));
+}
+
+int self_crossings(const Polyline& l) {
+    int n = 0;
+    for (std::size_t i = 0; i + 1 < l.size(); ++i)
+        for (std::size_t j = i + 2; j + 1 < l.size(); ++j) n += segments_cross(l[i], l[i + 1], l[j], l[j + 1]);
+    return n;
+}
+} // namespace
+
+TEST(Projection, RoundTripAndTrueDistances) {
+    const LocalProjection proj({9.52, 47.14});
+    const LonLat a{9.53, 47.15}, b{9.5312, 47.1503};
+    const auto pa = proj.forward(a), pb = proj.forward(b);
+    const auto ra = proj.reverse(pa);
+    EXPECT_NEAR(ra.lon, a.lon, 1e-10);
+    EXPECT_NEAR(ra.lat, a.lat, 1e-10);
+    double s12 = 0;
+    GeographicLib::Geodesic::WGS84().Inverse(a.lat, a.lon, b.lat, b.lon, s12);
+    EXPECT_NEAR(dist(pa, pb), s12, s12 * 2e-6);
+    const auto o = proj.forward({9.52, 47.14});
+    EXPECT_NEAR(o.x, 0.0, 1e-9);
+    EXPECT_NEAR(o.y, 0.0, 1e-9);
+}
+
+TEST(Projection, RejectsBadOrigin) {
+    EXPECT_THROW(LocalProjection({0, 90}), InputError);
+    EXPECT_THROW(LocalProjection({200, 0}), InputError);
+}
+
+TEST(Geometry, RemoveDuplicates) {
+    const auto out = remove_duplicates({{0, 0}, {0, 0}, {1, 0}, {1, 0.0001}, {2, 0}});
+    ASSERT_EQ(out.size(), 3u);
+}
+
+TEST(Geometry, OffsetStraightLine) {
+    const auto r = offset_polyline({{0, 0}, {10, 0}}, 2.0);
+    ASSERT_EQ(r.size(), 2u);
+    EXPECT_NEAR(r[0].y, -2.0, 1e-12); // positive offset: to the right of the direction of travel
+    const auto l = offset_polyline({{0, 0}, {10, 0}}, -2.0);
+    EXPECT_NEAR(l[0].y, 2.0, 1e-12);
+}
+
+TEST(Geometry, MiterJoinAtRightAngle) {
+    const auto r = offset_polyline({{0, 0}, {10, 0}, {10, 10}}, -1.0); // left side = outside of a left turn? no: inside
+    ASSERT_EQ(r.size(), 3u);
+    EXPECT_NEAR(r[1].x, 9.0, 1e-9);
+    EXPECT_NEAR(r[1].y, 1.0, 1e-9);
+    const auto o = offset_polyline({{0, 0}, {10, 0}, {10, 10}}, 1.0);
+    EXPECT_NEAR(o[1].x, 11.0, 1e-9);
+    EXPECT_NEAR(o[1].y, -1.0, 1e-9);
+}
+
+TEST(Geometry, SharpBendIsBevelledAndStaysAtDistance) {
+    // A hairpin: 170 degree turn; the outer miter would be ~11x the offset.
+    const Polyline line{{0, 0}, {50, 0}, {0, 8}};
+    const auto o = offset_polyline(line, -3.0); // outside of the (right) turn is to the left
+    for (const auto& p : o) EXPECT_LE(min_distance(line, p), 3.0 * 2.0 + 1e-9);
+    EXPECT_EQ(self_crossings(o), 0);
+}
+
+TEST(Geometry, NoLoopsOnInnerSideOfTightCurve) {
+    // A curve of radius 5 m offset by 8 m to its inside: the raw offset forms a loop.
+    Polyline arc;
+    for (int i = 0; i <= 36; ++i) {
+        const double a = std::numbers::pi * i / 36.0;
+        arc.push_back({5 * std::cos(a), 5 * std::sin(a)});
+    }
+    Polyline line{{20, 0}};
+    line.insert(line.end(), arc.begin(), arc.end());
+    line.push_back({-20, 0});
+    // Counter-clockwise arc: the inside is on the left (negative offset).
+    const auto o = offset_polyline(remove_duplicates(line), -8.0);
+    EXPECT_EQ(self_crossings(o), 0);
+    for (const auto& p : o) EXPECT_GE(min_distance(line, p), 8.0 - 1e-6);
+}
+
+TEST(Geometry, ClosedRingStaysClosed) {
+    Polyline ring;
+    for (int i = 0; i <= 24; ++i) {
+        const double a = 2 * std::numbers::pi * (i % 24) / 24.0;
+        ring.push_back({25 * std::cos(a), 25 * std::sin(a)});
+    }
+    const auto o = offset_polyline(ring, 3.0); // counter-clockwise: right is outside
+    EXPECT_NEAR(dist(o.front(), o.back()), 0.0, 1e-9);
+    for (const auto& p : o) EXPECT_NEAR(std::hypot(p.x, p.y), 28.0, 0.2);
+}
+
+TEST(Geometry, LongWayWithZeroLengthSegments) {
+    Polyline line;
+    for (int i = 0; i < 2000; ++i) {
+        // A wiggle whose bends (radius down to ~2 m) are tighter than the offset.
+        line.push_back({i * 0.5, 20 * std::sin(i * 0.1)});
+        if (i % 7 == 0) line.push_back(line.back()); // duplicate nodes
+    }
+    const auto clean = remove_duplicates(line);
+    const auto o = offset_polyline(clean, 5.25);
+    EXPECT_GE(o.size(), 1000u); // inner-side vertices of tight bends go
+    EXPECT_EQ(self_crossings(o), 0);
+    // Where a fold was cut, the corner may sit up to 10 % inside the offset (the true parallel curve
+    // has a cusp there).
+    for (const auto& p : o) EXPECT_GE(min_distance(clean, p), 0.9 * 5.25);
+}
+
+TEST(Geometry, TwoNodeWay) {
+    const auto o = offset_polyline({{0, 0}, {0, 1}}, 1.0);
+    ASSERT_EQ(o.size(), 2u);
+    EXPECT_NEAR(o[0].x, 1.0, 1e-12);
+}
+
+TEST(Geometry, ClipToRect) {
+    const auto parts = clip_to_rect({{-5, 5}, {5, 5}, {15, 5}, {15, 6}, {5, 6}, {-5, 6}}, {0, 0}, {10, 10});
+    ASSERT_EQ(parts.size(), 2u);
+    EXPECT_NEAR(parts[0].front().x, 0.0, 1e-12);
+    EXPECT_NEAR(parts[0].back().x, 10.0, 1e-12);
+    EXPECT_TRUE(clip_to_rect({{20, 20}, {30, 30}}, {0, 0}, {10, 10}).empty());
+}

@@ -1,0 +1,265 @@
+// Tag interpretation: counts, directions, widths, placement, styles, malformed values.
+#include "lanemap/generator/lanes.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace lanemap;
+using namespace lanemap::gen;
+
+namespace {
+
+LaneLayout read(Tags t, DrivingSide side = DrivingSide::right, Warnings* w = nullptr) {
+    Warnings local;
+    return interpret_lanes(t, side, w ? *w : local);
+}
+
+std::string dirs(const LaneLayout& l) {
+    std::string s;
+    for (const auto& lane : l.lanes) s += to_string(lane.direction).substr(0, 1);
+    return s;
+}
+
+std::string styles(const LaneLayout& l) {
+    std::string s;
+    for (const auto& m : l.markings) s += std::string(s.empty() ? "" : " ") + std::string(to_string(m.style));
+    return s;
+}
+
+} // namespace
+
+TEST(Lanes, MarkingsAreLanesPlusOneBordersOutside) {
+    for (const char* hw : {"motorway", "primary", "residential", "service", "living_street", "unknown_type"}) {
+        const auto l = read({{"highway", hw}});
+        ASSERT_EQ(l.markings.size(), l.lanes.size() + 1) << hw;
+        EXPECT_EQ(l.markings.front().kind, MarkingKind::border);
+        EXPECT_EQ(l.markings.back().kind, MarkingKind::border);
+        for (std::size_t i = 1; i + 1 < l.markings.size(); ++i) EXPECT_EQ(l.markings[i].kind, MarkingKind::middle);
+    }
+}
+
+TEST(Lanes, TwoWayDefaultIsCentredWithSolidCentre) {
+    const auto l = read({{"highway", "primary"}});
+    EXPECT_EQ(dirs(l), "bf");
+    EXPECT_DOUBLE_EQ(l.markings[0].offset, -3.5);
+    EXPECT_DOUBLE_EQ(l.markings[1].offset, 0.0);
+    EXPECT_DOUBLE_EQ(l.markings[2].offset, 3.5);
+    EXPECT_EQ(styles(l), "solid solid solid");
+}
+
+TEST(Lanes, DrivingSideLeftMirrors) {
+    const auto l = read({{"highway", "primary"}, {"lanes", "4"}}, DrivingSide::left);
+    EXPECT_EQ(dirs(l), "ffbb");
+    EXPECT_EQ(styles(l), "solid dashed solid dashed solid");
+}
+
+TEST(Lanes, DirectionalCounts) {
+    const auto l = read({{"highway", "primary"}, {"lanes", "5"}, {"lanes:forward", "3"}, {"lanes:backward", "2"}});
+    EXPECT_EQ(dirs(l), "bbfff");
+    EXPECT_EQ(l.forward, 3);
+    EXPECT_EQ(l.backward, 2);
+    EXPECT_DOUBLE_EQ(l.markings.front().offset, -8.75);
+}
+
+TEST(Lanes, OnlyOneDirectionalCountGiven) {
+    EXPECT_EQ(dirs(read({{"highway", "primary"}, {"lanes", "4"}, {"lanes:backward", "1"}})), "bfff");
+    EXPECT_EQ(dirs(read({{"highway", "primary"}, {"lanes", "3"}, {"lanes:forward", "1"}})), "bbf");
+}
+
+TEST(Lanes, BothWaysCentreLane) {
+    const auto l = read({{"highway", "secondary"}, {"lanes", "3"}, {"lanes:both_ways", "1"}});
+    EXPECT_EQ(dirs(l), "bbf");
+    ASSERT_EQ(l.lanes[1].direction, Direction::both);
+    EXPECT_EQ(styles(l), "solid solid_dashed dashed_solid solid");
+}
+
+TEST(Lanes, OnewayForms) {
+    for (const char* v : {"yes", "true", "1"}) EXPECT_EQ(read({{"highway", "primary"}, {"oneway", v}}).oneway, 1) << v;
+    for (const char* v : {"-1", "reverse"}) {
+        const auto l = read({{"highway", "primary"}, {"oneway", v}});
+        EXPECT_EQ(l.oneway, -1);
+        EXPECT_EQ(dirs(l), "b");
+    }
+    for (const char* v : {"no", "false", "0"}) EXPECT_EQ(read({{"highway", "primary"}, {"oneway", v}}).oneway, 0) << v;
+}
+
+TEST(Lanes, ImpliedOneway) {
+    EXPECT_EQ(read({{"highway", "motorway"}}).oneway, 1);
+    EXPECT_EQ(dirs(read({{"highway", "motorway"}})), "ff");
+    EXPECT_EQ(read({{"highway", "motorway_link"}}).oneway, 1);
+    EXPECT_EQ(read({{"highway", "secondary"}, {"junction", "roundabout"}}).oneway, 1);
+    EXPECT_EQ(read({{"highway", "motorway"}, {"oneway", "no"}}).oneway, 0);
+}
+
+TEST(Lanes, OnewayForOtherModesIgnored) {
+    const auto l = read({{"highway", "residential"}, {"oneway:bicycle", "no"}, {"oneway:bus", "yes"}});
+    EXPECT_EQ(l.oneway, 0);
+    EXPECT_EQ(dirs(l), "bf");
+}
+
+TEST(Lanes, UnknownOnewayValueWarns) {
+    Warnings w;
+    const auto l = read({{"highway", "primary"}, {"oneway", "perhaps"}}, DrivingSide::right, &w);
+    EXPECT_EQ(l.oneway, 0);
+    EXPECT_EQ(w.by_kind["oneway: unknown value"], 1);
+}
+
+TEST(Lanes, MalformedCountsWarnAndFallBack) {
+    for (const char* v : {"abc", "-1", "2;3", "0", "1.5"}) {
+        Warnings w;
+        const auto l = read({{"highway", "primary"}, {"lanes", v}}, DrivingSide::right, &w);
+        EXPECT_EQ(dirs(l), "bf") << v;
+        EXPECT_EQ(w.total(), 1) << v;
+    }
+}
+
+TEST(Lanes, WidthTagScalesTravelLanes) {
+    const auto l = read({{"highway", "residential"}, {"width", "5,5"}});
+    EXPECT_DOUBLE_EQ(l.width, 5.5);
+    EXPECT_DOUBLE_EQ(l.lanes[0].width, 2.75);
+    EXPECT_DOUBLE_EQ(l.markings.front().offset, -2.75);
+}
+
+TEST(Lanes, WidthInFeet) {
+    const auto l = read({{"highway", "residential"}, {"width", "24'"}});
+    EXPECT_NEAR(l.width, 7.3152, 1e-9);
+}
+
+TEST(Lanes, EstWidthUsedWithoutWidth) {
+    EXPECT_DOUBLE_EQ(read({{"highway", "residential"}, {"est_width", "8"}}).width, 8.0);
+    EXPECT_DOUBLE_EQ(read({{"highway", "residential"}, {"est_width", "8"}, {"width", "6"}}).width, 6.0);
+}
+
+TEST(Lanes, MalformedWidthWarnsAndKeepsDefault) {
+    Warnings w;
+    const auto l = read({{"highway", "residential"}, {"width", "wide"}}, DrivingSide::right, &w);
+    EXPECT_DOUBLE_EQ(l.width, 6.0);
+    EXPECT_EQ(w.by_kind["width: malformed value"], 1);
+}
+
+TEST(Lanes, WidthLanes) {
+    const auto l = read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "3"}, {"width:lanes", "3|3|3.75"}});
+    ASSERT_EQ(l.lanes.size(), 3u);
+    EXPECT_DOUBLE_EQ(l.lanes[2].width, 3.75);
+    EXPECT_DOUBLE_EQ(l.width, 9.75);
+}
+
+TEST(Lanes, WidthLanesBackwardIsListedAgainstTheWay) {
+    const auto l = read({{"highway", "primary"}, {"lanes:forward", "1"}, {"lanes:backward", "2"},
+                         {"width:lanes:backward", "3|4"}});
+    // Backward lanes read left to right in their own direction: "3|4" puts the 4 m lane at the frame's left.
+    EXPECT_DOUBLE_EQ(l.lanes[0].width, 4.0);
+    EXPECT_DOUBLE_EQ(l.lanes[1].width, 3.0);
+}
+
+TEST(Lanes, WrongNumberOfPerLaneEntriesWarns) {
+    Warnings w;
+    read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "2"}, {"width:lanes", "3|3|3"}}, DrivingSide::right, &w);
+    EXPECT_EQ(w.by_kind["width:lanes: wrong number of lanes"], 1);
+}
+
+TEST(Lanes, PlacementOnOneway) {
+    const Tags base{{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "2"}};
+    auto with = [&](const char* v) {
+        Tags t = base;
+        t.set("placement", v);
+        return read(t);
+    };
+    EXPECT_DOUBLE_EQ(with("left_of:1").markings.front().offset, 0.0);
+    EXPECT_DOUBLE_EQ(with("middle_of:1").markings.front().offset, -1.75);
+    EXPECT_DOUBLE_EQ(with("right_of:1").markings.front().offset, -3.5);
+    EXPECT_DOUBLE_EQ(with("right_of:2").markings.back().offset, 0.0);
+    EXPECT_EQ(with("right_of:1").placement, "placement=right_of:1");
+}
+
+TEST(Lanes, PlacementForwardAndBackward) {
+    const Tags base{{"highway", "primary"}, {"lanes", "3"}, {"lanes:forward", "2"}, {"lanes:backward", "1"}};
+    Tags f = base;
+    f.set("placement:forward", "left_of:1");
+    // bff: the OSM line lies at the left edge of the first forward lane, the centre line.
+    EXPECT_DOUBLE_EQ(read(f).markings[1].offset, 0.0);
+    Tags b = base;
+    b.set("placement:backward", "left_of:1");
+    // A backward lane's left is the frame's right: the same centre line.
+    EXPECT_DOUBLE_EQ(read(b).markings[1].offset, 0.0);
+    Tags b2 = base;
+    b2.set("placement:backward", "right_of:1");
+    EXPECT_DOUBLE_EQ(read(b2).markings[0].offset, 0.0);
+}
+
+TEST(Lanes, PlacementMalformedOrMissingLaneWarns) {
+    for (const char* v : {"left_of", "left_of:x", "over:1", "right_of:5"}) {
+        Warnings w;
+        const auto l = read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "2"}, {"placement", v}},
+                            DrivingSide::right, &w);
+        EXPECT_DOUBLE_EQ(l.markings.front().offset, -3.5) << v;
+        EXPECT_EQ(w.total(), 1) << v;
+    }
+}
+
+TEST(Lanes, BusLanesFromBusway) {
+    const auto l = read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "3"}, {"busway:right", "lane"}});
+    EXPECT_EQ(l.lanes.back().type, LaneType::bus);
+    EXPECT_EQ(styles(l), "solid dashed solid solid");
+}
+
+TEST(Lanes, BusLaneAddedWhenLanesUntagged) {
+    const auto l = read({{"highway", "primary"}, {"busway", "lane"}});
+    ASSERT_EQ(l.lanes.size(), 4u);
+    EXPECT_EQ(l.lanes.front().type, LaneType::bus);
+    EXPECT_EQ(l.lanes.back().type, LaneType::bus);
+}
+
+TEST(Lanes, ContraflowBusLane) {
+    const auto l = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "3"}, {"lanes:forward", "2"},
+                         {"lanes:backward", "1"}, {"lanes:bus:backward", "1"}});
+    EXPECT_EQ(dirs(l), "bff");
+    EXPECT_EQ(l.lanes[0].type, LaneType::bus);
+}
+
+TEST(Lanes, BicycleParkingShoulderOccupyTheCarriageway) {
+    const auto l = read({{"highway", "secondary"}, {"cycleway:right", "lane"}, {"parking:lane:right", "parallel"},
+                         {"shoulder:left", "yes"}});
+    ASSERT_EQ(l.lanes.size(), 5u);
+    EXPECT_EQ(l.lanes[0].type, LaneType::shoulder);
+    EXPECT_EQ(l.lanes[3].type, LaneType::bicycle);
+    EXPECT_EQ(l.lanes[4].type, LaneType::parking);
+    // Unpainted edges beyond shoulder and parking; a solid line between bicycle and travel lanes.
+    EXPECT_EQ(styles(l), "none solid solid solid solid none");
+}
+
+TEST(Lanes, NewParkingScheme) {
+    const auto l = read({{"highway", "residential"}, {"parking:both", "lane"}, {"parking:both:orientation", "diagonal"}});
+    ASSERT_EQ(l.lanes.size(), 4u);
+    EXPECT_DOUBLE_EQ(l.lanes[0].width, 4.5);
+}
+
+TEST(Lanes, ContraflowCycleLaneOnOneway) {
+    const auto l = read({{"highway", "residential"}, {"oneway", "yes"}, {"oneway:bicycle", "no"}, {"cycleway:left", "lane"}});
+    ASSERT_EQ(l.lanes.size(), 2u);
+    EXPECT_EQ(l.lanes[0].type, LaneType::bicycle);
+    EXPECT_EQ(l.lanes[0].direction, Direction::backward);
+}
+
+TEST(Lanes, OvertakingAndChangeLanes) {
+    EXPECT_EQ(styles(read({{"highway", "primary"}, {"overtaking", "yes"}})), "solid dashed solid");
+    // Right-hand traffic: the centre line's left half faces backward traffic.
+    EXPECT_EQ(styles(read({{"highway", "primary"}, {"overtaking:forward", "yes"}})), "solid solid_dashed solid");
+    EXPECT_EQ(styles(read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "3"}, {"change:lanes", "no|not_right|yes"}})),
+              "solid solid_dashed solid_dashed solid");
+    EXPECT_EQ(styles(read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "2"}, {"change:lanes", "not_right|yes"}})),
+              "solid solid_dashed solid");
+    EXPECT_EQ(styles(read({{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "3"}, {"change:lanes", "no|not_left|yes"}})),
+              "solid solid dashed solid");
+}
+
+TEST(Lanes, LaneMarkingsNo) {
+    EXPECT_EQ(styles(read({{"highway", "residential"}, {"lane_markings", "no"}})), "none none none");
+    EXPECT_EQ(styles(read({{"highway", "living_street"}})), "none none none");
+}
+
+TEST(Lanes, SingleLaneServiceRoad) {
+    const auto l = read({{"highway", "service"}});
+    EXPECT_EQ(dirs(l), "b");
+    EXPECT_EQ(l.lanes[0].direction, Direction::both);
+    EXPECT_EQ(l.both_ways, 1);
+}

@@ -1,0 +1,140 @@
+// The SpatiaLite store, on real files: create, migrate, write, read back, reject non-maps.
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/store.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+using namespace lanemap;
+
+namespace {
+struct TempDir {
+    std::filesystem::path dir;
+    TempDir() {
+        dir = std::filesystem::temp_directory_path() / ("lanemap-test-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(dir);
+    }
+    ~TempDir() { std::filesystem::remove_all(dir); }
+    std::string file(const std::string& n) const { return (dir / n).string(); }
+};
+
+Road sample_road() {
+    Road r;
+    r.osm_way_id = 42;
+    r.highway = "primary";
+    r.name = "Test";
+    r.tags_json = R"({"highway":"primary"})";
+    r.layout.lanes = {{LaneType::travel, Direction::backward, 3.5}, {LaneType::travel, Direction::forward, 3.5}};
+    r.layout.markings = {{MarkingKind::border, MarkingStyle::solid, -3.5},
+                         {MarkingKind::middle, MarkingStyle::dashed, 0},
+                         {MarkingKind::border, MarkingStyle::solid, 3.5}};
+    r.layout.width = 7;
+    r.layout.forward = r.layout.backward = 1;
+    r.geometry = {{9.5, 47.1}, {9.501, 47.1005}};
+    return r;
+}
+} // namespace
+
+TEST(Store, CreateWriteReadBack) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    {
+        Store s = Store::create(path);
+        EXPECT_EQ(s.schema_version(), latest_schema_version());
+        Transaction tx(s);
+        Road r = sample_road();
+        s.insert_road(r);
+        Marking m;
+        m.road_id = r.id;
+        m.osm_way_id = 42;
+        m.kind = MarkingKind::middle;
+        m.style = MarkingStyle::dashed;
+        m.position = 1;
+        m.geometry = r.geometry;
+        s.insert_marking(m);
+        s.set_meta("driving_side", "right");
+        tx.commit();
+    }
+    const Store s = Store::open(path);
+    EXPECT_EQ(s.meta("driving_side"), "right");
+    EXPECT_EQ(s.meta("schema_version"), std::to_string(latest_schema_version()));
+    const auto c = s.counts();
+    EXPECT_EQ(c.roads, 1);
+    EXPECT_EQ(c.markings, 1);
+    int n = 0;
+    s.for_each_road([&](const Road& r) {
+        ++n;
+        EXPECT_EQ(r.osm_way_id, 42);
+        EXPECT_EQ(r.layout.lanes.size(), 2u);
+        EXPECT_EQ(r.layout.markings[1].style, MarkingStyle::dashed);
+        ASSERT_EQ(r.geometry.size(), 2u);
+        EXPECT_DOUBLE_EQ(r.geometry[1].lon, 9.501);
+    });
+    EXPECT_EQ(n, 1);
+    // Real SpatiaLite geometry with a working spatial index.
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM markings WHERE ST_IsValid(geom) AND ST_SRID(geom) = 4326"), 1);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM markings WHERE ROWID IN (SELECT ROWID FROM SpatialIndex "
+                          "WHERE f_table_name = 'markings' AND search_frame = BuildMbr(9.49, 47.09, 9.51, 47.11))"),
+              1);
+    const auto b = s.bounds();
+    EXPECT_TRUE(b.valid());
+    EXPECT_DOUBLE_EQ(b.min_lon, 9.5);
+}
+
+TEST(Store, RollbackLeavesNothing) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    Store s = Store::create(path);
+    {
+        Transaction tx(s);
+        Road r = sample_road();
+        s.insert_road(r);
+    }
+    EXPECT_EQ(s.counts().roads, 0);
+}
+
+TEST(Store, RejectsBadMarkingValues) {
+    TempDir tmp;
+    Store s = Store::create(tmp.file("map.sqlite"));
+    char* err = nullptr;
+    const int rc = sqlite3_exec(s.handle(), "INSERT INTO markings(road_id, osm_way_id, marking, style, position, offset_m) "
+                                            "VALUES (1, 1, 'centre', 'solid', 0, 0)", nullptr, nullptr, &err);
+    sqlite3_free(err);
+    EXPECT_NE(rc, SQLITE_OK);
+}
+
+TEST(Store, CreateRefusesExistingFile) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    Store::create(path);
+    EXPECT_THROW(Store::create(path), InputError);
+}
+
+TEST(Store, OpenRejectsNonMaps) {
+    TempDir tmp;
+    EXPECT_THROW(Store::open(tmp.file("missing.sqlite")), InputError);
+    const auto text = tmp.file("text.sqlite");
+    std::ofstream(text) << "this is not a database\n";
+    EXPECT_THROW(Store::open(text), InputError);
+    const auto plain = tmp.file("plain.sqlite");
+    sqlite3* db = nullptr;
+    sqlite3_open(plain.c_str(), &db);
+    sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+    EXPECT_THROW(Store::open(plain), InputError);
+}
+
+TEST(Store, RejectsNewerSchema) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    { Store::create(path); }
+    sqlite3* db = nullptr;
+    sqlite3_open(path.c_str(), &db);
+    sqlite3_exec(db, "PRAGMA user_version = 999", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+    EXPECT_THROW(Store::open(path), InputError);
+}
