@@ -4,6 +4,7 @@ add_library(lanemap_generator
   src/highway_defaults.cpp
   src/lanes.cpp
   src/road_builder.cpp
+  src/network.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)

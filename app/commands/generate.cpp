@@ -28,6 +28,7 @@ public:
                 {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
                 {"service", 0, "", "include highway=service"},
+                {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
                 {"overwrite", 0, "", "replace MAP.sqlite if it exists"},
                 quiet_option(),
                 json_option("the summary")};
@@ -42,6 +43,7 @@ public:
         if (args.has("no-clip") && opt_.bbox) throw UsageError("--bbox and --no-clip exclude each other");
         opt_.clip = !args.has("no-clip");
         opt_.include_service = args.has("service");
+        opt_.junctions = !args.has("no-junctions");
         opt_.overwrite = args.has("overwrite");
         opt_.progress = show_progress(args);
         quiet_ = args.has("quiet");
@@ -53,7 +55,8 @@ public:
             nlohmann::ordered_json j{{"output", opt_.output},       {"ways_read", s.ways_read},
                                      {"highways", s.highways},      {"roads_used", s.roads_used},
                                      {"roads_written", s.roads_written}, {"markings_written", s.markings_written},
-                                     {"outside_bounds", s.outside_bounds}, {"seconds", s.seconds}};
+                                     {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
+                                     {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins}, {"seconds", s.seconds}};
             j["warnings"] = s.warnings.by_kind;
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
@@ -63,6 +66,9 @@ public:
                          opt_.output.c_str(), static_cast<long long>(s.ways_read), static_cast<long long>(s.highways),
                          static_cast<long long>(s.roads_used), static_cast<long long>(s.roads_written),
                          static_cast<long long>(s.markings_written), s.seconds);
+            std::fprintf(stderr, "lanemap: %lld junctions, %lld way splits joined, %lld tapers\n",
+                         static_cast<long long>(s.junctions), static_cast<long long>(s.smooth_joins),
+                         static_cast<long long>(s.tapers));
             if (s.outside_bounds) {
                 std::fprintf(stderr, "lanemap: %lld ways outside the bounds skipped\n",
                              static_cast<long long>(s.outside_bounds));

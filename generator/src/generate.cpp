@@ -2,6 +2,7 @@
 
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
+#include "lanemap/generator/network.hpp"
 #include "lanemap/generator/road_builder.hpp"
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <unordered_set>
 
 namespace lanemap::gen {
 namespace {
@@ -26,12 +28,12 @@ namespace {
 using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
 using LocationHandler = osmium::handler::NodeLocationsForWays<LocationIndex>;
 
+/// Collects the drivable ways with their node locations, cut to the bounds.
 class RoadHandler : public osmium::handler::Handler {
 public:
-    RoadHandler(Store& store, const GenerateOptions& opt, const std::optional<Box>& clip, GenerateSummary& sum)
-        : store_(store), opt_(opt), sum_(sum) {
-        build_.clip = clip;
-    }
+    RoadHandler(const GenerateOptions& opt, const std::optional<Box>& clip, GenerateSummary& sum,
+                std::vector<WayInput>& ways)
+        : opt_(opt), clip_(clip), sum_(sum), ways_(ways) {}
 
     void way(const osmium::Way& way) {
         ++sum_.ways_read;
@@ -42,62 +44,63 @@ public:
         if (area && std::string_view(area) == "yes") return;
         ++sum_.highways;
 
-        nodes_.clear();
+        ids_.clear();
+        coords_.clear();
         for (const auto& n : way.nodes()) {
             if (!n.location().valid()) {
                 sum_.warnings.add("way: missing nodes",
                                   "way " + std::to_string(way.id()) + " refers to node " + std::to_string(n.ref()));
                 return;
             }
-            nodes_.push_back({n.location().lon(), n.location().lat()});
+            ids_.push_back(n.ref());
+            coords_.push_back({n.location().lon(), n.location().lat()});
         }
-        if (build_.clip) {
-            bool any_inside = false;
-            for (const auto& p : nodes_) any_inside = any_inside || build_.clip->contains(p);
-            if (!any_inside && !crosses(*build_.clip)) {
-                ++sum_.outside_bounds;
-                return;
-            }
-        }
-
         Tags tags;
         for (const auto& t : way.tags()) tags.set(t.key(), t.value());
-        Road proto;
-        proto.highway = highway;
-        if (const char* name = way.tags()["name"]) proto.name = name;
-        proto.tags_json = tags.to_json();
-        proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
+        WayInput in;
+        in.proto.osm_way_id = way.id();
+        in.proto.highway = highway;
+        if (const char* name = way.tags()["name"]) in.proto.name = name;
+        in.proto.tags_json = tags.to_json();
+        in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
+        in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
+        if (auto layer = tags.get("layer")) in.layer = parse_count(*layer).value_or(0);
+        if (tags.is("bridge", "yes") && !tags.get("layer")) in.layer = 1;
+        if (tags.is("tunnel", "yes") && !tags.get("layer")) in.layer = -1;
+        if (coords_.size() < 2) {
+            sum_.warnings.add("way: degenerate geometry", "way " + std::to_string(way.id()) + " has fewer than 2 nodes");
+            return;
+        }
 
-        auto built = build_road(way.id(), nodes_, proto, build_, sum_.warnings);
-        if (built.empty()) return;
-        ++sum_.roads_used;
-        for (auto& b : built) {
-            store_.insert_road(b.road);
-            ++sum_.roads_written;
-            for (auto& m : b.markings) {
-                m.road_id = b.road.id;
-                store_.insert_marking(m);
-                ++sum_.markings_written;
-            }
+        if (!clip_) {
+            in.nodes = ids_;
+            in.coords = coords_;
+            ways_.push_back(std::move(in));
+            return;
+        }
+        // Miter joins reach at most miter_limit times the offset from the centreline.
+        const double margin = 2.0 * in.proto.layout.max_abs_offset() + 0.5;
+        auto pieces = clip_way(ids_, coords_, *clip_, margin, next_cut_id_);
+        if (pieces.empty()) {
+            ++sum_.outside_bounds;
+            return;
+        }
+        for (auto& piece : pieces) {
+            WayInput w = in;
+            w.nodes = std::move(piece.nodes);
+            w.coords = std::move(piece.coords);
+            ways_.push_back(std::move(w));
         }
     }
 
 private:
-    /// Whether the node bounding box overlaps the clip box (a way may cross it with no node inside).
-    bool crosses(const Box& b) const {
-        Box nb{nodes_[0].lon, nodes_[0].lat, nodes_[0].lon, nodes_[0].lat};
-        for (const auto& p : nodes_) {
-            nb.min_lon = std::min(nb.min_lon, p.lon), nb.max_lon = std::max(nb.max_lon, p.lon);
-            nb.min_lat = std::min(nb.min_lat, p.lat), nb.max_lat = std::max(nb.max_lat, p.lat);
-        }
-        return nb.min_lon <= b.max_lon && nb.max_lon >= b.min_lon && nb.min_lat <= b.max_lat && nb.max_lat >= b.min_lat;
-    }
-
-    Store& store_;
     const GenerateOptions& opt_;
+    const std::optional<Box>& clip_;
     GenerateSummary& sum_;
-    BuildOptions build_;
-    std::vector<LonLat> nodes_;
+    std::vector<WayInput>& ways_;
+    std::vector<std::int64_t> ids_;
+    std::vector<LonLat> coords_;
+    std::int64_t next_cut_id_ = -1;
 };
 
 std::string iso_time(std::time_t t) {
@@ -147,23 +150,48 @@ GenerateSummary generate(const GenerateOptions& opt) {
         }
         sum.clip = clip;
 
+        std::vector<WayInput> ways;
+        {
+            LocationIndex index;
+            LocationHandler locations(index);
+            locations.ignore_errors(); // missing nodes become a counted warning per way
+            RoadHandler roads(opt, clip, sum, ways);
+            osmium::ProgressBar progress(reader.file_size(), opt.progress);
+            while (osmium::memory::Buffer buffer = reader.read()) {
+                progress.update(reader.offset());
+                osmium::apply(buffer, locations, roads);
+            }
+            progress.done();
+            reader.close();
+        }
+
+        NetworkOptions nopt;
+        nopt.junctions = opt.junctions;
+        BuiltNetwork net = build_network(ways, nopt, sum.warnings);
+        sum.tapers = net.tapers;
+        sum.smooth_joins = net.smooth_joins;
+
         Store store = Store::create(out.temp_path());
         store.set_bulk_mode();
         Transaction tx(store);
         store.suspend_spatial_indexes();
-
-        LocationIndex index;
-        LocationHandler locations(index);
-        locations.ignore_errors(); // missing nodes become a counted warning per way
-        RoadHandler roads(store, opt, clip, sum);
-
-        osmium::ProgressBar progress(reader.file_size(), opt.progress);
-        while (osmium::memory::Buffer buffer = reader.read()) {
-            progress.update(reader.offset());
-            osmium::apply(buffer, locations, roads);
+        std::vector<std::int64_t> junction_ids;
+        for (auto& j : net.junctions) junction_ids.push_back(store.insert_junction(j));
+        sum.junctions = static_cast<std::int64_t>(net.junctions.size());
+        std::unordered_set<std::int64_t> used_ways;
+        for (std::size_t i = 0; i < net.roads.size(); ++i) {
+            auto& b = net.roads[i];
+            if (net.road_junction[i] >= 0) b.road.junction_id = junction_ids[net.road_junction[i]];
+            store.insert_road(b.road);
+            used_ways.insert(b.road.osm_way_id);
+            ++sum.roads_written;
+            for (auto& m : b.markings) {
+                m.road_id = b.road.id;
+                store.insert_marking(m);
+                ++sum.markings_written;
+            }
         }
-        progress.done();
-        reader.close();
+        sum.roads_used = static_cast<std::int64_t>(used_ways.size());
 
         std::string stamp = header.get("osmosis_replication_timestamp");
         if (stamp.empty()) stamp = header.get("timestamp");
@@ -181,6 +209,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store.set_meta("attribution", "© OpenStreetMap contributors");
         store.set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
         store.set_meta("include_service", opt.include_service ? "yes" : "no");
+        store.set_meta("junctions", opt.junctions ? "yes" : "no");
         if (clip) store.set_meta("clip_bbox", box_string(*clip));
         store.restore_spatial_indexes();
         tx.commit();

@@ -1,96 +1,60 @@
 #include "lanemap/generator/road_builder.hpp"
 
-#include "lanemap/map/geometry.hpp"
-#include "lanemap/map/projection.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace lanemap::gen {
 namespace {
-
 constexpr double kMetresPerDegree = 6378137.0 * std::numbers::pi / 180.0;
+}
 
-std::vector<Polyline> clip_lonlat(const std::vector<LonLat>& nodes, const Box& box, double margin_m) {
+std::vector<WayPiece> clip_way(const std::vector<std::int64_t>& nodes, const std::vector<LonLat>& coords,
+                               const Box& box, double margin_m, std::int64_t& next_cut_id) {
     const double lat = (box.min_lat + box.max_lat) / 2.0;
     const double dlat = margin_m / kMetresPerDegree;
     const double dlon = margin_m / (kMetresPerDegree * std::max(0.01, std::cos(lat * std::numbers::pi / 180.0)));
-    const Point2 mn{box.min_lon + dlon, box.min_lat + dlat};
-    const Point2 mx{box.max_lon - dlon, box.max_lat - dlat};
-    Polyline line;
-    line.reserve(nodes.size());
-    bool all_inside = true;
-    for (const auto& p : nodes) {
-        line.push_back({p.lon, p.lat});
-        all_inside = all_inside && p.lon >= mn.x && p.lon <= mx.x && p.lat >= mn.y && p.lat <= mx.y;
-    }
-    if (all_inside) return {line};
-    if (mn.x >= mx.x || mn.y >= mx.y) return {};
-    return clip_to_rect(line, mn, mx);
-}
+    const double x0 = box.min_lon + dlon, x1 = box.max_lon - dlon, y0 = box.min_lat + dlat, y1 = box.max_lat - dlat;
+    std::vector<WayPiece> out;
+    if (x0 >= x1 || y0 >= y1 || coords.size() < 2) return out;
+    auto inside = [&](const LonLat& p) { return p.lon >= x0 && p.lon <= x1 && p.lat >= y0 && p.lat <= y1; };
+    if (std::all_of(coords.begin(), coords.end(), inside)) return {WayPiece{nodes, coords}};
 
-} // namespace
-
-std::vector<BuiltRoad> build_road(std::int64_t way_id, const std::vector<LonLat>& nodes, const Road& proto,
-                                  const BuildOptions& options, Warnings& warnings) {
-    std::vector<BuiltRoad> out;
-    if (nodes.size() < 2) {
-        warnings.add("way: degenerate geometry", "way " + std::to_string(way_id) + " has fewer than 2 nodes");
-        return out;
-    }
-    // Miter joins reach at most miter_limit times the offset from the centreline.
-    const double margin = options.miter_limit * proto.layout.max_abs_offset() + 0.5;
-    std::vector<Polyline> pieces;
-    if (options.clip) {
-        pieces = clip_lonlat(nodes, *options.clip, margin);
-    } else {
-        Polyline line;
-        for (const auto& p : nodes) line.push_back({p.lon, p.lat});
-        pieces.push_back(std::move(line));
-    }
-
-    for (const auto& piece : pieces) {
-        // A local frame centred on the piece keeps the projection's scale error below 1e-6.
-        double lo0 = piece[0].x, lo1 = piece[0].x, la0 = piece[0].y, la1 = piece[0].y;
-        for (const auto& p : piece) {
-            lo0 = std::min(lo0, p.x), lo1 = std::max(lo1, p.x);
-            la0 = std::min(la0, p.y), la1 = std::max(la1, p.y);
-        }
-        const LocalProjection proj({(lo0 + lo1) / 2.0, (la0 + la1) / 2.0});
-        Polyline local;
-        local.reserve(piece.size());
-        for (const auto& p : piece) local.push_back(proj.forward({p.x, p.y}));
-        local = remove_duplicates(local);
-        if (local.size() < 2 || length(local) < 0.05) {
-            if (!options.clip || pieces.size() == 1) {
-                warnings.add("way: degenerate geometry",
-                             "way " + std::to_string(way_id) + " has fewer than 2 distinct nodes");
+    WayPiece cur;
+    auto flush = [&] {
+        if (cur.coords.size() >= 2) out.push_back(std::move(cur));
+        cur = WayPiece{};
+    };
+    for (std::size_t i = 0; i + 1 < coords.size(); ++i) {
+        const LonLat a = coords[i], b = coords[i + 1];
+        const double dx = b.lon - a.lon, dy = b.lat - a.lat;
+        const double p[4] = {-dx, dx, -dy, dy};
+        const double q[4] = {a.lon - x0, x1 - a.lon, a.lat - y0, y1 - a.lat};
+        double t0 = 0.0, t1 = 1.0;
+        bool keep = true;
+        for (int k = 0; k < 4 && keep; ++k) {
+            if (p[k] == 0.0) {
+                keep = q[k] >= 0.0;
+            } else {
+                const double t = q[k] / p[k];
+                if (p[k] < 0.0) t0 = std::max(t0, t);
+                else t1 = std::min(t1, t);
+                keep = t0 <= t1;
             }
+        }
+        if (!keep) {
+            flush();
             continue;
         }
-
-        BuiltRoad built;
-        built.road = proto;
-        built.road.osm_way_id = way_id;
-        built.road.geometry.clear();
-        for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
-
-        OffsetOptions oo;
-        oo.miter_limit = options.miter_limit;
-        const auto& lines = proto.layout.markings;
-        for (std::size_t k = 0; k < lines.size(); ++k) {
-            Marking m;
-            m.osm_way_id = way_id;
-            m.kind = lines[k].kind;
-            m.style = lines[k].style;
-            m.position = static_cast<int>(k);
-            m.offset = lines[k].offset;
-            for (const auto& p : offset_polyline(local, lines[k].offset, oo)) m.geometry.push_back(proj.reverse(p));
-            built.markings.push_back(std::move(m));
+        if (cur.coords.empty()) {
+            cur.nodes.push_back(t0 == 0.0 ? nodes[i] : next_cut_id--);
+            cur.coords.push_back({a.lon + t0 * dx, a.lat + t0 * dy});
         }
-        out.push_back(std::move(built));
+        cur.nodes.push_back(t1 == 1.0 ? nodes[i + 1] : next_cut_id--);
+        cur.coords.push_back({a.lon + t1 * dx, a.lat + t1 * dy});
+        if (t1 < 1.0) flush();
     }
+    flush();
     return out;
 }
 

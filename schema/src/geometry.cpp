@@ -161,6 +161,13 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
     if (closed) {
         emit_join(v, line[0], right_normal(line[n - 2], line[n - 1]), right_normal(line[0], line[1]), d, 0.0,
                   options.miter_limit);
+    } else if (options.before && dist(*options.before, line[0]) > 1e-6) {
+        std::vector<Vertex> j;
+        emit_join(j, line[0], right_normal(*options.before, line[0]), right_normal(line[0], line[1]), d, 0.0,
+                  options.miter_limit);
+        // The second of two bevel points lies on this piece's own normal.
+        if (j.size() == 2 && !options.own_start_join) j.erase(j.begin());
+        v.insert(v.end(), j.begin(), j.end());
     } else {
         v.push_back({add(line[0], mul(right_normal(line[0], line[1]), d)), 0.0});
     }
@@ -172,6 +179,12 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
         // Close on the very point the ring started from (the join, or the first bevel point).
         const Point2 start = v.front().p;
         v.push_back({start, s[n - 1]});
+    } else if (options.after && dist(*options.after, line[n - 1]) > 1e-6) {
+        std::vector<Vertex> j;
+        emit_join(j, line[n - 1], right_normal(line[n - 2], line[n - 1]), right_normal(line[n - 1], *options.after), d,
+                  s[n - 1], options.miter_limit);
+        if (j.size() == 2 && !options.own_end_join) j.pop_back();
+        v.insert(v.end(), j.begin(), j.end());
     } else {
         v.push_back({add(line[n - 1], mul(right_normal(line[n - 2], line[n - 1]), d)), s[n - 1]});
     }
@@ -240,6 +253,102 @@ double distance_to_segment(Point2 p, Point2 a, Point2 b) {
     double t = l2 > 0.0 ? dot(sub(p, a), ab) / l2 : 0.0;
     t = std::clamp(t, 0.0, 1.0);
     return dist(p, add(a, mul(ab, t)));
+}
+
+Point2 point_at(const Polyline& line, double s) {
+    if (line.empty()) return {};
+    if (s <= 0.0) return line.front();
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double l = dist(line[i], line[i + 1]);
+        if (s <= l && l > 0.0) return add(line[i], mul(sub(line[i + 1], line[i]), s / l));
+        s -= l;
+    }
+    return line.back();
+}
+
+Polyline cut(const Polyline& line, double s0, double s1) {
+    Polyline out;
+    if (line.size() < 2 || s1 - s0 < 1e-6) return out;
+    out.push_back(point_at(line, s0));
+    double acc = 0.0;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+        acc += dist(line[i - 1], line[i]);
+        if (acc > s0 + 1e-9 && acc < s1 - 1e-9) out.push_back(line[i]);
+        if (acc >= s1) break;
+    }
+    out.push_back(point_at(line, s1));
+    return remove_duplicates(out, 1e-6);
+}
+
+double arclength_of(const Polyline& line, Point2 p) {
+    double best = 1e300, best_s = 0.0, acc = 0.0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Point2 ab = sub(line[i + 1], line[i]);
+        const double l2 = dot(ab, ab);
+        const double t = l2 > 0.0 ? std::clamp(dot(sub(p, line[i]), ab) / l2, 0.0, 1.0) : 0.0;
+        const double dd = dist(p, add(line[i], mul(ab, t)));
+        if (dd < best) best = dd, best_s = acc + t * std::sqrt(l2);
+        acc += std::sqrt(l2);
+    }
+    return best_s;
+}
+
+std::optional<std::pair<double, Point2>> first_intersection(const Polyline& a, const Polyline& b) {
+    double acc = 0.0;
+    for (std::size_t i = 0; i + 1 < a.size(); ++i) {
+        std::optional<Point2> best;
+        double best_t = 2.0;
+        for (std::size_t j = 0; j + 1 < b.size(); ++j) {
+            if (auto x = intersect(a[i], a[i + 1], b[j], b[j + 1])) {
+                const double l = dist(a[i], a[i + 1]);
+                const double t = l > 0 ? dist(a[i], *x) / l : 0.0;
+                if (t < best_t) best_t = t, best = x;
+            }
+        }
+        if (best) return std::make_pair(acc + dist(a[i], *best), *best);
+        acc += dist(a[i], a[i + 1]);
+    }
+    return std::nullopt;
+}
+
+Polyline convex_hull(std::vector<Point2> p) {
+    std::sort(p.begin(), p.end(), [](Point2 a, Point2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    p.erase(std::unique(p.begin(), p.end(), [](Point2 a, Point2 b) { return dist(a, b) < 1e-9; }), p.end());
+    if (p.size() < 3) {
+        Polyline out = p;
+        if (!out.empty()) out.push_back(out.front());
+        return out;
+    }
+    Polyline h(2 * p.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && cross(sub(h[k - 1], h[k - 2]), sub(p[i], h[k - 2])) <= 0) --k;
+        h[k++] = p[i];
+    }
+    for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && cross(sub(h[k - 1], h[k - 2]), sub(p[i - 1], h[k - 2])) <= 0) --k;
+        h[k++] = p[i - 1];
+    }
+    h.resize(k); // last == first
+    return h;
+}
+
+bool is_simple_ring(const Polyline& r) {
+    const std::size_t n = r.size() - 1; // edges
+    if (r.size() < 4) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = i + 1; j < n; ++j) {
+            if (j == i + 1 || (i == 0 && j == n - 1)) continue; // adjacent edges share a vertex
+            if (intersect(r[i], r[i + 1], r[j], r[j + 1])) return false;
+        }
+    }
+    return true;
+}
+
+double ring_area(const Polyline& r) {
+    double a = 0.0;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) a += cross(r[i], r[i + 1]);
+    return a / 2.0;
 }
 
 } // namespace lanemap

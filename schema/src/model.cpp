@@ -38,7 +38,19 @@ constexpr std::array<std::pair<MarkingStyle, std::string_view>, 6> kStyles{{
 constexpr std::array<std::pair<DrivingSide, std::string_view>, 2> kSides{{
     {DrivingSide::right, "right"}, {DrivingSide::left, "left"}}};
 
+constexpr std::array<std::pair<JunctionKind, std::string_view>, 6> kJunctionKinds{{
+    {JunctionKind::crossroads, "crossroads"}, {JunctionKind::T, "T"}, {JunctionKind::roundabout, "roundabout"},
+    {JunctionKind::merge, "merge"}, {JunctionKind::diverge, "diverge"}, {JunctionKind::other, "other"}}};
+constexpr std::array<std::pair<ReviewStatus, std::string_view>, 3> kReview{{
+    {ReviewStatus::unreviewed, "unreviewed"}, {ReviewStatus::reviewed, "reviewed"},
+    {ReviewStatus::needs_fix, "needs_fix"}}};
+
 } // namespace
+
+std::string_view to_string(JunctionKind v) { return name_of(kJunctionKinds, v); }
+std::string_view to_string(ReviewStatus v) { return name_of(kReview, v); }
+std::optional<JunctionKind> junction_kind_from(std::string_view s) { return lookup(kJunctionKinds, s); }
+std::optional<ReviewStatus> review_status_from(std::string_view s) { return lookup(kReview, s); }
 
 std::string_view to_string(LaneType v) { return name_of(kLaneTypes, v); }
 std::string_view to_string(Direction v) { return name_of(kDirections, v); }

@@ -73,6 +73,9 @@ public:
     std::vector<LonLat> col_linestring(int i) const {
         return detail::parse_linestring_wkb(sqlite3_column_blob(s_, i), sqlite3_column_bytes(s_, i));
     }
+    std::vector<LonLat> col_polygon(int i) const {
+        return detail::parse_polygon_wkb(sqlite3_column_blob(s_, i), sqlite3_column_bytes(s_, i));
+    }
 
 private:
     Stmt& check(int rc) {
@@ -103,10 +106,12 @@ struct Store::Impl {
     std::string path;
     Stmt insert_road;
     Stmt insert_marking;
+    Stmt insert_junction;
 
     ~Impl() {
         insert_road = Stmt{};
         insert_marking = Stmt{};
+        insert_junction = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
     }
@@ -208,7 +213,7 @@ void Store::set_bulk_mode() {
 }
 
 namespace {
-constexpr const char* kSpatialTables[] = {"roads", "markings"};
+constexpr const char* kSpatialTables[] = {"roads", "markings", "junctions"};
 }
 
 void Store::suspend_spatial_indexes() {
@@ -256,8 +261,8 @@ std::int64_t Store::insert_road(Road& road) {
     if (!s.prepared()) {
         s = Stmt(impl_->db,
                  "INSERT INTO roads (osm_way_id, highway, name, oneway, lanes_forward, lanes_backward, "
-                 "lanes_both_ways, lane_count, width, centre_offset, placement, layout, tags, geom) "
-                 "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?, GeomFromWKB(?, 4326))");
+                 "lanes_both_ways, lane_count, width, centre_offset, placement, layout, tags, from_node, to_node, "
+                 "junction_id, geom) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, GeomFromWKB(?, 4326))");
     }
     const auto& l = road.layout;
     s.bind(1, road.osm_way_id).bind(2, road.highway);
@@ -268,7 +273,10 @@ std::int64_t Store::insert_road(Road& road) {
     if (l.placement.empty()) s.bind_null(11);
     else s.bind(11, l.placement);
     s.bind(12, layout_to_json(l)).bind(13, road.tags_json.empty() ? std::string("{}") : road.tags_json);
-    s.bind_blob(14, detail::linestring_wkb(road.geometry));
+    s.bind(14, road.from_node).bind(15, road.to_node);
+    if (road.junction_id) s.bind(16, road.junction_id);
+    else s.bind_null(16);
+    s.bind_blob(17, detail::linestring_wkb(road.geometry));
     s.run();
     road.id = sqlite3_last_insert_rowid(impl_->db);
     return road.id;
@@ -289,9 +297,59 @@ std::int64_t Store::insert_marking(Marking& m) {
     return m.id;
 }
 
+std::int64_t Store::insert_junction(Junction& j) {
+    auto& s = impl_->insert_junction;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "INSERT INTO junctions (osm_node_ids, degree, kind, complexity, review_status, geom) "
+                 "VALUES (?,?,?,?,?, GeomFromWKB(?, 4326))");
+    }
+    std::string ids = "[";
+    for (std::size_t i = 0; i < j.osm_node_ids.size(); ++i) ids += (i ? "," : "") + std::to_string(j.osm_node_ids[i]);
+    ids += "]";
+    s.bind(1, ids).bind(2, j.degree).bind(3, std::string(to_string(j.kind))).bind(4, j.complexity);
+    s.bind(5, std::string(to_string(j.review_status))).bind_blob(6, detail::polygon_wkb(j.polygon));
+    s.run();
+    j.id = sqlite3_last_insert_rowid(impl_->db);
+    return j.id;
+}
+
+void Store::set_road_junction(std::int64_t road_id, std::int64_t junction_id) {
+    Stmt s(impl_->db, "UPDATE roads SET junction_id = ? WHERE id = ?");
+    s.bind(1, junction_id).bind(2, road_id).run();
+}
+
+void Store::for_each_junction(const std::function<void(const Junction&)>& fn) const {
+    Stmt s(impl_->db,
+           "SELECT id, osm_node_ids, degree, kind, complexity, review_status, AsBinary(geom) FROM junctions ORDER BY id");
+    while (s.step()) {
+        Junction j;
+        j.id = s.col_int(0);
+        const std::string ids = s.col_text(1);
+        std::size_t pos = 0;
+        while ((pos = ids.find_first_of("-0123456789", pos)) != std::string::npos) {
+            std::size_t end = ids.find_first_not_of("-0123456789", pos);
+            j.osm_node_ids.push_back(std::stoll(ids.substr(pos, end - pos)));
+            pos = end;
+        }
+        j.degree = static_cast<int>(s.col_int(2));
+        const auto kind = s.col_text(3);
+        const auto review = s.col_text(5);
+        auto k = junction_kind_from(kind);
+        auto r = review_status_from(review);
+        if (!k || !r) throw DatabaseError("junction " + std::to_string(j.id) + " has unknown kind/review_status");
+        j.kind = *k;
+        j.complexity = s.col_double(4);
+        j.review_status = *r;
+        j.polygon = s.col_polygon(6);
+        fn(j);
+    }
+}
+
 void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
     Stmt s(impl_->db,
-           "SELECT id, osm_way_id, highway, name, layout, tags, AsBinary(geom) FROM roads ORDER BY id");
+           "SELECT id, osm_way_id, highway, name, layout, tags, AsBinary(geom), from_node, to_node, "
+           "coalesce(junction_id, 0) FROM roads ORDER BY id");
     while (s.step()) {
         Road r;
         r.id = s.col_int(0);
@@ -301,6 +359,9 @@ void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
         r.layout = layout_from_json(s.col_text(4));
         r.tags_json = s.col_text(5);
         r.geometry = s.col_linestring(6);
+        r.from_node = s.col_int(7);
+        r.to_node = s.col_int(8);
+        r.junction_id = s.col_int(9);
         fn(r);
     }
 }
@@ -337,6 +398,11 @@ StoreCounts Store::counts() const {
     while (k.step()) c.markings_by_kind[k.col_text(0)] = k.col_int(1);
     Stmt st(impl_->db, "SELECT style, count(*) FROM markings GROUP BY style ORDER BY style");
     while (st.step()) c.markings_by_style[st.col_text(0)] = st.col_int(1);
+    c.junctions = query_int("SELECT count(*) FROM junctions");
+    Stmt jk(impl_->db, "SELECT kind, count(*) FROM junctions GROUP BY kind ORDER BY kind");
+    while (jk.step()) c.junctions_by_kind[jk.col_text(0)] = jk.col_int(1);
+    Stmt jr(impl_->db, "SELECT review_status, count(*) FROM junctions GROUP BY review_status ORDER BY review_status");
+    while (jr.step()) c.junctions_by_review[jr.col_text(0)] = jr.col_int(1);
     return c;
 }
 

@@ -38,6 +38,35 @@ std::string linestring_wkb(const std::vector<LonLat>& points) {
     return out;
 }
 
+std::string polygon_wkb(const std::vector<LonLat>& ring) {
+    std::string out;
+    out.reserve(13 + ring.size() * 16);
+    out.push_back(1);
+    put<std::uint32_t>(out, 3);
+    put<std::uint32_t>(out, 1);
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(ring.size()));
+    for (const auto& p : ring) {
+        put(out, p.lon);
+        put(out, p.lat);
+    }
+    return out;
+}
+
+std::vector<LonLat> parse_polygon_wkb(const void* data, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    if (size < 13 || p[0] != 1 || get<std::uint32_t>(p + 1) != 3 || get<std::uint32_t>(p + 5) < 1) {
+        throw DatabaseError("geometry is not a little-endian 2D POLYGON");
+    }
+    const auto n = get<std::uint32_t>(p + 9);
+    if (size < 13 + std::size_t{n} * 16) throw DatabaseError("truncated POLYGON geometry");
+    std::vector<LonLat> out(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        out[i].lon = get<double>(p + 13 + i * 16);
+        out[i].lat = get<double>(p + 21 + i * 16);
+    }
+    return out;
+}
+
 std::vector<LonLat> parse_linestring_wkb(const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);
     if (size < 9 || p[0] != 1 || get<std::uint32_t>(p + 1) != 2) {

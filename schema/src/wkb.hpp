@@ -9,6 +9,10 @@
 namespace lanemap::detail {
 
 std::string linestring_wkb(const std::vector<LonLat>& points);
+/// A POLYGON with one (outer) ring.
+std::string polygon_wkb(const std::vector<LonLat>& ring);
+/// The outer ring of a POLYGON; throws DatabaseError otherwise.
+std::vector<LonLat> parse_polygon_wkb(const void* data, std::size_t size);
 /// Throws DatabaseError on anything but a 2D LINESTRING.
 std::vector<LonLat> parse_linestring_wkb(const void* data, std::size_t size);
 

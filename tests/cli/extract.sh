@@ -27,10 +27,15 @@ check "some roads" test "$roads" -gt 0
 check "every marking geometry valid" test "$(sql "$MAP" "SELECT count(*) FROM markings WHERE ST_IsValid(geom) = 1")" -eq "$markings"
 check "every road geometry valid" test "$(sql "$MAP" "SELECT count(*) FROM roads WHERE ST_IsValid(geom) = 1")" -eq "$roads"
 check "SRID 4326 throughout" test "$(sql "$MAP" "SELECT count(*) FROM markings WHERE ST_SRID(geom) = 4326")" -eq "$markings"
-bad=$(sql "$MAP" "SELECT count(*) FROM roads r WHERE (SELECT count(*) FROM markings m WHERE m.road_id = r.id) != r.lane_count + 1
+bad=$(sql "$MAP" "SELECT count(*) FROM roads r WHERE r.junction_id IS NULL AND (
+                  (SELECT count(*) FROM markings m WHERE m.road_id = r.id) != r.lane_count + 1
                   OR (SELECT count(DISTINCT position) FROM markings m WHERE m.road_id = r.id) != r.lane_count + 1
-                  OR (SELECT max(position) FROM markings m WHERE m.road_id = r.id) != r.lane_count")
-check "every road carries lanes+1 markings at positions 0..lanes ($bad wrong)" test "$bad" -eq 0
+                  OR (SELECT max(position) FROM markings m WHERE m.road_id = r.id) != r.lane_count)")
+check "every road outside a junction carries lanes+1 markings at positions 0..lanes ($bad wrong)" test "$bad" -eq 0
+inside=$(sql "$MAP" "SELECT count(*) FROM roads WHERE junction_id IS NOT NULL")
+check "roads inside junctions ($inside) carry no markings" test "$(sql "$MAP" "SELECT count(*) FROM markings m JOIN roads r ON r.id = m.road_id WHERE r.junction_id IS NOT NULL")" -eq 0
+check "every junction id exists" test "$(sql "$MAP" "SELECT count(*) FROM roads WHERE junction_id IS NOT NULL AND junction_id NOT IN (SELECT id FROM junctions)")" -eq 0
+check "junction polygons valid" test "$(sql "$MAP" "SELECT count(*) FROM junctions WHERE ST_IsValid(geom) = 0")" -eq 0
 check "marking kinds are middle|border" test "$(sql "$MAP" "SELECT count(*) FROM markings WHERE marking NOT IN ('middle','border')")" -eq 0
 check "outermost lines are borders" test "$(sql "$MAP" "SELECT count(*) FROM markings m JOIN roads r ON r.id = m.road_id
       WHERE (m.position = 0 OR m.position = r.lane_count) != (m.marking = 'border')")" -eq 0

@@ -17,6 +17,7 @@ struct GenerateOptions {
     bool clip = true;          ///< false: keep whole ways even beyond the bounds
     bool overwrite = false;    ///< replace an existing output (atomically)
     bool include_service = false;
+    bool junctions = true;     ///< false: each way on its own, no graph, no trims (the plain generator)
     bool progress = false;     ///< draw osmium's progress bar on stderr
 };
 
@@ -27,6 +28,9 @@ struct GenerateSummary {
     std::int64_t roads_written = 0; ///< road rows (a way cut by the bounds gives several)
     std::int64_t markings_written = 0;
     std::int64_t outside_bounds = 0;
+    std::int64_t junctions = 0;
+    std::int64_t tapers = 0;
+    std::int64_t smooth_joins = 0;
     Warnings warnings;
     std::optional<Box> clip;
     double seconds = 0.0;

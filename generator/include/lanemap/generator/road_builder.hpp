@@ -1,28 +1,21 @@
 #pragma once
-// From one OSM way (centreline and layout) to stored roads and marking lines. Pure geometry, no I/O.
-#include "lanemap/generator/tags.hpp"
+// Cutting ways to the map's bounds. Pure geometry, no I/O.
 #include "lanemap/map/model.hpp"
 
-#include <optional>
+#include <cstdint>
 #include <vector>
 
 namespace lanemap::gen {
 
-struct BuiltRoad {
-    Road road;                     ///< id unset
-    std::vector<Marking> markings; ///< road_id unset; lanes+1 lines, positions 0..lanes
+/// A run of a way's nodes, with their ids (negative for points where the bounds cut the way).
+struct WayPiece {
+    std::vector<std::int64_t> nodes;
+    std::vector<LonLat> coords;
 };
 
-struct BuildOptions {
-    /// Keep only what lies inside this box: the centreline is cut back far enough that every marking
-    /// stays inside too. nullopt keeps everything.
-    std::optional<Box> clip;
-    double miter_limit = 2.0; ///< see OffsetOptions
-};
-
-/// Builds the road (one per piece the clip box leaves) and its markings. Degenerate geometry (fewer
-/// than two distinct points) gives no road and a warning.
-std::vector<BuiltRoad> build_road(std::int64_t way_id, const std::vector<LonLat>& nodes, const Road& proto,
-                                  const BuildOptions& options, Warnings& warnings);
+/// The parts of a way inside `box` shrunk by `margin_m` metres on every side (so that lines offset
+/// up to the margin stay inside `box`). `next_cut_id` hands out the negative ids of cut points.
+std::vector<WayPiece> clip_way(const std::vector<std::int64_t>& nodes, const std::vector<LonLat>& coords,
+                               const Box& box, double margin_m, std::int64_t& next_cut_id);
 
 } // namespace lanemap::gen

@@ -2,6 +2,8 @@
 // Planar polyline geometry in a local metric frame (see projection.hpp). Pure functions.
 #include "lanemap/map/projection.hpp"
 
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace lanemap {
@@ -23,6 +25,14 @@ struct OffsetOptions {
     double miter_limit = 2.0;
     /// Loops formed where the offset is large against the segments (inside of sharp bends) are cut out.
     bool remove_loops = true;
+    /// Where the road continues beyond an end, the point before the first (after the last) vertex:
+    /// the end then gets the join the continuation needs, so two pieces offset apart meet exactly.
+    std::optional<Point2> before;
+    std::optional<Point2> after;
+    /// At a bevelled join, one of the two pieces keeps the bevel segment (owns the join), the other
+    /// ends on its own normal; the two pieces must agree on who owns it.
+    bool own_start_join = true;
+    bool own_end_join = true;
 };
 
 /// The parallel line at `offset` metres (negative left, looking along the line). Miter joins up to
@@ -36,5 +46,20 @@ std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 min, Point2 max)
 
 /// Distance from p to segment ab, metres.
 double distance_to_segment(Point2 p, Point2 a, Point2 b);
+
+/// The point at arclength s along the line (clamped to its ends).
+Point2 point_at(const Polyline& line, double s);
+/// The part of the line between arclengths s0 < s1 (clamped); empty when s1 - s0 < 1e-6.
+Polyline cut(const Polyline& line, double s0, double s1);
+/// Arclength of the point of the line closest to p.
+double arclength_of(const Polyline& line, Point2 p);
+/// Arclength of the first crossing of a with b along a, and the point; nullopt when they do not meet.
+std::optional<std::pair<double, Point2>> first_intersection(const Polyline& a, const Polyline& b);
+/// Convex hull, counter-clockwise, closed (first == last).
+Polyline convex_hull(std::vector<Point2> points);
+/// True when the closed ring has no two non-adjacent edges that touch or cross.
+bool is_simple_ring(const Polyline& ring);
+/// Signed area (positive counter-clockwise) of a closed ring, square metres.
+double ring_area(const Polyline& ring);
 
 } // namespace lanemap

@@ -83,6 +83,9 @@ struct Road {
     std::string tags_json; ///< every source tag, as a JSON object
     LaneLayout layout;
     std::vector<LonLat> geometry;
+    std::int64_t from_node = 0;  ///< OSM node id at the start (negative: a cut made by the bounds)
+    std::int64_t to_node = 0;    ///< OSM node id at the end
+    std::int64_t junction_id = 0; ///< the junction this road lies inside (too short to keep markings), or 0
 };
 
 /// A marking line as stored.
@@ -95,6 +98,25 @@ struct Marking {
     int position = 0; ///< 0 = leftmost line of the carriageway
     double offset = 0.0;
     std::vector<LonLat> geometry;
+};
+
+enum class JunctionKind { crossroads, T, roundabout, merge, diverge, other };
+enum class ReviewStatus { unreviewed, reviewed, needs_fix };
+
+std::string_view to_string(JunctionKind v);
+std::string_view to_string(ReviewStatus v);
+std::optional<JunctionKind> junction_kind_from(std::string_view s);
+std::optional<ReviewStatus> review_status_from(std::string_view s);
+
+/// A junction area: where three or more road ends meet (several nodes when short roads join them).
+struct Junction {
+    std::int64_t id = 0;
+    std::vector<std::int64_t> osm_node_ids;
+    int degree = 0; ///< road ends leaving the area
+    JunctionKind kind = JunctionKind::other;
+    double complexity = 0.0; ///< higher: more likely to need a human (see generator/README.md)
+    ReviewStatus review_status = ReviewStatus::unreviewed;
+    std::vector<LonLat> polygon; ///< outer ring, closed (first == last)
 };
 
 } // namespace lanemap

@@ -22,6 +22,9 @@ const char* library_version();
 struct StoreCounts {
     std::int64_t roads = 0;
     std::int64_t markings = 0;
+    std::int64_t junctions = 0;
+    std::map<std::string, std::int64_t> junctions_by_kind;
+    std::map<std::string, std::int64_t> junctions_by_review; ///< 'unreviewed', 'reviewed', 'needs_fix'
     std::map<std::string, std::int64_t> markings_by_kind;  ///< 'middle', 'border'
     std::map<std::string, std::int64_t> markings_by_style; ///< 'solid', ...
 };
@@ -61,9 +64,13 @@ public:
     /// Inserts and returns the new row id (also stored into road.id / marking.id).
     std::int64_t insert_road(Road& road);
     std::int64_t insert_marking(Marking& marking);
+    std::int64_t insert_junction(Junction& junction);
+    /// Marks the roads with these ids as lying inside the junction.
+    void set_road_junction(std::int64_t road_id, std::int64_t junction_id);
 
     void for_each_road(const std::function<void(const Road&)>& fn) const;
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;
+    void for_each_junction(const std::function<void(const Junction&)>& fn) const;
 
     StoreCounts counts() const;
     /// Bounds of all marking and road geometry; invalid Box when empty.

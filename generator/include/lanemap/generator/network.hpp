@@ -1,0 +1,53 @@
+#pragma once
+// The road network: ways split into a graph at shared nodes, junction areas where three or more road
+// ends meet, marking lines trimmed at junctions, joined without gaps across way splits and tapered
+// where the layout changes. Pure geometry, no I/O.
+#include "lanemap/generator/tags.hpp"
+#include "lanemap/map/model.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace lanemap::gen {
+
+struct BuiltRoad {
+    Road road;                     ///< id unset
+    std::vector<Marking> markings; ///< road_id unset; lanes+1 lines, positions 0..lanes
+};
+
+/// One drivable way as read, before the graph.
+struct WayInput {
+    std::vector<std::int64_t> nodes; ///< node ids; negative ids are cuts made by the bounds
+    std::vector<LonLat> coords;
+    Road proto;            ///< osm_way_id, highway, name, tags, layout
+    bool roundabout = false;
+    int layer = 0;         ///< OSM layer (bridges +1, tunnels -1 when untagged)
+};
+
+struct NetworkOptions {
+    /// false: every way on its own, as the seed work drew them (no graph, no trims): the baseline
+    /// bench/generate compares against.
+    bool junctions = true;
+    double miter_limit = 2.0;
+    /// A junction trims each road end to where its edges meet its neighbours', but never further than
+    /// max(min_trim_cap, trim_cap_factor x the widest road there), metres (merges meet far out).
+    double trim_cap_factor = 3.0;
+    double min_trim_cap = 12.0;
+    /// Complexity at or above which a junction starts as needs_fix.
+    double needs_fix_score = 10.0;
+};
+
+struct BuiltNetwork {
+    std::vector<BuiltRoad> roads;    ///< one per graph edge (a way's piece between graph nodes)
+    std::vector<int> road_junction;  ///< per road: index into junctions when the road lies inside one, else -1
+    std::vector<Junction> junctions;
+    std::int64_t tapers = 0;         ///< layout changes at way splits bridged by a taper
+    std::int64_t smooth_joins = 0;   ///< way splits joined without a break
+};
+
+BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& options, Warnings& warnings);
+
+/// Taper length for a lateral shift of `shift` metres: 10 m per metre, within [10, 60] m.
+double taper_length(double shift);
+
+} // namespace lanemap::gen

@@ -1,0 +1,437 @@
+#include "lanemap/generator/network.hpp"
+
+#include "lanemap/map/geometry.hpp"
+#include "lanemap/map/projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
+
+namespace lanemap::gen {
+namespace {
+
+/// A piece of a way between two graph nodes.
+struct Edge {
+    std::size_t way = 0;
+    std::vector<LonLat> coords;
+    std::int64_t from = 0, to = 0;
+    double trim_start = 0.0, trim_end = 0.0;
+    // Where the road runs on through a way split: the neighbour's point beyond each end.
+    std::optional<LonLat> before, after;
+    bool own_start = true, own_end = true;
+    int junction = -1; ///< cluster index when the edge lies inside a junction
+};
+
+/// One end of an edge at a graph node.
+struct End {
+    std::size_t edge;
+    bool at_start;
+};
+
+struct Taper {
+    End a, b; // a arrives at the node, b leaves it, in traversal order a -> b
+};
+
+/// A junction node while it is being built.
+struct JNode {
+    std::int64_t node;
+    LonLat loc;
+    std::vector<End> ends;
+    std::vector<LonLat> polygon;
+    int capped = 0, missing_corners = 0;
+    bool fallback = false;
+    double min_angle = 360.0;
+};
+
+/// Union-find over junction nodes joined by roads too short to keep markings.
+struct Clusters {
+    std::vector<int> parent;
+    explicit Clusters(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
+    void join(int a, int b) { parent[find(a)] = find(b); }
+};
+
+double metres_between(LonLat a, LonLat b) {
+    const double k = 6378137.0 * std::numbers::pi / 180.0;
+    return std::hypot((a.lon - b.lon) * k * std::cos(a.lat * std::numbers::pi / 180.0), (a.lat - b.lat) * k);
+}
+
+/// The first point of the edge, seen from the given end, that is not on the node itself.
+std::optional<LonLat> neighbour_point(const Edge& e, bool at_start) {
+    const auto n = e.coords.size();
+    const LonLat node = at_start ? e.coords.front() : e.coords.back();
+    for (std::size_t k = 1; k < n; ++k) {
+        const LonLat p = at_start ? e.coords[k] : e.coords[n - 1 - k];
+        if (metres_between(p, node) > 1e-3) return p;
+    }
+    return std::nullopt;
+}
+
+/// Marking offsets seen in the traversal direction (leaving the node when `leaving`).
+std::vector<double> traversal_offsets(const LaneLayout& l, bool own_direction) {
+    std::vector<double> out;
+    for (const auto& m : l.markings) out.push_back(own_direction ? m.offset : -m.offset);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+bool same_offsets(const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (std::abs(a[i] - b[i]) > 0.01) return false;
+    }
+    return true;
+}
+
+/// Offset point at arclength s along the line.
+Point2 offset_point(const Polyline& line, double s, double off) {
+    const Point2 p = point_at(line, s);
+    // Direction of the segment holding s.
+    double acc = 0.0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double l = std::hypot(line[i + 1].x - line[i].x, line[i + 1].y - line[i].y);
+        if ((acc + l >= s || i + 2 == line.size()) && l > 0.0) {
+            const double tx = (line[i + 1].x - line[i].x) / l, ty = (line[i + 1].y - line[i].y) / l;
+            return {p.x + ty * off, p.y - tx * off};
+        }
+        acc += l;
+    }
+    return p;
+}
+
+struct Arm {
+    End end;
+    Polyline out; ///< from the node outward, local metres
+    double left = 0, right = 0; ///< carriageway edges, seen outward
+    double angle = 0;
+    double width() const { return right - left; }
+};
+
+int motor_lanes(const LaneLayout& l) { return l.forward + l.backward + l.both_ways; }
+
+} // namespace
+
+double taper_length(double shift) { return std::clamp(10.0 * std::abs(shift), 10.0, 60.0); }
+
+BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& opt, Warnings& warnings) {
+    BuiltNetwork out;
+
+    // 1. Graph nodes: way ends, and nodes more than one way (or one way twice) passes.
+    std::unordered_map<std::int64_t, int> uses;
+    uses.reserve(ways.size() * 8);
+    for (const auto& w : ways) {
+        const std::size_t n = w.nodes.size();
+        const bool ring = n > 2 && w.nodes.front() == w.nodes.back();
+        for (std::size_t i = 0; i + (ring ? 1 : 0) < n; ++i) ++uses[w.nodes[i]];
+    }
+
+    // 2. Edges between graph nodes.
+    std::vector<Edge> edges;
+    for (std::size_t wi = 0; wi < ways.size(); ++wi) {
+        const auto& w = ways[wi];
+        std::size_t start = 0;
+        for (std::size_t i = 1; i < w.nodes.size(); ++i) {
+            if (i + 1 == w.nodes.size() || (opt.junctions && uses[w.nodes[i]] >= 2)) {
+                Edge e;
+                e.way = wi;
+                e.coords.assign(w.coords.begin() + start, w.coords.begin() + i + 1);
+                e.from = w.nodes[start];
+                e.to = w.nodes[i];
+                edges.push_back(std::move(e));
+                start = i;
+            }
+        }
+    }
+    std::unordered_map<std::int64_t, std::vector<End>> at_node;
+    at_node.reserve(edges.size() * 2);
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        at_node[edges[i].from].push_back({i, true});
+        at_node[edges[i].to].push_back({i, false});
+    }
+    auto layout_of = [&](std::size_t edge) -> const LaneLayout& { return ways[edges[edge].way].proto.layout; };
+    auto length_of = [&](const Edge& e) {
+        double l = 0;
+        for (std::size_t k = 1; k < e.coords.size(); ++k) l += metres_between(e.coords[k - 1], e.coords[k]);
+        return l;
+    };
+
+    // 3. Way splits (degree 2): join smoothly where the lines run on, taper where the layout changes.
+    std::vector<Taper> tapers;
+    std::vector<JNode> jnodes;
+    std::unordered_map<std::int64_t, int> jnode_of;
+    for (auto& [node, ends] : at_node) {
+        if (!opt.junctions) break;
+        if (ends.size() >= 3) {
+            jnode_of[node] = static_cast<int>(jnodes.size());
+            const Edge& e0 = edges[ends[0].edge];
+            jnodes.push_back({node, ends[0].at_start ? e0.coords.front() : e0.coords.back(), ends, {}, 0, 0, false, 360.0});
+            continue;
+        }
+        if (ends.size() != 2 || ends[0].edge == ends[1].edge) continue;
+        // Traverse a -> node -> b. a arrives in its own direction when the node is its end.
+        const End a = ends[0].at_start ? ends[1] : ends[0];
+        const End b = ends[0].at_start ? ends[0] : ends[1];
+        const auto off_a = traversal_offsets(layout_of(a.edge), !a.at_start);
+        const auto off_b = traversal_offsets(layout_of(b.edge), b.at_start);
+        Edge& ea = edges[a.edge];
+        Edge& eb = edges[b.edge];
+        if (same_offsets(off_a, off_b)) {
+            const bool a_owns = a.edge < b.edge;
+            auto set = [](Edge& e, bool at_start, std::optional<LonLat> p, bool owns) {
+                if (at_start) e.before = p, e.own_start = owns;
+                else e.after = p, e.own_end = owns;
+            };
+            set(ea, a.at_start, neighbour_point(eb, b.at_start), a_owns);
+            set(eb, b.at_start, neighbour_point(ea, a.at_start), !a_owns);
+            ++out.smooth_joins;
+        } else {
+            double shift = 0.0;
+            for (double x : off_b) {
+                double best = 1e9;
+                for (double y : off_a) best = std::min(best, std::abs(x - y));
+                shift = std::max(shift, best);
+            }
+            const double half = std::min({taper_length(shift) / 2.0, 0.4 * length_of(ea), 0.4 * length_of(eb)});
+            (a.at_start ? ea.trim_start : ea.trim_end) = half;
+            (b.at_start ? eb.trim_start : eb.trim_end) = half;
+            tapers.push_back({a, b});
+        }
+    }
+
+    // 4. Junction areas: thicken each road end to its carriageway, meet the neighbours' edges in
+    //    angular order, trim each road back to its corners (the osm2streets idea).
+    for (auto& j : jnodes) {
+        const LocalProjection proj(j.loc);
+        std::vector<Arm> arms;
+        for (const End& end : j.ends) {
+            const Edge& e = edges[end.edge];
+            Arm arm{end, {}, 0, 0, 0};
+            double acc = 0.0;
+            const std::size_t n = e.coords.size();
+            for (std::size_t k = 0; k < n && acc < 150.0; ++k) {
+                const Point2 p = proj.forward(end.at_start ? e.coords[k] : e.coords[n - 1 - k]);
+                if (!arm.out.empty()) acc += std::hypot(p.x - arm.out.back().x, p.y - arm.out.back().y);
+                arm.out.push_back(p);
+            }
+            arm.out = remove_duplicates(arm.out);
+            if (arm.out.size() < 2) continue;
+            const auto& m = layout_of(end.edge).markings;
+            arm.left = end.at_start ? m.front().offset : -m.back().offset;
+            arm.right = end.at_start ? m.back().offset : -m.front().offset;
+            const Point2 dir = point_at(arm.out, std::min(5.0, length(arm.out)));
+            arm.angle = std::atan2(dir.y, dir.x);
+            arms.push_back(std::move(arm));
+        }
+        if (arms.size() < 2) continue;
+        std::sort(arms.begin(), arms.end(), [](const Arm& x, const Arm& y) { return x.angle < y.angle; });
+        double widest = 0.0;
+        for (const auto& a : arms) widest = std::max(widest, a.width());
+        const double cap = std::max(opt.min_trim_cap, opt.trim_cap_factor * widest);
+        const std::size_t n = arms.size();
+        std::vector<double> trim(n, 0.0);
+        std::vector<std::optional<Point2>> corner(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t i = k, q = (k + 1) % n;
+            double gap = arms[q].angle - arms[i].angle;
+            if (q == 0) gap += 2 * std::numbers::pi;
+            j.min_angle = std::min(j.min_angle, gap * 180.0 / std::numbers::pi);
+            const Polyline li = offset_polyline(arms[i].out, arms[i].left);
+            const Polyline rq = offset_polyline(arms[q].out, arms[q].right);
+            if (auto x = first_intersection(li, rq)) {
+                corner[k] = x->second;
+                trim[i] = std::max(trim[i], arclength_of(arms[i].out, x->second));
+                trim[q] = std::max(trim[q], arclength_of(arms[q].out, x->second));
+            } else {
+                // The edges diverge (the outside of a bend): the neighbour's half width is enough.
+                ++j.missing_corners;
+                trim[i] = std::max(trim[i], std::max(std::abs(arms[q].left), std::abs(arms[q].right)));
+                trim[q] = std::max(trim[q], std::max(std::abs(arms[i].left), std::abs(arms[i].right)));
+            }
+        }
+        Polyline ring;
+        for (std::size_t k = 0; k < n; ++k) {
+            if (trim[k] > cap) trim[k] = cap, ++j.capped;
+            trim[k] = std::min(trim[k], length(arms[k].out));
+            Edge& e = edges[arms[k].end.edge];
+            (arms[k].end.at_start ? e.trim_start : e.trim_end) = trim[k];
+            ring.push_back(offset_point(arms[k].out, trim[k], arms[k].right));
+            ring.push_back(offset_point(arms[k].out, trim[k], arms[k].left));
+            if (corner[k]) ring.push_back(*corner[k]);
+        }
+        ring = remove_duplicates(ring, 1e-3);
+        if (ring.size() >= 3) ring.push_back(ring.front());
+        if (ring.size() < 4 || !is_simple_ring(ring) || ring_area(ring) <= 0.0) {
+            std::vector<Point2> pts(ring.begin(), ring.end());
+            ring = convex_hull(pts);
+            j.fallback = true;
+        }
+        for (const auto& p : ring) j.polygon.push_back(proj.reverse(p));
+    }
+
+    // 5. Roads too short to keep markings between their trims lie inside the junction; junctions
+    //    they join become one area.
+    Clusters clusters(jnodes.size());
+    for (auto& e : edges) {
+        const double len = length_of(e);
+        const auto js = jnode_of.find(e.from), je = jnode_of.find(e.to);
+        const bool at_s = js != jnode_of.end(), at_e = je != jnode_of.end();
+        if ((at_s || at_e) && e.trim_start + e.trim_end >= len - 0.5) {
+            e.junction = at_s ? js->second : je->second;
+            if (at_s && at_e) clusters.join(js->second, je->second);
+        }
+    }
+    std::unordered_map<int, int> cluster_index;
+    std::vector<std::vector<int>> members;
+    for (std::size_t i = 0; i < jnodes.size(); ++i) {
+        if (jnodes[i].polygon.empty()) continue;
+        const int root = clusters.find(static_cast<int>(i));
+        auto [it, fresh] = cluster_index.emplace(root, static_cast<int>(members.size()));
+        if (fresh) members.emplace_back();
+        members[it->second].push_back(static_cast<int>(i));
+    }
+    for (const auto& m : members) {
+        Junction jn;
+        int capped = 0, missing = 0;
+        bool fallback = false, roundabout = false;
+        double min_angle = 360.0, lanes = 0.0;
+        int in = 0, outgoing = 0, oneways = 0;
+        for (int idx : m) {
+            const JNode& node = jnodes[idx];
+            if (node.node > 0) jn.osm_node_ids.push_back(node.node);
+            capped += node.capped, missing += node.missing_corners;
+            fallback = fallback || node.fallback;
+            min_angle = std::min(min_angle, node.min_angle);
+            for (const End& end : node.ends) {
+                const Edge& e = edges[end.edge];
+                const WayInput& w = ways[e.way];
+                roundabout = roundabout || w.roundabout;
+                if (e.junction >= 0 && clusters.find(e.junction) == clusters.find(idx)) continue; // internal
+                ++jn.degree;
+                lanes += motor_lanes(w.proto.layout);
+                const int ow = w.proto.layout.oneway;
+                if (ow != 0) {
+                    ++oneways;
+                    const bool flows_in = (ow == 1) != end.at_start;
+                    (flows_in ? in : outgoing) += 1;
+                }
+            }
+        }
+        std::sort(jn.osm_node_ids.begin(), jn.osm_node_ids.end());
+        if (roundabout) jn.kind = JunctionKind::roundabout;
+        else if (jn.degree == 3 && oneways == 3 && in == 2) jn.kind = JunctionKind::merge;
+        else if (jn.degree == 3 && oneways == 3 && outgoing == 2) jn.kind = JunctionKind::diverge;
+        else if (jn.degree == 4) jn.kind = JunctionKind::crossroads;
+        else if (jn.degree == 3) jn.kind = JunctionKind::T;
+        else jn.kind = JunctionKind::other;
+        if (m.size() == 1) {
+            jn.polygon = jnodes[m[0]].polygon;
+        } else {
+            const LocalProjection proj(jnodes[m[0]].loc);
+            std::vector<Point2> pts;
+            for (int idx : m) {
+                for (const auto& p : jnodes[idx].polygon) pts.push_back(proj.forward(p));
+            }
+            for (const auto& p : convex_hull(pts)) jn.polygon.push_back(proj.reverse(p));
+        }
+        // See generator/README.md for the score.
+        jn.complexity = jn.degree + 0.25 * lanes + 2.0 * (static_cast<double>(m.size()) - 1.0) + 2.0 * capped +
+                        1.0 * missing + (fallback ? 2.0 : 0.0) + (min_angle < 20.0 ? 2.0 : 0.0);
+        jn.complexity = std::round(jn.complexity * 100.0) / 100.0;
+        jn.review_status = jn.complexity >= opt.needs_fix_score ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
+        out.junctions.push_back(std::move(jn));
+    }
+
+    // 6. Markings, trimmed, joined through way splits.
+    std::vector<int> built_of(edges.size(), -1);
+    for (std::size_t ei = 0; ei < edges.size(); ++ei) {
+        const Edge& e = edges[ei];
+        const WayInput& w = ways[e.way];
+        double lo0 = e.coords[0].lon, lo1 = lo0, la0 = e.coords[0].lat, la1 = la0;
+        for (const auto& p : e.coords) {
+            lo0 = std::min(lo0, p.lon), lo1 = std::max(lo1, p.lon);
+            la0 = std::min(la0, p.lat), la1 = std::max(la1, p.lat);
+        }
+        const LocalProjection proj({(lo0 + lo1) / 2.0, (la0 + la1) / 2.0});
+        Polyline local;
+        for (const auto& p : e.coords) local.push_back(proj.forward(p));
+        local = remove_duplicates(local);
+        if (local.size() < 2 || length(local) < 0.05) {
+            warnings.add("way: degenerate geometry",
+                         "way " + std::to_string(w.proto.osm_way_id) + " has a piece with fewer than 2 distinct nodes");
+            continue;
+        }
+        BuiltRoad built;
+        built.road = w.proto;
+        built.road.geometry.clear();
+        for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
+        built.road.from_node = e.from;
+        built.road.to_node = e.to;
+        int junction = -1;
+        if (e.junction >= 0) junction = cluster_index.count(clusters.find(e.junction)) ? cluster_index[clusters.find(e.junction)] : -1;
+        const double len = length(local);
+        if (junction < 0) {
+            const double s0 = e.trim_start, s1 = len - e.trim_end;
+            const Polyline piece = s1 - s0 >= 0.5 ? cut(local, s0, s1) : local;
+            OffsetOptions oo;
+            oo.miter_limit = opt.miter_limit;
+            if (s0 == 0.0 && e.before) oo.before = proj.forward(*e.before), oo.own_start_join = e.own_start;
+            if (e.trim_end == 0.0 && e.after) oo.after = proj.forward(*e.after), oo.own_end_join = e.own_end;
+            const auto& lines = w.proto.layout.markings;
+            for (std::size_t k = 0; k < lines.size(); ++k) {
+                Marking m;
+                m.osm_way_id = w.proto.osm_way_id;
+                m.kind = lines[k].kind;
+                m.style = lines[k].style;
+                m.position = static_cast<int>(k);
+                m.offset = lines[k].offset;
+                for (const auto& p : offset_polyline(piece, lines[k].offset, oo)) m.geometry.push_back(proj.reverse(p));
+                built.markings.push_back(std::move(m));
+            }
+        }
+        built_of[ei] = static_cast<int>(out.roads.size());
+        out.roads.push_back(std::move(built));
+        out.road_junction.push_back(junction);
+    }
+
+    // 7. Tapers: each line of the road after a layout change starts where the nearest line of the road
+    //    before it ended; lines that end there run on to the nearest line that starts.
+    for (const Taper& t : tapers) {
+        const int ia = built_of[t.a.edge], ib = built_of[t.b.edge];
+        if (ia < 0 || ib < 0 || out.road_junction[ia] >= 0 || out.road_junction[ib] >= 0) continue;
+        auto& ma = out.roads[ia].markings;
+        auto& mb = out.roads[ib].markings;
+        if (ma.empty() || mb.empty()) continue;
+        auto node_end = [](const Marking& m, bool at_start) { return at_start ? m.geometry.front() : m.geometry.back(); };
+        auto extend = [](Marking& m, bool at_start, LonLat p) {
+            if (at_start) m.geometry.insert(m.geometry.begin(), p);
+            else m.geometry.push_back(p);
+        };
+        std::vector<LonLat> ea, eb;
+        std::vector<double> oa, ob;
+        for (const auto& m : ma) ea.push_back(node_end(m, t.a.at_start)), oa.push_back(t.a.at_start ? -m.offset : m.offset);
+        for (const auto& m : mb) eb.push_back(node_end(m, t.b.at_start)), ob.push_back(t.b.at_start ? m.offset : -m.offset);
+        auto nearest = [](const std::vector<double>& v, double x) {
+            std::size_t best = 0;
+            for (std::size_t i = 1; i < v.size(); ++i) {
+                if (std::abs(v[i] - x) < std::abs(v[best] - x)) best = i;
+            }
+            return best;
+        };
+        std::vector<bool> used(ma.size(), false);
+        for (std::size_t k = 0; k < mb.size(); ++k) {
+            const std::size_t pa = nearest(oa, ob[k]);
+            used[pa] = true;
+            extend(mb[k], t.b.at_start, ea[pa]);
+        }
+        for (std::size_t k = 0; k < ma.size(); ++k) {
+            if (!used[k]) extend(ma[k], t.a.at_start, eb[nearest(ob, oa[k])]);
+        }
+        ++out.tapers;
+    }
+    return out;
+}
+
+} // namespace lanemap::gen
