@@ -5,6 +5,7 @@ add_library(lanemap_generator
   src/lanes.cpp
   src/road_builder.cpp
   src/network.cpp
+  src/validate.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)

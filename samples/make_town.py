@@ -71,7 +71,9 @@ way(line(-250, 430, -1200, 430, 100), lanes="2", **mw)
 # Ramps to and from Hauptstrasse's north end (0, 350).
 way(bezier((0, 350), (40, 410), (250, 410)), highway="motorway_link", oneway="yes", lanes="1",
     maxspeed="80")
-way(bezier((-250, 430), (-40, 430), (0, 350)), highway="motorway_link", lanes="1", maxspeed="80")
+# The off-ramp flies over the eastbound carriageway.
+way(bezier((-250, 430), (-40, 430), (0, 350)), highway="motorway_link", lanes="1", maxspeed="80",
+    bridge="yes", layer="1")
 
 # Hauptstrasse: drawn south to north.
 way(line(0, -600, 0, -300), highway="primary", name="Hauptstrasse", lanes="5", lanes__forward="3",
@@ -97,8 +99,8 @@ way(ring, highway="secondary", junction="roundabout", name="Marktplatz", lanes="
 way(line(450, 25, 450, 300), highway="tertiary", name="Bergstrasse", lanes="3", lanes__forward="2",
     lanes__backward="1", placement__forward="left_of:1", maxspeed="50")
 way(line(475, 0, 900, 0), highway="tertiary", name="Seestrasse", maxspeed="50", overtaking="yes")
-way(line(450, -25, 450, -350), highway="residential", name="Gartenweg", parking__lane__both="parallel",
-    maxspeed="30")
+way(line(450, -25, 450, -200) + line(450, -200, 450, -350)[1:], highway="residential", name="Gartenweg",
+    parking__lane__both="parallel", maxspeed="30")
 
 # Schulweg: a T-junction with Hauptstrasse at (0, -300).
 way(line(0, -300, -300, -300) + arc(-300, -400, 100, 90, 180, 6)[1:], highway="residential",
@@ -108,13 +110,12 @@ way(line(-300, 0, -300, -300), highway="residential", name="Marktgasse", oneway=
     oneway__bicycle="no", cycleway__left="lane", maxspeed="30")
 # Lindenweg with a bend, Rosenweg a living street, Am Bach a narrow residential with width in feet.
 way([(-400, -400), (-500, -420), (-560, -480), (-600, -600)], highway="residential", name="Lindenweg")
-way(line(-300, -300, -300, -150) + [(-200, -150), (-150, -100)], highway="living_street",
-    name="Rosenweg")
+way([(-300, -150), (-200, -150), (-150, -100)], highway="living_street", name="Rosenweg")
 way(line(450, -200, 700, -200), highway="residential", name="Am Bach", width="16'")
 
 # A service road (drawn only with --service) and a footpath (never drawn).
 way(line(0, -450, 120, -450), highway="service", service="parking_aisle")
-way(line(-300, -150, -600, -150), highway="footway")
+way(line(-310, -150, -600, -150), highway="footway")
 
 xs = [v[1] for v in nodes.values()]
 ys = [v[0] for v in nodes.values()]

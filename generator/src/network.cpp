@@ -41,7 +41,7 @@ struct JNode {
     LonLat loc;
     std::vector<End> ends;
     std::vector<LonLat> polygon;
-    int capped = 0, missing_corners = 0;
+    int capped = 0, missing_corners = 0, long_merge = 0;
     bool fallback = false;
     double min_angle = 360.0;
 };
@@ -167,7 +167,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         if (ends.size() >= 3) {
             jnode_of[node] = static_cast<int>(jnodes.size());
             const Edge& e0 = edges[ends[0].edge];
-            jnodes.push_back({node, ends[0].at_start ? e0.coords.front() : e0.coords.back(), ends, {}, 0, 0, false, 360.0});
+            jnodes.push_back({node, ends[0].at_start ? e0.coords.front() : e0.coords.back(), ends, {}, 0, 0, 0, false, 360.0});
             continue;
         }
         if (ends.size() != 2 || ends[0].edge == ends[1].edge) continue;
@@ -229,7 +229,8 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         std::sort(arms.begin(), arms.end(), [](const Arm& x, const Arm& y) { return x.angle < y.angle; });
         double widest = 0.0;
         for (const auto& a : arms) widest = std::max(widest, a.width());
-        const double cap = std::max(opt.min_trim_cap, opt.trim_cap_factor * widest);
+        const double cap = opt.max_trim;
+        const double long_trim = opt.long_trim_factor * widest;
         const std::size_t n = arms.size();
         std::vector<double> trim(n, 0.0);
         std::vector<std::optional<Point2>> corner(n);
@@ -240,7 +241,11 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             j.min_angle = std::min(j.min_angle, gap * 180.0 / std::numbers::pi);
             const Polyline li = offset_polyline(arms[i].out, arms[i].left);
             const Polyline rq = offset_polyline(arms[q].out, arms[q].right);
-            if (auto x = first_intersection(li, rq)) {
+            auto x = first_intersection(li, rq);
+            if (x && (arclength_of(arms[i].out, x->second) > cap || arclength_of(arms[q].out, x->second) > cap)) {
+                x.reset(); // beyond any sensible area: treat as diverging
+            }
+            if (x) {
                 corner[k] = x->second;
                 trim[i] = std::max(trim[i], arclength_of(arms[i].out, x->second));
                 trim[q] = std::max(trim[q], arclength_of(arms[q].out, x->second));
@@ -254,6 +259,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         Polyline ring;
         for (std::size_t k = 0; k < n; ++k) {
             if (trim[k] > cap) trim[k] = cap, ++j.capped;
+            if (trim[k] > long_trim) ++j.long_merge;
             trim[k] = std::min(trim[k], length(arms[k].out));
             Edge& e = edges[arms[k].end.edge];
             (arms[k].end.at_start ? e.trim_start : e.trim_end) = trim[k];
@@ -301,7 +307,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         for (int idx : m) {
             const JNode& node = jnodes[idx];
             if (node.node > 0) jn.osm_node_ids.push_back(node.node);
-            capped += node.capped, missing += node.missing_corners;
+            capped += node.capped + node.long_merge, missing += node.missing_corners;
             fallback = fallback || node.fallback;
             min_angle = std::min(min_angle, node.min_angle);
             for (const End& end : node.ends) {

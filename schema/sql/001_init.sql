@@ -1,4 +1,5 @@
 -- 001: the first map schema: meta, roads, markings. See schema/README.md.
+-- OSM ids are declared BIGINT so that GDAL reads them as 64-bit fields (SQLite stores them alike).
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
@@ -6,7 +7,7 @@ CREATE TABLE meta (
 
 CREATE TABLE roads (
   id              INTEGER PRIMARY KEY,
-  osm_way_id      INTEGER NOT NULL,
+  osm_way_id      BIGINT NOT NULL,
   highway         TEXT NOT NULL,
   name            TEXT,
   oneway          INTEGER NOT NULL CHECK (oneway IN (-1, 0, 1)),
@@ -27,7 +28,7 @@ CREATE INDEX roads_osm_way_id ON roads (osm_way_id);
 CREATE TABLE markings (
   id         INTEGER PRIMARY KEY,
   road_id    INTEGER NOT NULL REFERENCES roads (id) ON DELETE CASCADE,
-  osm_way_id INTEGER NOT NULL,
+  osm_way_id BIGINT NOT NULL,
   marking    TEXT NOT NULL CHECK (marking IN ('middle', 'border')),
   style      TEXT NOT NULL CHECK (style IN ('solid', 'dashed', 'double_solid', 'solid_dashed', 'dashed_solid', 'none')),
   position   INTEGER NOT NULL CHECK (position >= 0),

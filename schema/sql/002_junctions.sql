@@ -1,6 +1,6 @@
 -- 002: the road graph and junction areas. See schema/README.md.
-ALTER TABLE roads ADD COLUMN from_node INTEGER;
-ALTER TABLE roads ADD COLUMN to_node INTEGER;
+ALTER TABLE roads ADD COLUMN from_node BIGINT;
+ALTER TABLE roads ADD COLUMN to_node BIGINT;
 ALTER TABLE roads ADD COLUMN junction_id INTEGER;
 
 CREATE TABLE junctions (

@@ -19,6 +19,9 @@ check "ogrinfo lists roads" grep -q "roads (Line String)" <<<"$layers"
 check "ogrinfo lists markings" grep -q "markings (Line String)" <<<"$layers"
 ogr2ogr -f GeoJSON "$WORK/markings.geojson" "$MAP" markings 2>"$WORK/ogr.err"
 check "ogr2ogr -f GeoJSON works" test -s "$WORK/markings.geojson"
+check "ogr2ogr without warnings ($(head -c 200 "$WORK/ogr.err"))" test ! -s "$WORK/ogr.err"
+ogr2ogr -f GeoJSON "$WORK/roads.geojson" "$MAP" roads 2>"$WORK/ogr.err"
+check "ogr2ogr roads without warnings ($(head -c 200 "$WORK/ogr.err"))" test ! -s "$WORK/ogr.err"
 
 roads=$(sql "$MAP" "SELECT count(*) FROM roads")
 markings=$(sql "$MAP" "SELECT count(*) FROM markings")
@@ -52,6 +55,14 @@ for key in schema_version source_file source_timestamp driving_side generator_ve
   check "meta has $key" test -n "$(sql "$MAP" "SELECT value FROM meta WHERE key = '$key'")"
 done
 check "attribution" test "$(sql "$MAP" "SELECT value FROM meta WHERE key = 'attribution'")" = "© OpenStreetMap contributors"
+
+# Validation: findings are printed; the error count may not grow past the ceiling recorded for this
+# extract (the ratchet in tests/cli/validate_ceilings.txt; 0 for the sample town).
+"$LANEMAP" validate "$MAP" >"$WORK/validate.txt"
+cat "$WORK/validate.txt"
+errors=$(tail -1 "$WORK/validate.txt" | awk '{print $1}')
+ceiling=$(awk -v f="$(basename "$rel")" '$1 == f {print $2}' "$(dirname "$0")/validate_ceilings.txt")
+check "validate: $errors error findings, ceiling ${ceiling:-missing}" test -n "$ceiling" -a "$errors" -le "${ceiling:-0}"
 
 sum_before=$(md5sum "$MAP" | cut -d' ' -f1)
 expect_error "second run without --overwrite fails" "$LANEMAP" generate "$INPUT" -o "$MAP"

@@ -29,10 +29,12 @@ struct NetworkOptions {
     /// bench/generate compares against.
     bool junctions = true;
     double miter_limit = 2.0;
-    /// A junction trims each road end to where its edges meet its neighbours', but never further than
-    /// max(min_trim_cap, trim_cap_factor x the widest road there), metres (merges meet far out).
-    double trim_cap_factor = 3.0;
-    double min_trim_cap = 12.0;
+    /// A junction trims each road end to where its carriageway edges meet its neighbours'. Roads meeting
+    /// at a fine angle (a slip road merging) meet far out and the area then covers the gore, but never
+    /// further than max_trim metres; corners beyond it count as missing.
+    double max_trim = 150.0;
+    /// A trim longer than long_trim_factor x the widest road there adds to the junction's complexity.
+    double long_trim_factor = 3.0;
     /// Complexity at or above which a junction starts as needs_fix.
     double needs_fix_score = 10.0;
 };

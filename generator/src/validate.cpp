@@ -1,0 +1,347 @@
+#include "lanemap/generator/validate.hpp"
+
+#include "lanemap/map/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace lanemap::gen {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kMetresPerDegree = 6378137.0 * kDeg;
+
+/// Degrees to a plane where x and y are metres near `lat0` (enough for tolerances of centimetres
+/// over the few metres they apply to; crossings are topological and need no metric at all).
+struct Plane {
+    double k = 1.0;
+    double x(const LonLat& p) const { return p.lon * kMetresPerDegree * k; }
+    double y(const LonLat& p) const { return p.lat * kMetresPerDegree; }
+    double dist(const LonLat& a, const LonLat& b) const { return std::hypot(x(a) - x(b), y(a) - y(b)); }
+};
+
+struct Seg {
+    std::uint32_t line; ///< index into lines
+    std::uint32_t i;    ///< segment i: points i, i+1
+};
+
+struct Line {
+    const Marking* m;
+    std::int64_t road;
+};
+
+/// Proper crossing parameter of segments ab and cd (both strictly inside), if any.
+std::optional<std::pair<double, double>> crossing(LonLat a, LonLat b, LonLat c, LonLat d) {
+    const double rx = b.lon - a.lon, ry = b.lat - a.lat, sx = d.lon - c.lon, sy = d.lat - c.lat;
+    const double den = rx * sy - ry * sx;
+    if (den == 0.0) return std::nullopt;
+    const double qx = c.lon - a.lon, qy = c.lat - a.lat;
+    const double t = (qx * sy - qy * sx) / den, u = (qx * ry - qy * rx) / den;
+    constexpr double e = 1e-9;
+    if (t <= e || t >= 1 - e || u <= e || u >= 1 - e) return std::nullopt;
+    return std::make_pair(t, u);
+}
+
+bool point_in_ring(const std::vector<LonLat>& r, LonLat p) {
+    bool in = false;
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+        if ((r[i].lat > p.lat) != (r[j].lat > p.lat) &&
+            p.lon < (r[j].lon - r[i].lon) * (p.lat - r[i].lat) / (r[j].lat - r[i].lat) + r[i].lon) {
+            in = !in;
+        }
+    }
+    return in;
+}
+
+/// Metres of segment ab inside the ring.
+double length_inside(const std::vector<LonLat>& ring, LonLat a, LonLat b, const Plane& pl) {
+    std::vector<double> ts{0.0, 1.0};
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        const LonLat c = ring[i], d = ring[i + 1];
+        const double rx = b.lon - a.lon, ry = b.lat - a.lat, sx = d.lon - c.lon, sy = d.lat - c.lat;
+        const double den = rx * sy - ry * sx;
+        if (den == 0.0) continue;
+        const double qx = c.lon - a.lon, qy = c.lat - a.lat;
+        const double t = (qx * sy - qy * sx) / den, u = (qx * ry - qy * rx) / den;
+        if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t);
+    }
+    std::sort(ts.begin(), ts.end());
+    double inside = 0.0;
+    const double len = pl.dist(a, b);
+    for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
+        const double tm = (ts[i] + ts[i + 1]) / 2.0;
+        const LonLat mid{a.lon + (b.lon - a.lon) * tm, a.lat + (b.lat - a.lat) * tm};
+        if (point_in_ring(ring, mid)) inside += (ts[i + 1] - ts[i]) * len;
+    }
+    return inside;
+}
+
+/// A uniform grid over degrees, cells of about 50 m.
+struct Grid {
+    double cell = 0.0005;
+    std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
+    std::int64_t key(std::int64_t cx, std::int64_t cy) const { return (cx << 32) ^ (cy & 0xffffffff); }
+    template <typename Fn>
+    void cover(LonLat a, LonLat b, Fn&& fn) const {
+        const auto x0 = static_cast<std::int64_t>(std::floor(std::min(a.lon, b.lon) / cell));
+        const auto x1 = static_cast<std::int64_t>(std::floor(std::max(a.lon, b.lon) / cell));
+        const auto y0 = static_cast<std::int64_t>(std::floor(std::min(a.lat, b.lat) / cell));
+        const auto y1 = static_cast<std::int64_t>(std::floor(std::max(a.lat, b.lat) / cell));
+        for (auto x = x0; x <= x1; ++x)
+            for (auto y = y0; y <= y1; ++y) fn(key(x, y));
+    }
+    void insert(LonLat a, LonLat b, std::uint32_t id) {
+        cover(a, b, [&](std::int64_t k) { cells[k].push_back(id); });
+    }
+};
+
+int layer_of(const std::string& tags_json) {
+    try {
+        const auto j = nlohmann::json::parse(tags_json);
+        if (j.contains("layer")) return std::stoi(j["layer"].get<std::string>());
+        if (j.value("bridge", "") == "yes") return 1;
+        if (j.value("tunnel", "") == "yes") return -1;
+    } catch (...) {
+    }
+    return 0;
+}
+
+} // namespace
+
+std::int64_t ValidationReport::error_count() const {
+    std::int64_t n = 0;
+    for (const auto& [k, c] : errors) n += c;
+    return n;
+}
+
+ValidationReport validate(const Store& store, const ValidateOptions& opt) {
+    ValidationReport rep;
+    std::vector<Road> roads;
+    std::vector<Marking> marks;
+    std::vector<Junction> junctions;
+    store.for_each_road([&](const Road& r) { roads.push_back(r); });
+    store.for_each_marking([&](const Marking& m) { marks.push_back(m); });
+    store.for_each_junction([&](const Junction& j) { junctions.push_back(j); });
+    rep.roads = static_cast<std::int64_t>(roads.size());
+    rep.markings = static_cast<std::int64_t>(marks.size());
+    rep.junctions = static_cast<std::int64_t>(junctions.size());
+    const Box b = store.bounds();
+    Plane pl;
+    if (b.valid()) pl.k = std::cos((b.min_lat + b.max_lat) / 2.0 * kDeg);
+
+    std::unordered_map<std::int64_t, const Road*> road_by_id;
+    for (const auto& r : roads) road_by_id[r.id] = &r;
+    auto add = [&](Level lv, const std::string& kind, const Marking& m, std::int64_t other, LonLat at, std::string detail) {
+        rep.findings.push_back({lv, kind, m.id, other, m.osm_way_id, at.lon, at.lat, std::move(detail)});
+        ++(lv == Level::error ? rep.errors : rep.warnings)[kind];
+    };
+
+    // Invalid geometry: fewer than two distinct points, or coordinates that are not numbers.
+    std::vector<bool> usable(marks.size(), true);
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+        const auto& g = marks[i].geometry;
+        bool ok = g.size() >= 2;
+        bool distinct = false;
+        for (const auto& p : g) {
+            ok = ok && std::isfinite(p.lon) && std::isfinite(p.lat) && std::abs(p.lon) <= 180 && std::abs(p.lat) <= 90;
+            distinct = distinct || (p.lon != g[0].lon || p.lat != g[0].lat);
+        }
+        if (!ok || !distinct) {
+            usable[i] = false;
+            add(Level::error, "invalid_geometry", marks[i], 0, g.empty() ? LonLat{} : g[0], "fewer than two distinct points or bad coordinates");
+        }
+    }
+    for (const auto& j : junctions) {
+        if (j.polygon.size() < 4) {
+            Marking none;
+            add(Level::error, "invalid_geometry", none, 0, j.polygon.empty() ? LonLat{} : j.polygon[0],
+                "junction " + std::to_string(j.id) + " has a degenerate polygon");
+        }
+    }
+
+    // Segments on a grid: crossings and self-intersections.
+    std::vector<Seg> segs;
+    Grid grid;
+    for (std::size_t li = 0; li < marks.size(); ++li) {
+        if (!usable[li]) continue;
+        const auto& g = marks[li].geometry;
+        for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+            grid.insert(g[i], g[i + 1], static_cast<std::uint32_t>(segs.size()));
+            segs.push_back({static_cast<std::uint32_t>(li), static_cast<std::uint32_t>(i)});
+        }
+    }
+    Grid jgrid;
+    for (std::size_t k = 0; k < junctions.size(); ++k) {
+        const auto& r = junctions[k].polygon;
+        for (std::size_t i = 0; i + 1 < r.size(); ++i) jgrid.insert(r[i], r[i + 1], static_cast<std::uint32_t>(k));
+        if (!r.empty()) jgrid.insert(r[0], r[r.size() / 2], static_cast<std::uint32_t>(k)); // interior cells too
+    }
+    auto in_junction = [&](LonLat p) {
+        bool found = false;
+        jgrid.cover(p, p, [&](std::int64_t key) {
+            auto it = jgrid.cells.find(key);
+            if (it == jgrid.cells.end() || found) return;
+            for (auto k : it->second) {
+                const auto& ring = junctions[k].polygon;
+                if (point_in_ring(ring, p)) found = true;
+                // On the boundary within 5 cm counts as inside: lines end there.
+                for (std::size_t i = 0; !found && i + 1 < ring.size(); ++i) {
+                    const double ax = pl.x(ring[i]), ay = pl.y(ring[i]), bx = pl.x(ring[i + 1]), by = pl.y(ring[i + 1]);
+                    const double px = pl.x(p), py = pl.y(p);
+                    const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+                    const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
+                    if (std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay)) < 0.05) found = true;
+                }
+            }
+        });
+        return found;
+    };
+    std::unordered_set<std::uint64_t> seen;
+    for (const auto& [key, ids] : grid.cells) {
+        for (std::size_t x = 0; x < ids.size(); ++x) {
+            for (std::size_t y = x + 1; y < ids.size(); ++y) {
+                const Seg& s1 = segs[ids[x]];
+                const Seg& s2 = segs[ids[y]];
+                const bool same = s1.line == s2.line;
+                if (same && (s1.i + 1 == s2.i || s2.i + 1 == s1.i)) continue;
+                const Marking& m1 = marks[s1.line];
+                const Marking& m2 = marks[s2.line];
+                const auto& g1 = m1.geometry;
+                const auto& g2 = m2.geometry;
+                auto c = crossing(g1[s1.i], g1[s1.i + 1], g2[s2.i], g2[s2.i + 1]);
+                if (!c) continue;
+                const std::uint64_t pair = same ? (std::uint64_t{s1.line} << 32 | std::min(s1.i, s2.i))
+                                                : (std::uint64_t{std::min(s1.line, s2.line)} << 32 | std::max(s1.line, s2.line));
+                if (!seen.insert(pair * 2 + (same ? 1 : 0)).second) continue;
+                const LonLat at{g1[s1.i].lon + (g1[s1.i + 1].lon - g1[s1.i].lon) * c->first,
+                                g1[s1.i].lat + (g1[s1.i + 1].lat - g1[s1.i].lat) * c->first};
+                if (same) {
+                    add(Level::error, "self_intersection", m1, 0, at, "the line crosses itself");
+                    continue;
+                }
+                if (in_junction(at)) continue;
+                const Road* r1 = road_by_id[m1.road_id];
+                const Road* r2 = road_by_id[m2.road_id];
+                if (m1.road_id == m2.road_id) {
+                    add(Level::error, "crossing", m1, m2.id, at, "two lines of one road cross");
+                    continue;
+                }
+                if (r1 && r2 && layer_of(r1->tags_json) != layer_of(r2->tags_json)) continue; // a bridge or tunnel
+                const bool connected = r1 && r2 &&
+                                       (r1->from_node == r2->from_node || r1->from_node == r2->to_node ||
+                                        r1->to_node == r2->from_node || r1->to_node == r2->to_node);
+                if (connected) {
+                    add(Level::error, "crossing", m1, m2.id, at, "lines of connected roads cross outside a junction area");
+                } else {
+                    add(Level::warning, "crossing", m1, m2.id, at,
+                        "roads cross without a shared node (an untagged bridge or tunnel, or an OSM error)");
+                }
+            }
+        }
+    }
+
+    // Markings inside junction areas.
+    for (std::size_t li = 0; li < marks.size(); ++li) {
+        if (!usable[li]) continue;
+        const auto& g = marks[li].geometry;
+        std::unordered_map<std::uint32_t, double> inside;
+        for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+            std::unordered_set<std::uint32_t> cand;
+            jgrid.cover(g[i], g[i + 1], [&](std::int64_t key) {
+                auto it = jgrid.cells.find(key);
+                if (it != jgrid.cells.end()) cand.insert(it->second.begin(), it->second.end());
+            });
+            for (auto k : cand) inside[k] += length_inside(junctions[k].polygon, g[i], g[i + 1], pl);
+        }
+        for (const auto& [k, len] : inside) {
+            if (len > opt.inside_tolerance) {
+                char buf[96];
+                std::snprintf(buf, sizeof buf, "%.2f m inside junction %lld", len, static_cast<long long>(junctions[k].id));
+                add(Level::error, "inside_junction", marks[li], 0, g[g.size() / 2], buf);
+            }
+        }
+    }
+
+    // Way splits: where exactly two roads meet outside a junction, every line end meets one.
+    std::unordered_map<std::int64_t, std::vector<std::pair<const Road*, bool>>> ends;
+    for (const auto& r : roads) {
+        if (r.from_node == r.to_node) continue;
+        ends[r.from_node].push_back({&r, true});
+        ends[r.to_node].push_back({&r, false});
+    }
+    std::unordered_map<std::int64_t, std::vector<const Marking*>> by_road;
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+        if (usable[i]) by_road[marks[i].road_id].push_back(&marks[i]);
+    }
+    for (const auto& [node, list] : ends) {
+        if (node <= 0 || list.size() != 2) continue;
+        const auto [ra, a_start] = list[0];
+        const auto [rb, b_start] = list[1];
+        if (ra->junction_id || rb->junction_id) continue;
+        struct EndSeg {
+            const Marking* m;
+            LonLat p, q; ///< the end point and its neighbour on the line
+        };
+        auto end_points = [&](const Road* r, bool at_start) {
+            std::vector<EndSeg> out;
+            for (const Marking* m : by_road[r->id]) {
+                const auto& g = m->geometry;
+                out.push_back(at_start ? EndSeg{m, g[0], g[1]} : EndSeg{m, g[g.size() - 1], g[g.size() - 2]});
+            }
+            return out;
+        };
+        const auto pa = end_points(ra, a_start), pb = end_points(rb, b_start);
+        if (pa.empty() || pb.empty()) continue;
+        // A line end meets the other road where it touches one of its lines' end segments (a line that
+        // ends at a taper runs into the first segment of the line that goes on).
+        auto seg_dist = [&](LonLat p, LonLat a, LonLat b2) {
+            const double px = pl.x(p), py = pl.y(p), ax = pl.x(a), ay = pl.y(a), bx = pl.x(b2), by = pl.y(b2);
+            const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+            const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
+            return std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay));
+        };
+        auto check = [&](const auto& from, const auto& to) {
+            for (const auto& [m, p, unused] : from) {
+                (void)unused;
+                double best = 1e18;
+                for (const auto& e : to) best = std::min(best, seg_dist(p, e.p, e.q));
+                if (best > opt.gap_tolerance) {
+                    char buf[80];
+                    std::snprintf(buf, sizeof buf, "%.3f m gap at node %lld", best, static_cast<long long>(node));
+                    add(Level::error, "gap_at_split", *m, 0, p, buf);
+                }
+            }
+        };
+        check(pa, pb);
+        check(pb, pa);
+    }
+    return rep;
+}
+
+std::string report_json(const ValidationReport& r, int indent) {
+    nlohmann::ordered_json j;
+    j["markings"] = r.markings;
+    j["roads"] = r.roads;
+    j["junctions"] = r.junctions;
+    j["counts"] = {{"errors", r.errors}, {"warnings", r.warnings}};
+    j["findings"] = nlohmann::ordered_json::array();
+    for (const auto& f : r.findings) {
+        j["findings"].push_back({{"level", f.level == Level::error ? "error" : "warning"},
+                                 {"kind", f.kind},
+                                 {"marking_id", f.marking_id},
+                                 {"other_marking_id", f.other_id},
+                                 {"osm_way_id", f.osm_way_id},
+                                 {"lon", f.lon},
+                                 {"lat", f.lat},
+                                 {"detail", f.detail}});
+    }
+    return j.dump(indent);
+}
+
+} // namespace lanemap::gen
