@@ -10,7 +10,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 libspatialite-dev libsqlite3-mod-spatialite spatialite-bin
   gdal-bin libgdal-dev
   libeigen3-dev nlohmann-json3-dev
-  libgtest-dev libyaml-cpp-dev
+  libgtest-dev libyaml-cpp-dev libgeos-dev
   osmium-tool time bc
 )
 
