@@ -27,6 +27,7 @@ find_package(Osmium REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(SPATIALITE REQUIRED IMPORTED_TARGET spatialite)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
 
 include(LanemapWarnings)
 

@@ -5,6 +5,7 @@ add_library(lanemap_generator
   src/lanes.cpp
   src/road_builder.cpp
   src/network.cpp
+  src/polygon_union.cpp
   src/validate.cpp
   src/generate.cpp
   src/export.cpp)
@@ -12,5 +13,5 @@ add_library(lanemap::generator ALIAS lanemap_generator)
 target_include_directories(lanemap_generator PUBLIC include)
 target_link_libraries(lanemap_generator
   PUBLIC lanemap::map
-  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json)
+  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS)
 lanemap_warnings(lanemap_generator)

@@ -22,7 +22,6 @@ lanemap_unit_test(test_geometry unit/test_geometry.cpp)
 lanemap_unit_test(test_store unit/test_store.cpp)
 lanemap_unit_test(test_osm2lanes unit/test_osm2lanes.cpp)
 target_link_libraries(test_osm2lanes PRIVATE yaml-cpp)
-pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
 lanemap_unit_test(test_osm2streets unit/test_osm2streets.cpp)
 target_link_libraries(test_osm2streets PRIVATE PkgConfig::GEOS nlohmann_json::nlohmann_json)
 

@@ -16,6 +16,8 @@
 #include <osmium/visitor.hpp>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <unordered_set>
@@ -165,12 +167,14 @@ GenerateSummary generate(const GenerateOptions& opt) {
             reader.close();
         }
 
+        const auto t_read = std::chrono::steady_clock::now();
         NetworkOptions nopt;
         nopt.junctions = opt.junctions;
         BuiltNetwork net = build_network(ways, nopt, sum.warnings);
         sum.tapers = net.tapers;
         sum.smooth_joins = net.smooth_joins;
 
+        const auto t_net = std::chrono::steady_clock::now();
         Store store = Store::create(out.temp_path());
         store.set_bulk_mode();
         Transaction tx(store);
@@ -211,8 +215,15 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store.set_meta("include_service", opt.include_service ? "yes" : "no");
         store.set_meta("junctions", opt.junctions ? "yes" : "no");
         if (clip) store.set_meta("clip_bbox", box_string(*clip));
+        const auto t_rows = std::chrono::steady_clock::now();
         store.restore_spatial_indexes();
         tx.commit();
+        if (std::getenv("LANEMAP_TIMING")) {
+            const auto t_end = std::chrono::steady_clock::now();
+            auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+            std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms, rows %.0f ms, index+commit %.0f ms\n",
+                         ms(t0, t_read), ms(t_read, t_net), ms(t_net, t_rows), ms(t_rows, t_end));
+        }
     } catch (const lanemap::Error&) {
         throw;
     } catch (const std::exception& e) {

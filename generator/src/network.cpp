@@ -2,6 +2,7 @@
 
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
+#include "polygon_union.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -100,6 +101,57 @@ Point2 offset_point(const Polyline& line, double s, double off) {
         acc += l;
     }
     return p;
+}
+
+/// The crossing of the line with the ring farthest along the line.
+std::optional<Point2> last_intersection(const Polyline& line, const Polyline& ring) {
+    // The ring's box first: most of a road lies far outside it.
+    double x0 = ring[0].x, x1 = x0, y0 = ring[0].y, y1 = y0;
+    for (const auto& p : ring) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    std::optional<Point2> best;
+    double best_s = -1.0, acc = 0.0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const Point2 a = line[i], b = line[i + 1];
+        const double l = std::hypot(b.x - a.x, b.y - a.y);
+        if (std::max(a.x, b.x) >= x0 && std::min(a.x, b.x) <= x1 && std::max(a.y, b.y) >= y0 && std::min(a.y, b.y) <= y1) {
+            for (std::size_t k = 0; k + 1 < ring.size(); ++k) {
+                if (auto x = segment_intersection(a, b, ring[k], ring[k + 1])) {
+                    const double s = acc + std::hypot(x->x - a.x, x->y - a.y);
+                    if (s > best_s) best_s = s, best = x;
+                }
+            }
+        }
+        acc += l;
+    }
+    return best;
+}
+
+/// A closed ring without repeated points and without spikes (a vertex whose neighbours coincide).
+Polyline remove_spikes(Polyline r) {
+    if (r.size() >= 2 && r.front().x == r.back().x && r.front().y == r.back().y) r.pop_back();
+    bool changed = true;
+    while (changed && r.size() >= 3) {
+        changed = false;
+        for (std::size_t i = 0; i < r.size() && r.size() >= 3; ++i) {
+            const Point2 a = r[(i + r.size() - 1) % r.size()], b = r[i], c = r[(i + 1) % r.size()];
+            if ((a.x == b.x && a.y == b.y) || (a.x == c.x && a.y == c.y)) {
+                r.erase(r.begin() + static_cast<std::ptrdiff_t>(i));
+                changed = true;
+            }
+        }
+    }
+    if (!r.empty()) r.push_back(r.front());
+    return r;
+}
+
+/// The ring without points closer than 1 cm, made valid if that is needed.
+Polyline clean_ring(Polyline ring) {
+    ring = remove_duplicates(ring, 0.01);
+    if (ring.size() >= 2) ring.back() = ring.front();
+    if (ring.size() >= 4 && is_valid_polygon(ring)) return ring;
+    Polyline fixed = remove_duplicates(union_outline({ring}), 0.01);
+    if (fixed.size() >= 2) fixed.back() = fixed.front();
+    return fixed.size() >= 4 ? fixed : ring;
 }
 
 struct Arm {
@@ -267,14 +319,35 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             ring.push_back(offset_point(arms[k].out, trim[k], arms[k].left));
             if (corner[k]) ring.push_back(*corner[k]);
         }
-        ring = remove_duplicates(ring, 1e-3);
+        // Points closer than a centimetre (a corner on a trim point) would leave sub-millimetre zig-zags
+        // that turn into self-intersections once written in degrees.
+        ring = remove_duplicates(ring, 0.01);
+        if (ring.size() >= 2 && std::hypot(ring.front().x - ring.back().x, ring.front().y - ring.back().y) < 0.01) ring.pop_back();
         if (ring.size() >= 3) ring.push_back(ring.front());
-        if (ring.size() < 4 || !is_simple_ring(ring) || ring_area(ring) <= 0.0) {
+        // The area: the corners' polygon, and each road's carriageway from the node to its trim, so that
+        // every trimmed end lies on the boundary even where the corners alone make no simple polygon.
+        std::vector<Polyline> parts{ring};
+        const bool simple = ring.size() >= 4 && ring_area(ring) > 0.0 && is_valid_polygon(ring);
+        for (std::size_t k = 0; k < n && !simple; ++k) {
+            if (trim[k] <= 0.0) continue;
+            const Polyline piece = cut(arms[k].out, 0.0, trim[k]);
+            if (piece.size() < 2) continue;
+            Polyline strip = offset_polyline(piece, arms[k].left);
+            const Polyline right = offset_polyline(piece, arms[k].right);
+            strip.insert(strip.end(), right.rbegin(), right.rend());
+            strip.push_back(strip.front());
+            parts.push_back(std::move(strip));
+        }
+        int pieces = 0;
+        Polyline area = simple ? ring : union_outline(parts, &pieces);
+        if (area.size() < 4) {
             std::vector<Point2> pts(ring.begin(), ring.end());
-            ring = convex_hull(pts);
+            area = convex_hull(pts);
             j.fallback = true;
         }
-        for (const auto& p : ring) j.polygon.push_back(proj.reverse(p));
+        if (pieces > 1) j.fallback = true;
+        area = clean_ring(area);
+        for (const auto& p : area) j.polygon.push_back(proj.reverse(p));
     }
 
     // 5. Roads too short to keep markings between their trims lie inside the junction; junctions
@@ -335,17 +408,92 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         if (m.size() == 1) {
             jn.polygon = jnodes[m[0]].polygon;
         } else {
+            // The members' areas and the carriageways of the short roads between them, as one.
             const LocalProjection proj(jnodes[m[0]].loc);
+            std::vector<Polyline> parts;
             std::vector<Point2> pts;
             for (int idx : m) {
-                for (const auto& p : jnodes[idx].polygon) pts.push_back(proj.forward(p));
+                Polyline r;
+                for (const auto& p : jnodes[idx].polygon) r.push_back(proj.forward(p)), pts.push_back(r.back());
+                parts.push_back(std::move(r));
+                for (const End& end : jnodes[idx].ends) {
+                    const Edge& e = edges[end.edge];
+                    if (!end.at_start || e.junction < 0 || clusters.find(e.junction) != clusters.find(idx)) continue;
+                    Polyline line;
+                    for (const auto& p : e.coords) line.push_back(proj.forward(p));
+                    line = remove_duplicates(line);
+                    if (line.size() < 2) continue;
+                    const auto& mk = ways[e.way].proto.layout.markings;
+                    Polyline strip = offset_polyline(line, mk.front().offset);
+                    const Polyline right = offset_polyline(line, mk.back().offset);
+                    strip.insert(strip.end(), right.rbegin(), right.rend());
+                    strip.push_back(strip.front());
+                    parts.push_back(std::move(strip));
+                }
             }
-            for (const auto& p : convex_hull(pts)) jn.polygon.push_back(proj.reverse(p));
+            int pieces = 0;
+            Polyline area = union_outline(parts, &pieces);
+            if (area.size() < 4 || pieces > 1) {
+                area = convex_hull(pts);
+                fallback = true;
+            }
+            area = clean_ring(area);
+            for (const auto& p : area) jn.polygon.push_back(proj.reverse(p));
+        }
+        // Every road leaving the area starts where its last line leaves the area: the corners of one
+        // node alone do not see the neighbours of a cluster, nor a road's strip overlapping another.
+        {
+            const LocalProjection proj(jnodes[m[0]].loc);
+            Polyline area;
+            for (const auto& p : jn.polygon) area.push_back(proj.forward(p));
+            for (int idx : m) {
+                for (const End& end : jnodes[idx].ends) {
+                    Edge& e = edges[end.edge];
+                    if (e.junction >= 0 && clusters.find(e.junction) == clusters.find(idx)) continue;
+                    Polyline out_line;
+                    double acc = 0.0;
+                    const std::size_t np = e.coords.size();
+                    const double reach = (end.at_start ? e.trim_start : e.trim_end) + 160.0;
+                    for (std::size_t k = 0; k < np && acc < reach; ++k) {
+                        const Point2 p = proj.forward(end.at_start ? e.coords[k] : e.coords[np - 1 - k]);
+                        if (!out_line.empty()) acc += std::hypot(p.x - out_line.back().x, p.y - out_line.back().y);
+                        out_line.push_back(p);
+                    }
+                    out_line = remove_duplicates(out_line);
+                    if (out_line.size() < 2) continue;
+                    double& trim = end.at_start ? e.trim_start : e.trim_end;
+                    double need = trim;
+                    for (const auto& mk : ways[e.way].proto.layout.markings) {
+                        const double off = end.at_start ? mk.offset : -mk.offset;
+                        const Polyline line = offset_polyline(out_line, off);
+                        if (auto x = last_intersection(line, area)) need = std::max(need, arclength_of(out_line, *x));
+                    }
+                    const double len = length(out_line);
+                    const double other = end.at_start ? e.trim_end : e.trim_start;
+                    trim = std::min(need, std::max(0.0, len - other - 0.5));
+                }
+            }
         }
         // See generator/README.md for the score.
         jn.complexity = jn.degree + 0.25 * lanes + 2.0 * (static_cast<double>(m.size()) - 1.0) + 2.0 * capped +
                         1.0 * missing + (fallback ? 2.0 : 0.0) + (min_angle < 20.0 ? 2.0 : 0.0);
         jn.complexity = std::round(jn.complexity * 100.0) / 100.0;
+        // Written in degrees: snap to 1e-7 degree (about 1 cm, OSM's own precision) and make sure the
+        // ring is valid there, where SpatiaLite and GDAL will check it.
+        {
+            Polyline deg;
+            for (const auto& p : jn.polygon) deg.push_back({std::round(p.lon * 1e7) / 1e7, std::round(p.lat * 1e7) / 1e7});
+            deg = remove_spikes(deg);
+            if (deg.size() < 4 || !is_valid_polygon(deg)) {
+                Polyline fixed = union_outline({deg});
+                for (auto& p : fixed) p = {std::round(p.x * 1e7) / 1e7, std::round(p.y * 1e7) / 1e7};
+                fixed = remove_spikes(fixed);
+                if (fixed.size() < 4 || !is_valid_polygon(fixed)) fixed = convex_hull(deg), fallback = true;
+                deg = fixed;
+            }
+            jn.polygon.clear();
+            for (const auto& p : deg) jn.polygon.push_back({p.x, p.y});
+        }
         jn.review_status = jn.complexity >= opt.needs_fix_score ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
         out.junctions.push_back(std::move(jn));
     }

@@ -271,7 +271,7 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
     // Way splits: where exactly two roads meet outside a junction, every line end meets one.
     std::unordered_map<std::int64_t, std::vector<std::pair<const Road*, bool>>> ends;
     for (const auto& r : roads) {
-        if (r.from_node == r.to_node) continue;
+        // A loop (from == to) counts twice: its node is no way split.
         ends[r.from_node].push_back({&r, true});
         ends[r.to_node].push_back({&r, false});
     }

@@ -13,7 +13,8 @@ Point2 add(Point2 a, Point2 b) { return {a.x + b.x, a.y + b.y}; }
 Point2 mul(Point2 a, double k) { return {a.x * k, a.y * k}; }
 double dot(Point2 a, Point2 b) { return a.x * b.x + a.y * b.y; }
 double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
-double norm(Point2 a) { return std::hypot(a.x, a.y); }
+// sqrt, not hypot: hypot guards against overflow we cannot have here and costs several times more.
+double norm(Point2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 double dist(Point2 a, Point2 b) { return norm(sub(a, b)); }
 
 /// Unit normal to the right of the direction a->b.
@@ -246,6 +247,8 @@ std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 mn, Point2 mx) {
     flush();
     return parts;
 }
+
+std::optional<Point2> segment_intersection(Point2 a, Point2 b, Point2 c, Point2 d) { return intersect(a, b, c, d); }
 
 double distance_to_segment(Point2 p, Point2 a, Point2 b) {
     const Point2 ab = sub(b, a);

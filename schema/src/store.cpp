@@ -213,23 +213,34 @@ void Store::set_bulk_mode() {
 }
 
 namespace {
-constexpr const char* kSpatialTables[] = {"roads", "markings", "junctions"};
+struct SpatialTable {
+    const char* name;
+    const char* type;
+};
+constexpr SpatialTable kSpatialTables[] = {{"roads", "LINESTRING"}, {"markings", "LINESTRING"}, {"junctions", "POLYGON"}};
 }
 
 void Store::suspend_spatial_indexes() {
-    for (const char* t : kSpatialTables) {
-        const std::string table(t);
+    for (const auto& t : kSpatialTables) {
+        const std::string table(t.name);
         Stmt s(impl_->db, "SELECT DisableSpatialIndex('" + table + "', 'geom')");
         s.step();
         exec(impl_->db, "DROP TABLE IF EXISTS \"idx_" + table + "_geom\"", "drop spatial index");
+        // Also the per-row geometry type triggers: RecoverGeometryColumn checks every row in one pass.
+        Stmt d(impl_->db, "SELECT DiscardGeometryColumn('" + table + "', 'geom')");
+        d.step();
     }
 }
 
 void Store::restore_spatial_indexes() {
-    for (const char* t : kSpatialTables) {
-        Stmt s(impl_->db, "SELECT CreateSpatialIndex('" + std::string(t) + "', 'geom')");
+    for (const auto& t : kSpatialTables) {
+        const std::string table(t.name);
+        Stmt r(impl_->db, "SELECT RecoverGeometryColumn('" + table + "', 'geom', 4326, '" + t.type + "', 'XY')");
+        r.step();
+        if (r.col_int(0) != 1) throw DatabaseError("geometry of " + table + " does not check out as " + t.type + " SRID 4326");
+        Stmt s(impl_->db, "SELECT CreateSpatialIndex('" + table + "', 'geom')");
         s.step();
-        if (s.col_int(0) != 1) throw DatabaseError("cannot build the spatial index of " + std::string(t));
+        if (s.col_int(0) != 1) throw DatabaseError("cannot build the spatial index of " + table);
     }
 }
 

@@ -44,6 +44,9 @@ Polyline offset_polyline(const Polyline& line, double offset, const OffsetOption
 /// Parts of `line` inside the rectangle [min, max] (Liang-Barsky per segment).
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 min, Point2 max);
 
+/// Where segments ab and cd meet (crossing, or for collinear overlaps the first shared point of cd).
+std::optional<Point2> segment_intersection(Point2 a, Point2 b, Point2 c, Point2 d);
+
 /// Distance from p to segment ab, metres.
 double distance_to_segment(Point2 p, Point2 a, Point2 b);
 
