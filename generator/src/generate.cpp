@@ -19,7 +19,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <exception>
 #include <filesystem>
+#include <thread>
 #include <unordered_set>
 
 namespace lanemap::gen {
@@ -152,6 +154,24 @@ GenerateSummary generate(const GenerateOptions& opt) {
         }
         sum.clip = clip;
 
+        // The empty map (SpatiaLite metadata, migrations) is made on the other core while the file is read.
+        std::optional<Store> store;
+        std::exception_ptr store_error;
+        std::thread creator([&] {
+            try {
+                store.emplace(Store::create(out.temp_path()));
+                store->set_bulk_mode();
+            } catch (...) {
+                store_error = std::current_exception();
+            }
+        });
+        struct Joiner {
+            std::thread& t;
+            ~Joiner() {
+                if (t.joinable()) t.join();
+            }
+        } joiner{creator};
+
         std::vector<WayInput> ways;
         {
             LocationIndex index;
@@ -175,23 +195,23 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.smooth_joins = net.smooth_joins;
 
         const auto t_net = std::chrono::steady_clock::now();
-        Store store = Store::create(out.temp_path());
-        store.set_bulk_mode();
-        Transaction tx(store);
-        store.suspend_spatial_indexes();
+        creator.join();
+        if (store_error) std::rethrow_exception(store_error);
+        Transaction tx(*store);
+        store->suspend_spatial_indexes();
         std::vector<std::int64_t> junction_ids;
-        for (auto& j : net.junctions) junction_ids.push_back(store.insert_junction(j));
+        for (auto& j : net.junctions) junction_ids.push_back(store->insert_junction(j));
         sum.junctions = static_cast<std::int64_t>(net.junctions.size());
         std::unordered_set<std::int64_t> used_ways;
         for (std::size_t i = 0; i < net.roads.size(); ++i) {
             auto& b = net.roads[i];
             if (net.road_junction[i] >= 0) b.road.junction_id = junction_ids[net.road_junction[i]];
-            store.insert_road(b.road);
+            store->insert_road(b.road);
             used_ways.insert(b.road.osm_way_id);
             ++sum.roads_written;
             for (auto& m : b.markings) {
                 m.road_id = b.road.id;
-                store.insert_marking(m);
+                store->insert_marking(m);
                 ++sum.markings_written;
             }
         }
@@ -204,19 +224,19 @@ GenerateSummary generate(const GenerateOptions& opt) {
             const auto sys = std::chrono::file_clock::to_sys(mtime);
             stamp = iso_time(std::chrono::system_clock::to_time_t(sys));
         }
-        store.set_meta("source_file", fs::path(opt.input).filename().string());
-        store.set_meta("source_timestamp", stamp);
-        store.set_meta("driving_side", std::string(to_string(opt.driving_side)));
-        store.set_meta("generator", "lanemap generate");
-        store.set_meta("generator_version", library_version());
-        store.set_meta("created_at", iso_time(std::time(nullptr)));
-        store.set_meta("attribution", "© OpenStreetMap contributors");
-        store.set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
-        store.set_meta("include_service", opt.include_service ? "yes" : "no");
-        store.set_meta("junctions", opt.junctions ? "yes" : "no");
-        if (clip) store.set_meta("clip_bbox", box_string(*clip));
+        store->set_meta("source_file", fs::path(opt.input).filename().string());
+        store->set_meta("source_timestamp", stamp);
+        store->set_meta("driving_side", std::string(to_string(opt.driving_side)));
+        store->set_meta("generator", "lanemap generate");
+        store->set_meta("generator_version", library_version());
+        store->set_meta("created_at", iso_time(std::time(nullptr)));
+        store->set_meta("attribution", "© OpenStreetMap contributors");
+        store->set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
+        store->set_meta("include_service", opt.include_service ? "yes" : "no");
+        store->set_meta("junctions", opt.junctions ? "yes" : "no");
+        if (clip) store->set_meta("clip_bbox", box_string(*clip));
         const auto t_rows = std::chrono::steady_clock::now();
-        store.restore_spatial_indexes();
+        store->restore_spatial_indexes();
         tx.commit();
         if (std::getenv("LANEMAP_TIMING")) {
             const auto t_end = std::chrono::steady_clock::now();

@@ -5,10 +5,16 @@
 #include "polygon_union.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <optional>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <unordered_map>
 
 namespace lanemap::gen {
@@ -54,6 +60,31 @@ struct Clusters {
     int find(int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
     void join(int a, int b) { parent[find(a)] = find(b); }
 };
+
+/// Runs fn(i) for i in [0, n) on the machine's cores (at most 4 threads), in interleaved chunks.
+template <typename Fn>
+void parallel_for(std::size_t n, Fn&& fn) {
+    const std::size_t threads = std::min<std::size_t>(4, std::max(1u, std::thread::hardware_concurrency()));
+    if (threads == 1 || n < 64) {
+        for (std::size_t i = 0; i < n; ++i) fn(i, 0);
+        return;
+    }
+    std::vector<std::thread> pool;
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    for (std::size_t t = 0; t < threads; ++t) {
+        pool.emplace_back([&, t] {
+            try {
+                for (std::size_t i = t; i < n; i += threads) fn(i, t);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (!error) error = std::current_exception();
+            }
+        });
+    }
+    for (auto& th : pool) th.join();
+    if (error) std::rethrow_exception(error);
+}
 
 double metres_between(LonLat a, LonLat b) {
     const double k = 6378137.0 * std::numbers::pi / 180.0;
@@ -170,6 +201,7 @@ double taper_length(double shift) { return std::clamp(10.0 * std::abs(shift), 10
 
 BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& opt, Warnings& warnings) {
     BuiltNetwork out;
+    const auto t_start = std::chrono::steady_clock::now();
 
     // 1. Graph nodes: way ends, and nodes more than one way (or one way twice) passes.
     std::unordered_map<std::int64_t, int> uses;
@@ -210,6 +242,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         return l;
     };
 
+    const auto tp0 = std::chrono::steady_clock::now();
     // 3. Way splits (degree 2): join smoothly where the lines run on, taper where the layout changes.
     std::vector<Taper> tapers;
     std::vector<JNode> jnodes;
@@ -253,9 +286,12 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         }
     }
 
+    const auto tp1 = std::chrono::steady_clock::now();
     // 4. Junction areas: thicken each road end to its carriageway, meet the neighbours' edges in
     //    angular order, trim each road back to its corners (the osm2streets idea).
-    for (auto& j : jnodes) {
+    // Each junction writes only the trims of its own road ends: the nodes are independent.
+    parallel_for(jnodes.size(), [&](std::size_t ji, std::size_t) {
+        JNode& j = jnodes[ji];
         const LocalProjection proj(j.loc);
         std::vector<Arm> arms;
         for (const End& end : j.ends) {
@@ -277,7 +313,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             arm.angle = std::atan2(dir.y, dir.x);
             arms.push_back(std::move(arm));
         }
-        if (arms.size() < 2) continue;
+        if (arms.size() < 2) return;
         std::sort(arms.begin(), arms.end(), [](const Arm& x, const Arm& y) { return x.angle < y.angle; });
         double widest = 0.0;
         for (const auto& a : arms) widest = std::max(widest, a.width());
@@ -348,8 +384,9 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         if (pieces > 1) j.fallback = true;
         area = clean_ring(area);
         for (const auto& p : area) j.polygon.push_back(proj.reverse(p));
-    }
+    });
 
+    const auto tp2 = std::chrono::steady_clock::now();
     // 5. Roads too short to keep markings between their trims lie inside the junction; junctions
     //    they join become one area.
     Clusters clusters(jnodes.size());
@@ -498,9 +535,19 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         out.junctions.push_back(std::move(jn));
     }
 
+    const auto tp3 = std::chrono::steady_clock::now();
     // 6. Markings, trimmed, joined through way splits.
     std::vector<int> built_of(edges.size(), -1);
-    for (std::size_t ei = 0; ei < edges.size(); ++ei) {
+    std::vector<std::optional<BuiltRoad>> built_edges(edges.size());
+    std::vector<int> junction_of_edge(edges.size(), -1);
+    std::vector<Warnings> thread_warnings(4);
+    for (auto& e : edges) {
+        if (e.junction >= 0) {
+            auto it = cluster_index.find(clusters.find(e.junction));
+            e.junction = it == cluster_index.end() ? -1 : it->second; // now an index into out.junctions
+        }
+    }
+    parallel_for(edges.size(), [&](std::size_t ei, std::size_t thread) {
         const Edge& e = edges[ei];
         const WayInput& w = ways[e.way];
         double lo0 = e.coords[0].lon, lo1 = lo0, la0 = e.coords[0].lat, la1 = la0;
@@ -513,9 +560,9 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         for (const auto& p : e.coords) local.push_back(proj.forward(p));
         local = remove_duplicates(local);
         if (local.size() < 2 || length(local) < 0.05) {
-            warnings.add("way: degenerate geometry",
-                         "way " + std::to_string(w.proto.osm_way_id) + " has a piece with fewer than 2 distinct nodes");
-            continue;
+            thread_warnings[thread].add("way: degenerate geometry", "way " + std::to_string(w.proto.osm_way_id) +
+                                                                         " has a piece with fewer than 2 distinct nodes");
+            return;
         }
         BuiltRoad built;
         built.road = w.proto;
@@ -523,8 +570,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
         built.road.from_node = e.from;
         built.road.to_node = e.to;
-        int junction = -1;
-        if (e.junction >= 0) junction = cluster_index.count(clusters.find(e.junction)) ? cluster_index[clusters.find(e.junction)] : -1;
+        const int junction = e.junction;
         const double len = length(local);
         if (junction < 0) {
             const double s0 = e.trim_start, s1 = len - e.trim_end;
@@ -545,11 +591,18 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 built.markings.push_back(std::move(m));
             }
         }
+        built_edges[ei] = std::move(built);
+        junction_of_edge[ei] = junction;
+    });
+    for (auto& tw : thread_warnings) warnings.merge(tw);
+    for (std::size_t ei = 0; ei < edges.size(); ++ei) {
+        if (!built_edges[ei]) continue;
         built_of[ei] = static_cast<int>(out.roads.size());
-        out.roads.push_back(std::move(built));
-        out.road_junction.push_back(junction);
+        out.roads.push_back(std::move(*built_edges[ei]));
+        out.road_junction.push_back(junction_of_edge[ei]);
     }
 
+    const auto tp4 = std::chrono::steady_clock::now();
     // 7. Tapers: each line of the road after a layout change starts where the nearest line of the road
     //    before it ended; lines that end there run on to the nearest line that starts.
     for (const Taper& t : tapers) {
@@ -584,6 +637,12 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             if (!used[k]) extend(ma[k], t.a.at_start, eb[nearest(ob, oa[k])]);
         }
         ++out.tapers;
+    }
+    if (std::getenv("LANEMAP_TIMING")) {
+        const auto tp5 = std::chrono::steady_clock::now();
+        auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+        std::fprintf(stderr, "network: graph %.0f, splits %.0f, junctions %.0f, clusters %.0f, markings %.0f, tapers %.0f ms\n",
+                     ms(t_start, tp0), ms(tp0, tp1), ms(tp1, tp2), ms(tp2, tp3), ms(tp3, tp4), ms(tp4, tp5));
     }
     return out;
 }

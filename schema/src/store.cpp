@@ -107,6 +107,7 @@ struct Store::Impl {
     Stmt insert_road;
     Stmt insert_marking;
     Stmt insert_junction;
+    std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
 
     ~Impl() {
         insert_road = Stmt{};
@@ -215,9 +216,8 @@ void Store::set_bulk_mode() {
 namespace {
 struct SpatialTable {
     const char* name;
-    const char* type;
 };
-constexpr SpatialTable kSpatialTables[] = {{"roads", "LINESTRING"}, {"markings", "LINESTRING"}, {"junctions", "POLYGON"}};
+constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"}};
 }
 
 void Store::suspend_spatial_indexes() {
@@ -226,18 +226,22 @@ void Store::suspend_spatial_indexes() {
         Stmt s(impl_->db, "SELECT DisableSpatialIndex('" + table + "', 'geom')");
         s.step();
         exec(impl_->db, "DROP TABLE IF EXISTS \"idx_" + table + "_geom\"", "drop spatial index");
-        // Also the per-row geometry type triggers: RecoverGeometryColumn checks every row in one pass.
-        Stmt d(impl_->db, "SELECT DiscardGeometryColumn('" + table + "', 'geom')");
-        d.step();
+    }
+    // SpatiaLite's other per-row triggers (geometry type checks, and an UPDATE of
+    // geometry_columns_time on every insert) go too, and come back as they were.
+    Stmt q(impl_->db, "SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
+                      "('roads', 'markings', 'junctions')");
+    while (q.step()) impl_->suspended_triggers.emplace_back(q.col_text(0), q.col_text(1));
+    for (const auto& [name, sql] : impl_->suspended_triggers) {
+        exec(impl_->db, "DROP TRIGGER \"" + name + "\"", "suspend trigger");
     }
 }
 
 void Store::restore_spatial_indexes() {
+    for (const auto& [name, sql] : impl_->suspended_triggers) exec(impl_->db, sql, "restore trigger " + name);
+    impl_->suspended_triggers.clear();
     for (const auto& t : kSpatialTables) {
         const std::string table(t.name);
-        Stmt r(impl_->db, "SELECT RecoverGeometryColumn('" + table + "', 'geom', 4326, '" + t.type + "', 'XY')");
-        r.step();
-        if (r.col_int(0) != 1) throw DatabaseError("geometry of " + table + " does not check out as " + t.type + " SRID 4326");
         Stmt s(impl_->db, "SELECT CreateSpatialIndex('" + table + "', 'geom')");
         s.step();
         if (s.col_int(0) != 1) throw DatabaseError("cannot build the spatial index of " + table);
@@ -273,7 +277,7 @@ std::int64_t Store::insert_road(Road& road) {
         s = Stmt(impl_->db,
                  "INSERT INTO roads (osm_way_id, highway, name, oneway, lanes_forward, lanes_backward, "
                  "lanes_both_ways, lane_count, width, centre_offset, placement, layout, tags, from_node, to_node, "
-                 "junction_id, geom) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?, GeomFromWKB(?, 4326))");
+                 "junction_id, geom) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
     }
     const auto& l = road.layout;
     s.bind(1, road.osm_way_id).bind(2, road.highway);
@@ -287,7 +291,7 @@ std::int64_t Store::insert_road(Road& road) {
     s.bind(14, road.from_node).bind(15, road.to_node);
     if (road.junction_id) s.bind(16, road.junction_id);
     else s.bind_null(16);
-    s.bind_blob(17, detail::linestring_wkb(road.geometry));
+    s.bind_blob(17, detail::spatialite_linestring(road.geometry, 4326));
     s.run();
     road.id = sqlite3_last_insert_rowid(impl_->db);
     return road.id;
@@ -298,11 +302,11 @@ std::int64_t Store::insert_marking(Marking& m) {
     if (!s.prepared()) {
         s = Stmt(impl_->db,
                  "INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom) "
-                 "VALUES (?,?,?,?,?,?, GeomFromWKB(?, 4326))");
+                 "VALUES (?,?,?,?,?,?,?)");
     }
     s.bind(1, m.road_id).bind(2, m.osm_way_id).bind(3, std::string(to_string(m.kind)));
     s.bind(4, std::string(to_string(m.style))).bind(5, m.position).bind(6, m.offset);
-    s.bind_blob(7, detail::linestring_wkb(m.geometry));
+    s.bind_blob(7, detail::spatialite_linestring(m.geometry, 4326));
     s.run();
     m.id = sqlite3_last_insert_rowid(impl_->db);
     return m.id;
@@ -313,13 +317,13 @@ std::int64_t Store::insert_junction(Junction& j) {
     if (!s.prepared()) {
         s = Stmt(impl_->db,
                  "INSERT INTO junctions (osm_node_ids, degree, kind, complexity, review_status, geom) "
-                 "VALUES (?,?,?,?,?, GeomFromWKB(?, 4326))");
+                 "VALUES (?,?,?,?,?,?)");
     }
     std::string ids = "[";
     for (std::size_t i = 0; i < j.osm_node_ids.size(); ++i) ids += (i ? "," : "") + std::to_string(j.osm_node_ids[i]);
     ids += "]";
     s.bind(1, ids).bind(2, j.degree).bind(3, std::string(to_string(j.kind))).bind(4, j.complexity);
-    s.bind(5, std::string(to_string(j.review_status))).bind_blob(6, detail::polygon_wkb(j.polygon));
+    s.bind(5, std::string(to_string(j.review_status))).bind_blob(6, detail::spatialite_polygon(j.polygon, 4326));
     s.run();
     j.id = sqlite3_last_insert_rowid(impl_->db);
     return j.id;

@@ -2,6 +2,7 @@
 
 #include "lanemap/map/error.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -35,6 +36,56 @@ std::string linestring_wkb(const std::vector<LonLat>& points) {
         put(out, p.lon);
         put(out, p.lat);
     }
+    return out;
+}
+
+namespace {
+// Header of a SpatiaLite BLOB: start 0x00, little endian 0x01, SRID, MBR, 0x7C, class.
+void spatialite_header(std::string& out, const std::vector<LonLat>& pts, int srid, std::uint32_t cls) {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    if (!pts.empty()) {
+        x0 = x1 = pts[0].lon;
+        y0 = y1 = pts[0].lat;
+    }
+    for (const auto& p : pts) {
+        x0 = std::min(x0, p.lon), x1 = std::max(x1, p.lon);
+        y0 = std::min(y0, p.lat), y1 = std::max(y1, p.lat);
+    }
+    out.push_back(0x00);
+    out.push_back(0x01);
+    put<std::int32_t>(out, srid);
+    put(out, x0);
+    put(out, y0);
+    put(out, x1);
+    put(out, y1);
+    out.push_back(0x7C);
+    put<std::uint32_t>(out, cls);
+}
+void put_points(std::string& out, const std::vector<LonLat>& pts) {
+    put<std::uint32_t>(out, static_cast<std::uint32_t>(pts.size()));
+    for (const auto& p : pts) {
+        put(out, p.lon);
+        put(out, p.lat);
+    }
+}
+} // namespace
+
+std::string spatialite_linestring(const std::vector<LonLat>& points, int srid) {
+    std::string out;
+    out.reserve(48 + points.size() * 16);
+    spatialite_header(out, points, srid, 2);
+    put_points(out, points);
+    out.push_back(static_cast<char>(0xFE));
+    return out;
+}
+
+std::string spatialite_polygon(const std::vector<LonLat>& ring, int srid) {
+    std::string out;
+    out.reserve(52 + ring.size() * 16);
+    spatialite_header(out, ring, srid, 3);
+    put<std::uint32_t>(out, 1); // rings, the exterior included
+    put_points(out, ring);
+    out.push_back(static_cast<char>(0xFE));
     return out;
 }
 

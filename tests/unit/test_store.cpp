@@ -138,3 +138,41 @@ TEST(Store, RejectsNewerSchema) {
     sqlite3_close(db);
     EXPECT_THROW(Store::open(path), InputError);
 }
+
+TEST(Store, JunctionsRoundTripAsRealPolygons) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    {
+        Store s = Store::create(path);
+        Transaction tx(s);
+        s.suspend_spatial_indexes(); // the bulk path the generator takes
+        Junction j;
+        j.osm_node_ids = {7, 9000000000};
+        j.degree = 4;
+        j.kind = JunctionKind::crossroads;
+        j.complexity = 5.5;
+        j.polygon = {{9.5, 47.1}, {9.501, 47.1}, {9.501, 47.101}, {9.5, 47.101}, {9.5, 47.1}};
+        s.insert_junction(j);
+        Road r = sample_road();
+        s.insert_road(r);
+        s.restore_spatial_indexes();
+        tx.commit();
+    }
+    const Store s = Store::open(path);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM junctions WHERE ST_IsValid(geom) AND GeometryType(geom) = 'POLYGON'"), 1);
+    EXPECT_NEAR(static_cast<double>(s.query_int("SELECT ST_Area(geom, 1) FROM junctions")), 111.0 * 75.8, 200.0);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM roads WHERE ST_IsValid(geom) AND GeometryType(geom) = 'LINESTRING'"), 1);
+    // Indexes and SpatiaLite's triggers are back after the bulk load.
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM idx_junctions_geom"), 1);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM idx_roads_geom"), 1);
+    EXPECT_GT(s.query_int("SELECT count(*) FROM sqlite_master WHERE type = 'trigger' AND tbl_name = 'markings'"), 3);
+    int n = 0;
+    s.for_each_junction([&](const Junction& j) {
+        ++n;
+        EXPECT_EQ(j.osm_node_ids, (std::vector<std::int64_t>{7, 9000000000}));
+        EXPECT_EQ(j.kind, JunctionKind::crossroads);
+        EXPECT_EQ(j.review_status, ReviewStatus::unreviewed);
+        EXPECT_EQ(j.polygon.size(), 5u);
+    });
+    EXPECT_EQ(n, 1);
+}
