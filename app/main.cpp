@@ -4,6 +4,7 @@
 #include "lanemap/map/store.hpp"
 
 #include <cstring>
+#include <malloc.h>
 #include <iostream>
 #include <new>
 
@@ -27,6 +28,10 @@ void print_overview(std::ostream& os, const std::vector<std::unique_ptr<lanemap:
 
 int main(int argc, char** argv) {
     using namespace lanemap::cli;
+    // glibc grows and trims the heap in small steps by default; generating a country makes hundreds of
+    // megabytes of short-lived allocations, and larger steps save about a tenth of the run time.
+    mallopt(M_TOP_PAD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 128 << 20);
     auto cmds = all_commands();
     if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
         std::strcmp(argv[1], "help") == 0) {

@@ -490,7 +490,11 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                     Polyline out_line;
                     double acc = 0.0;
                     const std::size_t np = e.coords.size();
-                    const double reach = (end.at_start ? e.trim_start : e.trim_end) + 160.0;
+                    // Nothing beyond the area's farthest point from this node can leave it.
+                    const Point2 at = proj.forward(end.at_start ? e.coords.front() : e.coords.back());
+                    double reach = 0.0;
+                    for (const auto& p : area) reach = std::max(reach, std::hypot(p.x - at.x, p.y - at.y));
+                    reach = 1.5 * reach + 10.0; // arclength: a road may curve before it leaves
                     for (std::size_t k = 0; k < np && acc < reach; ++k) {
                         const Point2 p = proj.forward(end.at_start ? e.coords[k] : e.coords[np - 1 - k]);
                         if (!out_line.empty()) acc += std::hypot(p.x - out_line.back().x, p.y - out_line.back().y);
@@ -505,7 +509,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                         const Polyline line = offset_polyline(out_line, off);
                         if (auto x = last_intersection(line, area)) need = std::max(need, arclength_of(out_line, *x));
                     }
-                    const double len = length(out_line);
+                    const double len = length_of(e);
                     const double other = end.at_start ? e.trim_end : e.trim_start;
                     trim = std::min(need, std::max(0.0, len - other - 0.5));
                 }
