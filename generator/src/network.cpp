@@ -511,7 +511,11 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                     }
                     const double len = length_of(e);
                     const double other = end.at_start ? e.trim_end : e.trim_start;
-                    trim = std::min(need, std::max(0.0, len - other - 0.5));
+                    if (need >= len - other - 0.5) {
+                        e.junction = idx; // nothing of it is left outside the area
+                        continue;
+                    }
+                    trim = need;
                 }
             }
         }

@@ -261,9 +261,16 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
         }
         for (const auto& [k, len] : inside) {
             if (len > opt.inside_tolerance) {
-                char buf[96];
-                std::snprintf(buf, sizeof buf, "%.2f m inside junction %lld", len, static_cast<long long>(junctions[k].id));
-                add(Level::error, "inside_junction", marks[li], 0, g[g.size() / 2], buf);
+                // Lines of a road that meets this junction must stop at it; other roads' lines inside
+                // mean the data draws two roads closer than their widths.
+                const Road* r = road_by_id[marks[li].road_id];
+                const auto& nodes = junctions[k].osm_node_ids;
+                const bool meets = r && (std::find(nodes.begin(), nodes.end(), r->from_node) != nodes.end() ||
+                                         std::find(nodes.begin(), nodes.end(), r->to_node) != nodes.end());
+                char buf[128];
+                std::snprintf(buf, sizeof buf, "%.2f m inside junction %lld%s", len, static_cast<long long>(junctions[k].id),
+                              meets ? "" : " (a road that does not meet it: drawn closer than its width)");
+                add(meets ? Level::error : Level::warning, "inside_junction", marks[li], 0, g[g.size() / 2], buf);
             }
         }
     }
