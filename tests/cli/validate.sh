@@ -25,10 +25,12 @@ check "reported as a gap or crossing" grep -qE '"kind": "(gap_at_split|crossing|
 
 # A marking running through a junction area.
 cp "$MAP" "$WORK/inside.sqlite"
+# (of a road that meets the junction: its lines must stop at the area)
 sql "$WORK/inside.sqlite" "INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom)
-  SELECT r.id, r.osm_way_id, 'middle', 'solid', 0, 0, ST_ExteriorRing(j.geom) FROM roads r, junctions j LIMIT 1" >/dev/null
-sql "$WORK/inside.sqlite" "UPDATE markings SET geom = MakeLine(ST_PointN(geom, 1), ST_Centroid((SELECT geom FROM junctions LIMIT 1)))
-  WHERE id = (SELECT max(id) FROM markings)" >/dev/null
+  SELECT r.id, r.osm_way_id, 'middle', 'solid', 0, 0,
+         MakeLine(ST_PointN(ST_ExteriorRing(j.geom), 1), ST_Centroid(j.geom))
+  FROM junctions j, json_each(j.osm_node_ids) n JOIN roads r ON r.to_node = n.value OR r.from_node = n.value
+  ORDER BY j.id LIMIT 1" >/dev/null
 "$LANEMAP" validate "$WORK/inside.sqlite" --json >"$WORK/inside.json"
 check "a marking inside a junction fails validation" test $? -eq 1
 check "reported as inside_junction" grep -q '"kind": "inside_junction"' "$WORK/inside.json"
