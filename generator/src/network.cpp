@@ -102,6 +102,27 @@ std::optional<LonLat> neighbour_point(const Edge& e, bool at_start) {
     return std::nullopt;
 }
 
+/// Degrees between two road ends leaving the same node, from their first 5 m.
+double arm_angle(const Edge& a, bool a_start, const Edge& b, bool b_start) {
+    const LonLat node = a_start ? a.coords.front() : a.coords.back();
+    const LocalProjection proj(node);
+    auto dir = [&](const Edge& e, bool at_start) {
+        Polyline out;
+        const std::size_t n = e.coords.size();
+        double acc = 0.0;
+        for (std::size_t k = 0; k < n && acc < 5.0; ++k) {
+            const Point2 p = proj.forward(at_start ? e.coords[k] : e.coords[n - 1 - k]);
+            if (!out.empty()) acc += std::hypot(p.x - out.back().x, p.y - out.back().y);
+            out.push_back(p);
+        }
+        return out.back();
+    };
+    const Point2 u = dir(a, a_start), v = dir(b, b_start);
+    const double nu = std::hypot(u.x, u.y), nv = std::hypot(v.x, v.y);
+    if (nu < 1e-6 || nv < 1e-6) return 180.0;
+    return std::acos(std::clamp((u.x * v.x + u.y * v.y) / (nu * nv), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
 /// Marking offsets seen in the traversal direction (leaving the node when `leaving`).
 std::vector<double> traversal_offsets(const LaneLayout& l, bool own_direction) {
     std::vector<double> out;
@@ -256,6 +277,14 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             continue;
         }
         if (ends.size() != 2 || ends[0].edge == ends[1].edge) continue;
+        // A hairpin (the two roads leave the node less than 70 degrees apart): offset lines would fold
+        // over each other, so it gets an area like a junction.
+        if (arm_angle(edges[ends[0].edge], ends[0].at_start, edges[ends[1].edge], ends[1].at_start) < 70.0) {
+            jnode_of[node] = static_cast<int>(jnodes.size());
+            const Edge& e0 = edges[ends[0].edge];
+            jnodes.push_back({node, ends[0].at_start ? e0.coords.front() : e0.coords.back(), ends, {}, 0, 0, 0, false, 360.0});
+            continue;
+        }
         // Traverse a -> node -> b. a arrives in its own direction when the node is its end.
         const End a = ends[0].at_start ? ends[1] : ends[0];
         const End b = ends[0].at_start ? ends[0] : ends[1];
@@ -337,6 +366,13 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 corner[k] = x->second;
                 trim[i] = std::max(trim[i], arclength_of(arms[i].out, x->second));
                 trim[q] = std::max(trim[q], arclength_of(arms[q].out, x->second));
+            } else if (gap < std::numbers::pi / 3.0) {
+                // Roads leaving at a fine angle whose edges do not meet within reach (one of them ends
+                // first): they separate where the angle has opened the two half widths apart.
+                ++j.missing_corners;
+                const double sep = (std::abs(arms[i].left) + std::abs(arms[q].right)) / std::max(std::sin(gap), 1e-3);
+                trim[i] = std::max(trim[i], std::min(sep, cap));
+                trim[q] = std::max(trim[q], std::min(sep, cap));
             } else {
                 // The edges diverge (the outside of a bend): the neighbour's half width is enough.
                 ++j.missing_corners;
@@ -441,6 +477,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         else if (jn.degree == 3 && oneways == 3 && outgoing == 2) jn.kind = JunctionKind::diverge;
         else if (jn.degree == 4) jn.kind = JunctionKind::crossroads;
         else if (jn.degree == 3) jn.kind = JunctionKind::T;
+        // (degree 2: a hairpin between two roads, other)
         else jn.kind = JunctionKind::other;
         if (m.size() == 1) {
             jn.polygon = jnodes[m[0]].polygon;

@@ -286,8 +286,10 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
     for (std::size_t i = 0; i < marks.size(); ++i) {
         if (usable[i]) by_road[marks[i].road_id].push_back(&marks[i]);
     }
+    std::unordered_set<std::int64_t> junction_nodes;
+    for (const auto& j : junctions) junction_nodes.insert(j.osm_node_ids.begin(), j.osm_node_ids.end());
     for (const auto& [node, list] : ends) {
-        if (node <= 0 || list.size() != 2) continue;
+        if (node <= 0 || list.size() != 2 || junction_nodes.count(node)) continue; // a hairpin has an area
         const auto [ra, a_start] = list[0];
         const auto [rb, b_start] = list[1];
         if (ra->junction_id || rb->junction_id) continue;
