@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <exception>
@@ -153,6 +154,16 @@ Point2 offset_point(const Polyline& line, double s, double off) {
         acc += l;
     }
     return p;
+}
+
+bool inside_ring(const Polyline& r, Point2 p) {
+    bool in = false;
+    for (std::size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+        if ((r[i].y > p.y) != (r[j].y > p.y) && p.x < (r[j].x - r[i].x) * (p.y - r[i].y) / (r[j].y - r[i].y) + r[i].x) {
+            in = !in;
+        }
+    }
+    return in;
 }
 
 /// The crossing of the line with the ring farthest along the line.
@@ -544,7 +555,14 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                     for (const auto& mk : ways[e.way].proto.layout.markings) {
                         const double off = end.at_start ? mk.offset : -mk.offset;
                         const Polyline line = offset_polyline(out_line, off);
-                        if (auto x = last_intersection(line, area)) need = std::max(need, arclength_of(out_line, *x));
+                        // Half a metre beyond the exit: on a polyline the cross-section through the exit
+                        // point is only approximately perpendicular to the line there.
+                        if (!line.empty() && inside_ring(area, line.back()) && length(out_line) >= length_of(e) - 0.01) {
+                            need = std::numeric_limits<double>::infinity(); // never leaves the area on this road
+                        } else if (auto x = last_intersection(line, area)) {
+                            const double sx = arclength_of(out_line, *x);
+                            if (sx > trim + 0.01) need = std::max(need, sx + 0.5);
+                        }
                     }
                     const double len = length_of(e);
                     const double other = end.at_start ? e.trim_end : e.trim_start;
@@ -615,7 +633,19 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
         built.road.from_node = e.from;
         built.road.to_node = e.to;
-        const int junction = e.junction;
+        int junction = e.junction;
+        if (junction < 0 && length(local) - e.trim_start - e.trim_end < 0.5) {
+            // Trimmed away from both ends: the road lies inside the area at one of them.
+            for (std::int64_t n : {e.from, e.to}) {
+                auto jn = jnode_of.find(n);
+                if (jn == jnode_of.end()) continue;
+                auto ci = cluster_index.find(clusters.find(jn->second));
+                if (ci != cluster_index.end()) {
+                    junction = ci->second;
+                    break;
+                }
+            }
+        }
         const double len = length(local);
         if (junction < 0) {
             const double s0 = e.trim_start, s1 = len - e.trim_end;
