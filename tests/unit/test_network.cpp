@@ -1,0 +1,194 @@
+// The road network on synthetic ways with known answers: joins across way splits, tapers, junction
+// areas and their kinds.
+#include "lanemap/generator/lanes.hpp"
+#include "lanemap/generator/network.hpp"
+#include "lanemap/map/projection.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace lanemap;
+using namespace lanemap::gen;
+
+namespace {
+
+const LocalProjection kFrame({9.5, 47.1});
+
+/// A way through local points (metres), node ids given.
+WayInput way(std::int64_t id, std::vector<std::int64_t> nodes, std::vector<Point2> pts, Tags tags) {
+    WayInput w;
+    w.nodes = std::move(nodes);
+    for (const auto& p : pts) w.coords.push_back(kFrame.reverse(p));
+    Warnings warn;
+    w.proto.osm_way_id = id;
+    w.proto.highway = std::string(tags.get("highway").value_or("residential"));
+    w.proto.layout = interpret_lanes(tags, DrivingSide::right, warn);
+    w.roundabout = tags.is("junction", "roundabout");
+    return w;
+}
+
+Point2 local(const LonLat& p) { return kFrame.forward(p); }
+double dist(Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+const BuiltRoad& road_of(const BuiltNetwork& n, std::int64_t way, std::size_t piece = 0) {
+    std::size_t k = 0;
+    for (const auto& r : n.roads) {
+        if (r.road.osm_way_id == way && k++ == piece) return r;
+    }
+    throw std::runtime_error("no road for way " + std::to_string(way));
+}
+
+double area(const std::vector<LonLat>& ring) {
+    double a = 0;
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        const auto p = local(ring[i]), q = local(ring[i + 1]);
+        a += p.x * q.y - q.x * p.y;
+    }
+    return std::abs(a) / 2;
+}
+
+} // namespace
+
+TEST(Network, WaySplitJoinsWithoutGap) {
+    const Tags t{{"highway", "primary"}, {"lanes", "2"}};
+    std::vector<WayInput> ways{way(1, {1, 2, 3}, {{0, 0}, {50, 0}, {100, 10}}, t),
+                               way(2, {3, 4, 5}, {{100, 10}, {150, 40}, {200, 40}}, t)};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.roads.size(), 2u);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.smooth_joins, 1);
+    const auto& a = road_of(net, 1).markings;
+    const auto& b = road_of(net, 2).markings;
+    ASSERT_EQ(a.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_LT(dist(local(a[k].geometry.back()), local(b[k].geometry.front())), 0.01) << k;
+    }
+}
+
+TEST(Network, WaySplitAgainstTheDrawingDirection) {
+    // The second way is drawn backwards: its layout is mirrored, the lines still meet.
+    const Tags t{{"highway", "primary"}, {"lanes", "3"}, {"lanes:forward", "2"}, {"lanes:backward", "1"}};
+    const Tags r{{"highway", "primary"}, {"lanes", "3"}, {"lanes:forward", "1"}, {"lanes:backward", "2"}};
+    std::vector<WayInput> ways{way(1, {1, 2, 3}, {{0, 0}, {50, 0}, {100, 10}}, t),
+                               way(2, {5, 4, 3}, {{200, 40}, {150, 40}, {100, 10}}, r)};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.smooth_joins, 1);
+    const auto& a = road_of(net, 1).markings;
+    const auto& b = road_of(net, 2).markings;
+    for (const auto& m : a) {
+        double best = 1e9;
+        for (const auto& n : b) best = std::min(best, dist(local(m.geometry.back()), local(n.geometry.back())));
+        EXPECT_LT(best, 0.01);
+    }
+}
+
+TEST(Network, LaneAddedGetsATaper) {
+    std::vector<WayInput> ways{way(1, {1, 2}, {{0, 0}, {200, 0}}, {{"highway", "motorway"}, {"lanes", "2"}}),
+                               way(2, {2, 3}, {{200, 0}, {400, 0}}, {{"highway", "motorway"}, {"lanes", "3"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.tapers, 1);
+    const auto& a = road_of(net, 1).markings;
+    const auto& b = road_of(net, 2).markings;
+    // Lateral shift 1.875 m: taper 18.75 m, cut back by half of it on each side.
+    EXPECT_NEAR(local(a[0].geometry.back()).x, 200 - 18.75 / 2, 0.05);
+    for (const auto& m : b) {
+        double best = 1e9;
+        for (const auto& n : a) best = std::min(best, dist(local(m.geometry.front()), local(n.geometry.back())));
+        EXPECT_LT(best, 0.01); // every new line starts where an old one ended
+        EXPECT_NEAR(local(m.geometry[1]).x, 200 + 18.75 / 2, 0.05);
+    }
+}
+
+TEST(Network, CrossroadsAreaAndTrims) {
+    // A primary (7 m) crossing a residential street (6 m) at the origin.
+    std::vector<WayInput> ways{way(1, {1, 10, 2}, {{-100, 0}, {0, 0}, {100, 0}}, {{"highway", "primary"}}),
+                               way(2, {3, 10, 4}, {{0, -100}, {0, 0}, {0, 100}}, {{"highway", "residential"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    const auto& j = net.junctions[0];
+    EXPECT_EQ(j.kind, JunctionKind::crossroads);
+    EXPECT_EQ(j.degree, 4);
+    EXPECT_EQ(j.osm_node_ids, std::vector<std::int64_t>{10});
+    EXPECT_NEAR(area(j.polygon), 7.0 * 6.0, 2.0);
+    ASSERT_EQ(net.roads.size(), 4u);
+    // The primary's lines stop at the street's edge (3 m), the street's at the primary's (3.5 m).
+    EXPECT_NEAR(local(road_of(net, 1, 0).markings[1].geometry.back()).x, -3.0, 0.05);
+    EXPECT_NEAR(local(road_of(net, 1, 1).markings[1].geometry.front()).x, 3.0, 0.05);
+    EXPECT_NEAR(local(road_of(net, 2, 0).markings[1].geometry.back()).y, -3.5, 0.05);
+}
+
+TEST(Network, TJunctionAndMerge) {
+    std::vector<WayInput> t{way(1, {1, 10, 2}, {{-100, 0}, {0, 0}, {100, 0}}, {{"highway", "secondary"}}),
+                            way(2, {10, 3}, {{0, 0}, {0, -80}}, {{"highway", "residential"}})};
+    Warnings w;
+    auto net = build_network(t, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    EXPECT_EQ(net.junctions[0].kind, JunctionKind::T);
+
+    std::vector<WayInput> m{way(1, {1, 10}, {{-200, 0}, {0, 0}}, {{"highway", "motorway"}}),
+                            way(2, {3, 10}, {{-200, -40}, {-60, -8}, {0, 0}}, {{"highway", "motorway_link"}}),
+                            way(3, {10, 4}, {{0, 0}, {200, 0}}, {{"highway", "motorway"}, {"lanes", "3"}})};
+    net = build_network(m, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    EXPECT_EQ(net.junctions[0].kind, JunctionKind::merge);
+}
+
+TEST(Network, RoundaboutEntries) {
+    std::vector<Point2> ring;
+    std::vector<std::int64_t> ids;
+    for (int i = 0; i <= 24; ++i) {
+        const double a = 2 * 3.14159265358979 * (i % 24) / 24.0;
+        ring.push_back({20 * std::cos(a), 20 * std::sin(a)});
+        ids.push_back(100 + i % 24);
+    }
+    std::vector<WayInput> ways{
+        way(1, ids, ring, {{"highway", "secondary"}, {"junction", "roundabout"}, {"lanes", "1"}}),
+        way(2, {100, 1}, {{20, 0}, {120, 0}}, {{"highway", "secondary"}}),
+        way(3, {112, 2}, {{-20, 0}, {-120, 0}}, {{"highway", "secondary"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.junctions.size(), 2u);
+    for (const auto& j : net.junctions) EXPECT_EQ(j.kind, JunctionKind::roundabout);
+    // The ring keeps its lines between the entries.
+    int ring_lines = 0;
+    for (const auto& r : net.roads) {
+        if (r.road.osm_way_id == 1) ring_lines += static_cast<int>(r.markings.size());
+    }
+    EXPECT_EQ(ring_lines, 4);
+}
+
+TEST(Network, ShortRoadBetweenJunctionsJoinsThem) {
+    // Two crossroads 4 m apart: the 4 m piece lies inside one area.
+    std::vector<WayInput> ways{way(1, {1, 10, 11, 2}, {{-100, 0}, {0, 0}, {4, 0}, {100, 0}}, {{"highway", "primary"}}),
+                               way(2, {3, 10, 4}, {{0, -100}, {0, 0}, {0, 100}}, {{"highway", "primary"}}),
+                               way(3, {5, 11, 6}, {{4, -100}, {4, 0}, {4, 100}}, {{"highway", "primary"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    EXPECT_EQ(net.junctions[0].osm_node_ids, (std::vector<std::int64_t>{10, 11}));
+    EXPECT_EQ(net.junctions[0].degree, 6);
+    int inside = 0;
+    for (std::size_t i = 0; i < net.roads.size(); ++i) {
+        if (net.road_junction[i] >= 0) {
+            ++inside;
+            EXPECT_TRUE(net.roads[i].markings.empty());
+        }
+    }
+    EXPECT_EQ(inside, 1);
+}
+
+TEST(Network, PlainModeKeepsWaysWhole) {
+    std::vector<WayInput> ways{way(1, {1, 10, 2}, {{-100, 0}, {0, 0}, {100, 0}}, {{"highway", "primary"}}),
+                               way(2, {3, 10, 4}, {{0, -100}, {0, 0}, {0, 100}}, {{"highway", "residential"}})};
+    NetworkOptions o;
+    o.junctions = false;
+    Warnings w;
+    const auto net = build_network(ways, o, w);
+    EXPECT_EQ(net.roads.size(), 2u);
+    EXPECT_TRUE(net.junctions.empty());
+}
