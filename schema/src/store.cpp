@@ -9,7 +9,9 @@
 // spatialite.h uses sqlite3 types without including sqlite3.h.
 #include <spatialite.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <utility>
 
 namespace lanemap {
@@ -108,8 +110,22 @@ struct Store::Impl {
     Stmt insert_marking;
     Stmt insert_junction;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
+    std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
+    bool bulk = false;
+
+    /// During a bulk load: the row's box into the table's R*Tree.
+    void index_row(const char* table, std::int64_t id, const std::vector<LonLat>& g) {
+        if (!bulk || g.empty()) return;
+        double x0 = g[0].lon, x1 = x0, y0 = g[0].lat, y1 = y0;
+        for (const auto& p : g) {
+            x0 = std::min(x0, p.lon), x1 = std::max(x1, p.lon);
+            y0 = std::min(y0, p.lat), y1 = std::max(y1, p.lat);
+        }
+        index_insert.at(table).bind(1, id).bind(2, x0).bind(3, x1).bind(4, y0).bind(5, y1).run();
+    }
 
     ~Impl() {
+        index_insert.clear();
         insert_road = Stmt{};
         insert_marking = Stmt{};
         insert_junction = Stmt{};
@@ -221,31 +237,27 @@ constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"
 }
 
 void Store::suspend_spatial_indexes() {
-    for (const auto& t : kSpatialTables) {
-        const std::string table(t.name);
-        Stmt s(impl_->db, "SELECT DisableSpatialIndex('" + table + "', 'geom')");
-        s.step();
-        exec(impl_->db, "DROP TABLE IF EXISTS \"idx_" + table + "_geom\"", "drop spatial index");
-    }
-    // SpatiaLite's other per-row triggers (geometry type checks, and an UPDATE of
-    // geometry_columns_time on every insert) go too, and come back as they were.
+    // SpatiaLite's per-row triggers (the R*Tree update, geometry type checks, and an UPDATE of
+    // geometry_columns_time on every insert) prepare and run SQL for each row. During a bulk load the
+    // inserts fill the R*Trees themselves; the triggers come back as they were afterwards.
     Stmt q(impl_->db, "SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
                       "('roads', 'markings', 'junctions')");
     while (q.step()) impl_->suspended_triggers.emplace_back(q.col_text(0), q.col_text(1));
     for (const auto& [name, sql] : impl_->suspended_triggers) {
         exec(impl_->db, "DROP TRIGGER \"" + name + "\"", "suspend trigger");
     }
+    for (const auto& t : kSpatialTables) {
+        impl_->index_insert[t.name] =
+            Stmt(impl_->db, std::string("INSERT INTO \"idx_") + t.name + "_geom\" (pkid, xmin, xmax, ymin, ymax) VALUES (?,?,?,?,?)");
+    }
+    impl_->bulk = true;
 }
 
 void Store::restore_spatial_indexes() {
     for (const auto& [name, sql] : impl_->suspended_triggers) exec(impl_->db, sql, "restore trigger " + name);
     impl_->suspended_triggers.clear();
-    for (const auto& t : kSpatialTables) {
-        const std::string table(t.name);
-        Stmt s(impl_->db, "SELECT CreateSpatialIndex('" + table + "', 'geom')");
-        s.step();
-        if (s.col_int(0) != 1) throw DatabaseError("cannot build the spatial index of " + table);
-    }
+    impl_->index_insert.clear();
+    impl_->bulk = false;
 }
 
 void Store::begin() { exec(impl_->db, "BEGIN", "begin"); }
@@ -294,6 +306,7 @@ std::int64_t Store::insert_road(Road& road) {
     s.bind_blob(17, detail::spatialite_linestring(road.geometry, 4326));
     s.run();
     road.id = sqlite3_last_insert_rowid(impl_->db);
+    impl_->index_row("roads", road.id, road.geometry);
     return road.id;
 }
 
@@ -309,6 +322,7 @@ std::int64_t Store::insert_marking(Marking& m) {
     s.bind_blob(7, detail::spatialite_linestring(m.geometry, 4326));
     s.run();
     m.id = sqlite3_last_insert_rowid(impl_->db);
+    impl_->index_row("markings", m.id, m.geometry);
     return m.id;
 }
 
@@ -326,6 +340,7 @@ std::int64_t Store::insert_junction(Junction& j) {
     s.bind(5, std::string(to_string(j.review_status))).bind_blob(6, detail::spatialite_polygon(j.polygon, 4326));
     s.run();
     j.id = sqlite3_last_insert_rowid(impl_->db);
+    impl_->index_row("junctions", j.id, j.polygon);
     return j.id;
 }
 

@@ -47,10 +47,10 @@ public:
 
     /// Speed settings for a throw-away file written in one go (no journal, no fsync until close).
     void set_bulk_mode();
-    /// For bulk loads: drops the spatial indexes (SpatiaLite's per-row index triggers prepare SQL on
-    /// every insert) ...
+    /// For bulk loads: SpatiaLite's per-row triggers (they prepare SQL on every insert) are suspended
+    /// and the inserts fill the spatial indexes themselves ...
     void suspend_spatial_indexes();
-    /// ... and builds them again in one pass over the tables.
+    /// ... until the triggers come back. Only rows inserted through this Store between the two calls.
     void restore_spatial_indexes();
 
     void begin();
