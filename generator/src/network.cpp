@@ -103,21 +103,33 @@ std::optional<LonLat> neighbour_point(const Edge& e, bool at_start) {
     return std::nullopt;
 }
 
+/// The edge from the given end outward, in the frame, until `reach` metres of it are taken.
+Polyline outward_line(const Edge& e, bool at_start, const LocalProjection& proj, double reach) {
+    Polyline out;
+    double acc = 0.0;
+    const std::size_t n = e.coords.size();
+    for (std::size_t k = 0; k < n && acc < reach; ++k) {
+        const Point2 p = proj.forward(at_start ? e.coords[k] : e.coords[n - 1 - k]);
+        if (!out.empty()) acc += std::hypot(p.x - out.back().x, p.y - out.back().y);
+        out.push_back(p);
+    }
+    return remove_duplicates(out);
+}
+
+/// The carriageway between the offsets `left` and `right` of the line, as a closed ring.
+Polyline carriageway(const Polyline& line, double left, double right) {
+    Polyline ring = offset_polyline(line, left);
+    const Polyline r = offset_polyline(line, right);
+    ring.insert(ring.end(), r.rbegin(), r.rend());
+    ring.push_back(ring.front());
+    return ring;
+}
+
 /// Degrees between two road ends leaving the same node, from their first 5 m.
 double arm_angle(const Edge& a, bool a_start, const Edge& b, bool b_start) {
     const LonLat node = a_start ? a.coords.front() : a.coords.back();
     const LocalProjection proj(node);
-    auto dir = [&](const Edge& e, bool at_start) {
-        Polyline out;
-        const std::size_t n = e.coords.size();
-        double acc = 0.0;
-        for (std::size_t k = 0; k < n && acc < 5.0; ++k) {
-            const Point2 p = proj.forward(at_start ? e.coords[k] : e.coords[n - 1 - k]);
-            if (!out.empty()) acc += std::hypot(p.x - out.back().x, p.y - out.back().y);
-            out.push_back(p);
-        }
-        return out.back();
-    };
+    auto dir = [&](const Edge& e, bool at_start) { return outward_line(e, at_start, proj, 5.0).back(); };
     const Point2 u = dir(a, a_start), v = dir(b, b_start);
     const double nu = std::hypot(u.x, u.y), nv = std::hypot(v.x, v.y);
     if (nu < 1e-6 || nv < 1e-6) return 180.0;
@@ -336,15 +348,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         std::vector<Arm> arms;
         for (const End& end : j.ends) {
             const Edge& e = edges[end.edge];
-            Arm arm{end, {}, 0, 0, 0};
-            double acc = 0.0;
-            const std::size_t n = e.coords.size();
-            for (std::size_t k = 0; k < n && acc < 150.0; ++k) {
-                const Point2 p = proj.forward(end.at_start ? e.coords[k] : e.coords[n - 1 - k]);
-                if (!arm.out.empty()) acc += std::hypot(p.x - arm.out.back().x, p.y - arm.out.back().y);
-                arm.out.push_back(p);
-            }
-            arm.out = remove_duplicates(arm.out);
+            Arm arm{end, outward_line(e, end.at_start, proj, 150.0), 0, 0, 0};
             if (arm.out.size() < 2) continue;
             const auto& m = layout_of(end.edge).markings;
             arm.left = end.at_start ? m.front().offset : -m.back().offset;
@@ -414,12 +418,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         for (std::size_t k = 0; k < n && !simple; ++k) {
             if (trim[k] <= 0.0) continue;
             const Polyline piece = cut(arms[k].out, 0.0, trim[k]);
-            if (piece.size() < 2) continue;
-            Polyline strip = offset_polyline(piece, arms[k].left);
-            const Polyline right = offset_polyline(piece, arms[k].right);
-            strip.insert(strip.end(), right.rbegin(), right.rend());
-            strip.push_back(strip.front());
-            parts.push_back(std::move(strip));
+            if (piece.size() >= 2) parts.push_back(carriageway(piece, arms[k].left, arms[k].right));
         }
         int pieces = 0;
         Polyline area = simple ? ring : union_outline(parts, &pieces);
@@ -509,11 +508,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                     line = remove_duplicates(line);
                     if (line.size() < 2) continue;
                     const auto& mk = ways[e.way].proto.layout.markings;
-                    Polyline strip = offset_polyline(line, mk.front().offset);
-                    const Polyline right = offset_polyline(line, mk.back().offset);
-                    strip.insert(strip.end(), right.rbegin(), right.rend());
-                    strip.push_back(strip.front());
-                    parts.push_back(std::move(strip));
+                    parts.push_back(carriageway(line, mk.front().offset, mk.back().offset));
                 }
             }
             int pieces = 0;
@@ -535,20 +530,12 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 for (const End& end : jnodes[idx].ends) {
                     Edge& e = edges[end.edge];
                     if (e.junction >= 0 && clusters.find(e.junction) == clusters.find(idx)) continue;
-                    Polyline out_line;
-                    double acc = 0.0;
-                    const std::size_t np = e.coords.size();
                     // Nothing beyond the area's farthest point from this node can leave it.
                     const Point2 at = proj.forward(end.at_start ? e.coords.front() : e.coords.back());
                     double reach = 0.0;
                     for (const auto& p : area) reach = std::max(reach, std::hypot(p.x - at.x, p.y - at.y));
                     reach = 1.5 * reach + 10.0; // arclength: a road may curve before it leaves
-                    for (std::size_t k = 0; k < np && acc < reach; ++k) {
-                        const Point2 p = proj.forward(end.at_start ? e.coords[k] : e.coords[np - 1 - k]);
-                        if (!out_line.empty()) acc += std::hypot(p.x - out_line.back().x, p.y - out_line.back().y);
-                        out_line.push_back(p);
-                    }
-                    out_line = remove_duplicates(out_line);
+                    const Polyline out_line = outward_line(e, end.at_start, proj, reach);
                     if (out_line.size() < 2) continue;
                     double& trim = end.at_start ? e.trim_start : e.trim_end;
                     double need = trim;

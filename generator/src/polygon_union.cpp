@@ -18,15 +18,19 @@ GEOSContextHandle_t ctx() {
     return c.h;
 }
 
-GEOSGeometry* make_polygon(GEOSContextHandle_t h, const Polyline& r) {
+/// The ring as a GEOS polygon, as it is (possibly invalid).
+GEOSGeometry* raw_polygon(GEOSContextHandle_t h, const Polyline& r) {
     if (r.size() < 4) return nullptr;
     GEOSCoordSequence* seq = GEOSCoordSeq_create_r(h, static_cast<unsigned>(r.size()), 2);
     for (unsigned i = 0; i < r.size(); ++i) GEOSCoordSeq_setXY_r(h, seq, i, r[i].x, r[i].y);
     // Close exactly: GEOS refuses rings whose ends differ in the last bit.
     GEOSCoordSeq_setXY_r(h, seq, static_cast<unsigned>(r.size() - 1), r[0].x, r[0].y);
     GEOSGeometry* ring = GEOSGeom_createLinearRing_r(h, seq);
-    if (!ring) return nullptr;
-    GEOSGeometry* poly = GEOSGeom_createPolygon_r(h, ring, nullptr, 0);
+    return ring ? GEOSGeom_createPolygon_r(h, ring, nullptr, 0) : nullptr;
+}
+
+GEOSGeometry* make_polygon(GEOSContextHandle_t h, const Polyline& r) {
+    GEOSGeometry* poly = raw_polygon(h, r);
     if (!poly) return nullptr;
     GEOSGeometry* valid = GEOSMakeValid_r(h, poly);
     GEOSGeom_destroy_r(h, poly);
@@ -52,13 +56,7 @@ Polyline exterior(GEOSContextHandle_t h, const GEOSGeometry* poly) {
 
 bool is_valid_polygon(const Polyline& r) {
     const auto h = ctx();
-    if (r.size() < 4) return false;
-    GEOSCoordSequence* seq = GEOSCoordSeq_create_r(h, static_cast<unsigned>(r.size()), 2);
-    for (unsigned i = 0; i < r.size(); ++i) GEOSCoordSeq_setXY_r(h, seq, i, r[i].x, r[i].y);
-    GEOSCoordSeq_setXY_r(h, seq, static_cast<unsigned>(r.size() - 1), r[0].x, r[0].y);
-    GEOSGeometry* ring = GEOSGeom_createLinearRing_r(h, seq);
-    if (!ring) return false;
-    GEOSGeometry* poly = GEOSGeom_createPolygon_r(h, ring, nullptr, 0);
+    GEOSGeometry* poly = raw_polygon(h, r);
     if (!poly) return false;
     const bool ok = GEOSisValid_r(h, poly) == 1;
     GEOSGeom_destroy_r(h, poly);
