@@ -236,7 +236,16 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
                 const bool connected = r1 && r2 &&
                                        (r1->from_node == r2->from_node || r1->from_node == r2->to_node ||
                                         r1->to_node == r2->from_node || r1->to_node == r2->to_node);
-                if (connected) {
+                // Two carriageways side by side whose edges weave across each other at a hair's angle:
+                // they abut (a dual carriageway without a median, drawn exactly its width apart).
+                const LonLat a0 = g1[s1.i], a1 = g1[s1.i + 1], b0 = g2[s2.i], b1 = g2[s2.i + 1];
+                const double ax = pl.x(a1) - pl.x(a0), ay = pl.y(a1) - pl.y(a0);
+                const double bx = pl.x(b1) - pl.x(b0), by = pl.y(b1) - pl.y(b0);
+                const double sin_angle = std::abs(ax * by - ay * bx) / std::max(1e-12, std::hypot(ax, ay) * std::hypot(bx, by));
+                const bool abut = m1.kind == MarkingKind::border && m2.kind == MarkingKind::border && sin_angle < std::sin(10.0 * kDeg);
+                if (abut) {
+                    add(Level::warning, "crossing", m1, m2.id, at, "the edges of two carriageways side by side touch (they abut)");
+                } else if (connected) {
                     add(Level::error, "crossing", m1, m2.id, at, "lines of connected roads cross outside a junction area");
                 } else {
                     add(Level::warning, "crossing", m1, m2.id, at,
