@@ -178,6 +178,12 @@ bool inside_ring(const Polyline& r, Point2 p) {
     return in;
 }
 
+double distance_to_ring(const Polyline& r, Point2 p) {
+    double d = 1e300;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) d = std::min(d, distance_to_segment(p, r[i], r[i + 1]));
+    return d;
+}
+
 /// The crossing of the line with the ring farthest along the line.
 std::optional<Point2> last_intersection(const Polyline& line, const Polyline& ring) {
     // The ring's box first: most of a road lies far outside it.
@@ -254,6 +260,20 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         const std::size_t n = w.nodes.size();
         const bool ring = n > 2 && w.nodes.front() == w.nodes.back();
         for (std::size_t i = 0; i + (ring ? 1 : 0) < n; ++i) ++uses[w.nodes[i]];
+    }
+
+    // Sharp bends inside a way (a hairpin folding the carriageway onto itself) become graph nodes too,
+    // so that step 3 gives them an area.
+    for (const auto& w : ways) {
+        const std::size_t n = w.coords.size();
+        const double k = std::cos(w.coords[0].lat * std::numbers::pi / 180.0);
+        for (std::size_t i = 1; i + 1 < n; ++i) {
+            const double ax = (w.coords[i - 1].lon - w.coords[i].lon) * k, ay = w.coords[i - 1].lat - w.coords[i].lat;
+            const double bx = (w.coords[i + 1].lon - w.coords[i].lon) * k, by = w.coords[i + 1].lat - w.coords[i].lat;
+            const double na = std::hypot(ax, ay), nb = std::hypot(bx, by);
+            if (na == 0.0 || nb == 0.0) continue;
+            if ((ax * bx + ay * by) / (na * nb) > std::cos(70.0 * std::numbers::pi / 180.0)) uses[w.nodes[i]] += 2;
+        }
     }
 
     // 2. Edges between graph nodes.
@@ -549,6 +569,16 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                         } else if (auto x = last_intersection(line, area)) {
                             const double sx = arclength_of(out_line, *x);
                             if (sx > trim + 0.01) need = std::max(need, sx + 0.5);
+                        }
+                        // A line running along the boundary, just inside, may never cross it: walk it too.
+                        if (std::isfinite(need)) {
+                            // Cross-sections every 0.25 m; inside by more than 5 cm counts (a line ending on
+                            // the boundary is not inside).
+                            const double out_len = length(out_line);
+                            for (double u = need; u < out_len; u += 0.25) {
+                                const Point2 p = offset_point(out_line, u, off);
+                                if (inside_ring(area, p) && distance_to_ring(area, p) > 0.05) need = std::max(need, u + 0.25);
+                            }
                         }
                     }
                     const double len = length_of(e);

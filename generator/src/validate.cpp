@@ -59,6 +59,19 @@ bool point_in_ring(const std::vector<LonLat>& r, LonLat p) {
     return in;
 }
 
+/// Metres from p to the ring's boundary.
+double distance_to_ring(const std::vector<LonLat>& r, LonLat p, const Plane& pl) {
+    double best = 1e300;
+    const double px = pl.x(p), py = pl.y(p);
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+        const double ax = pl.x(r[i]), ay = pl.y(r[i]), bx = pl.x(r[i + 1]), by = pl.y(r[i + 1]);
+        const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
+        const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay)));
+    }
+    return best;
+}
+
 /// Metres of segment ab inside the ring.
 double length_inside(const std::vector<LonLat>& ring, LonLat a, LonLat b, const Plane& pl) {
     std::vector<double> ts{0.0, 1.0};
@@ -77,7 +90,8 @@ double length_inside(const std::vector<LonLat>& ring, LonLat a, LonLat b, const 
     for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
         const double tm = (ts[i] + ts[i + 1]) / 2.0;
         const LonLat mid{a.lon + (b.lon - a.lon) * tm, a.lat + (b.lat - a.lat) * tm};
-        if (point_in_ring(ring, mid)) inside += (ts[i + 1] - ts[i]) * len;
+        // A line running on the boundary (a border that is the area's edge) is not inside it.
+        if (point_in_ring(ring, mid) && distance_to_ring(ring, mid, pl) > 0.05) inside += (ts[i + 1] - ts[i]) * len;
     }
     return inside;
 }
