@@ -415,6 +415,27 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 trim[q] = std::max(trim[q], std::max(std::abs(arms[i].left), std::abs(arms[i].right)));
             }
         }
+        // Neighbours at a fine angle may still overlap beyond their corner (roads drawn closer than their
+        // widths, weaving): each is trimmed on until its facing edge has left the other's carriageway.
+        for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t q = (k + 1) % n;
+            double gap = arms[q].angle - arms[k].angle;
+            if (q == 0) gap += 2 * std::numbers::pi;
+            if (gap >= std::numbers::pi / 3.0) continue;
+            auto overlap_until = [&](const Arm& a, double edge, const Arm& b, double from) {
+                const double la = std::min(length(a.out), cap);
+                double last = from;
+                for (double u = from; u < la; u += 1.0) {
+                    const Point2 p = offset_point(a.out, u, edge);
+                    double d = 1e300;
+                    for (std::size_t t = 0; t + 1 < b.out.size(); ++t) d = std::min(d, distance_to_segment(p, b.out[t], b.out[t + 1]));
+                    if (d < b.width() / 2.0 - 0.05) last = u + 1.0;
+                }
+                return last;
+            };
+            trim[k] = std::max(trim[k], overlap_until(arms[k], arms[k].left, arms[q], trim[k]));
+            trim[q] = std::max(trim[q], overlap_until(arms[q], arms[q].right, arms[k], trim[q]));
+        }
         Polyline ring;
         for (std::size_t k = 0; k < n; ++k) {
             if (trim[k] > cap) trim[k] = cap, ++j.capped;
