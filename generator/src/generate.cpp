@@ -6,6 +6,7 @@
 #include "lanemap/generator/road_builder.hpp"
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
 
 #include <osmium/handler.hpp>
@@ -67,6 +68,7 @@ public:
         if (const char* name = way.tags()["name"]) in.proto.name = name;
         in.proto.tags_json = tags.to_json();
         in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
+        in.proto.layout_json = layout_to_json(in.proto.layout);
         in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
         if (auto layer = tags.get("layer")) in.layer = parse_count(*layer).value_or(0);
         if (tags.is("bridge", "yes") && !tags.get("layer")) in.layer = 1;

@@ -235,6 +235,26 @@ Polyline clean_ring(Polyline ring) {
     return fixed.size() >= 4 ? fixed : ring;
 }
 
+/// Calls fn(u, p) for u = from, from + step, ... < min(to, length): p the point at `off` metres across
+/// the line at arclength u. One pass along the line; fn returns false to stop.
+template <typename Fn>
+void sample_across(const Polyline& line, double from, double to, double step, double off, Fn&& fn) {
+    double acc = 0.0, u = from;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y;
+        const double l = std::sqrt(dx * dx + dy * dy);
+        if (l <= 0.0) continue;
+        const double tx = dx / l, ty = dy / l;
+        for (; u < acc + l && u < to; u += step) {
+            const double r = u - acc;
+            if (r < 0.0) continue;
+            if (!fn(u, Point2{line[i].x + tx * r + ty * off, line[i].y + ty * r - tx * off})) return;
+        }
+        acc += l;
+        if (u >= to) return;
+    }
+}
+
 struct Arm {
     End end;
     Polyline out; ///< from the node outward, local metres
@@ -423,14 +443,14 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             if (q == 0) gap += 2 * std::numbers::pi;
             if (gap >= std::numbers::pi / 3.0) continue;
             auto overlap_until = [&](const Arm& a, double edge, const Arm& b, double from) {
-                const double la = std::min(length(a.out), cap);
                 double last = from;
-                for (double u = from; u < la; u += 1.0) {
-                    const Point2 p = offset_point(a.out, u, edge);
+                sample_across(a.out, from, cap, 1.0, edge, [&](double u, Point2 p) {
+                    if (u >= last + 30.0) return false; // parted for 30 m: done
                     double d = 1e300;
                     for (std::size_t t = 0; t + 1 < b.out.size(); ++t) d = std::min(d, distance_to_segment(p, b.out[t], b.out[t + 1]));
                     if (d < b.width() / 2.0 - 0.05) last = u + 1.0;
-                }
+                    return true;
+                });
                 return last;
             };
             trim[k] = std::max(trim[k], overlap_until(arms[k], arms[k].left, arms[q], trim[k]));
@@ -567,6 +587,8 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             const LocalProjection proj(jnodes[m[0]].loc);
             Polyline area;
             for (const auto& p : jn.polygon) area.push_back(proj.forward(p));
+            double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+            for (const auto& p : area) bx0 = std::min(bx0, p.x), bx1 = std::max(bx1, p.x), by0 = std::min(by0, p.y), by1 = std::max(by1, p.y);
             for (int idx : m) {
                 for (const End& end : jnodes[idx].ends) {
                     Edge& e = edges[end.edge];
@@ -595,11 +617,14 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                         if (std::isfinite(need)) {
                             // Cross-sections every 0.25 m; inside by more than 5 cm counts (a line ending on
                             // the boundary is not inside).
-                            const double out_len = length(out_line);
-                            for (double u = need; u < out_len; u += 0.25) {
-                                const Point2 p = offset_point(out_line, u, off);
-                                if (inside_ring(area, p) && distance_to_ring(area, p) > 0.05) need = std::max(need, u + 0.25);
-                            }
+                            const double from = need;
+                            sample_across(out_line, from, 1e300, 0.25, off, [&](double u, Point2 p) {
+                                if (p.x >= bx0 && p.x <= bx1 && p.y >= by0 && p.y <= by1 && inside_ring(area, p) &&
+                                    distance_to_ring(area, p) > 0.05) {
+                                    need = std::max(need, u + 0.25);
+                                }
+                                return true;
+                            });
                         }
                     }
                     const double len = length_of(e);

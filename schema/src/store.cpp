@@ -299,7 +299,7 @@ std::int64_t Store::insert_road(Road& road) {
     s.bind(8, static_cast<int>(l.lanes.size())).bind(9, l.width).bind(10, l.centre_offset);
     if (l.placement.empty()) s.bind_null(11);
     else s.bind(11, l.placement);
-    s.bind(12, layout_to_json(l)).bind(13, road.tags_json.empty() ? std::string("{}") : road.tags_json);
+    s.bind(12, road.layout_json.empty() ? layout_to_json(l) : road.layout_json).bind(13, road.tags_json.empty() ? std::string("{}") : road.tags_json);
     s.bind(14, road.from_node).bind(15, road.to_node);
     if (road.junction_id) s.bind(16, road.junction_id);
     else s.bind_null(16);

@@ -82,6 +82,9 @@ struct Road {
     std::string name;
     std::string tags_json; ///< every source tag, as a JSON object
     LaneLayout layout;
+    /// layout as JSON when the writer already has it (the pieces of one way share it); empty: the
+    /// store serializes `layout`.
+    std::string layout_json;
     std::vector<LonLat> geometry;
     std::int64_t from_node = 0;  ///< OSM node id at the start (negative: a cut made by the bounds)
     std::int64_t to_node = 0;    ///< OSM node id at the end
