@@ -27,8 +27,9 @@ struct Edge {
     std::vector<LonLat> coords;
     std::int64_t from = 0, to = 0;
     double trim_start = 0.0, trim_end = 0.0;
-    // Where the road runs on through a way split: the neighbour's point beyond each end.
-    std::optional<LonLat> before, after;
+    // Where the road runs on through a way split: the neighbour's first metres beyond each end, from
+    // the node outward (the node itself left out).
+    std::vector<LonLat> before, after;
     bool own_start = true, own_end = true;
     int junction = -1; ///< cluster index when the edge lies inside a junction
 };
@@ -92,15 +93,21 @@ double metres_between(LonLat a, LonLat b) {
     return std::hypot((a.lon - b.lon) * k * std::cos(a.lat * std::numbers::pi / 180.0), (a.lat - b.lat) * k);
 }
 
-/// The first point of the edge, seen from the given end, that is not on the node itself.
-std::optional<LonLat> neighbour_point(const Edge& e, bool at_start) {
+/// The edge's first `reach` metres seen from the given end, without the node itself.
+std::vector<LonLat> neighbour_line(const Edge& e, bool at_start, double reach) {
+    std::vector<LonLat> out;
     const auto n = e.coords.size();
-    const LonLat node = at_start ? e.coords.front() : e.coords.back();
-    for (std::size_t k = 1; k < n; ++k) {
+    LonLat prev = at_start ? e.coords.front() : e.coords.back();
+    double acc = 0.0;
+    for (std::size_t k = 1; k < n && acc < reach; ++k) {
         const LonLat p = at_start ? e.coords[k] : e.coords[n - 1 - k];
-        if (metres_between(p, node) > 1e-3) return p;
+        const double d = metres_between(p, prev);
+        if (d <= 1e-3) continue;
+        acc += d;
+        out.push_back(p);
+        prev = p;
     }
-    return std::nullopt;
+    return out;
 }
 
 /// The edge from the given end outward, in the frame, until `reach` metres of it are taken.
@@ -255,6 +262,59 @@ void sample_across(const Polyline& line, double from, double to, double step, do
     }
 }
 
+/// The offset line of `piece` computed on before + piece + after and cut where the piece begins and
+/// ends. At a bevelled join the owner keeps both bevel points, the other piece only its own.
+Polyline offset_through(const Polyline& piece, const Polyline& before, const Polyline& after, double d,
+                        const OffsetOptions& oo, bool own_start, bool own_end) {
+    Polyline ext = before;
+    ext.insert(ext.end(), piece.begin(), piece.end());
+    ext.insert(ext.end(), after.begin(), after.end());
+    ext = remove_duplicates(ext);
+    double s0 = 0.0;
+    for (std::size_t i = 1; i < before.size(); ++i) s0 += std::hypot(before[i].x - before[i - 1].x, before[i].y - before[i - 1].y);
+    if (!before.empty()) s0 += std::hypot(piece[0].x - before.back().x, piece[0].y - before.back().y);
+    const double s1 = s0 + length(piece);
+    const auto v = offset_polyline_with_arclength(ext, d, oo);
+    constexpr double eps = 1e-7;
+    Polyline out;
+    auto at = [&](double sx) -> std::optional<Point2> { // interpolated where no vertex sits at sx
+        for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+            if (v[i].second < sx - eps && v[i + 1].second > sx + eps) {
+                const double f = (sx - v[i].second) / (v[i + 1].second - v[i].second);
+                return Point2{v[i].first.x + f * (v[i + 1].first.x - v[i].first.x), v[i].first.y + f * (v[i + 1].first.y - v[i].first.y)};
+            }
+        }
+        return std::nullopt;
+    };
+    std::vector<Point2> start, end;
+    for (const auto& [p, sv] : v) {
+        if (std::abs(sv - s0) <= eps && !before.empty()) start.push_back(p);
+    }
+    if (before.empty()) {
+        for (const auto& [p, sv] : v) {
+            if (sv <= eps) start.push_back(p);
+        }
+    } else if (start.empty()) {
+        if (auto p = at(s0)) start.push_back(*p);
+    } else if (!own_start && start.size() > 1) {
+        start.erase(start.begin(), start.end() - 1);
+    }
+    out.insert(out.end(), start.begin(), start.end());
+    for (const auto& [p, sv] : v) {
+        if (sv > s0 + eps && sv < s1 - eps) out.push_back(p);
+    }
+    for (const auto& [p, sv] : v) {
+        if (std::abs(sv - s1) <= eps) end.push_back(p);
+    }
+    if (!after.empty() && end.empty()) {
+        if (auto p = at(s1)) end.push_back(*p);
+    } else if (!after.empty() && !own_end && end.size() > 1) {
+        end.resize(1);
+    }
+    out.insert(out.end(), end.begin(), end.end());
+    return remove_duplicates(out, 1e-6);
+}
+
 struct Arm {
     End end;
     Polyline out; ///< from the node outward, local metres
@@ -357,12 +417,15 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         Edge& eb = edges[b.edge];
         if (same_offsets(off_a, off_b)) {
             const bool a_owns = a.edge < b.edge;
-            auto set = [](Edge& e, bool at_start, std::optional<LonLat> p, bool owns) {
-                if (at_start) e.before = p, e.own_start = owns;
-                else e.after = p, e.own_end = owns;
+            auto set = [](Edge& e, bool at_start, std::vector<LonLat> line, bool owns) {
+                if (at_start) e.before = std::move(line), e.own_start = owns;
+                else e.after = std::move(line), e.own_end = owns;
             };
-            set(ea, a.at_start, neighbour_point(eb, b.at_start), a_owns);
-            set(eb, b.at_start, neighbour_point(ea, a.at_start), !a_owns);
+            // Enough of the neighbour that the lines' joins and folds near the node come out the same
+            // in both pieces.
+            const double reach = 8.0 * std::max(layout_of(a.edge).max_abs_offset(), 1.0) + 20.0;
+            set(ea, a.at_start, neighbour_line(eb, b.at_start, reach), a_owns);
+            set(eb, b.at_start, neighbour_line(ea, a.at_start, reach), !a_owns);
             ++out.smooth_joins;
         } else {
             double shift = 0.0;
@@ -715,8 +778,15 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             const Polyline piece = s1 - s0 >= 0.5 ? cut(local, s0, s1) : local;
             OffsetOptions oo;
             oo.miter_limit = opt.miter_limit;
-            if (s0 == 0.0 && e.before) oo.before = proj.forward(*e.before), oo.own_start_join = e.own_start;
-            if (e.trim_end == 0.0 && e.after) oo.after = proj.forward(*e.after), oo.own_end_join = e.own_end;
+            // Through a way split the line is offset together with the neighbour's first metres and
+            // cut at the node, so both pieces get the same join there, and folds across it are cut.
+            Polyline before, after;
+            if (s0 == 0.0) {
+                for (auto it = e.before.rbegin(); it != e.before.rend(); ++it) before.push_back(proj.forward(*it));
+            }
+            if (e.trim_end == 0.0) {
+                for (const auto& p : e.after) after.push_back(proj.forward(p));
+            }
             const auto& lines = w.proto.layout.markings;
             for (std::size_t k = 0; k < lines.size(); ++k) {
                 Marking m;
@@ -725,7 +795,10 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 m.style = lines[k].style;
                 m.position = static_cast<int>(k);
                 m.offset = lines[k].offset;
-                for (const auto& p : offset_polyline(piece, lines[k].offset, oo)) m.geometry.push_back(proj.reverse(p));
+                const Polyline g = before.empty() && after.empty()
+                                       ? offset_polyline(piece, lines[k].offset, oo)
+                                       : offset_through(piece, before, after, lines[k].offset, oo, e.own_start, e.own_end);
+                for (const auto& p : g) m.geometry.push_back(proj.reverse(p));
                 built.markings.push_back(std::move(m));
             }
         }

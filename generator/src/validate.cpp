@@ -151,6 +151,16 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
 
     std::unordered_map<std::int64_t, const Road*> road_by_id;
     for (const auto& r : roads) road_by_id[r.id] = &r;
+    // Roads whose own centreline crosses itself (a spiral ramp drawn as one way on one layer): their
+    // lines must cross too.
+    std::unordered_set<std::int64_t> self_crossing_roads;
+    for (const auto& r : roads) {
+        const auto& g = r.geometry;
+        bool crosses = false;
+        for (std::size_t i = 0; i + 1 < g.size() && !crosses; ++i)
+            for (std::size_t k = i + 2; k + 1 < g.size() && !crosses; ++k) crosses = crossing(g[i], g[i + 1], g[k], g[k + 1]).has_value();
+        if (crosses) self_crossing_roads.insert(r.id);
+    }
     auto add = [&](Level lv, const std::string& kind, const Marking& m, std::int64_t other, LonLat at, std::string detail) {
         rep.findings.push_back({lv, kind, m.id, other, m.osm_way_id, at.lon, at.lat, std::move(detail)});
         ++(lv == Level::error ? rep.errors : rep.warnings)[kind];
@@ -235,15 +245,18 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
                 if (!seen.insert(pair * 2 + (same ? 1 : 0)).second) continue;
                 const LonLat at{g1[s1.i].lon + (g1[s1.i + 1].lon - g1[s1.i].lon) * c->first,
                                 g1[s1.i].lat + (g1[s1.i + 1].lat - g1[s1.i].lat) * c->first};
+                const bool spiral = self_crossing_roads.count(m1.road_id) > 0;
                 if (same) {
-                    add(Level::error, "self_intersection", m1, 0, at, "the line crosses itself");
+                    if (spiral) add(Level::warning, "self_intersection", m1, 0, at, "the road's own centreline crosses itself");
+                    else add(Level::error, "self_intersection", m1, 0, at, "the line crosses itself");
                     continue;
                 }
                 if (in_junction(at)) continue;
                 const Road* r1 = road_by_id[m1.road_id];
                 const Road* r2 = road_by_id[m2.road_id];
                 if (m1.road_id == m2.road_id) {
-                    add(Level::error, "crossing", m1, m2.id, at, "two lines of one road cross");
+                    if (spiral) add(Level::warning, "crossing", m1, m2.id, at, "the road's own centreline crosses itself");
+                    else add(Level::error, "crossing", m1, m2.id, at, "two lines of one road cross");
                     continue;
                 }
                 if (r1 && r2 && layer_of(r1->tags_json) != layer_of(r2->tags_json)) continue; // a bridge or tunnel

@@ -114,7 +114,9 @@ std::vector<Vertex> cut_loops(std::vector<Vertex> v, double d) {
         while (jmax + 1 < v.size() && v[jmax + 1].s - v[i + 1].s <= window) ++jmax;
         for (std::size_t j = jmax; j >= i + 2 && j + 1 < v.size(); --j) {
             if (auto x = intersect(v[i].p, v[i + 1].p, v[j].p, v[j + 1].p)) {
-                out.push_back({*x, v[i].s});
+                // The corner takes the arclength of the far side of the loop: cut at the node of a
+                // way split, both pieces then place it the same way.
+                out.push_back({*x, v[j].s});
                 i = j + 1;
                 cut = true;
                 break;
@@ -149,9 +151,17 @@ double length(const Polyline& line) {
 
 bool is_closed(const Polyline& line) { return line.size() >= 4 && dist(line.front(), line.back()) < 1e-3; }
 
-Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& options) {
-    if (line.size() < 2) return line;
-    if (d == 0.0) return line;
+std::vector<std::pair<Point2, double>> offset_polyline_with_arclength(const Polyline& line, double d,
+                                                                     const OffsetOptions& options) {
+    std::vector<std::pair<Point2, double>> result;
+    if (line.size() < 2 || d == 0.0) {
+        double acc = 0.0;
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            if (i) acc += dist(line[i - 1], line[i]);
+            result.push_back({line[i], acc});
+        }
+        return result;
+    }
     const bool closed = is_closed(line);
     const std::size_t n = line.size();
     std::vector<Vertex> v;
@@ -194,13 +204,21 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
         if (v.size() >= 4) v = cut_loops(std::move(v), d);
     }
 
+    result.reserve(v.size());
+    for (const auto& x : v) result.push_back({x.p, x.s});
+    return result;
+}
+
+Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& options) {
+    if (line.size() < 2 || d == 0.0) return line;
+    const auto v = offset_polyline_with_arclength(line, d, options);
     Polyline out;
     out.reserve(v.size());
-    for (const auto& x : v) {
-        if (out.empty() || dist(out.back(), x.p) >= 1e-6) out.push_back(x.p);
+    for (const auto& [p, s] : v) {
+        if (out.empty() || dist(out.back(), p) >= 1e-6) out.push_back(p);
     }
     if (out.size() < 2) { // everything collapsed: keep a degenerate but two-point line
-        out = {v.front().p, v.back().p};
+        out = {v.front().first, v.back().first};
     }
     return out;
 }

@@ -41,6 +41,11 @@ struct OffsetOptions {
 /// points only when the input has fewer than two.
 Polyline offset_polyline(const Polyline& line, double offset, const OffsetOptions& options = {});
 
+/// offset_polyline's vertices with the arclength of the source vertex each came from (loop corners
+/// carry the arclength where their loop began), before near-duplicates are merged.
+std::vector<std::pair<Point2, double>> offset_polyline_with_arclength(const Polyline& line, double offset,
+                                                                     const OffsetOptions& options = {});
+
 /// Parts of `line` inside the rectangle [min, max] (Liang-Barsky per segment).
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 min, Point2 max);
 
