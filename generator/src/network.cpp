@@ -30,6 +30,8 @@ struct Edge {
     // Where the road runs on through a way split: the neighbour's first metres beyond each end, from
     // the node outward (the node itself left out).
     std::vector<LonLat> before, after;
+    int before_edge = -1, after_edge = -1; ///< the neighbour each came from
+    bool before_at_start = false, after_at_start = false; ///< the neighbour's end at the shared node
     bool own_start = true, own_end = true;
     int junction = -1; ///< cluster index when the edge lies inside a junction
 };
@@ -266,26 +268,31 @@ void sample_across(const Polyline& line, double from, double to, double step, do
 /// ends. At a bevelled join the owner keeps both bevel points, the other piece only its own.
 Polyline offset_through(const Polyline& piece, const Polyline& before, const Polyline& after, double d,
                         const OffsetOptions& oo, bool own_start, bool own_end) {
-    Polyline ext = before;
+    // The node's arclength must come out exactly as offset_polyline counts it: no merging of points
+    // here, so the windows leave out anything within a millimetre of the piece's ends.
+    auto far = [](Point2 a, Point2 b) { return std::hypot(a.x - b.x, a.y - b.y) > 1e-3; };
+    Polyline ext;
+    for (const auto& p : before) {
+        if (far(p, piece.front()) && (ext.empty() || far(p, ext.back()))) ext.push_back(p);
+    }
+    const std::size_t first = ext.size();
     ext.insert(ext.end(), piece.begin(), piece.end());
-    ext.insert(ext.end(), after.begin(), after.end());
-    ext = remove_duplicates(ext);
-    double s0 = 0.0;
-    for (std::size_t i = 1; i < before.size(); ++i) s0 += std::hypot(before[i].x - before[i - 1].x, before[i].y - before[i - 1].y);
-    if (!before.empty()) s0 += std::hypot(piece[0].x - before.back().x, piece[0].y - before.back().y);
-    const double s1 = s0 + length(piece);
+    const std::size_t last = ext.size() - 1;
+    for (const auto& p : after) {
+        if (far(p, piece.back()) && far(p, ext.back())) ext.push_back(p);
+    }
+    double s0 = 0.0, s1 = 0.0, acc = 0.0;
+    for (std::size_t i = 1; i < ext.size(); ++i) {
+        // Summed exactly as offset_polyline sums it (sqrt, not hypot), so the comparisons below hold.
+        const double dx = ext[i].x - ext[i - 1].x, dy = ext[i].y - ext[i - 1].y;
+        acc += std::sqrt(dx * dx + dy * dy);
+        if (i == first) s0 = acc;
+        if (i == last) s1 = acc;
+    }
+    if (last == 0) s1 = 0.0;
     const auto v = offset_polyline_with_arclength(ext, d, oo);
     constexpr double eps = 1e-7;
     Polyline out;
-    auto at = [&](double sx) -> std::optional<Point2> { // interpolated where no vertex sits at sx
-        for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-            if (v[i].second < sx - eps && v[i + 1].second > sx + eps) {
-                const double f = (sx - v[i].second) / (v[i + 1].second - v[i].second);
-                return Point2{v[i].first.x + f * (v[i + 1].first.x - v[i].first.x), v[i].first.y + f * (v[i + 1].first.y - v[i].first.y)};
-            }
-        }
-        return std::nullopt;
-    };
     std::vector<Point2> start, end;
     for (const auto& [p, sv] : v) {
         if (std::abs(sv - s0) <= eps && !before.empty()) start.push_back(p);
@@ -295,7 +302,8 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
             if (sv <= eps) start.push_back(p);
         }
     } else if (start.empty()) {
-        if (auto p = at(s0)) start.push_back(*p);
+        // The join at the node was cut away with a fold: the piece starts at the first vertex past
+        // the node, where the other piece ends.
     } else if (!own_start && start.size() > 1) {
         start.erase(start.begin(), start.end() - 1);
     }
@@ -307,7 +315,12 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
         if (std::abs(sv - s1) <= eps) end.push_back(p);
     }
     if (!after.empty() && end.empty()) {
-        if (auto p = at(s1)) end.push_back(*p);
+        for (const auto& [p, sv] : v) {
+            if (sv > s1 + eps) {
+                end.push_back(p); // the first vertex past the node, where the other piece starts
+                break;
+            }
+        }
     } else if (!after.empty() && !own_end && end.size() > 1) {
         end.resize(1);
     }
@@ -417,15 +430,20 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         Edge& eb = edges[b.edge];
         if (same_offsets(off_a, off_b)) {
             const bool a_owns = a.edge < b.edge;
-            auto set = [](Edge& e, bool at_start, std::vector<LonLat> line, bool owns) {
-                if (at_start) e.before = std::move(line), e.own_start = owns;
-                else e.after = std::move(line), e.own_end = owns;
+            auto set = [](Edge& e, bool at_start, std::vector<LonLat> line, bool owns, const End& other) {
+                if (at_start) {
+                    e.before = std::move(line), e.own_start = owns;
+                    e.before_edge = static_cast<int>(other.edge), e.before_at_start = other.at_start;
+                } else {
+                    e.after = std::move(line), e.own_end = owns;
+                    e.after_edge = static_cast<int>(other.edge), e.after_at_start = other.at_start;
+                }
             };
             // Enough of the neighbour that the lines' joins and folds near the node come out the same
             // in both pieces.
             const double reach = 8.0 * std::max(layout_of(a.edge).max_abs_offset(), 1.0) + 20.0;
-            set(ea, a.at_start, neighbour_line(eb, b.at_start, reach), a_owns);
-            set(eb, b.at_start, neighbour_line(ea, a.at_start, reach), !a_owns);
+            set(ea, a.at_start, neighbour_line(eb, b.at_start, reach), a_owns, b);
+            set(eb, b.at_start, neighbour_line(ea, a.at_start, reach), !a_owns, a);
             ++out.smooth_joins;
         } else {
             double shift = 0.0;
@@ -780,12 +798,39 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             oo.miter_limit = opt.miter_limit;
             // Through a way split the line is offset together with the neighbour's first metres and
             // cut at the node, so both pieces get the same join there, and folds across it are cut.
+            // Only as far as the neighbour keeps its lines: both pieces must see the same window.
+            auto kept = [&](int other, bool other_at_start) {
+                const Edge& n = edges[static_cast<std::size_t>(other)];
+                return length_of(n) - (other_at_start ? n.trim_end : n.trim_start);
+            };
+            // From the node, exactly `limit` metres (the last point interpolated).
+            auto window = [&](const std::vector<LonLat>& line, double limit, Point2 node) {
+                Polyline out;
+                double acc = 0.0;
+                Point2 prev = node;
+                for (const auto& c : line) {
+                    const Point2 p = proj.forward(c);
+                    const double l = std::hypot(p.x - prev.x, p.y - prev.y);
+                    if (acc + l >= limit) {
+                        if (l > 0.0 && limit - acc > 1e-3) {
+                            const double f = (limit - acc) / l;
+                            out.push_back({prev.x + f * (p.x - prev.x), prev.y + f * (p.y - prev.y)});
+                        }
+                        break;
+                    }
+                    acc += l;
+                    out.push_back(p);
+                    prev = p;
+                }
+                return out;
+            };
             Polyline before, after;
-            if (s0 == 0.0) {
-                for (auto it = e.before.rbegin(); it != e.before.rend(); ++it) before.push_back(proj.forward(*it));
+            if (s0 == 0.0 && e.before_edge >= 0) {
+                before = window(e.before, kept(e.before_edge, e.before_at_start), local.front());
+                std::reverse(before.begin(), before.end());
             }
-            if (e.trim_end == 0.0) {
-                for (const auto& p : e.after) after.push_back(proj.forward(p));
+            if (e.trim_end == 0.0 && e.after_edge >= 0) {
+                after = window(e.after, kept(e.after_edge, e.after_at_start), local.back());
             }
             const auto& lines = w.proto.layout.markings;
             for (std::size_t k = 0; k < lines.size(); ++k) {
