@@ -840,9 +840,11 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 m.style = lines[k].style;
                 m.position = static_cast<int>(k);
                 m.offset = lines[k].offset;
-                const Polyline g = before.empty() && after.empty()
-                                       ? offset_polyline(piece, lines[k].offset, oo)
-                                       : offset_through(piece, before, after, lines[k].offset, oo, e.own_start, e.own_end);
+                Polyline g = before.empty() && after.empty()
+                                 ? offset_polyline(piece, lines[k].offset, oo)
+                                 : offset_through(piece, before, after, lines[k].offset, oo, e.own_start, e.own_end);
+                // A fold cut across the whole piece leaves nothing of it: then the piece on its own.
+                if (g.size() < 2) g = offset_polyline(piece, lines[k].offset, oo);
                 for (const auto& p : g) m.geometry.push_back(proj.reverse(p));
                 built.markings.push_back(std::move(m));
             }
