@@ -389,7 +389,7 @@ void apply_carriageway_width(const Ctx& c, std::vector<Slot>& lanes, bool lane_w
 
 /// Offset of the OSM line from the carriageway's left edge; placement honoured where tagged.
 double centre_offset(const Ctx& c, const std::vector<Slot>& lanes, const std::vector<double>& edge, int oneway,
-                     std::string& used) {
+                     std::string& used, const std::string& at = "") {
     const double middle = edge.back() / 2.0;
     struct Source {
         std::string key;
@@ -397,13 +397,14 @@ double centre_offset(const Ctx& c, const std::vector<Slot>& lanes, const std::ve
     };
     std::vector<Source> sources;
     const Direction traffic = oneway == -1 ? Direction::backward : Direction::forward;
-    sources.push_back({"placement:forward", Direction::forward});
-    sources.push_back({"placement:backward", Direction::backward});
-    sources.push_back({"placement", traffic});
+    sources.push_back({"placement:forward" + at, Direction::forward});
+    sources.push_back({"placement:backward" + at, Direction::backward});
+    sources.push_back({"placement" + at, traffic});
     for (const auto& src : sources) {
         auto v = c.get(src.key);
         if (!v) continue;
-        if (*v == "transition") return middle; // placement:start/end belong to the road graph
+        // The way moves between its neighbours' placements: the taper at the way split draws that.
+        if (*v == "transition") return middle;
         const auto colon = v->find(':');
         const std::string_view where = v->substr(0, colon);
         const auto n = colon == std::string_view::npos ? std::nullopt : parse_count(v->substr(colon + 1));
@@ -512,6 +513,19 @@ LaneLayout interpret_lanes(const Tags& tags, DrivingSide side, Warnings& warning
     out.both_ways = n.both;
     out.width = edge.back();
     out.centre_offset = centre_offset(c, lanes, edge, oneway, out.placement);
+    // placement:start / placement:end: the OSM line moves across the carriageway along the way.
+    out.centre_offset_start = out.centre_offset_end = out.centre_offset;
+    for (const char* at : {":start", ":end"}) {
+        bool tagged = false;
+        for (const char* base : {"placement:forward", "placement:backward", "placement"}) {
+            tagged = tagged || tags.get(std::string(base) + at).has_value();
+        }
+        if (!tagged) continue;
+        std::string used;
+        const double v = std::round(centre_offset(c, lanes, edge, oneway, used, at) * 1e4) / 1e4;
+        (std::string(at) == ":start" ? out.centre_offset_start : out.centre_offset_end) = v;
+        if (!used.empty()) out.placement += (out.placement.empty() ? "" : ";") + used;
+    }
 
     // Living streets are shared spaces without paint unless tagged otherwise.
     const bool unmarked =

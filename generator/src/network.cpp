@@ -34,6 +34,7 @@ struct Edge {
     bool before_at_start = false, after_at_start = false; ///< the neighbour's end at the shared node
     bool own_start = true, own_end = true;
     int junction = -1; ///< cluster index when the edge lies inside a junction
+    double way_s0 = 0.0, way_s1 = 0.0; ///< metres along its way where the edge starts and ends
 };
 
 /// One end of an edge at a graph node.
@@ -145,10 +146,18 @@ double arm_angle(const Edge& a, bool a_start, const Edge& b, bool b_start) {
     return std::acos(std::clamp((u.x * v.x + u.y * v.y) / (nu * nv), -1.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
+/// How far right the lines move at `s` metres along a way of length `total` (placement:start/end):
+/// centre_offset - the OSM line's position interpolated between start and end.
+double placement_shift(const LaneLayout& l, double s, double total) {
+    if (l.centre_offset_start == l.centre_offset && l.centre_offset_end == l.centre_offset) return 0.0;
+    const double f = total > 0.0 ? std::clamp(s / total, 0.0, 1.0) : 0.0;
+    return l.centre_offset - (l.centre_offset_start + f * (l.centre_offset_end - l.centre_offset_start));
+}
+
 /// Marking offsets seen in the traversal direction (leaving the node when `leaving`).
-std::vector<double> traversal_offsets(const LaneLayout& l, bool own_direction) {
+std::vector<double> traversal_offsets(const LaneLayout& l, bool own_direction, double shift) {
     std::vector<double> out;
-    for (const auto& m : l.markings) out.push_back(own_direction ? m.offset : -m.offset);
+    for (const auto& m : l.markings) out.push_back(own_direction ? m.offset + shift : -(m.offset + shift));
     std::sort(out.begin(), out.end());
     return out;
 }
@@ -374,18 +383,25 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
     for (std::size_t wi = 0; wi < ways.size(); ++wi) {
         const auto& w = ways[wi];
         std::size_t start = 0;
+        double s_start = 0.0, s_here = 0.0;
         for (std::size_t i = 1; i < w.nodes.size(); ++i) {
+            s_here += metres_between(w.coords[i - 1], w.coords[i]);
             if (i + 1 == w.nodes.size() || (opt.junctions && uses[w.nodes[i]] >= 2)) {
                 Edge e;
                 e.way = wi;
                 e.coords.assign(w.coords.begin() + start, w.coords.begin() + i + 1);
                 e.from = w.nodes[start];
                 e.to = w.nodes[i];
+                e.way_s0 = s_start;
+                e.way_s1 = s_here;
                 edges.push_back(std::move(e));
                 start = i;
+                s_start = s_here;
             }
         }
     }
+    std::vector<double> way_length(ways.size(), 0.0);
+    for (const auto& e : edges) way_length[e.way] = std::max(way_length[e.way], e.way_s1);
     std::unordered_map<std::int64_t, std::vector<End>> at_node;
     at_node.reserve(edges.size() * 2);
     for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -424,10 +440,12 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         // Traverse a -> node -> b. a arrives in its own direction when the node is its end.
         const End a = ends[0].at_start ? ends[1] : ends[0];
         const End b = ends[0].at_start ? ends[0] : ends[1];
-        const auto off_a = traversal_offsets(layout_of(a.edge), !a.at_start);
-        const auto off_b = traversal_offsets(layout_of(b.edge), b.at_start);
         Edge& ea = edges[a.edge];
         Edge& eb = edges[b.edge];
+        const double shift_a = placement_shift(layout_of(a.edge), a.at_start ? ea.way_s0 : ea.way_s1, way_length[ea.way]);
+        const double shift_b = placement_shift(layout_of(b.edge), b.at_start ? eb.way_s0 : eb.way_s1, way_length[eb.way]);
+        const auto off_a = traversal_offsets(layout_of(a.edge), !a.at_start, shift_a);
+        const auto off_b = traversal_offsets(layout_of(b.edge), b.at_start, shift_b);
         if (same_offsets(off_a, off_b)) {
             const bool a_owns = a.edge < b.edge;
             auto set = [](Edge& e, bool at_start, std::vector<LonLat> line, bool owns, const End& other) {
@@ -472,8 +490,10 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             Arm arm{end, outward_line(e, end.at_start, proj, 150.0), 0, 0, 0};
             if (arm.out.size() < 2) continue;
             const auto& m = layout_of(end.edge).markings;
-            arm.left = end.at_start ? m.front().offset : -m.back().offset;
-            arm.right = end.at_start ? m.back().offset : -m.front().offset;
+            const double total = ways[e.way].coords.empty() ? 0.0 : way_length[e.way];
+            const double shift = placement_shift(layout_of(end.edge), end.at_start ? e.way_s0 : e.way_s1, total);
+            arm.left = end.at_start ? m.front().offset + shift : -(m.back().offset + shift);
+            arm.right = end.at_start ? m.back().offset + shift : -(m.front().offset + shift);
             const Point2 dir = point_at(arm.out, std::min(5.0, length(arm.out)));
             arm.angle = std::atan2(dir.y, dir.x);
             arms.push_back(std::move(arm));
@@ -793,7 +813,23 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         const double len = length(local);
         if (junction < 0) {
             const double s0 = e.trim_start, s1 = len - e.trim_end;
-            const Polyline piece = s1 - s0 >= 0.5 ? cut(local, s0, s1) : local;
+            // placement:start/end: the lines' reference moves across the way, vertex by vertex.
+            Polyline lines_ref = local;
+            const auto& lay = w.proto.layout;
+            if (lay.centre_offset_start != lay.centre_offset || lay.centre_offset_end != lay.centre_offset) {
+                double acc = 0.0;
+                for (std::size_t k = 0; k < local.size(); ++k) {
+                    if (k) acc += std::hypot(local[k].x - local[k - 1].x, local[k].y - local[k - 1].y);
+                    const Point2 a = local[k == 0 ? 0 : k - 1], b = local[k + 1 < local.size() ? k + 1 : k];
+                    const double dx = b.x - a.x, dy = b.y - a.y, l = std::hypot(dx, dy);
+                    if (l <= 0.0) continue;
+                    // Arclength mapped onto the way's own measure, so its ends come out exact.
+                    const double f = len > 0.0 ? acc / len : 0.0;
+                    const double sh = placement_shift(lay, e.way_s0 + f * (e.way_s1 - e.way_s0), way_length[e.way]);
+                    lines_ref[k] = {local[k].x + dy / l * sh, local[k].y - dx / l * sh};
+                }
+            }
+            const Polyline piece = s1 - s0 >= 0.5 ? cut(lines_ref, s0, s1) : lines_ref;
             OffsetOptions oo;
             oo.miter_limit = opt.miter_limit;
             // Through a way split the line is offset together with the neighbour's first metres and

@@ -43,6 +43,10 @@ std::string layout_to_json(const LaneLayout& layout, int indent) {
     j["width"] = cm(layout.width);
     j["centre_offset"] = cm(layout.centre_offset);
     j["placement"] = layout.placement;
+    if (layout.centre_offset_start != layout.centre_offset || layout.centre_offset_end != layout.centre_offset) {
+        j["centre_offset_start"] = cm(layout.centre_offset_start);
+        j["centre_offset_end"] = cm(layout.centre_offset_end);
+    }
     return j.dump(indent);
 }
 
@@ -75,6 +79,8 @@ LaneLayout layout_from_json(const std::string& text) {
         out.width = j.value("width", 0.0);
         out.centre_offset = j.value("centre_offset", 0.0);
         out.placement = j.value("placement", std::string{});
+        out.centre_offset_start = j.value("centre_offset_start", out.centre_offset);
+        out.centre_offset_end = j.value("centre_offset_end", out.centre_offset);
     } catch (const nlohmann::json::exception& e) {
         throw InputError(std::string("layout JSON: ") + e.what());
     }

@@ -192,3 +192,23 @@ TEST(Network, PlainModeKeepsWaysWhole) {
     EXPECT_EQ(net.roads.size(), 2u);
     EXPECT_TRUE(net.junctions.empty());
 }
+
+TEST(Network, PlacementStartAndEndMoveTheLines) {
+    // A one-way, two-lane road whose OSM line runs along the left edge at its start and along the
+    // right edge at its end.
+    std::vector<WayInput> ways{way(1, {1, 2, 3}, {{0, 0}, {50, 0}, {100, 0}},
+                                   {{"highway", "primary"}, {"oneway", "yes"}, {"lanes", "2"},
+                                    {"placement:start", "left_of:1"}, {"placement:end", "right_of:2"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.roads.size(), 1u);
+    // The lines run parallel to the moved reference line, so where it slants they sit a little off
+    // the cross-section: within 3 cm here (3.5 m of shift over 50 m).
+    const auto& left = net.roads[0].markings.front().geometry; // position 0, the left border
+    EXPECT_NEAR(local(left.front()).y, 0.0, 0.03);   // on the OSM line at the start
+    EXPECT_NEAR(local(left.back()).y, 7.0, 0.03);    // 7 m to its left at the end
+    const auto& right = net.roads[0].markings.back().geometry;
+    EXPECT_NEAR(local(right.front()).y, -7.0, 0.03);
+    EXPECT_NEAR(local(right.back()).y, 0.0, 0.03);
+    EXPECT_NE(net.roads[0].road.layout.placement.find("placement:start=left_of:1"), std::string::npos);
+}

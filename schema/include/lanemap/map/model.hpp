@@ -54,6 +54,11 @@ struct LaneLayout {
     int oneway = 0;    ///< 1 in the way's direction, -1 against it, 0 two-way
     double width = 0.0;          ///< carriageway width, metres
     double centre_offset = 0.0;  ///< where the OSM line lies, metres from the carriageway's left edge
+    /// Where it lies at the way's first and last node (placement:start/end); equal to centre_offset
+    /// unless tagged. Marking offsets are given for centre_offset; along the way the lines shift by
+    /// centre_offset - (the interpolated value).
+    double centre_offset_start = 0.0;
+    double centre_offset_end = 0.0;
     std::string placement;       ///< the placement tag honoured, empty for the default (middle)
 
     double max_abs_offset() const;
