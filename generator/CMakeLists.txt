@@ -7,11 +7,12 @@ add_library(lanemap_generator
   src/network.cpp
   src/polygon_union.cpp
   src/validate.cpp
+  src/tiles_export.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)
 target_include_directories(lanemap_generator PUBLIC include)
 target_link_libraries(lanemap_generator
   PUBLIC lanemap::map
-  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS)
+  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS ZLIB::ZLIB)
 lanemap_warnings(lanemap_generator)

@@ -11,6 +11,7 @@ add_library(lanemap_map
   src/layout_json.cpp
   src/store.cpp
   src/atomic_file.cpp
+  src/tiles.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
 add_library(lanemap::map ALIAS lanemap_map)
 target_include_directories(lanemap_map
@@ -18,7 +19,8 @@ target_include_directories(lanemap_map
   PRIVATE src)
 target_link_libraries(lanemap_map
   PUBLIC ${GeographicLib_LIBRARIES}
-  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_include_directories(lanemap_map PRIVATE ${Protozero_INCLUDE_DIR})
 target_include_directories(lanemap_map PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")
 lanemap_warnings(lanemap_map)

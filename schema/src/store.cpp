@@ -4,12 +4,15 @@
 #include "lanemap/map/layout_json.hpp"
 #include "migrations.hpp"
 #include "wkb.hpp"
+#include "lanemap/map/geometry.hpp"
+#include "lanemap/map/projection.hpp"
 
 #include <sqlite3.h>
 // spatialite.h uses sqlite3 types without including sqlite3.h.
 #include <spatialite.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <utility>
@@ -109,6 +112,7 @@ struct Store::Impl {
     Stmt insert_road;
     Stmt insert_marking;
     Stmt insert_junction;
+    Stmt near;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
     std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
     bool bulk = false;
@@ -129,6 +133,7 @@ struct Store::Impl {
         insert_road = Stmt{};
         insert_marking = Stmt{};
         insert_junction = Stmt{};
+        near = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
     }
@@ -418,6 +423,32 @@ void Store::for_each_marking(const std::function<void(const Marking&)>& fn) cons
         m.geometry = s.col_linestring(7);
         fn(m);
     }
+}
+
+std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
+    auto& s = impl_->near;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "SELECT id, marking, style, AsBinary(geom) FROM markings WHERE ROWID IN (SELECT pkid FROM "
+                 "idx_markings_geom WHERE xmax >= ? AND xmin <= ? AND ymax >= ? AND ymin <= ?)");
+    }
+    const double dlat = radius_m / 111320.0;
+    const double dlon = radius_m / (111320.0 * std::max(0.01, std::cos(p.lat * 3.14159265358979 / 180.0)));
+    s.bind(1, p.lon - dlon).bind(2, p.lon + dlon).bind(3, p.lat - dlat).bind(4, p.lat + dlat);
+    std::vector<MapSegment> out;
+    const LocalProjection proj(p);
+    while (s.step()) {
+        const auto id = s.col_int(0);
+        const auto kind = marking_kind_from(s.col_text(1)).value_or(MarkingKind::border);
+        const auto style = marking_style_from(s.col_text(2)).value_or(MarkingStyle::solid);
+        const auto g = s.col_linestring(3);
+        for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+            const Point2 a = proj.forward(g[i]), b = proj.forward(g[i + 1]);
+            if (distance_to_segment({0, 0}, a, b) <= radius_m) out.push_back({g[i], g[i + 1], id, kind, style});
+        }
+    }
+    s.reset();
+    return out;
 }
 
 StoreCounts Store::counts() const {

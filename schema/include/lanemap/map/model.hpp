@@ -108,6 +108,14 @@ struct Marking {
     std::vector<LonLat> geometry;
 };
 
+/// A segment of a marking line, for map matching.
+struct MapSegment {
+    LonLat a, b;
+    std::int64_t marking_id = 0;
+    MarkingKind kind = MarkingKind::border;
+    MarkingStyle style = MarkingStyle::solid;
+};
+
 enum class JunctionKind { crossroads, T, roundabout, merge, diverge, other };
 enum class ReviewStatus { unreviewed, reviewed, needs_fix };
 

@@ -72,6 +72,9 @@ public:
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;
     void for_each_junction(const std::function<void(const Junction&)>& fn) const;
 
+    /// Marking segments with any point within `radius_m` metres of p (R*Tree, then exact distance).
+    std::vector<MapSegment> segments_near(LonLat p, double radius_m) const;
+
     StoreCounts counts() const;
     /// Bounds of all marking and road geometry; invalid Box when empty.
     Box bounds() const;

@@ -1,0 +1,85 @@
+#pragma once
+// Vector tiles of the markings (Mapbox Vector Tile 2.1 in MBTiles): the tile grid, decoding, and a
+// reader with a small cache that the in-car localizer uses instead of the SpatiaLite map.
+#include "lanemap/map/model.hpp"
+
+#include <cstdint>
+#include <list>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace lanemap {
+
+/// A web-Mercator tile (XYZ scheme: y grows southward).
+struct TileId {
+    int z = 0, x = 0, y = 0;
+    auto operator<=>(const TileId&) const = default;
+};
+
+/// Fractional tile coordinates of a position at zoom z.
+void tile_coords(LonLat p, int z, double& x, double& y);
+/// The position of fractional tile coordinates.
+LonLat tile_lonlat(double x, double y, int z);
+TileId tile_of(LonLat p, int z);
+
+/// Error in a tile's data, naming the tile.
+class TileError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// One marking line (or the part of it inside one tile) with its attributes.
+struct TileLine {
+    std::int64_t marking_id = 0;
+    std::int64_t osm_way_id = 0;
+    MarkingKind kind = MarkingKind::border;
+    MarkingStyle style = MarkingStyle::solid;
+    int position = 0;
+    std::vector<LonLat> geometry;
+};
+
+/// Decodes an (uncompressed) MVT tile's "markings" layer. Throws TileError on malformed data.
+std::vector<TileLine> decode_tile(const std::string& pbf, TileId id);
+
+/// gunzip/inflate; the input may also be uncompressed protobuf (returned as is). Throws TileError.
+std::string inflate_tile(const std::string& data, TileId id);
+
+/// Writes an MBTiles file (SQLite: metadata, tiles) at `path`, which must not exist. Tile data as
+/// given (compressed by the caller); rows in the TMS scheme MBTiles uses.
+void write_mbtiles(const std::string& path, const std::map<std::string, std::string>& metadata,
+                   const std::map<TileId, std::string>& tiles);
+
+/// Reads an MBTiles file written by `lanemap tiles`, tiles decoded on demand and kept in an LRU cache.
+class TileReader {
+public:
+    /// Throws InputError when the file is not an MBTiles file of lanemap markings.
+    explicit TileReader(const std::string& path, std::size_t cache_tiles = 64);
+    ~TileReader();
+    TileReader(const TileReader&) = delete;
+    TileReader& operator=(const TileReader&) = delete;
+
+    int zoom() const { return zoom_; }
+    std::map<std::string, std::string> metadata() const;
+    std::vector<TileId> tiles() const;
+
+    /// The lines of one tile (empty when the file has no such tile). Throws TileError naming the tile
+    /// when its data is corrupt.
+    const std::vector<TileLine>& tile(TileId id);
+
+    /// Segments with any point within `radius_m` metres of p, from the tiles around p.
+    std::vector<MapSegment> segments_near(LonLat p, double radius_m);
+
+private:
+    sqlite3* db_ = nullptr;
+    int zoom_ = 0;
+    std::size_t cache_tiles_;
+    std::list<std::pair<TileId, std::vector<TileLine>>> lru_;
+    std::map<TileId, std::list<std::pair<TileId, std::vector<TileLine>>>::iterator> index_;
+};
+
+} // namespace lanemap
