@@ -34,6 +34,7 @@ include(LanemapWarnings)
 add_subdirectory(schema)
 add_subdirectory(generator)
 add_subdirectory(app)
+add_subdirectory(bench)
 
 if(BUILD_TESTING)
   enable_testing()

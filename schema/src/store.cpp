@@ -6,6 +6,7 @@
 #include "wkb.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
+#include "lanemap/map/tiles.hpp"
 
 #include <sqlite3.h>
 // spatialite.h uses sqlite3 types without including sqlite3.h.
@@ -432,19 +433,17 @@ std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
                  "SELECT id, marking, style, AsBinary(geom) FROM markings WHERE ROWID IN (SELECT pkid FROM "
                  "idx_markings_geom WHERE xmax >= ? AND xmin <= ? AND ymax >= ? AND ymin <= ?)");
     }
-    const double dlat = radius_m / 111320.0;
-    const double dlon = radius_m / (111320.0 * std::max(0.01, std::cos(p.lat * 3.14159265358979 / 180.0)));
-    s.bind(1, p.lon - dlon).bind(2, p.lon + dlon).bind(3, p.lat - dlat).bind(4, p.lat + dlat);
+    const NearFrame frame(p);
+    const Box q = frame.box(radius_m);
+    s.bind(1, q.min_lon).bind(2, q.max_lon).bind(3, q.min_lat).bind(4, q.max_lat);
     std::vector<MapSegment> out;
-    const LocalProjection proj(p);
     while (s.step()) {
         const auto id = s.col_int(0);
         const auto kind = marking_kind_from(s.col_text(1)).value_or(MarkingKind::border);
         const auto style = marking_style_from(s.col_text(2)).value_or(MarkingStyle::solid);
         const auto g = s.col_linestring(3);
         for (std::size_t i = 0; i + 1 < g.size(); ++i) {
-            const Point2 a = proj.forward(g[i]), b = proj.forward(g[i + 1]);
-            if (distance_to_segment({0, 0}, a, b) <= radius_m) out.push_back({g[i], g[i + 1], id, kind, style});
+            if (frame.distance(g[i], g[i + 1]) <= radius_m) out.push_back({g[i], g[i + 1], id, kind, style});
         }
     }
     s.reset();

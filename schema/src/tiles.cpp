@@ -18,15 +18,32 @@ std::string name(TileId id) {
     return std::to_string(id.z) + "/" + std::to_string(id.x) + "/" + std::to_string(id.y);
 }
 
-double distance_to_segment_m(const LocalProjection& proj, Point2 p, LonLat a, LonLat b) {
-    const Point2 pa = proj.forward(a), pb = proj.forward(b);
+} // namespace
+
+double NearFrame::distance(LonLat a, LonLat b) const {
+    // Metres on the plane tangent at the query point: within 50 m the error is below 1e-6 relative.
+    const Point2 pa{(a.lon - origin.lon) * kx, (a.lat - origin.lat) * ky};
+    const Point2 pb{(b.lon - origin.lon) * kx, (b.lat - origin.lat) * ky};
     const double dx = pb.x - pa.x, dy = pb.y - pa.y;
     const double l2 = dx * dx + dy * dy;
-    const double t = l2 > 0 ? std::clamp(((p.x - pa.x) * dx + (p.y - pa.y) * dy) / l2, 0.0, 1.0) : 0.0;
-    return std::hypot(p.x - pa.x - t * dx, p.y - pa.y - t * dy);
+    const double t = l2 > 0 ? std::clamp((-pa.x * dx - pa.y * dy) / l2, 0.0, 1.0) : 0.0;
+    return std::hypot(-pa.x - t * dx, -pa.y - t * dy);
 }
 
-} // namespace
+NearFrame::NearFrame(LonLat p) : origin(p) {
+    // Meridian and parallel radii of curvature of WGS84 at p.
+    const double a = 6378137.0, e2 = 0.00669437999014;
+    const double phi = p.lat * std::numbers::pi / 180.0;
+    const double w = std::sqrt(1.0 - e2 * std::sin(phi) * std::sin(phi));
+    ky = a * (1.0 - e2) / (w * w * w) * std::numbers::pi / 180.0;
+    kx = a / w * std::cos(phi) * std::numbers::pi / 180.0;
+}
+
+Box NearFrame::box(double radius_m) const {
+    return {origin.lon - radius_m / kx, origin.lat - radius_m / ky, origin.lon + radius_m / kx, origin.lat + radius_m / ky};
+}
+
+
 
 void tile_coords(LonLat p, int z, double& x, double& y) {
     const double n = std::ldexp(1.0, z);
@@ -148,6 +165,11 @@ std::vector<TileLine> decode_tile(const std::string& pbf, TileId id) {
                 auto flush = [&] {
                     if (part.size() >= 2) {
                         TileLine piece = line;
+                        piece.box = {part[0].lon, part[0].lat, part[0].lon, part[0].lat};
+                        for (const auto& q : part) {
+                            piece.box.min_lon = std::min(piece.box.min_lon, q.lon), piece.box.max_lon = std::max(piece.box.max_lon, q.lon);
+                            piece.box.min_lat = std::min(piece.box.min_lat, q.lat), piece.box.max_lat = std::max(piece.box.max_lat, q.lat);
+                        }
                         piece.geometry = std::move(part);
                         out.push_back(std::move(piece));
                     }
@@ -308,16 +330,18 @@ const std::vector<TileLine>& TileReader::tile(TileId id) {
 
 std::vector<MapSegment> TileReader::segments_near(LonLat p, double radius_m) {
     std::vector<MapSegment> out;
-    const double dlat = radius_m / 111320.0;
-    const double dlon = radius_m / (111320.0 * std::max(0.01, std::cos(p.lat * std::numbers::pi / 180.0)));
-    const TileId a = tile_of({p.lon - dlon, p.lat + dlat}, zoom_), b = tile_of({p.lon + dlon, p.lat - dlat}, zoom_);
-    const LocalProjection proj(p);
-    const Point2 origin{0, 0};
+    const NearFrame frame(p);
+    const Box q = frame.box(radius_m);
+    const TileId a = tile_of({q.min_lon, q.max_lat}, zoom_), b = tile_of({q.max_lon, q.min_lat}, zoom_);
     for (int x = a.x; x <= b.x; ++x) {
         for (int y = a.y; y <= b.y; ++y) {
             for (const auto& line : tile({zoom_, x, y})) {
+                if (line.box.max_lon < q.min_lon || line.box.min_lon > q.max_lon || line.box.max_lat < q.min_lat ||
+                    line.box.min_lat > q.max_lat) {
+                    continue;
+                }
                 for (std::size_t i = 0; i + 1 < line.geometry.size(); ++i) {
-                    if (distance_to_segment_m(proj, origin, line.geometry[i], line.geometry[i + 1]) <= radius_m) {
+                    if (frame.distance(line.geometry[i], line.geometry[i + 1]) <= radius_m) {
                         out.push_back({line.geometry[i], line.geometry[i + 1], line.marking_id, line.kind, line.style});
                     }
                 }

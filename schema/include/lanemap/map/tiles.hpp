@@ -27,6 +27,18 @@ void tile_coords(LonLat p, int z, double& x, double& y);
 LonLat tile_lonlat(double x, double y, int z);
 TileId tile_of(LonLat p, int z);
 
+/// Distances near a query point: metres on the plane tangent there (ellipsoidal radii), enough for
+/// the tens of metres a map query spans.
+struct NearFrame {
+    explicit NearFrame(LonLat p);
+    /// Metres from the origin to segment ab.
+    double distance(LonLat a, LonLat b) const;
+    /// The box of the circle of radius_m metres around the origin.
+    Box box(double radius_m) const;
+    LonLat origin;
+    double kx = 0, ky = 0; ///< metres per degree of longitude, latitude
+};
+
 /// Error in a tile's data, naming the tile.
 class TileError : public std::runtime_error {
 public:
@@ -41,6 +53,7 @@ struct TileLine {
     MarkingStyle style = MarkingStyle::solid;
     int position = 0;
     std::vector<LonLat> geometry;
+    Box box; ///< of geometry
 };
 
 /// Decodes an (uncompressed) MVT tile's "markings" layer. Throws TileError on malformed data.

@@ -1,0 +1,5 @@
+# Benchmark programs (the scripts in bench/ run them).
+add_executable(bench_tiles tiles_bench.cpp)
+target_link_libraries(bench_tiles PRIVATE lanemap::map)
+set_target_properties(bench_tiles PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+lanemap_warnings(bench_tiles)
