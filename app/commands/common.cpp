@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <vector>
 
 namespace lanemap::cli {
@@ -38,6 +39,12 @@ std::string one_positional(const Args& args, const std::string& what) {
     if (p.empty()) throw UsageError("missing " + what + " (see --help)");
     if (p.size() > 1) throw UsageError("unexpected argument '" + p[1] + "'");
     return p[0];
+}
+
+void refuse_existing(const std::string& path, const Args& args) {
+    if (std::filesystem::exists(path) && !args.has("overwrite")) {
+        throw InputError("output '" + path + "' exists (use --overwrite to replace it)");
+    }
 }
 
 OptionSpec driving_side_option() {

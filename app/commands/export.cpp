@@ -33,9 +33,7 @@ public:
         opt_.output = *out;
         opt_.format = gen::export_format_for(opt_.output);
         opt_.roads = args.has("roads");
-        if (std::filesystem::exists(opt_.output) && !args.has("overwrite")) {
-            throw InputError("output '" + opt_.output + "' exists (use --overwrite to replace it)");
-        }
+        refuse_existing(opt_.output, args);
         quiet_ = args.has("quiet");
     }
     int run() override {

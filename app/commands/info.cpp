@@ -34,6 +34,9 @@ public:
             j["markings"] = c.markings;
             j["markings_by_marking"] = c.markings_by_kind;
             j["markings_by_style"] = c.markings_by_style;
+            j["junctions"] = c.junctions;
+            j["junctions_by_kind"] = c.junctions_by_kind;
+            j["junctions_by_review"] = c.junctions_by_review;
             j["bounds"] = b.valid() ? nlohmann::ordered_json{b.min_lon, b.min_lat, b.max_lon, b.max_lat}
                                     : nlohmann::ordered_json(nullptr);
             j["meta"] = meta;
@@ -46,6 +49,9 @@ public:
         std::printf("markings:        %lld\n", static_cast<long long>(c.markings));
         for (const auto& [k, n] : c.markings_by_kind) std::printf("  marking=%-8s %lld\n", k.c_str(), static_cast<long long>(n));
         for (const auto& [k, n] : c.markings_by_style) std::printf("  style=%-12s %lld\n", k.c_str(), static_cast<long long>(n));
+        std::printf("junctions:       %lld\n", static_cast<long long>(c.junctions));
+        for (const auto& [k, n] : c.junctions_by_kind) std::printf("  kind=%-13s %lld\n", k.c_str(), static_cast<long long>(n));
+        for (const auto& [k, n] : c.junctions_by_review) std::printf("  review=%-11s %lld\n", k.c_str(), static_cast<long long>(n));
         if (b.valid()) std::printf("bounds:          %.7f,%.7f,%.7f,%.7f\n", b.min_lon, b.min_lat, b.max_lon, b.max_lat);
         else std::printf("bounds:          (empty)\n");
         for (const auto& [k, v] : meta) std::printf("%-16s %s\n", (k + ":").c_str(), v.c_str());

@@ -44,9 +44,7 @@ public:
                 throw UsageError("--zoom '" + *z + "' is not a number");
             }
         }
-        if (std::filesystem::exists(opt_.output) && !args.has("overwrite")) {
-            throw InputError("output '" + opt_.output + "' exists (use --overwrite to replace it)");
-        }
+        refuse_existing(opt_.output, args);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }
