@@ -616,7 +616,21 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         if (fresh) members.emplace_back();
         members[it->second].push_back(static_cast<int>(i));
     }
-    for (const auto& m : members) {
+    // The areas are independent: built on all cores, from the state before this step (roots of the
+    // clusters, which roads lie inside, the trims), with roads found inside applied afterwards in order.
+    std::vector<int> root(jnodes.size());
+    for (std::size_t i = 0; i < jnodes.size(); ++i) root[i] = clusters.find(static_cast<int>(i));
+    std::vector<int> inside_before(edges.size());
+    std::vector<std::pair<double, double>> trims_before(edges.size());
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+        inside_before[k] = edges[k].junction;
+        trims_before[k] = {edges[k].trim_start, edges[k].trim_end};
+    }
+    auto internal = [&](std::size_t edge, int idx) { return inside_before[edge] >= 0 && root[inside_before[edge]] == root[idx]; };
+    out.junctions.resize(members.size());
+    std::vector<std::vector<std::pair<std::size_t, int>>> consumed(members.size());
+    parallel_for(members.size(), [&](std::size_t mi, std::size_t) {
+        const auto& m = members[mi];
         Junction jn;
         int capped = 0, missing = 0;
         bool fallback = false, roundabout = false;
@@ -632,7 +646,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 const Edge& e = edges[end.edge];
                 const WayInput& w = ways[e.way];
                 roundabout = roundabout || w.roundabout;
-                if (e.junction >= 0 && clusters.find(e.junction) == clusters.find(idx)) continue; // internal
+                if (internal(end.edge, idx)) continue;
                 ++jn.degree;
                 lanes += motor_lanes(w.proto.layout);
                 const int ow = w.proto.layout.oneway;
@@ -664,7 +678,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                 parts.push_back(std::move(r));
                 for (const End& end : jnodes[idx].ends) {
                     const Edge& e = edges[end.edge];
-                    if (!end.at_start || e.junction < 0 || clusters.find(e.junction) != clusters.find(idx)) continue;
+                    if (!end.at_start || !internal(end.edge, idx)) continue;
                     Polyline line;
                     for (const auto& p : e.coords) line.push_back(proj.forward(p));
                     line = remove_duplicates(line);
@@ -693,7 +707,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             for (int idx : m) {
                 for (const End& end : jnodes[idx].ends) {
                     Edge& e = edges[end.edge];
-                    if (e.junction >= 0 && clusters.find(e.junction) == clusters.find(idx)) continue;
+                    if (internal(end.edge, idx)) continue;
                     // Nothing beyond the area's farthest point from this node can leave it.
                     const Point2 at = proj.forward(end.at_start ? e.coords.front() : e.coords.back());
                     double reach = 0.0;
@@ -729,9 +743,9 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                         }
                     }
                     const double len = length_of(e);
-                    const double other = end.at_start ? e.trim_end : e.trim_start;
+                    const double other = end.at_start ? trims_before[end.edge].second : trims_before[end.edge].first;
                     if (need >= len - other - 0.5) {
-                        e.junction = idx; // nothing of it is left outside the area
+                        consumed[mi].emplace_back(end.edge, idx); // nothing of it is left outside the area
                         continue;
                     }
                     trim = need;
@@ -759,7 +773,10 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             for (const auto& p : deg) jn.polygon.push_back({p.x, p.y});
         }
         jn.review_status = jn.complexity >= opt.needs_fix_score ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
-        out.junctions.push_back(std::move(jn));
+        out.junctions[mi] = std::move(jn);
+    });
+    for (const auto& list : consumed) {
+        for (const auto& [edge, idx] : list) edges[edge].junction = idx;
     }
 
     const auto tp3 = std::chrono::steady_clock::now();
@@ -803,7 +820,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             for (std::int64_t n : {e.from, e.to}) {
                 auto jn = jnode_of.find(n);
                 if (jn == jnode_of.end()) continue;
-                auto ci = cluster_index.find(clusters.find(jn->second));
+                auto ci = cluster_index.find(root[jn->second]);
                 if (ci != cluster_index.end()) {
                     junction = ci->second;
                     break;
