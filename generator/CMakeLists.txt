@@ -3,7 +3,7 @@ add_library(lanemap_generator
   src/tags.cpp
   src/highway_defaults.cpp
   src/lanes.cpp
-  src/road_builder.cpp
+  src/clip.cpp
   src/network.cpp
   src/polygon_union.cpp
   src/validate.cpp

@@ -3,7 +3,7 @@
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/network.hpp"
-#include "lanemap/generator/road_builder.hpp"
+#include "lanemap/generator/clip.hpp"
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/layout_json.hpp"

@@ -172,13 +172,6 @@ std::vector<std::pair<Point2, double>> offset_polyline_with_arclength(const Poly
     if (closed) {
         emit_join(v, line[0], right_normal(line[n - 2], line[n - 1]), right_normal(line[0], line[1]), d, 0.0,
                   options.miter_limit);
-    } else if (options.before && dist(*options.before, line[0]) > 1e-6) {
-        std::vector<Vertex> j;
-        emit_join(j, line[0], right_normal(*options.before, line[0]), right_normal(line[0], line[1]), d, 0.0,
-                  options.miter_limit);
-        // The second of two bevel points lies on this piece's own normal.
-        if (j.size() == 2 && !options.own_start_join) j.erase(j.begin());
-        v.insert(v.end(), j.begin(), j.end());
     } else {
         v.push_back({add(line[0], mul(right_normal(line[0], line[1]), d)), 0.0});
     }
@@ -190,12 +183,6 @@ std::vector<std::pair<Point2, double>> offset_polyline_with_arclength(const Poly
         // Close on the very point the ring started from (the join, or the first bevel point).
         const Point2 start = v.front().p;
         v.push_back({start, s[n - 1]});
-    } else if (options.after && dist(*options.after, line[n - 1]) > 1e-6) {
-        std::vector<Vertex> j;
-        emit_join(j, line[n - 1], right_normal(line[n - 2], line[n - 1]), right_normal(line[n - 1], *options.after), d,
-                  s[n - 1], options.miter_limit);
-        if (j.size() == 2 && !options.own_end_join) j.pop_back();
-        v.insert(v.end(), j.begin(), j.end());
     } else {
         v.push_back({add(line[n - 1], mul(right_normal(line[n - 2], line[n - 1]), d)), s[n - 1]});
     }

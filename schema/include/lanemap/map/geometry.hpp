@@ -25,14 +25,6 @@ struct OffsetOptions {
     double miter_limit = 2.0;
     /// Loops formed where the offset is large against the segments (inside of sharp bends) are cut out.
     bool remove_loops = true;
-    /// Where the road continues beyond an end, the point before the first (after the last) vertex:
-    /// the end then gets the join the continuation needs, so two pieces offset apart meet exactly.
-    std::optional<Point2> before;
-    std::optional<Point2> after;
-    /// At a bevelled join, one of the two pieces keeps the bevel segment (owns the join), the other
-    /// ends on its own normal; the two pieces must agree on who owns it.
-    bool own_start_join = true;
-    bool own_end_join = true;
 };
 
 /// The parallel line at `offset` metres (negative left, looking along the line). Miter joins up to

@@ -1,4 +1,4 @@
-#include "lanemap/generator/road_builder.hpp"
+#include "lanemap/generator/clip.hpp"
 
 #include <algorithm>
 #include <cmath>
