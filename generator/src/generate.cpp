@@ -235,7 +235,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store->set_meta("attribution", "© OpenStreetMap contributors");
         store->set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
         store->set_meta("include_service", opt.include_service ? "yes" : "no");
-        store->set_meta("junctions", opt.junctions ? "yes" : "no");
+        store->set_meta("junction_areas", opt.junctions ? "yes" : "no");
         if (clip) store->set_meta("clip_bbox", box_string(*clip));
         const auto t_rows = std::chrono::steady_clock::now();
         store->restore_spatial_indexes();
