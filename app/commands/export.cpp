@@ -23,6 +23,7 @@ public:
     std::vector<OptionSpec> options() const override {
         return {{"output", 'o', "OUT", "the file to write (.osm, .geojson or .json)"},
                 {"roads", 0, "", "also export the OSM road centrelines"},
+                {"junctions", 0, "", "also export the junction areas"},
                 {"overwrite", 0, "", "replace OUT if it exists"},
                 quiet_option()};
     }
@@ -33,6 +34,7 @@ public:
         opt_.output = *out;
         opt_.format = gen::export_format_for(opt_.output);
         opt_.roads = args.has("roads");
+        opt_.junctions = args.has("junctions");
         refuse_existing(opt_.output, args);
         quiet_ = args.has("quiet");
     }
@@ -40,8 +42,9 @@ public:
         const Store store = Store::open(map_);
         const auto s = gen::export_map(store, opt_);
         if (!quiet_) {
-            std::fprintf(stderr, "lanemap: %s: %lld markings, %lld roads\n", opt_.output.c_str(),
-                         static_cast<long long>(s.markings), static_cast<long long>(s.roads));
+            std::fprintf(stderr, "lanemap: %s: %lld markings, %lld roads, %lld junctions\n", opt_.output.c_str(),
+                         static_cast<long long>(s.markings), static_cast<long long>(s.roads),
+                         static_cast<long long>(s.junctions));
         }
         return 0;
     }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -79,6 +80,30 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
             ++sum.roads;
         });
     }
+    if (opt.junctions) {
+        store.for_each_junction([&](const Junction& j) {
+            nlohmann::ordered_json f;
+            f["type"] = "Feature";
+            f["properties"] = {{"layer", "junction"},
+                               {"junction_id", j.id},
+                               {"osm_node_ids", j.osm_node_ids},
+                               {"degree", j.degree},
+                               {"kind", to_string(j.kind)},
+                               {"complexity", j.complexity},
+                               {"review_status", to_string(j.review_status)}};
+            // RFC 7946: exterior rings counter-clockwise.
+            auto ring = line_coords(j.polygon);
+            double area = 0.0;
+            for (std::size_t i = 0; i + 1 < j.polygon.size(); ++i) {
+                area += j.polygon[i].lon * j.polygon[i + 1].lat - j.polygon[i + 1].lon * j.polygon[i].lat;
+            }
+            if (area < 0) std::reverse(ring.begin(), ring.end());
+            f["geometry"] = {{"type", "Polygon"}, {"coordinates", nlohmann::ordered_json::array({ring})}};
+            os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+            first = false;
+            ++sum.junctions;
+        });
+    }
     if (opt.markings) {
         store.for_each_marking([&](const Marking& m) {
             feature({{"layer", "marking"},
@@ -137,6 +162,15 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
             if (!r.name.empty()) tags.emplace_back("name", r.name);
             way(r.geometry, tags);
             ++sum.roads;
+        });
+    }
+    if (opt.junctions) {
+        store.for_each_junction([&](const Junction& j) {
+            way(j.polygon, {{"area", "yes"},
+                            {"lanemap:junction", std::string(to_string(j.kind))},
+                            {"lanemap:junction_id", std::to_string(j.id)},
+                            {"lanemap:review_status", std::string(to_string(j.review_status))}});
+            ++sum.junctions;
         });
     }
     if (opt.markings) {

@@ -23,6 +23,17 @@ import json; d=json.load(open('$WORK/town.geojson'))
 assert 'crs' not in d
 c=d['features'][0]['geometry']['coordinates'][0]
 assert 8 < c[0] < 9 and 46 < c[1] < 48, c"
+"$LANEMAP" export "$MAP" -o "$WORK/junctions.geojson" --junctions -q
+junctions=$(sql "$MAP" "SELECT count(*) FROM junctions")
+n=$(python3 -c "import json; d=json.load(open('$WORK/junctions.geojson')); print(sum(1 for f in d['features'] if f['properties']['layer']=='junction' and f['geometry']['type']=='Polygon'))")
+check "GeoJSON has every junction area ($n of $junctions)" test "$n" -eq "$junctions" -a "$n" -gt 0
+check "junction polygons counter-clockwise (RFC 7946)" python3 -c "
+import json; d=json.load(open('$WORK/junctions.geojson'))
+for f in d['features']:
+    if f['properties']['layer'] != 'junction': continue
+    r = f['geometry']['coordinates'][0]
+    a = sum(r[i][0]*r[i+1][1] - r[i+1][0]*r[i][1] for i in range(len(r)-1))
+    assert a > 0, f['properties']"
 expect_error "export refuses to overwrite" "$LANEMAP" export "$MAP" -o "$WORK/town.geojson"
 "$LANEMAP" export "$MAP" -o "$WORK/town.geojson" --overwrite -q
 check "export --overwrite" test $? -eq 0

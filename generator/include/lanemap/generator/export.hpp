@@ -15,12 +15,14 @@ struct ExportOptions {
     std::string output;
     ExportFormat format = ExportFormat::geojson;
     bool roads = false;    ///< also the OSM centrelines
+    bool junctions = false; ///< also the junction areas
     bool markings = true;
 };
 
 struct ExportSummary {
     std::int64_t markings = 0;
     std::int64_t roads = 0;
+    std::int64_t junctions = 0;
     std::int64_t nodes = 0; ///< OSM XML only
 };
 
