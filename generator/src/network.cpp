@@ -334,7 +334,7 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
         end.resize(1);
     }
     out.insert(out.end(), end.begin(), end.end());
-    return remove_duplicates(out, 1e-6);
+    return remove_reversals(remove_duplicates(out, 1e-6));
 }
 
 struct Arm {

@@ -114,9 +114,7 @@ std::vector<Vertex> cut_loops(std::vector<Vertex> v, double d) {
         while (jmax + 1 < v.size() && v[jmax + 1].s - v[i + 1].s <= window) ++jmax;
         for (std::size_t j = jmax; j >= i + 2 && j + 1 < v.size(); --j) {
             if (auto x = intersect(v[i].p, v[i + 1].p, v[j].p, v[j + 1].p)) {
-                // The corner takes the arclength of the far side of the loop: cut at the node of a
-                // way split, both pieces then place it the same way.
-                out.push_back({*x, v[j].s});
+                out.push_back({*x, v[i].s});
                 i = j + 1;
                 cut = true;
                 break;
@@ -129,6 +127,22 @@ std::vector<Vertex> cut_loops(std::vector<Vertex> v, double d) {
 }
 
 } // namespace
+
+Polyline remove_reversals(Polyline out, double max_length) {
+    for (bool changed = true; changed && out.size() > 2;) {
+        changed = false;
+        for (std::size_t k = 1; k + 1 < out.size(); ++k) {
+            const Point2 a = sub(out[k], out[k - 1]), b = sub(out[k + 1], out[k]);
+            const double la = norm(a), lb = norm(b);
+            if (std::min(la, lb) < max_length && dot(a, b) < -0.5 * la * lb) {
+                out.erase(out.begin() + static_cast<std::ptrdiff_t>(k));
+                changed = true;
+                break;
+            }
+        }
+    }
+    return out;
+}
 
 Polyline remove_duplicates(const Polyline& line, double tolerance) {
     Polyline out;
@@ -207,7 +221,7 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
     if (out.size() < 2) { // everything collapsed: keep a degenerate but two-point line
         out = {v.front().first, v.back().first};
     }
-    return out;
+    return remove_reversals(out);
 }
 
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 mn, Point2 mx) {

@@ -141,3 +141,12 @@ TEST(Geometry, ClipToRect) {
     EXPECT_NEAR(parts[0].back().x, 10.0, 1e-12);
     EXPECT_TRUE(clip_to_rect({{20, 20}, {30, 30}}, {0, 0}, {10, 10}).empty());
 }
+
+TEST(Geometry, ShortReversalsRemoved) {
+    // A 12 cm step back, as offsetting a 10 cm segment on the inside of a bend leaves.
+    const auto out = remove_reversals({{0, 0}, {5, 0}, {4.9, 0.05}, {10, 0}});
+    ASSERT_EQ(out.size(), 3u);
+    for (std::size_t k = 1; k < out.size(); ++k) EXPECT_GT(out[k].x, out[k - 1].x); // runs on, no step back
+    // A real hairpin (long legs) stays.
+    EXPECT_EQ(remove_reversals({{0, 0}, {10, 0}, {0, 1}}).size(), 3u);
+}

@@ -14,6 +14,10 @@ using Polyline = std::vector<Point2>;
 /// A closed ring stays closed.
 Polyline remove_duplicates(const Polyline& line, double tolerance = 1e-3);
 
+/// Drops vertices where the line turns back by more than 120 degrees over a segment shorter than
+/// `max_length` metres (what offsetting a very short segment on the inside of a bend leaves).
+Polyline remove_reversals(Polyline line, double max_length = 0.5);
+
 /// Length in metres.
 double length(const Polyline& line);
 
