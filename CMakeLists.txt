@@ -28,11 +28,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 pkg_check_modules(SPATIALITE REQUIRED IMPORTED_TARGET spatialite)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
+find_package(OpenCVParts REQUIRED)
 
 include(LanemapWarnings)
 
 add_subdirectory(schema)
 add_subdirectory(generator)
+add_subdirectory(localizer)
 add_subdirectory(app)
 add_subdirectory(bench)
 

@@ -9,7 +9,8 @@ add_executable(lanemap
   commands/export.cpp
   commands/info.cpp
   commands/validate.cpp
-  commands/tiles.cpp)
-target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::map nlohmann_json::nlohmann_json)
+  commands/tiles.cpp
+  commands/calibrate.cpp)
+target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::localizer lanemap::map nlohmann_json::nlohmann_json)
 set_target_properties(lanemap PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(lanemap)

@@ -11,6 +11,7 @@ PACKAGES=(
   gdal-bin libgdal-dev
   libeigen3-dev nlohmann-json3-dev
   libgtest-dev libyaml-cpp-dev libgeos-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   osmium-tool time bc
 )
 

@@ -9,6 +9,7 @@ std::unique_ptr<Command> make_export_command();
 std::unique_ptr<Command> make_info_command();
 std::unique_ptr<Command> make_validate_command();
 std::unique_ptr<Command> make_tiles_command();
+std::unique_ptr<Command> make_calibrate_command();
 
 std::vector<std::unique_ptr<Command>> all_commands() {
     std::vector<std::unique_ptr<Command>> out;
@@ -18,6 +19,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_info_command());
     out.push_back(make_validate_command());
     out.push_back(make_tiles_command());
+    out.push_back(make_calibrate_command());
     return out;
 }
 
