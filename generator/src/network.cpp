@@ -858,7 +858,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             };
             // From the node, exactly `limit` metres (the last point interpolated).
             auto window = [&](const std::vector<LonLat>& line, double limit, Point2 node) {
-                Polyline out;
+                Polyline win;
                 double acc = 0.0;
                 Point2 prev = node;
                 for (const auto& c : line) {
@@ -867,15 +867,15 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
                     if (acc + l >= limit) {
                         if (l > 0.0 && limit - acc > 1e-3) {
                             const double f = (limit - acc) / l;
-                            out.push_back({prev.x + f * (p.x - prev.x), prev.y + f * (p.y - prev.y)});
+                            win.push_back({prev.x + f * (p.x - prev.x), prev.y + f * (p.y - prev.y)});
                         }
                         break;
                     }
                     acc += l;
-                    out.push_back(p);
+                    win.push_back(p);
                     prev = p;
                 }
-                return out;
+                return win;
             };
             Polyline before, after;
             if (s0 == 0.0 && e.before_edge >= 0) {

@@ -1,5 +1,6 @@
 #include "lanemap/generator/validate.hpp"
 
+#include "lanemap/map/geometry.hpp"
 #include "lanemap/map/store.hpp"
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,11 @@ struct Plane {
     double x(const LonLat& p) const { return p.lon * kMetresPerDegree * k; }
     double y(const LonLat& p) const { return p.lat * kMetresPerDegree; }
     double dist(const LonLat& a, const LonLat& b) const { return std::hypot(x(a) - x(b), y(a) - y(b)); }
+    Point2 at(const LonLat& p) const { return {x(p), y(p)}; }
+    /// Metres from p to segment ab.
+    double to_segment(const LonLat& p, const LonLat& a, const LonLat& b) const {
+        return distance_to_segment(at(p), at(a), at(b));
+    }
 };
 
 struct Seg {
@@ -62,13 +68,7 @@ bool point_in_ring(const std::vector<LonLat>& r, LonLat p) {
 /// Metres from p to the ring's boundary.
 double distance_to_ring(const std::vector<LonLat>& r, LonLat p, const Plane& pl) {
     double best = 1e300;
-    const double px = pl.x(p), py = pl.y(p);
-    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
-        const double ax = pl.x(r[i]), ay = pl.y(r[i]), bx = pl.x(r[i + 1]), by = pl.y(r[i + 1]);
-        const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
-        const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
-        best = std::min(best, std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay)));
-    }
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) best = std::min(best, pl.to_segment(p, r[i], r[i + 1]));
     return best;
 }
 
@@ -150,7 +150,8 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
     if (b.valid()) pl.k = std::cos((b.min_lat + b.max_lat) / 2.0 * kDeg);
 
     std::unordered_map<std::int64_t, const Road*> road_by_id;
-    for (const auto& r : roads) road_by_id[r.id] = &r;
+    std::unordered_map<std::int64_t, int> layer; // from the tags, parsed once a road
+    for (const auto& r : roads) road_by_id[r.id] = &r, layer[r.id] = layer_of(r.tags_json);
     // Roads whose own centreline crosses itself (a spiral ramp drawn as one way on one layer): their
     // lines must cross too.
     std::unordered_set<std::int64_t> self_crossing_roads;
@@ -213,15 +214,8 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
             if (it == jgrid.cells.end() || found) return;
             for (auto k : it->second) {
                 const auto& ring = junctions[k].polygon;
-                if (point_in_ring(ring, p)) found = true;
                 // On the boundary within 5 cm counts as inside: lines end there.
-                for (std::size_t i = 0; !found && i + 1 < ring.size(); ++i) {
-                    const double ax = pl.x(ring[i]), ay = pl.y(ring[i]), bx = pl.x(ring[i + 1]), by = pl.y(ring[i + 1]);
-                    const double px = pl.x(p), py = pl.y(p);
-                    const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
-                    const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
-                    if (std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay)) < 0.05) found = true;
-                }
+                if (point_in_ring(ring, p) || distance_to_ring(ring, p, pl) < 0.05) found = true;
             }
         });
         return found;
@@ -259,7 +253,7 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
                     else add(Level::error, "crossing", m1, m2.id, at, "two lines of one road cross");
                     continue;
                 }
-                if (r1 && r2 && layer_of(r1->tags_json) != layer_of(r2->tags_json)) continue; // a bridge or tunnel
+                if (r1 && r2 && layer.at(r1->id) != layer.at(r2->id)) continue; // a bridge or tunnel
                 const bool connected = r1 && r2 &&
                                        (r1->from_node == r2->from_node || r1->from_node == r2->to_node ||
                                         r1->to_node == r2->from_node || r1->to_node == r2->to_node);
@@ -345,17 +339,11 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
         if (pa.empty() || pb.empty()) continue;
         // A line end meets the other road where it touches one of its lines' end segments (a line that
         // ends at a taper runs into the first segment of the line that goes on).
-        auto seg_dist = [&](LonLat p, LonLat a, LonLat b2) {
-            const double px = pl.x(p), py = pl.y(p), ax = pl.x(a), ay = pl.y(a), bx = pl.x(b2), by = pl.y(b2);
-            const double l2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay);
-            const double t = l2 > 0 ? std::clamp(((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / l2, 0.0, 1.0) : 0.0;
-            return std::hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay));
-        };
         auto check = [&](const auto& from, const auto& to) {
             for (const auto& [m, p, unused] : from) {
                 (void)unused;
                 double best = 1e18;
-                for (const auto& e : to) best = std::min(best, seg_dist(p, e.p, e.q));
+                for (const auto& e : to) best = std::min(best, pl.to_segment(p, e.p, e.q));
                 if (best > opt.gap_tolerance) {
                     char buf[80];
                     std::snprintf(buf, sizeof buf, "%.3f m gap at node %lld", best, static_cast<long long>(node));

@@ -355,18 +355,6 @@ Polyline convex_hull(std::vector<Point2> p) {
     return h;
 }
 
-bool is_simple_ring(const Polyline& r) {
-    const std::size_t n = r.size() - 1; // edges
-    if (r.size() < 4) return false;
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = i + 1; j < n; ++j) {
-            if (j == i + 1 || (i == 0 && j == n - 1)) continue; // adjacent edges share a vertex
-            if (intersect(r[i], r[i + 1], r[j], r[j + 1])) return false;
-        }
-    }
-    return true;
-}
-
 double ring_area(const Polyline& r) {
     double a = 0.0;
     for (std::size_t i = 0; i + 1 < r.size(); ++i) a += cross(r[i], r[i + 1]);

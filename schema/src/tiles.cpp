@@ -1,7 +1,7 @@
 #include "lanemap/map/tiles.hpp"
 
 #include "lanemap/map/error.hpp"
-#include "lanemap/map/projection.hpp"
+#include "lanemap/map/geometry.hpp"
 
 #include <protozero/pbf_reader.hpp>
 #include <sqlite3.h>
@@ -24,10 +24,7 @@ double NearFrame::distance(LonLat a, LonLat b) const {
     // Metres on the plane tangent at the query point: within 50 m the error is below 1e-6 relative.
     const Point2 pa{(a.lon - origin.lon) * kx, (a.lat - origin.lat) * ky};
     const Point2 pb{(b.lon - origin.lon) * kx, (b.lat - origin.lat) * ky};
-    const double dx = pb.x - pa.x, dy = pb.y - pa.y;
-    const double l2 = dx * dx + dy * dy;
-    const double t = l2 > 0 ? std::clamp((-pa.x * dx - pa.y * dy) / l2, 0.0, 1.0) : 0.0;
-    return std::hypot(-pa.x - t * dx, -pa.y - t * dy);
+    return distance_to_segment({0.0, 0.0}, pa, pb);
 }
 
 NearFrame::NearFrame(LonLat p) : origin(p) {

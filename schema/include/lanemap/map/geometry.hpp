@@ -61,8 +61,6 @@ double arclength_of(const Polyline& line, Point2 p);
 std::optional<std::pair<double, Point2>> first_intersection(const Polyline& a, const Polyline& b);
 /// Convex hull, counter-clockwise, closed (first == last).
 Polyline convex_hull(std::vector<Point2> points);
-/// True when the closed ring has no two non-adjacent edges that touch or cross.
-bool is_simple_ring(const Polyline& ring);
 /// Signed area (positive counter-clockwise) of a closed ring, square metres.
 double ring_area(const Polyline& ring);
 
