@@ -1,7 +1,12 @@
-# lanemap::localizer: camera model and calibration (more of the localizer follows).
+# lanemap::localizer: camera model, calibration, ground geometry and the ridge detector.
 add_library(lanemap_localizer
   src/camera_model.cpp
-  src/calibration.cpp)
+  src/calibration.cpp
+  src/ground.cpp
+  src/birdseye.cpp
+  src/ridge.cpp
+  src/detector.cpp
+  src/image_io.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map PRIVATE OpenCVParts::OpenCVParts)

@@ -2,12 +2,11 @@
 #include "../cli.hpp"
 #include "common.hpp"
 #include "lanemap/localizer/calibration.hpp"
+#include "lanemap/localizer/image_io.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 
 namespace lanemap::cli {
@@ -47,20 +46,7 @@ public:
         if (!out) throw UsageError("missing -o CAM.yaml");
         output_ = *out;
         refuse_existing(output_, args);
-        for (const auto& p : args.positional()) {
-            if (std::filesystem::is_directory(p)) {
-                std::vector<std::string> found;
-                for (const auto& e : std::filesystem::directory_iterator(p)) {
-                    auto ext = e.path().extension().string();
-                    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-                    if (ext == ".jpg" || ext == ".jpeg" || ext == ".png") found.push_back(e.path().string());
-                }
-                std::sort(found.begin(), found.end());
-                images_.insert(images_.end(), found.begin(), found.end());
-            } else {
-                images_.push_back(p);
-            }
-        }
+        images_ = loc::image_files(args.positional());
         if (images_.empty()) throw UsageError("no IMAGES given");
         quiet_ = args.has("quiet");
         json_ = args.has("json");

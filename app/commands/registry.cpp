@@ -10,6 +10,7 @@ std::unique_ptr<Command> make_info_command();
 std::unique_ptr<Command> make_validate_command();
 std::unique_ptr<Command> make_tiles_command();
 std::unique_ptr<Command> make_calibrate_command();
+std::unique_ptr<Command> make_detect_command();
 
 std::vector<std::unique_ptr<Command>> all_commands() {
     std::vector<std::unique_ptr<Command>> out;
@@ -20,6 +21,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_validate_command());
     out.push_back(make_tiles_command());
     out.push_back(make_calibrate_command());
+    out.push_back(make_detect_command());
     return out;
 }
 

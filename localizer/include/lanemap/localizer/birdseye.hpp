@@ -1,0 +1,24 @@
+#pragma once
+// The bird's-eye view: the camera image resampled onto a metric ground grid, grey, in one pass.
+#include "lanemap/localizer/ground.hpp"
+#include "lanemap/localizer/ridge.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace lanemap::loc {
+
+struct BirdsEye {
+    GreyImage grey;                 ///< the ground grid, BirdsEyeSpec layout
+    std::vector<std::uint8_t> valid; ///< 1 where the ground pixel is seen by the camera
+};
+
+/// Warp a BGR camera image (8-bit, 3 channels, row stride in bytes) onto the grid.
+/// @param warp from GroundHomography::warp for the same spec
+void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
+                   const BirdsEyeSpec& spec, BirdsEye& out);
+
+/// Grey conversion of a BGR image with the detector's weights ((B + 2G + R) / 4).
+GreyImage to_grey(const std::uint8_t* bgr, int width, int height, int stride);
+
+} // namespace lanemap::loc

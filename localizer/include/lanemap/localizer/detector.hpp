@@ -1,0 +1,82 @@
+#pragma once
+// The marking detector a user calls: a camera image in, marking points out. With a camera model it
+// searches the bird's-eye view and reports metres in the vehicle frame; without one it searches the
+// image plane below the horizon.
+#include "lanemap/localizer/birdseye.hpp"
+#include "lanemap/localizer/camera_model.hpp"
+#include "lanemap/localizer/ridge.hpp"
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+namespace lanemap::loc {
+
+struct Detection {
+    float u = 0, v = 0;        ///< camera image pixel (distorted, as in the file)
+    float x = NAN, y = NAN;    ///< vehicle frame, metres (NaN without a calibration)
+    float angle = 0;           ///< line direction, radians: in the vehicle frame (0 = ahead, positive to the left)
+                               ///< with a calibration, else in the image (x right, y down)
+    float strength = 0;        ///< ridge strength, grey levels per px^2 at its level
+    int chain = -1;            ///< the linked line it belongs to
+    int level = 0;             ///< pyramid level it was found at (its width class)
+};
+
+struct DetectorOptions {
+    RidgeOptions ridge;
+    BirdsEyeSpec birdseye;
+    /// Image plane only: rows above this are sky and scenery; negative means estimate it from the lines.
+    int horizon_row = -1;
+    /// Image plane: pyramid levels searched (1..4; 4 finds lines up to about 32 px wide).
+    int image_plane_levels = 4;
+    /// Image plane: chains must start this far below the horizon, pixels.
+    double horizon_margin_px = 8.0;
+    /// Image plane: the shortest chain, as a share of its distance below the horizon (ground features
+    /// shrink towards the horizon in proportion).
+    double perspective_length = 0.08;
+    /// Image plane: a chain's axis must point at the vanishing point within this, degrees.
+    double max_vp_angle_deg = 12.0;
+    /// Image plane: the road corridor, in camera heights each side of the vanishing point's column
+    /// (on flat ground |y| = height * |u - u_vp| / (v - v_vp)). 5 is about three lanes for a car.
+    double corridor_heights = 5.0;
+    /// Image plane: the median ridge strength a chain needs (see ridge::Params::min_strength, which
+    /// applies to single points and is kept lower so faint stretches of a strong line stay).
+    float min_chain_strength = 10.0f;
+    /// Image plane: widths of paint per pixel below the horizon (on flat ground a width W seen from a
+    /// height h spans W / h * (v - v_horizon) px): 0.02..0.12 covers 10-30 cm lines from 1.2-3 m.
+    std::array<double, 2> width_per_row{0.02, 0.12};
+    /// Bird's-eye only: the shortest line kept, metres (turned into pixels at the grid resolution).
+    double min_length_m = 0.6;
+    /// Marking widths searched, metres (bird's-eye) — they choose the pyramid levels.
+    double min_width_m = 0.08, max_width_m = 0.40;
+};
+
+class Detector {
+public:
+    explicit Detector(DetectorOptions options, std::optional<CameraModel> camera = std::nullopt);
+
+    /// Detect in one BGR image (8-bit, 3 channels). roll/pitch: the vehicle's of the moment (IMU), radians.
+    std::vector<Detection> detect(const std::uint8_t* bgr, int width, int height, int stride, double roll = 0.0, double pitch = 0.0);
+
+    bool has_camera() const { return camera_.has_value(); }
+    const DetectorOptions& options() const { return options_; }
+    /// The last bird's-eye view searched (calibrated mode), for overlays.
+    const BirdsEye& last_birdseye() const { return birdseye_; }
+    /// The horizon row used for the last image (image-plane mode).
+    int last_horizon() const { return last_horizon_; }
+
+private:
+    std::vector<Detection> detect_image_plane(const std::uint8_t* bgr, int width, int height, int stride);
+
+    DetectorOptions options_;
+    std::optional<CameraModel> camera_;
+    BirdsEye birdseye_;
+    int last_horizon_ = -1;
+};
+
+/// The vanishing point of the lane lines (u, v), pixels: the weighted median of the pairwise
+/// intersections of long left- and right-leaning chains; nullopt when they do not tell.
+std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<RidgePoint>& points, int width, int height);
+
+} // namespace lanemap::loc

@@ -1,0 +1,206 @@
+#include "lanemap/localizer/detector.hpp"
+
+#include "lanemap/localizer/ground.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace lanemap::loc {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap_half_turn(double a) {
+    while (a > kPi / 2) a -= kPi;
+    while (a <= -kPi / 2) a += kPi;
+    return a;
+}
+
+// Level 0 finds lines about 1..4 px wide; each level doubles that.
+int levels_for(double max_width_px) {
+    int levels = 1;
+    while (levels < 4 && 4.0 * (1 << (levels - 1)) < max_width_px) ++levels;
+    return levels;
+}
+
+struct ChainLine {
+    int id;
+    double mx, my, ax, ay, length;
+    double median_strength;
+    double median_vp_sine; ///< median |sin| between the points' directions and their rays to the VP
+};
+
+std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const std::array<double, 2>* vp = nullptr) {
+    std::map<int, std::vector<const RidgePoint*>> by_chain;
+    for (const auto& p : points)
+        if (p.chain >= 0) by_chain[p.chain].push_back(&p);
+    std::vector<ChainLine> lines;
+    for (const auto& [id, pts] : by_chain) {
+        double mx = 0, my = 0;
+        for (const auto* p : pts) mx += p->x, my += p->y;
+        mx /= static_cast<double>(pts.size()), my /= static_cast<double>(pts.size());
+        double cxx = 0, cxy = 0, cyy = 0;
+        for (const auto* p : pts) cxx += (p->x - mx) * (p->x - mx), cxy += (p->x - mx) * (p->y - my), cyy += (p->y - my) * (p->y - my);
+        const double th = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        const double ax = std::cos(th), ay = std::sin(th);
+        double lo = 1e30, hi = -1e30;
+        for (const auto* p : pts) {
+            const double t = (p->x - mx) * ax + (p->y - my) * ay;
+            lo = std::min(lo, t), hi = std::max(hi, t);
+        }
+        std::vector<float> st;
+        for (const auto* p : pts) st.push_back(p->strength);
+        std::nth_element(st.begin(), st.begin() + static_cast<long>(st.size() / 2), st.end());
+        double vp_sine = 0;
+        if (vp) {
+            std::vector<double> sines;
+            for (const auto* p : pts) {
+                const double tx = (*vp)[0] - p->x, ty = (*vp)[1] - p->y, tn = std::hypot(tx, ty);
+                sines.push_back(tn > 0 ? std::fabs(std::cos(p->angle) * ty - std::sin(p->angle) * tx) / tn : 0.0);
+            }
+            std::nth_element(sines.begin(), sines.begin() + static_cast<long>(sines.size() / 2), sines.end());
+            vp_sine = sines[sines.size() / 2];
+        }
+        lines.push_back({id, mx, my, ax, ay, hi - lo, st[st.size() / 2], vp_sine});
+    }
+    return lines;
+}
+
+// Image plane: what is paint on the ground lies below the horizon, looks longer the nearer it is, and
+// (for lane lines) points at the vanishing point. Chains failing that are scenery, vehicles, texture.
+void filter_by_perspective(std::vector<RidgePoint>& pts, const std::array<double, 2>& vp, const DetectorOptions& o) {
+    const auto lines = chain_lines(pts, &vp);
+    std::vector<char> keep(lines.empty() ? 0 : static_cast<std::size_t>(lines.back().id) + 1, 0);
+    const double max_off = std::sin(o.max_vp_angle_deg * kPi / 180.0);
+    for (const auto& l : lines) {
+        const double below = l.my - vp[1];
+        if (below < o.horizon_margin_px) continue;
+        if (l.length < o.perspective_length * below) continue;
+        if (l.median_strength < o.min_chain_strength) continue;
+        // The points' own directions, not the chain's axis: a short dash's axis is poorly defined.
+        if (l.median_vp_sine > max_off) continue;
+        keep[static_cast<std::size_t>(l.id)] = 1;
+    }
+    // On flat ground a point's lateral offset is camera height * (u - u_vp) / (v - v_vp): a corridor
+    // of corridor_heights camera heights each side holds the road; walls and rails lie outside it.
+    std::erase_if(pts, [&](const RidgePoint& p) {
+        if (p.chain < 0 || !keep[static_cast<std::size_t>(p.chain)]) return true;
+        const double below = p.y - vp[1];
+        if (below <= 0 || std::fabs(p.x - vp[0]) > o.corridor_heights * below) return true;
+        // Level k sees lines 2^k..2^(k+2) px wide; paint at this row is width_per_row * below wide.
+        const double lo = static_cast<double>(1 << p.level), hi = 4.0 * lo;
+        return hi < o.width_per_row[0] * below || lo > o.width_per_row[1] * below;
+    });
+}
+
+} // namespace
+
+std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<RidgePoint>& points, int width, int height) {
+    // Hough-style vote: each linked point's direction is a line through it; the vanishing point is where
+    // most strength passes within a few degrees. Near-horizontal points (stop lines, shadows, car
+    // bumpers) are left out: they pass through every point of their own row.
+    struct Voter {
+        float x, y, c, s, w;
+    };
+    std::vector<Voter> voters;
+    for (const auto& p : points) {
+        if (p.chain < 0) continue;
+        const float c = std::cos(p.angle), s = std::sin(p.angle);
+        if (std::fabs(s) < 0.25f) continue;
+        voters.push_back({p.x, p.y, c, s, p.strength});
+    }
+    if (voters.size() < 20) return std::nullopt;
+    const double tol = std::sin(3.0 * kPi / 180.0);
+    auto score = [&](double u, double v) {
+        double total = 0;
+        for (const auto& q : voters) {
+            const double tx = u - q.x, ty = v - q.y;
+            if (ty > -4) continue; // the vanishing point lies above the paint
+            const double tn = std::hypot(tx, ty);
+            if (std::fabs(q.c * ty - q.s * tx) <= tol * tn) total += q.w;
+        }
+        return total;
+    };
+    // Coarse grid over the upper image, then two refinements around the best cell.
+    double best_u = 0, best_v = 0, best = -1;
+    double step = 32.0;
+    for (double v = 0; v <= 0.75 * height; v += step)
+        for (double u = 0; u <= width; u += step)
+            if (const double sc = score(u, v); sc > best) best = sc, best_u = u, best_v = v;
+    for (int round = 0; round < 2; ++round) {
+        const double cu = best_u, cv = best_v, prev = step;
+        step /= 4;
+        for (double v = cv - prev; v <= cv + prev; v += step)
+            for (double u = cu - prev; u <= cu + prev; u += step)
+                if (const double sc = score(u, v); sc > best) best = sc, best_u = u, best_v = v;
+    }
+    if (best <= 0) return std::nullopt;
+    return std::array<double, 2>{best_u, best_v};
+}
+
+Detector::Detector(DetectorOptions options, std::optional<CameraModel> camera) : options_(options), camera_(std::move(camera)) {}
+
+std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int height, int stride, double roll, double pitch) {
+    if (!camera_) return detect_image_plane(bgr, width, height, stride);
+    const auto& spec = options_.birdseye;
+    CameraModel cam = *camera_;
+    // A camera file may be for another size (a resized recording): scale the intrinsics.
+    if (cam.image_width > 0 && cam.image_width != width) {
+        const double s = static_cast<double>(width) / cam.image_width;
+        cam.fx *= s, cam.fy *= s, cam.cx *= s, cam.cy *= s;
+    }
+    cam.image_width = width, cam.image_height = height;
+    const GroundHomography ground(cam, roll, pitch);
+    warp_birdseye(bgr, width, height, stride, ground.warp(spec), spec, birdseye_);
+    RidgeOptions ro = options_.ridge;
+    ro.levels = levels_for(options_.max_width_m / spec.resolution);
+    ro.min_chain_length = static_cast<float>(options_.min_length_m / spec.resolution);
+    const auto pts = detect_ridges(birdseye_.grey.view(), birdseye_.valid.data(), ro);
+    std::vector<Detection> out;
+    out.reserve(pts.size());
+    for (const auto& p : pts) {
+        Detection d;
+        const auto g = spec.to_ground(p.x, p.y);
+        d.x = static_cast<float>(g[0]), d.y = static_cast<float>(g[1]);
+        // Pixel direction (cos a, sin a): a column step is -y, a row step is -x.
+        d.angle = static_cast<float>(wrap_half_turn(std::atan2(-std::cos(p.angle), -std::sin(p.angle))));
+        d.strength = p.strength;
+        d.chain = p.chain;
+        d.level = p.level;
+        if (const auto uv = ground.ground_to_image(g[0], g[1])) d.u = static_cast<float>((*uv)[0]), d.v = static_cast<float>((*uv)[1]);
+        out.push_back(d);
+    }
+    return out;
+}
+
+std::vector<Detection> Detector::detect_image_plane(const std::uint8_t* bgr, int width, int height, int stride) {
+    const GreyImage grey = to_grey(bgr, width, height, stride);
+    RidgeOptions ro = options_.ridge;
+    // Near the camera a marking is tens of pixels wide, at the horizon one: search every level.
+    ro.levels = options_.image_plane_levels;
+    std::vector<std::uint8_t> valid;
+    int horizon = options_.horizon_row;
+    if (horizon >= 0) {
+        valid.assign(static_cast<std::size_t>(width) * height, 1);
+        std::fill(valid.begin(), valid.begin() + static_cast<long>(std::min(horizon, height)) * width, 0);
+    }
+    auto pts = detect_ridges(grey.view(), valid.empty() ? nullptr : valid.data(), ro);
+    std::optional<std::array<double, 2>> vp;
+    if (horizon < 0) {
+        vp = estimate_vanishing_point(pts, width, height);
+        if (vp) horizon = static_cast<int>(std::lround((*vp)[1]));
+    }
+    if (vp) filter_by_perspective(pts, *vp, options_);
+    last_horizon_ = horizon;
+    std::vector<Detection> out;
+    out.reserve(pts.size());
+    for (const auto& p : pts) {
+        Detection d;
+        d.u = p.x, d.v = p.y, d.angle = p.angle, d.strength = p.strength, d.chain = p.chain, d.level = p.level;
+        out.push_back(d);
+    }
+    return out;
+}
+
+} // namespace lanemap::loc

@@ -1,0 +1,353 @@
+#include "lanemap/localizer/ridge.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+namespace lanemap::loc {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+// Row-wise horizontal 5-tap passes into three float rows: smoothing, first and second derivative.
+void horizontal5(const std::uint8_t* src, int w, float* s, float* d1, float* d2) {
+    using namespace ridge;
+    float f[4096 + 8];
+    float* row = w <= 4096 ? f : nullptr;
+    std::vector<float> big;
+    if (!row) {
+        big.resize(static_cast<std::size_t>(w));
+        row = big.data();
+    }
+    for (int x = 0; x < w; ++x) row[x] = static_cast<float>(src[x]);
+    for (int x = 2; x < w - 2; ++x) {
+        const float a = row[x - 2], b = row[x - 1], c = row[x], d = row[x + 1], e = row[x + 2];
+        s[x] = kS5[0] * (a + e) + kS5[1] * (b + d) + kS5[2] * c;
+        d1[x] = kD1_5[3] * (d - b) + kD1_5[4] * (e - a);
+        d2[x] = kD2_5[0] * (a + e) + kD2_5[2] * c;
+    }
+}
+
+// Mask of pixels whose 9x9 window is all valid (separable erosion by 4).
+std::vector<std::uint8_t> erode4(const std::uint8_t* valid, int w, int h) {
+    std::vector<std::uint8_t> tmp(static_cast<std::size_t>(w) * h, 0), out(tmp.size(), 0);
+    for (int y = 0; y < h; ++y) {
+        const std::uint8_t* v = valid + static_cast<long>(y) * w;
+        int run = 0; // valid pixels ending here
+        std::vector<int> left(static_cast<std::size_t>(w));
+        for (int x = 0; x < w; ++x) left[static_cast<std::size_t>(x)] = run = v[x] ? run + 1 : 0;
+        run = 0;
+        for (int x = w - 1; x >= 0; --x) {
+            run = v[x] ? run + 1 : 0;
+            tmp[static_cast<std::size_t>(y) * w + x] = left[static_cast<std::size_t>(x)] >= 5 && run >= 5;
+        }
+    }
+    for (int x = 0; x < w; ++x) {
+        int run = 0;
+        std::vector<int> up(static_cast<std::size_t>(h));
+        for (int y = 0; y < h; ++y) up[static_cast<std::size_t>(y)] = run = tmp[static_cast<std::size_t>(y) * w + x] ? run + 1 : 0;
+        run = 0;
+        for (int y = h - 1; y >= 0; --y) {
+            run = tmp[static_cast<std::size_t>(y) * w + x] ? run + 1 : 0;
+            out[static_cast<std::size_t>(y) * w + x] = up[static_cast<std::size_t>(y)] >= 5 && run >= 5;
+        }
+    }
+    return out;
+}
+
+float wrap_angle(float a) {
+    while (a > kPi / 2) a -= kPi;
+    while (a <= -kPi / 2) a += kPi;
+    return a;
+}
+
+struct UnionFind {
+    std::vector<int> parent;
+    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int i) {
+        while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+        return i;
+    }
+    void unite(int a, int b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+};
+
+} // namespace
+
+std::vector<float> ratio_map(const GreyView& img, const ridge::Params& params) {
+    const int w = img.width, h = img.height;
+    std::vector<float> out(static_cast<std::size_t>(w) * h, 0.0f);
+    if (w < 9 || h < 9) return out;
+    // Ring of five horizontally filtered rows: the vertical pass needs rows y-2..y+2.
+    std::vector<float> ring(static_cast<std::size_t>(15) * w, 0.0f);
+    auto s_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 0) * w; };
+    auto d1_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 1) * w; };
+    auto d2_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 2) * w; };
+    for (int y = 0; y < 4; ++y) horizontal5(img.data + static_cast<long>(y) * img.stride, w, s_row(y), d1_row(y), d2_row(y));
+    for (int y = 2; y < h - 2; ++y) {
+        horizontal5(img.data + static_cast<long>(y + 2) * img.stride, w, s_row(y + 2), d1_row(y + 2), d2_row(y + 2));
+        const float *s0 = s_row(y - 2), *s1 = s_row(y - 1), *s2 = s_row(y), *s3 = s_row(y + 1), *s4 = s_row(y + 2);
+        const float *a0 = d1_row(y - 2), *a1 = d1_row(y - 1), *a2 = d1_row(y), *a3 = d1_row(y + 1), *a4 = d1_row(y + 2);
+        const float *b0 = d2_row(y - 2), *b1 = d2_row(y - 1), *b2 = d2_row(y), *b3 = d2_row(y + 1), *b4 = d2_row(y + 2);
+        float* o = out.data() + static_cast<std::size_t>(y) * w;
+        using namespace ridge;
+        for (int x = 2; x < w - 2; ++x) {
+            const float lxx = kS5[0] * (b0[x] + b4[x]) + kS5[1] * (b1[x] + b3[x]) + kS5[2] * b2[x];
+            const float lyy = kD2_5[0] * (s0[x] + s4[x]) + kD2_5[2] * s2[x];
+            const float gx = kS5[0] * (a0[x] + a4[x]) + kS5[1] * (a1[x] + a3[x]) + kS5[2] * a2[x];
+            const float gy = kD1_5[3] * (s3[x] - s1[x]) + kD1_5[4] * (s4[x] - s0[x]);
+            o[x] = ratio_response(lxx, lyy, gx, gy, params);
+        }
+    }
+    return out;
+}
+
+void hessian_at(const GreyView& img, int x, int y, float* hxx, float* hxy, float* hyy, float* gx, float* gy) {
+    using namespace ridge;
+    float xx = 0, xy = 0, yy = 0, ggx = 0, ggy = 0;
+    for (int j = 0; j < kTaps9; ++j) {
+        const std::uint8_t* p = img.data + static_cast<long>(y + j - 4) * img.stride + (x - 4);
+        float s = 0, d1 = 0, d2 = 0;
+        for (int i = 0; i < kTaps9; ++i) {
+            const float v = static_cast<float>(p[i]);
+            s += kS9[i] * v;
+            d1 += kD1_9[i] * v;
+            d2 += kD2_9[i] * v;
+        }
+        xx += kS9[j] * d2;
+        yy += kD2_9[j] * s;
+        xy += kD1_9[j] * d1;
+        ggx += kS9[j] * d1;
+        ggy += kD1_9[j] * s;
+    }
+    *hxx = xx, *hxy = xy, *hyy = yy;
+    if (gx) *gx = ggx, *gy = ggy;
+}
+
+std::vector<RidgePoint> detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params) {
+    const int w = img.width, h = img.height;
+    std::vector<RidgePoint> out;
+    if (w < 11 || h < 11) return out;
+    const std::vector<float> r = ratio_map(img, params);
+    std::vector<std::uint8_t> usable;
+    if (valid) usable = erode4(valid, w, h);
+    for (int y = 5; y < h - 5; ++y) {
+        const float* row = r.data() + static_cast<std::size_t>(y) * w;
+        for (int x = 5; x < w - 5; ++x) {
+            const float rc = row[x];
+            if (rc <= 0.0f) continue;
+            if (valid && !usable[static_cast<std::size_t>(y) * w + x]) continue;
+            float hxx, hxy, hyy, gx, gy, nx, ny, strength, t;
+            hessian_at(img, x, y, &hxx, &hxy, &hyy, &gx, &gy);
+            if (!ridge::ridge_eigen(gx, gy, hxx, hxy, hyy, params, &nx, &ny, &strength, &t)) continue;
+            int dx, dy;
+            ridge::normal_step(nx, ny, &dx, &dy);
+            const float rm = r[static_cast<std::size_t>(y - dy) * w + (x - dx)];
+            const float rp = r[static_cast<std::size_t>(y + dy) * w + (x + dx)];
+            if (!ridge::is_maximum_across(rc, rm, rp)) continue;
+            RidgePoint p;
+            p.x = static_cast<float>(x) + t * nx;
+            p.y = static_cast<float>(y) + t * ny;
+            // The line runs perpendicular to its normal.
+            p.angle = wrap_angle(std::atan2(nx, -ny));
+            p.strength = strength;
+            p.ratio = rc;
+            out.push_back(p);
+        }
+    }
+    return out;
+}
+
+GreyImage downsample(const GreyView& img) {
+    GreyImage out(img.width / 2, img.height / 2);
+    for (int y = 0; y < out.height; ++y) {
+        const std::uint8_t* a = img.data + static_cast<long>(2 * y) * img.stride;
+        const std::uint8_t* b = a + img.stride;
+        for (int x = 0; x < out.width; ++x)
+            out.at(x, y) = static_cast<std::uint8_t>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) / 4);
+    }
+    return out;
+}
+
+std::vector<std::uint8_t> downsample_mask(const std::uint8_t* valid, int width, int height) {
+    const int w = width / 2, h = height / 2;
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint8_t* a = valid + static_cast<long>(2 * y) * width + 2 * x;
+            out[static_cast<std::size_t>(y) * w + x] = a[0] && a[1] && a[width] && a[width + 1];
+        }
+    return out;
+}
+
+void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& options) {
+    const std::size_t n = points.size();
+    if (n == 0) return;
+    int max_level = 0;
+    for (const auto& p : points) max_level = std::max(max_level, p.level);
+    // Neighbours along a line lie one pixel of their level apart; allow a gap of one such pixel.
+    const float cell = 2.1f * static_cast<float>(1 << max_level);
+    float minx = points[0].x, miny = points[0].y, maxx = minx, maxy = miny;
+    for (const auto& p : points) minx = std::min(minx, p.x), miny = std::min(miny, p.y), maxx = std::max(maxx, p.x), maxy = std::max(maxy, p.y);
+    const int gw = static_cast<int>((maxx - minx) / cell) + 1, gh = static_cast<int>((maxy - miny) / cell) + 1;
+    std::vector<int> head(static_cast<std::size_t>(gw) * gh, -1), next(n, -1);
+    auto cell_of = [&](const RidgePoint& p) {
+        return std::pair<int, int>{static_cast<int>((p.x - minx) / cell), static_cast<int>((p.y - miny) / cell)};
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto [cx, cy] = cell_of(points[i]);
+        auto& h = head[static_cast<std::size_t>(cy) * gw + cx];
+        next[i] = h;
+        h = static_cast<int>(i);
+    }
+    UnionFind uf(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& a = points[i];
+        const auto [cx, cy] = cell_of(a);
+        for (int yy = std::max(0, cy - 1); yy <= std::min(gh - 1, cy + 1); ++yy)
+            for (int xx = std::max(0, cx - 1); xx <= std::min(gw - 1, cx + 1); ++xx)
+                for (int j = head[static_cast<std::size_t>(yy) * gw + xx]; j >= 0; j = next[static_cast<std::size_t>(j)]) {
+                    if (static_cast<std::size_t>(j) <= i) continue;
+                    const auto& b = points[static_cast<std::size_t>(j)];
+                    const float reach = 2.1f * static_cast<float>(1 << std::max(a.level, b.level));
+                    const float dx = b.x - a.x, dy = b.y - a.y;
+                    if (dx * dx + dy * dy > reach * reach) continue;
+                    // Directions must agree within 30 degrees, and b must lie along a's line, not
+                    // beside it: side by side points are a cloud of texture or two lines.
+                    if (std::fabs(std::sin(a.angle - b.angle)) > 0.5f) continue;
+                    const float lateral = std::fabs(-dx * std::sin(a.angle) + dy * std::cos(a.angle));
+                    if (lateral > 0.5f * static_cast<float>(1 << std::max(a.level, b.level)) + 0.5f) continue;
+                    uf.unite(static_cast<int>(i), j);
+                }
+    }
+    // Per chain: principal axis, extent along it, RMS across it, alignment of the point directions.
+    std::vector<int> root(n);
+    for (std::size_t i = 0; i < n; ++i) root[i] = uf.find(static_cast<int>(i));
+    struct Acc {
+        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    };
+    std::vector<Acc> acc(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        auto& c = acc[static_cast<std::size_t>(root[i])];
+        const double x = points[i].x, y = points[i].y;
+        c.n += 1, c.sx += x, c.sy += y, c.sxx += x * x, c.sxy += x * y, c.syy += y * y;
+    }
+    struct Shape {
+        double mx = 0, my = 0, ax = 1, ay = 0, lo = 1e30, hi = -1e30, align = 0, across = 0;
+    };
+    std::vector<Shape> shape(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (root[i] != static_cast<int>(i)) continue;
+        const auto& c = acc[i];
+        auto& s = shape[i];
+        s.mx = c.sx / c.n, s.my = c.sy / c.n;
+        const double cxx = c.sxx / c.n - s.mx * s.mx, cyy = c.syy / c.n - s.my * s.my, cxy = c.sxy / c.n - s.mx * s.my;
+        const double theta = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+        s.ax = std::cos(theta), s.ay = std::sin(theta);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        auto& s = shape[static_cast<std::size_t>(root[i])];
+        const double dx = points[i].x - s.mx, dy = points[i].y - s.my;
+        const double along = dx * s.ax + dy * s.ay, across = -dx * s.ay + dy * s.ax;
+        s.lo = std::min(s.lo, along), s.hi = std::max(s.hi, along);
+        s.across += across * across;
+        s.align += std::fabs(std::cos(points[i].angle) * s.ax + std::sin(points[i].angle) * s.ay);
+    }
+    std::vector<int> chain_id(n, -1);
+    int chains = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (root[i] != static_cast<int>(i)) continue;
+        const auto& s = shape[i];
+        const double count = acc[i].n;
+        const double length = s.hi - s.lo + static_cast<double>(1 << points[i].level);
+        const double rms = std::sqrt(s.across / count);
+        if (length < options.min_chain_length) continue;
+        if (rms > options.max_thickness * length + 0.75) continue;
+        if (s.align / count < options.min_alignment) continue;
+        chain_id[i] = chains++;
+    }
+    std::vector<RidgePoint> kept;
+    kept.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const int id = chain_id[static_cast<std::size_t>(root[i])];
+        if (id < 0) continue;
+        kept.push_back(points[i]);
+        kept.back().chain = id;
+    }
+    points = std::move(kept);
+}
+
+void suppress_across_levels(std::vector<RidgePoint>& points) {
+    // A line is found at several levels; the level matching its width answers strongest (the
+    // scale-normalised Hessian peaks there). Drop a point when another level has a stronger one within
+    // a pixel of the coarser level.
+    if (points.empty()) return;
+    int max_level = 0;
+    float minx = points[0].x, miny = points[0].y, maxx = minx, maxy = miny;
+    for (const auto& p : points) {
+        max_level = std::max(max_level, p.level);
+        minx = std::min(minx, p.x), miny = std::min(miny, p.y), maxx = std::max(maxx, p.x), maxy = std::max(maxy, p.y);
+    }
+    if (max_level == 0) return;
+    const float cell = static_cast<float>(1 << max_level);
+    const int gw = static_cast<int>((maxx - minx) / cell) + 1, gh = static_cast<int>((maxy - miny) / cell) + 1;
+    std::vector<int> head(static_cast<std::size_t>(gw) * gh, -1), next(points.size(), -1);
+    auto cx_of = [&](const RidgePoint& p) { return static_cast<int>((p.x - minx) / cell); };
+    auto cy_of = [&](const RidgePoint& p) { return static_cast<int>((p.y - miny) / cell); };
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        auto& h = head[static_cast<std::size_t>(cy_of(points[i])) * gw + cx_of(points[i])];
+        next[i] = h;
+        h = static_cast<int>(i);
+    }
+    std::vector<char> drop(points.size(), 0);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const auto& a = points[i];
+        const int cx = cx_of(a), cy = cy_of(a);
+        for (int yy = std::max(0, cy - 1); yy <= std::min(gh - 1, cy + 1) && !drop[i]; ++yy)
+            for (int xx = std::max(0, cx - 1); xx <= std::min(gw - 1, cx + 1) && !drop[i]; ++xx)
+                for (int j = head[static_cast<std::size_t>(yy) * gw + xx]; j >= 0; j = next[static_cast<std::size_t>(j)]) {
+                    const auto& b = points[static_cast<std::size_t>(j)];
+                    // Within 20 % both stay: a line between two levels' widths is best seen by both.
+                    if (b.level == a.level || b.strength <= 1.2f * a.strength) continue;
+                    const float r = static_cast<float>(1 << std::max(a.level, b.level));
+                    if ((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) > r * r) continue;
+                    drop[i] = 1;
+                    break;
+                }
+    }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!drop[i]) points[k++] = points[i];
+    points.resize(k);
+}
+
+std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options) {
+    const int levels = std::clamp(options.levels, 1, 4);
+    std::vector<RidgePoint> all;
+    GreyImage level_img;
+    std::vector<std::uint8_t> level_mask;
+    GreyView view = img;
+    const std::uint8_t* mask = valid;
+    for (int k = 0; k < levels; ++k) {
+        if (k > 0) {
+            if (view.width < 24 || view.height < 24) break;
+            level_img = downsample(view);
+            if (mask) level_mask = downsample_mask(mask, view.width, view.height), mask = level_mask.data();
+            view = level_img.view();
+        }
+        const float scale = static_cast<float>(1 << k);
+        const float shift = 0.5f * (scale - 1.0f);
+        for (auto& p : detect_level(view, mask, options.params)) {
+            p.x = p.x * scale + shift, p.y = p.y * scale + shift, p.level = k;
+            all.push_back(p);
+        }
+    }
+    suppress_across_levels(all);
+    if (options.link) link_and_filter(all, options);
+    return all;
+}
+
+} // namespace lanemap::loc
