@@ -3,3 +3,8 @@ add_executable(bench_tiles tiles_bench.cpp)
 target_link_libraries(bench_tiles PRIVATE lanemap::map)
 set_target_properties(bench_tiles PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(bench_tiles)
+
+add_executable(bench_detect detect_bench.cpp)
+target_link_libraries(bench_detect PRIVATE lanemap::localizer OpenCVParts::OpenCVParts)
+set_target_properties(bench_detect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+lanemap_warnings(bench_detect)

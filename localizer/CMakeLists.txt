@@ -6,8 +6,12 @@ add_library(lanemap_localizer
   src/birdseye.cpp
   src/ridge.cpp
   src/detector.cpp
-  src/image_io.cpp)
+  src/image_io.cpp
+  src/lines.cpp
+  src/ground_calibration.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map PRIVATE OpenCVParts::OpenCVParts)
 lanemap_warnings(lanemap_localizer)
+# sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
+target_compile_options(lanemap_localizer PRIVATE -fno-math-errno)

@@ -112,13 +112,14 @@ std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<
     }
     if (voters.size() < 20) return std::nullopt;
     const double tol = std::sin(3.0 * kPi / 180.0);
-    auto score = [&](double u, double v) {
+    // slack: half a grid cell, so a coarse grid cannot step over the crossing of two lines.
+    auto score = [&](double u, double v, double slack) {
         double total = 0;
         for (const auto& q : voters) {
             const double tx = u - q.x, ty = v - q.y;
             if (ty > -4) continue; // the vanishing point lies above the paint
             const double tn = std::hypot(tx, ty);
-            if (std::fabs(q.c * ty - q.s * tx) <= tol * tn) total += q.w;
+            if (std::fabs(q.c * ty - q.s * tx) <= tol * tn + slack) total += q.w;
         }
         return total;
     };
@@ -127,13 +128,14 @@ std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<
     double step = 32.0;
     for (double v = 0; v <= 0.75 * height; v += step)
         for (double u = 0; u <= width; u += step)
-            if (const double sc = score(u, v); sc > best) best = sc, best_u = u, best_v = v;
+            if (const double sc = score(u, v, 0.71 * step); sc > best) best = sc, best_u = u, best_v = v;
     for (int round = 0; round < 2; ++round) {
         const double cu = best_u, cv = best_v, prev = step;
         step /= 4;
+        best = -1;
         for (double v = cv - prev; v <= cv + prev; v += step)
             for (double u = cu - prev; u <= cu + prev; u += step)
-                if (const double sc = score(u, v); sc > best) best = sc, best_u = u, best_v = v;
+                if (const double sc = score(u, v, 0.71 * step); sc > best) best = sc, best_u = u, best_v = v;
     }
     if (best <= 0) return std::nullopt;
     return std::array<double, 2>{best_u, best_v};
@@ -156,7 +158,7 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     RidgeOptions ro = options_.ridge;
     ro.levels = levels_for(options_.max_width_m / spec.resolution);
     ro.min_chain_length = static_cast<float>(options_.min_length_m / spec.resolution);
-    const auto pts = detect_ridges(birdseye_.grey.view(), birdseye_.valid.data(), ro);
+    const auto pts = detect_ridges(birdseye_.grey.view(), birdseye_.valid.data(), ro, workspace_);
     std::vector<Detection> out;
     out.reserve(pts.size());
     for (const auto& p : pts) {
@@ -185,7 +187,7 @@ std::vector<Detection> Detector::detect_image_plane(const std::uint8_t* bgr, int
         valid.assign(static_cast<std::size_t>(width) * height, 1);
         std::fill(valid.begin(), valid.begin() + static_cast<long>(std::min(horizon, height)) * width, 0);
     }
-    auto pts = detect_ridges(grey.view(), valid.empty() ? nullptr : valid.data(), ro);
+    auto pts = detect_ridges(grey.view(), valid.empty() ? nullptr : valid.data(), ro, workspace_);
     std::optional<std::array<double, 2>> vp;
     if (horizon < 0) {
         vp = estimate_vanishing_point(pts, width, height);

@@ -85,6 +85,11 @@ std::array<double, 2> undistort_point(const CameraModel& camera, double u, doubl
 
 std::optional<std::array<double, 2>> GroundHomography::image_to_ground(double u, double v) const {
     const auto n = undistort_point(camera_, u, v);
+    return normalized_to_ground(n[0], n[1]);
+}
+
+std::optional<std::array<double, 2>> GroundHomography::normalized_to_ground(double xn, double yn) const {
+    const std::array<double, 2> n{xn, yn};
     // Ray in the camera frame (n.x, n.y, 1) -> vehicle frame: R^T * ray; camera centre C.
     const double ray[3] = {n[0], n[1], 1.0};
     double dv[3];
@@ -114,8 +119,7 @@ ridge::WarpParams GroundHomography::warp(const BirdsEyeSpec& spec) const {
 
 double GroundHomography::horizon_row() const {
     // The vanishing point of the vehicle's forward direction: R * (1, 0, 0).
-    const double px = R_[0], py = R_[3], pz = R_[6];
-    (void)px;
+    const double py = R_[3], pz = R_[6];
     if (pz <= 1e-9) return -1e9;
     return camera_.fy * (py / pz) + camera_.cy;
 }

@@ -11,15 +11,8 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 
 // Row-wise horizontal 5-tap passes into three float rows: smoothing, first and second derivative.
-void horizontal5(const std::uint8_t* src, int w, float* s, float* d1, float* d2) {
+void horizontal5(const std::uint8_t* src, int w, float* row, float* s, float* d1, float* d2) {
     using namespace ridge;
-    float f[4096 + 8];
-    float* row = w <= 4096 ? f : nullptr;
-    std::vector<float> big;
-    if (!row) {
-        big.resize(static_cast<std::size_t>(w));
-        row = big.data();
-    }
     for (int x = 0; x < w; ++x) row[x] = static_cast<float>(src[x]);
     for (int x = 2; x < w - 2; ++x) {
         const float a = row[x - 2], b = row[x - 1], c = row[x], d = row[x + 1], e = row[x + 2];
@@ -27,33 +20,6 @@ void horizontal5(const std::uint8_t* src, int w, float* s, float* d1, float* d2)
         d1[x] = kD1_5[3] * (d - b) + kD1_5[4] * (e - a);
         d2[x] = kD2_5[0] * (a + e) + kD2_5[2] * c;
     }
-}
-
-// Mask of pixels whose 9x9 window is all valid (separable erosion by 4).
-std::vector<std::uint8_t> erode4(const std::uint8_t* valid, int w, int h) {
-    std::vector<std::uint8_t> tmp(static_cast<std::size_t>(w) * h, 0), out(tmp.size(), 0);
-    for (int y = 0; y < h; ++y) {
-        const std::uint8_t* v = valid + static_cast<long>(y) * w;
-        int run = 0; // valid pixels ending here
-        std::vector<int> left(static_cast<std::size_t>(w));
-        for (int x = 0; x < w; ++x) left[static_cast<std::size_t>(x)] = run = v[x] ? run + 1 : 0;
-        run = 0;
-        for (int x = w - 1; x >= 0; --x) {
-            run = v[x] ? run + 1 : 0;
-            tmp[static_cast<std::size_t>(y) * w + x] = left[static_cast<std::size_t>(x)] >= 5 && run >= 5;
-        }
-    }
-    for (int x = 0; x < w; ++x) {
-        int run = 0;
-        std::vector<int> up(static_cast<std::size_t>(h));
-        for (int y = 0; y < h; ++y) up[static_cast<std::size_t>(y)] = run = tmp[static_cast<std::size_t>(y) * w + x] ? run + 1 : 0;
-        run = 0;
-        for (int y = h - 1; y >= 0; --y) {
-            run = tmp[static_cast<std::size_t>(y) * w + x] ? run + 1 : 0;
-            out[static_cast<std::size_t>(y) * w + x] = up[static_cast<std::size_t>(y)] >= 5 && run >= 5;
-        }
-    }
-    return out;
 }
 
 float wrap_angle(float a) {
@@ -78,68 +44,90 @@ struct UnionFind {
 } // namespace
 
 std::vector<float> ratio_map(const GreyView& img, const ridge::Params& params) {
+    RidgeWorkspace ws;
+    ratio_map(img, params, ws);
+    return std::move(ws.ratio);
+}
+
+void ratio_map(const GreyView& img, const ridge::Params& params, RidgeWorkspace& ws) {
     const int w = img.width, h = img.height;
-    std::vector<float> out(static_cast<std::size_t>(w) * h, 0.0f);
-    if (w < 9 || h < 9) return out;
+    std::vector<float>& out = ws.ratio;
+    out.assign(static_cast<std::size_t>(w) * h, 0.0f);
+    if (w < 9 || h < 9) return;
     // Ring of five horizontally filtered rows: the vertical pass needs rows y-2..y+2.
-    std::vector<float> ring(static_cast<std::size_t>(15) * w, 0.0f);
+    std::vector<float>& ring = ws.ring;
+    ring.resize(static_cast<std::size_t>(16) * w);
+    float* row = ring.data() + static_cast<std::size_t>(15) * w;
     auto s_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 0) * w; };
     auto d1_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 1) * w; };
     auto d2_row = [&](int y) { return ring.data() + static_cast<std::size_t>((y % 5) * 3 + 2) * w; };
-    for (int y = 0; y < 4; ++y) horizontal5(img.data + static_cast<long>(y) * img.stride, w, s_row(y), d1_row(y), d2_row(y));
+    for (int y = 0; y < 4; ++y) horizontal5(img.data + static_cast<long>(y) * img.stride, w, row, s_row(y), d1_row(y), d2_row(y));
     for (int y = 2; y < h - 2; ++y) {
-        horizontal5(img.data + static_cast<long>(y + 2) * img.stride, w, s_row(y + 2), d1_row(y + 2), d2_row(y + 2));
-        const float *s0 = s_row(y - 2), *s1 = s_row(y - 1), *s2 = s_row(y), *s3 = s_row(y + 1), *s4 = s_row(y + 2);
-        const float *a0 = d1_row(y - 2), *a1 = d1_row(y - 1), *a2 = d1_row(y), *a3 = d1_row(y + 1), *a4 = d1_row(y + 2);
-        const float *b0 = d2_row(y - 2), *b1 = d2_row(y - 1), *b2 = d2_row(y), *b3 = d2_row(y + 1), *b4 = d2_row(y + 2);
-        float* o = out.data() + static_cast<std::size_t>(y) * w;
+        horizontal5(img.data + static_cast<long>(y + 2) * img.stride, w, row, s_row(y + 2), d1_row(y + 2), d2_row(y + 2));
+        const float* __restrict s0 = s_row(y - 2);
+        const float* __restrict s1 = s_row(y - 1);
+        const float* __restrict s2 = s_row(y);
+        const float* __restrict s3 = s_row(y + 1);
+        const float* __restrict s4 = s_row(y + 2);
+        const float* __restrict a0 = d1_row(y - 2);
+        const float* __restrict a1 = d1_row(y - 1);
+        const float* __restrict a2 = d1_row(y);
+        const float* __restrict a3 = d1_row(y + 1);
+        const float* __restrict a4 = d1_row(y + 2);
+        const float* __restrict b0 = d2_row(y - 2);
+        const float* __restrict b1 = d2_row(y - 1);
+        const float* __restrict b2 = d2_row(y);
+        const float* __restrict b3 = d2_row(y + 1);
+        const float* __restrict b4 = d2_row(y + 2);
+        float* __restrict o = out.data() + static_cast<std::size_t>(y) * w;
         using namespace ridge;
-        for (int x = 2; x < w - 2; ++x) {
-            const float lxx = kS5[0] * (b0[x] + b4[x]) + kS5[1] * (b1[x] + b3[x]) + kS5[2] * b2[x];
-            const float lyy = kD2_5[0] * (s0[x] + s4[x]) + kD2_5[2] * s2[x];
-            const float gx = kS5[0] * (a0[x] + a4[x]) + kS5[1] * (a1[x] + a3[x]) + kS5[2] * a2[x];
-            const float gy = kD1_5[3] * (s3[x] - s1[x]) + kD1_5[4] * (s4[x] - s0[x]);
-            o[x] = ratio_response(lxx, lyy, gx, gy, params);
+        // Scalars, not the struct: loads through it would keep the loop scalar.
+        const float min_lap = params.min_laplacian, min_ratio = params.min_ratio, floor = params.gradient_floor;
+        constexpr float k0 = kS5[0], k1 = kS5[1], k2 = kS5[2], e0 = kD2_5[0], e2 = kD2_5[2], f3 = kD1_5[3], f4 = kD1_5[4];
+        const int end = w - 2;
+#pragma GCC ivdep
+        for (int x = 2; x < end; ++x) {
+            const float lxx = k0 * (b0[x] + b4[x]) + k1 * (b1[x] + b3[x]) + k2 * b2[x];
+            const float lyy = e0 * (s0[x] + s4[x]) + e2 * s2[x];
+            const float gx = k0 * (a0[x] + a4[x]) + k1 * (a1[x] + a3[x]) + k2 * a2[x];
+            const float gy = f3 * (s3[x] - s1[x]) + f4 * (s4[x] - s0[x]);
+            o[x] = ratio_response(lxx, lyy, gx, gy, min_lap, min_ratio, floor);
         }
     }
-    return out;
 }
 
 void hessian_at(const GreyView& img, int x, int y, float* hxx, float* hxy, float* hyy, float* gx, float* gy) {
-    using namespace ridge;
-    float xx = 0, xy = 0, yy = 0, ggx = 0, ggy = 0;
-    for (int j = 0; j < kTaps9; ++j) {
-        const std::uint8_t* p = img.data + static_cast<long>(y + j - 4) * img.stride + (x - 4);
-        float s = 0, d1 = 0, d2 = 0;
-        for (int i = 0; i < kTaps9; ++i) {
-            const float v = static_cast<float>(p[i]);
-            s += kS9[i] * v;
-            d1 += kD1_9[i] * v;
-            d2 += kD2_9[i] * v;
-        }
-        xx += kS9[j] * d2;
-        yy += kD2_9[j] * s;
-        xy += kD1_9[j] * d1;
-        ggx += kS9[j] * d1;
-        ggy += kD1_9[j] * s;
-    }
-    *hxx = xx, *hxy = xy, *hyy = yy;
+    float ggx, ggy;
+    ridge::hessian9(img.data + static_cast<long>(y) * img.stride + x, img.stride, hxx, hxy, hyy, &ggx, &ggy);
     if (gx) *gx = ggx, *gy = ggy;
 }
 
 std::vector<RidgePoint> detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params) {
-    const int w = img.width, h = img.height;
+    RidgeWorkspace ws;
     std::vector<RidgePoint> out;
-    if (w < 11 || h < 11) return out;
-    const std::vector<float> r = ratio_map(img, params);
-    std::vector<std::uint8_t> usable;
-    if (valid) usable = erode4(valid, w, h);
+    detect_level(img, valid, params, ws, out);
+    return out;
+}
+
+void detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params, RidgeWorkspace& ws,
+                  std::vector<RidgePoint>& out) {
+    const int w = img.width, h = img.height;
+    if (w < 11 || h < 11) return;
+    ratio_map(img, params, ws);
+    const std::vector<float>& r = ws.ratio;
+    // The masks are convex (a homography's view of the image, the ground below a horizon), so a 9x9
+    // window lies inside when its four corners do.
+    auto usable = [&](int x, int y) {
+        const std::uint8_t* a = valid + static_cast<long>(y - 4) * w + x;
+        const std::uint8_t* b = valid + static_cast<long>(y + 4) * w + x;
+        return a[-4] && a[4] && b[-4] && b[4];
+    };
     for (int y = 5; y < h - 5; ++y) {
         const float* row = r.data() + static_cast<std::size_t>(y) * w;
         for (int x = 5; x < w - 5; ++x) {
             const float rc = row[x];
             if (rc <= 0.0f) continue;
-            if (valid && !usable[static_cast<std::size_t>(y) * w + x]) continue;
+            if (valid && !usable(x, y)) continue;
             float hxx, hxy, hyy, gx, gy, nx, ny, strength, t;
             hessian_at(img, x, y, &hxx, &hxy, &hyy, &gx, &gy);
             if (!ridge::ridge_eigen(gx, gy, hxx, hxy, hyy, params, &nx, &ny, &strength, &t)) continue;
@@ -158,29 +146,39 @@ std::vector<RidgePoint> detect_level(const GreyView& img, const std::uint8_t* va
             out.push_back(p);
         }
     }
-    return out;
 }
 
 GreyImage downsample(const GreyView& img) {
-    GreyImage out(img.width / 2, img.height / 2);
+    GreyImage out;
+    downsample(img, out);
+    return out;
+}
+
+void downsample(const GreyView& img, GreyImage& out) {
+    out.width = img.width / 2, out.height = img.height / 2;
+    out.pixels.resize(static_cast<std::size_t>(out.width) * out.height);
     for (int y = 0; y < out.height; ++y) {
         const std::uint8_t* a = img.data + static_cast<long>(2 * y) * img.stride;
         const std::uint8_t* b = a + img.stride;
         for (int x = 0; x < out.width; ++x)
             out.at(x, y) = static_cast<std::uint8_t>((a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1] + 2) / 4);
     }
-    return out;
 }
 
 std::vector<std::uint8_t> downsample_mask(const std::uint8_t* valid, int width, int height) {
+    std::vector<std::uint8_t> out;
+    downsample_mask(valid, width, height, out);
+    return out;
+}
+
+void downsample_mask(const std::uint8_t* valid, int width, int height, std::vector<std::uint8_t>& out) {
     const int w = width / 2, h = height / 2;
-    std::vector<std::uint8_t> out(static_cast<std::size_t>(w) * h);
+    out.resize(static_cast<std::size_t>(w) * h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const std::uint8_t* a = valid + static_cast<long>(2 * y) * width + 2 * x;
             out[static_cast<std::size_t>(y) * w + x] = a[0] && a[1] && a[width] && a[width + 1];
         }
-    return out;
 }
 
 void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& options) {
@@ -325,24 +323,35 @@ void suppress_across_levels(std::vector<RidgePoint>& points) {
 }
 
 std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options) {
-    const int levels = std::clamp(options.levels, 1, 4);
+    RidgeWorkspace ws;
+    return detect_ridges(img, valid, options, ws);
+}
+
+std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options, RidgeWorkspace& ws) {
+    const int levels = std::clamp(options.levels, 1, 5);
     std::vector<RidgePoint> all;
-    GreyImage level_img;
-    std::vector<std::uint8_t> level_mask;
     GreyView view = img;
     const std::uint8_t* mask = valid;
     for (int k = 0; k < levels; ++k) {
         if (k > 0) {
             if (view.width < 24 || view.height < 24) break;
-            level_img = downsample(view);
-            if (mask) level_mask = downsample_mask(mask, view.width, view.height), mask = level_mask.data();
-            view = level_img.view();
+            // Two buffers per kind, alternating, so a level is built from the previous one.
+            GreyImage& next = ws.pyramid[k % 2];
+            downsample(view, next);
+            if (mask) {
+                std::vector<std::uint8_t>& m = ws.pyramid_mask[k % 2];
+                downsample_mask(mask, view.width, view.height, m);
+                mask = m.data();
+            }
+            view = next.view();
         }
         const float scale = static_cast<float>(1 << k);
         const float shift = 0.5f * (scale - 1.0f);
-        for (auto& p : detect_level(view, mask, options.params)) {
+        const std::size_t first = all.size();
+        detect_level(view, mask, options.params, ws, all);
+        for (std::size_t i = first; i < all.size(); ++i) {
+            auto& p = all[i];
             p.x = p.x * scale + shift, p.y = p.y * scale + shift, p.level = k;
-            all.push_back(p);
         }
     }
     suppress_across_levels(all);

@@ -105,11 +105,11 @@ TEST(TuSimple, PrecisionAndRecall) {
         pmin = std::min(pmin, s.precision()), rmin = std::min(rmin, s.recall());
     }
     std::printf("mean   precision %.3f (min %.3f)  recall %.3f (min %.3f)\n", psum / frames, pmin, rsum / frames, rmin);
-    // Measured 2026-12-14: precision 0.79, recall 0.68 (see localizer/README.md for why not 0.9: the
+    // Measured 2026-12-14: precision 0.80, recall 0.72 (see localizer/README.md for why not 0.9: the
     // annotated lanes follow slab seams where the paint is off them, and dashed lanes show paint on
     // few rows). The floors sit a little below so float differences between machines do not fail.
     EXPECT_GE(psum / frames, 0.72);
-    EXPECT_GE(rsum / frames, 0.60);
+    EXPECT_GE(rsum / frames, 0.65);
     EXPECT_GE(pmin, 0.50);
 }
 

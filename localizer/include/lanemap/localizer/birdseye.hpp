@@ -11,6 +11,8 @@ namespace lanemap::loc {
 struct BirdsEye {
     GreyImage grey;                 ///< the ground grid, BirdsEyeSpec layout
     std::vector<std::uint8_t> valid; ///< 1 where the ground pixel is seen by the camera
+    std::vector<std::uint8_t> source; ///< scratch: the camera rows the grid sees, in grey
+    std::vector<float> scratch_u, scratch_v; ///< scratch: a row's source coordinates
 };
 
 /// Warp a BGR camera image (8-bit, 3 channels, row stride in bytes) onto the grid.
@@ -18,7 +20,7 @@ struct BirdsEye {
 void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
                    const BirdsEyeSpec& spec, BirdsEye& out);
 
-/// Grey conversion of a BGR image with the detector's weights ((B + 2G + R) / 4).
+/// Grey conversion of a BGR image with the detector's weights ((R + G) / 2, see ridge::paint_grey).
 GreyImage to_grey(const std::uint8_t* bgr, int width, int height, int stride);
 
 } // namespace lanemap::loc

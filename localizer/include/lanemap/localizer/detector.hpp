@@ -28,8 +28,8 @@ struct DetectorOptions {
     BirdsEyeSpec birdseye;
     /// Image plane only: rows above this are sky and scenery; negative means estimate it from the lines.
     int horizon_row = -1;
-    /// Image plane: pyramid levels searched (1..4; 4 finds lines up to about 32 px wide).
-    int image_plane_levels = 4;
+    /// Image plane: pyramid levels searched (1..5; 5 finds lines up to about 64 px wide).
+    int image_plane_levels = 5;
     /// Image plane: chains must start this far below the horizon, pixels.
     double horizon_margin_px = 8.0;
     /// Image plane: the shortest chain, as a share of its distance below the horizon (ground features
@@ -72,6 +72,7 @@ private:
     DetectorOptions options_;
     std::optional<CameraModel> camera_;
     BirdsEye birdseye_;
+    RidgeWorkspace workspace_;
     int last_horizon_ = -1;
 };
 

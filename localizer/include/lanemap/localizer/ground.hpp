@@ -37,6 +37,8 @@ public:
     std::optional<std::array<double, 2>> ground_to_image(double x, double y) const;
     /// Ground point under an image pixel (distortion removed); nullopt above the horizon.
     std::optional<std::array<double, 2>> image_to_ground(double u, double v) const;
+    /// Ground point along undistorted normalised camera coordinates; nullopt above the horizon.
+    std::optional<std::array<double, 2>> normalized_to_ground(double xn, double yn) const;
     /// The per-pixel warp parameters of a bird's-eye grid (see ridge_impl.hpp).
     ridge::WarpParams warp(const BirdsEyeSpec& spec) const;
     /// Row of the horizon at the image centre column, pixels (undistorted).

@@ -30,7 +30,7 @@ struct GreyImage {
 
 struct RidgeOptions {
     ridge::Params params;
-    /// Pyramid levels searched. Level k finds lines about 2^k..2^(k+2) px wide; 1..4.
+    /// Pyramid levels searched. Level k finds lines about 2^k..2^(k+2) px wide; 1..5.
     int levels = 2;
     /// Link points into chains and drop chains that cannot be paint.
     bool link = true;
@@ -54,20 +54,33 @@ struct RidgePoint {
     int chain = -1;         ///< index of its chain after linking, -1 when not linked
 };
 
+/// Buffers the detector reuses from frame to frame (no allocation per frame once warm).
+struct RidgeWorkspace {
+    std::vector<float> ratio, ring;
+    GreyImage pyramid[2];
+    std::vector<std::uint8_t> pyramid_mask[2];
+};
+
 /// Step 1 and 2 of the cascade over a whole image: the ratio map (0 where a pixel fails either
 /// threshold; a 2 px border is 0). Exposed for tests and the OpenCV comparison.
 std::vector<float> ratio_map(const GreyView& img, const ridge::Params& params);
+/// The same into ws.ratio.
+void ratio_map(const GreyView& img, const ridge::Params& params, RidgeWorkspace& ws);
 
 /// The 9x9 Hessian (hxx, hxy, hyy) and gradient (gx, gy, optional) at one pixel at least 4 px inside.
 void hessian_at(const GreyView& img, int x, int y, float* hxx, float* hxy, float* hyy, float* gx = nullptr, float* gy = nullptr);
 
 /// The cascade on one level (no linking); points in that level's pixels.
-/// @param valid optional mask (nonzero = usable pixel) of the same size; pixels within 4 px of an
-///              unusable one are not searched.
+/// @param valid optional mask (nonzero = usable pixel) of the same size, convex; pixels whose 9x9
+///              window leaves it are not searched.
 std::vector<RidgePoint> detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params);
+/// The same, appending to `out`.
+void detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params, RidgeWorkspace& ws,
+                  std::vector<RidgePoint>& out);
 
 /// The whole detector: all levels, merged, linked and filtered.
 std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options);
+std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options, RidgeWorkspace& ws);
 
 /// Of points found at several levels near each other, keep the strongest level's.
 void suppress_across_levels(std::vector<RidgePoint>& points);
@@ -77,6 +90,8 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
 
 /// Half-size image (2x2 mean) and mask (2x2 all-valid).
 GreyImage downsample(const GreyView& img);
+void downsample(const GreyView& img, GreyImage& out);
 std::vector<std::uint8_t> downsample_mask(const std::uint8_t* valid, int width, int height);
+void downsample_mask(const std::uint8_t* valid, int width, int height, std::vector<std::uint8_t>& out);
 
 } // namespace lanemap::loc

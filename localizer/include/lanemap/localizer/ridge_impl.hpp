@@ -29,11 +29,36 @@ constexpr float kS9[9] = {1 / 256.f, 8 / 256.f, 28 / 256.f, 56 / 256.f, 70 / 256
 constexpr float kD1_9[9] = {-1 / 128.f, -6 / 128.f, -14 / 128.f, -14 / 128.f, 0.f, 14 / 128.f, 14 / 128.f, 6 / 128.f, 1 / 128.f};
 constexpr float kD2_9[9] = {1 / 64.f, 4 / 64.f, 4 / 64.f, -4 / 64.f, -10 / 64.f, -4 / 64.f, 4 / 64.f, 4 / 64.f, 1 / 64.f};
 
+/// The 9x9 derivatives at one pixel (p points at it; 4 pixels of margin on every side), using the
+/// kernels' symmetry: hxx, hxy, hyy of the Hessian and gx, gy of the gradient.
+LANEMAP_HD void hessian9(const std::uint8_t* p, int stride, float* hxx, float* hxy, float* hyy, float* gx, float* gy) {
+    float s[9], d1[9], d2[9];
+    for (int j = 0; j < 9; ++j) {
+        const std::uint8_t* q = p + static_cast<long>(j - 4) * stride;
+        const float c = q[0];
+        const float a1 = static_cast<float>(q[-1] + q[1]), a2 = static_cast<float>(q[-2] + q[2]);
+        const float a3 = static_cast<float>(q[-3] + q[3]), a4 = static_cast<float>(q[-4] + q[4]);
+        const float b1 = static_cast<float>(q[1] - q[-1]), b2 = static_cast<float>(q[2] - q[-2]);
+        const float b3 = static_cast<float>(q[3] - q[-3]), b4 = static_cast<float>(q[4] - q[-4]);
+        s[j] = 70.0f * c + 56.0f * a1 + 28.0f * a2 + 8.0f * a3 + a4;        // x 1/256
+        d1[j] = 14.0f * (b1 + b2) + 6.0f * b3 + b4;                         // x 1/128
+        d2[j] = -10.0f * c - 4.0f * a1 + 4.0f * (a2 + a3) + a4;             // x 1/64
+    }
+    auto sym_s = [&](const float* v) { return 70.0f * v[4] + 56.0f * (v[3] + v[5]) + 28.0f * (v[2] + v[6]) + 8.0f * (v[1] + v[7]) + (v[0] + v[8]); };
+    auto sym_d2 = [&](const float* v) { return -10.0f * v[4] - 4.0f * (v[3] + v[5]) + 4.0f * (v[2] + v[6] + v[1] + v[7]) + (v[0] + v[8]); };
+    auto anti_d1 = [&](const float* v) { return 14.0f * (v[5] - v[3] + v[6] - v[2]) + 6.0f * (v[7] - v[1]) + (v[8] - v[0]); };
+    *hxx = sym_s(d2) * (1.0f / (256.0f * 64.0f));
+    *hyy = sym_d2(s) * (1.0f / (64.0f * 256.0f));
+    *hxy = anti_d1(d1) * (1.0f / (128.0f * 128.0f));
+    *gx = sym_s(d1) * (1.0f / (256.0f * 128.0f));
+    *gy = anti_d1(s) * (1.0f / (128.0f * 256.0f));
+}
+
 /// Thresholds of the cascade. Units are grey levels (0..255) and pixels of the level being searched.
 struct Params {
     /// Minimum of -(Lxx + Lyy), grey levels per px^2: how bright the line must be against its
-    /// surroundings. A 3 px wide bar 40 grey levels above the road gives about 11.
-    float min_laplacian = 3.0f;
+    /// surroundings. A 3 px wide bar 40 grey levels above the road gives about 11; paint is 20-60.
+    float min_laplacian = 6.0f;
     /// Minimum of -L / (|grad| + gradient_floor), 1/px. For a ridge, |grad|/|L| estimates the distance to
     /// its centre, so 0.5 keeps pixels within about 2 px of the centre line.
     float min_ratio = 0.5f;
@@ -52,11 +77,16 @@ struct Params {
 
 /// The first two tests of the cascade on the 5x5 Sobel derivatives at one pixel.
 /// @return the ratio -L / (|grad| + floor) when the pixel passes both thresholds, else 0.
-LANEMAP_HD float ratio_response(float lxx, float lyy, float gx, float gy, const Params& p) {
+LANEMAP_HD float ratio_response(float lxx, float lyy, float gx, float gy, float min_laplacian, float min_ratio, float gradient_floor) {
+    // Branch-free so that the CPU loop vectorises.
     const float neg_lap = -(lxx + lyy);
-    if (neg_lap < p.min_laplacian) return 0.0f;
-    const float r = neg_lap / (sqrtf(gx * gx + gy * gy) + p.gradient_floor);
-    return r >= p.min_ratio ? r : 0.0f;
+    const float r = neg_lap / (sqrtf(gx * gx + gy * gy) + gradient_floor);
+    const float keep = static_cast<float>((neg_lap >= min_laplacian) & (r >= min_ratio));
+    return keep * r;
+}
+
+LANEMAP_HD float ratio_response(float lxx, float lyy, float gx, float gy, const Params& p) {
+    return ratio_response(lxx, lyy, gx, gy, p.min_laplacian, p.min_ratio, p.gradient_floor);
 }
 
 /// The eigen test on the 9x9 Hessian at one pixel. A bright line has one strongly negative eigenvalue
@@ -115,9 +145,9 @@ struct WarpParams {
     int src_width, src_height;  ///< the camera image, pixels
 };
 
-/// Where the ground under bird's-eye pixel (c, r) appears in the camera image.
-/// @return false when the point is behind the camera or outside the image (with a 1 px border)
-LANEMAP_HD bool ground_to_image(const WarpParams& w, float c, float r, float* u, float* v) {
+/// Where the ground under bird's-eye pixel (c, r) appears in the camera image, exactly.
+/// @return false when the point is behind the camera
+LANEMAP_HD bool ground_to_image_raw(const WarpParams& w, float c, float r, float* u, float* v) {
     const float pz = w.az * c + w.bz * r + w.dz;
     if (pz < 0.1f) return false;
     const float xn = (w.ax * c + w.bx * r + w.dx) / pz;
@@ -128,11 +158,77 @@ LANEMAP_HD bool ground_to_image(const WarpParams& w, float c, float r, float* u,
     const float yd = yn * radial + w.p1 * (r2 + 2.0f * yn * yn) + 2.0f * w.p2 * xn * yn;
     *u = w.fx * xd + w.cx;
     *v = w.fy * yd + w.cy;
-    return *u >= 0.0f && *v >= 0.0f && *u <= static_cast<float>(w.src_width - 1) && *v <= static_cast<float>(w.src_height - 1);
+    return true;
 }
 
-/// Grey level of a BGR image at (u, v), bilinear; (u, v) inside [0, w-1] x [0, h-1].
-/// Grey is (B + 2G + R) / 4, which keeps yellow paint bright against asphalt.
+/// Inside the camera image, so that bilinear sampling has its four neighbours.
+LANEMAP_HD bool inside_source(const WarpParams& w, float u, float v) {
+    return u >= 0.0f && v >= 0.0f && u <= static_cast<float>(w.src_width - 1) && v <= static_cast<float>(w.src_height - 1);
+}
+
+/// ground_to_image_raw and inside_source together.
+LANEMAP_HD bool ground_to_image(const WarpParams& w, float c, float r, float* u, float* v) {
+    return ground_to_image_raw(w, c, r, u, v) && inside_source(w, *u, *v);
+}
+
+/// The warp evaluates the lens model exactly every kWarpSpan columns and interpolates linearly in
+/// between (along a grid row the mapping is nearly linear: the error is far below a hundredth of a
+/// pixel), which makes it several times cheaper. CPU and CUDA both go through warp_source.
+constexpr int kWarpSpan = 8;
+
+/// Linear interpolation between the span's anchors, step i of kWarpSpan.
+LANEMAP_HD void lerp_source(float u0, float v0, float u1, float v1, int i, float* u, float* v) {
+    const float t = static_cast<float>(i) * (1.0f / kWarpSpan);
+    *u = u0 + t * (u1 - u0);
+    *v = v0 + t * (v1 - v0);
+}
+
+/// Source pixel of bird's-eye pixel (c, r) the way the warp computes it.
+/// @return false when it is not seen by the camera
+LANEMAP_HD bool warp_source(const WarpParams& w, int c, int r, float* u, float* v) {
+    const int c0 = c - c % kWarpSpan;
+    float u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+    if (!ground_to_image_raw(w, static_cast<float>(c0), static_cast<float>(r), &u0, &v0)) return false;
+    if (!ground_to_image_raw(w, static_cast<float>(c0 + kWarpSpan), static_cast<float>(r), &u1, &v1)) return false;
+    lerp_source(u0, v0, u1, v1, c - c0, u, v);
+    return inside_source(w, *u, *v);
+}
+
+/// The detector's grey level of one BGR pixel: (R + G) / 2. Leaving blue out keeps yellow paint
+/// brighter than the concrete around it (in luminance it is darker), white paint stays white.
+LANEMAP_HD float paint_grey(const std::uint8_t* bgr) { return static_cast<float>(bgr[1] > bgr[2] ? bgr[1] : bgr[2]); }
+
+/// The warp samples in fixed point (as OpenCV's remap does, finer): coordinates and weights in 1/1024
+/// px, the products fit in 32 bits.
+constexpr int kSubpixelBits = 10;
+
+/// A source coordinate (>= 0) in fixed point.
+LANEMAP_HD int fixed_coord(float u) { return static_cast<int>(u * static_cast<float>(1 << kSubpixelBits) + 0.5f); }
+
+/// Bilinear sample of a grey image at fixed-point (iu, iv); the 2x2 neighbourhood must be inside.
+LANEMAP_HD std::uint8_t sample_fixed(const std::uint8_t* grey, int stride, int iu, int iv) {
+    constexpr int one = 1 << kSubpixelBits, mask = one - 1;
+    const int fx = iu & mask, fy = iv & mask;
+    const std::uint8_t* p = grey + static_cast<long>(iv >> kSubpixelBits) * stride + (iu >> kSubpixelBits);
+    const int top = p[0] * (one - fx) + p[1] * fx;
+    const int bottom = p[stride] * (one - fx) + p[stride + 1] * fx;
+    return static_cast<std::uint8_t>((top * (one - fy) + bottom * fy + (1 << (2 * kSubpixelBits - 1))) >> (2 * kSubpixelBits));
+}
+
+/// Bilinear sample of a grey image at (u, v) inside [0, w-1] x [0, h-1].
+LANEMAP_HD float sample_grey1(const std::uint8_t* grey, int width, int height, int stride, float u, float v) {
+    int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+    u0 = u0 > width - 2 ? width - 2 : u0;
+    v0 = v0 > height - 2 ? height - 2 : v0;
+    const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
+    const std::uint8_t* p = grey + static_cast<long>(v0) * stride + u0;
+    const float g00 = p[0], g01 = p[1], g10 = p[stride], g11 = p[stride + 1];
+    const float top = g00 + fu * (g01 - g00), bottom = g10 + fu * (g11 - g10);
+    return top + fv * (bottom - top);
+}
+
+/// Grey level (paint_grey) of a BGR image at (u, v), bilinear; the same value as sample_grey1 on the
+/// image's paint_grey conversion; (u, v) inside [0, w-1] x [0, h-1].
 LANEMAP_HD float sample_grey(const std::uint8_t* bgr, int width, int height, int stride, float u, float v) {
     int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
     u0 = u0 > width - 2 ? width - 2 : u0;
@@ -140,12 +236,9 @@ LANEMAP_HD float sample_grey(const std::uint8_t* bgr, int width, int height, int
     const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
     const std::uint8_t* p = bgr + static_cast<long>(v0) * stride + 3 * u0;
     const std::uint8_t* q = p + stride;
-    const float g00 = static_cast<float>(p[0] + 2 * p[1] + p[2]);
-    const float g01 = static_cast<float>(p[3] + 2 * p[4] + p[5]);
-    const float g10 = static_cast<float>(q[0] + 2 * q[1] + q[2]);
-    const float g11 = static_cast<float>(q[3] + 2 * q[4] + q[5]);
+    const float g00 = paint_grey(p), g01 = paint_grey(p + 3), g10 = paint_grey(q), g11 = paint_grey(q + 3);
     const float top = g00 + fu * (g01 - g00), bottom = g10 + fu * (g11 - g10);
-    return 0.25f * (top + fv * (bottom - top));
+    return top + fv * (bottom - top);
 }
 
 } // namespace lanemap::loc::ridge
