@@ -34,7 +34,8 @@ CameraModel CameraModel::load(const std::string& path) {
         if (!fs["x_offset"].empty()) fs["x_offset"] >> c.x_offset;
         if (!fs["y_offset"].empty()) fs["y_offset"] >> c.y_offset;
     } catch (const cv::Exception& e) {
-        throw InputError("camera file '" + path + "' is not OpenCV YAML: " + e.msg);
+        // e.err is OpenCV's one-line reason; e.msg adds source locations and a newline.
+        throw InputError("camera file '" + path + "' is not OpenCV YAML: " + e.err);
     }
     if (!(c.fx > 0 && c.fy > 0)) throw InputError("camera file '" + path + "': focal lengths must be positive");
     if (!(c.mount_height > 0)) throw InputError("camera file '" + path + "': camera_height must be positive");
