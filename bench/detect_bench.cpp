@@ -6,6 +6,7 @@
 #include "lanemap/localizer/ground.hpp"
 #include "lanemap/localizer/ground_calibration.hpp"
 #include "lanemap/localizer/image_io.hpp"
+#include "lanemap/localizer/ridge_engine.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 using namespace lanemap::loc;
@@ -134,10 +136,36 @@ int main(int argc, char** argv) {
     std::sort(ours.begin(), ours.end());
     std::sort(theirs.begin(), theirs.end());
     const double a = ours[ours.size() / 2], b = theirs[theirs.size() / 2];
+    // The CUDA column: the whole detect call, upload and download included, same frames.
+    std::string why, gpu_name;
+    double c = -1;
+    std::size_t n_gpu = 0;
+    if (cuda_available(&why)) {
+        DetectorOptions go = opts;
+        go.device = Device::cuda;
+        Detector gpu(go, cam);
+        gpu_name = gpu.device_name();
+        for (auto& f : frames) gpu.detect(f.pixels.data(), f.width, f.height, f.stride()); // warm-up: buffers, kernels
+        std::vector<double> gt;
+        for (int round = 0; round < 15; ++round) {
+            const double t0 = now_ms();
+            for (auto& f : frames) n_gpu += gpu.detect(f.pixels.data(), f.width, f.height, f.stride()).size();
+            gt.push_back((now_ms() - t0) / static_cast<double>(frames.size()));
+        }
+        std::sort(gt.begin(), gt.end());
+        c = gt[gt.size() / 2];
+    }
     std::printf("frames: %zu of %dx%d, bird's-eye %dx%d at %.2f m/px (%.0f-%.0f m ahead, +-%.0f m), one core\n", frames.size(),
                 frames[0].width, frames[0].height, spec.width(), spec.height(), spec.resolution, spec.x_min, spec.x_max, spec.half_width);
     std::printf("lanemap detector:  %7.2f ms/frame  (%zu points per frame, after chains)\n", a, n_ours / (15 * frames.size()));
     std::printf("OpenCV reference:  %7.2f ms/frame  (%zu points per frame, before chains)\n", b, n_theirs / (15 * frames.size()));
     std::printf("speed-up: %.2fx  (goals: <= 4 ms per frame, >= 2x)\n", b / a);
+    if (c > 0) {
+        std::printf("CUDA %s: %7.3f ms/frame incl. upload and download  (%zu points per frame)\n", gpu_name.c_str(), c,
+                    n_gpu / (15 * frames.size()));
+        std::printf("CUDA vs CPU path: %.1fx  (goals: <= 0.3 ms per frame, >= 20x)\n", a / c);
+    } else {
+        std::printf("CUDA: not measured: %s\n", why.c_str());
+    }
     return 0;
 }

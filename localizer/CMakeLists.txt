@@ -8,10 +8,15 @@ add_library(lanemap_localizer
   src/detector.cpp
   src/image_io.cpp
   src/lines.cpp
-  src/ground_calibration.cpp)
+  src/ground_calibration.cpp
+  src/ridge_engine.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map PRIVATE OpenCVParts::OpenCVParts)
 lanemap_warnings(lanemap_localizer)
 # sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
 target_compile_options(lanemap_localizer PRIVATE -fno-math-errno)
+if(LANEMAP_HAVE_CUDA)
+  target_link_libraries(lanemap_localizer PRIVATE lanemap::cuda)
+  target_compile_definitions(lanemap_localizer PUBLIC LANEMAP_HAVE_CUDA)
+endif()

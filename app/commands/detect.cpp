@@ -69,6 +69,7 @@ public:
                 {"resolution", 0, "M", "bird's-eye grid, metres per pixel (default 0.05)"},
                 {"range", 0, "NEAR,FAR", "bird's-eye extent ahead, metres (default 5,35)"},
                 {"half-width", 0, "M", "bird's-eye extent to each side, metres (default 8)"},
+                {"device", 0, "cpu|cuda|auto", "where the pixel work runs (default auto: the GPU when there is one)"},
                 {"overwrite", 0, "", "replace existing outputs"},
                 quiet_option(),
                 json_option("a per-image summary")};
@@ -105,6 +106,11 @@ public:
         }
         if (camera_ && options_.birdseye.width() * static_cast<double>(options_.birdseye.height()) > 4e7)
             throw UsageError("the bird's-eye grid is too large; raise --resolution or shrink --range/--half-width");
+        options_.device = loc::parse_device(args.get("device").value_or("auto"));
+        if (options_.device == loc::Device::cuda) {
+            std::string why;
+            if (!loc::cuda_available(&why)) throw InputError("--device cuda: " + why);
+        }
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }
@@ -142,7 +148,7 @@ public:
                 for (const auto& d : dets) paint(m, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 0, white);
                 save_png(many_ ? (fs::path(mask_) / (stem + ".png")).string() : mask_, m);
             }
-            summary.push_back({{"image", path}, {"points", dets.size()}, {"ms", ms},
+            summary.push_back({{"image", path}, {"points", dets.size()}, {"ms", ms}, {"device", detector.device_name()},
                                {"horizon_row", detector.has_camera() ? nlohmann::ordered_json() : nlohmann::ordered_json(detector.last_horizon())}});
             if (!quiet_ && !json_) std::fprintf(stderr, "lanemap: %s: %zu points (%.1f ms)\n", path.c_str(), dets.size(), ms);
         }

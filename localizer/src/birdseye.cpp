@@ -1,18 +1,11 @@
 #include "lanemap/localizer/birdseye.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lanemap::loc {
 
-void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
-                   const BirdsEyeSpec& spec, BirdsEye& out) {
-    const int w = spec.width(), h = spec.height();
-    if (out.grey.width != w || out.grey.height != h) {
-        out.grey = GreyImage(w, h);
-        out.valid.assign(static_cast<std::size_t>(w) * h, 0);
-    }
-    ridge::WarpParams wp = warp;
-    wp.src_width = width, wp.src_height = height;
+ridge::Band warp_band(const ridge::WarpParams& wp, int w, int h, int height) {
     using ridge::kWarpSpan;
     // The grid sees a band of the camera's rows (below the horizon): convert just that band to grey
     // once, rather than four pixels per sample.
@@ -30,7 +23,21 @@ void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, c
     // (should the lens bend it) are marked unseen, never read from unconverted rows.
     for (int c = 0; c <= w + kWarpSpan; c += kWarpSpan) extend(c, 0), extend(c, h - 1);
     for (int r = 0; r < h; r += 8) extend(0, r), extend(w - 1, r);
-    vmin = std::clamp(vmin, 0, height - 1), vmax = std::clamp(vmax, 0, height - 1);
+    return {std::clamp(vmin, 0, height - 1), std::clamp(vmax, 0, height - 1)};
+}
+
+void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
+                   const BirdsEyeSpec& spec, BirdsEye& out) {
+    const int w = spec.width(), h = spec.height();
+    if (out.grey.width != w || out.grey.height != h) {
+        out.grey = GreyImage(w, h);
+        out.valid.assign(static_cast<std::size_t>(w) * h, 0);
+    }
+    ridge::WarpParams wp = warp;
+    wp.src_width = width, wp.src_height = height;
+    using ridge::kWarpSpan;
+    const ridge::Band band = warp_band(wp, w, h, height);
+    const int vmin = band.vmin, vmax = band.vmax;
     out.source.resize(static_cast<std::size_t>(width) * height);
     for (int y = vmin; y <= vmax; ++y) {
         const std::uint8_t* p = bgr + static_cast<long>(y) * stride;
@@ -38,9 +45,6 @@ void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, c
         for (int x = 0; x < width; ++x) o[x] = std::max(p[3 * x + 1], p[3 * x + 2]);
     }
     const std::uint8_t* src = out.source.data();
-    // Samples need their 2x2 neighbourhood inside the converted band.
-    const float umax = static_cast<float>(width - 1) - 1e-3f;
-    const float vlo = static_cast<float>(vmin), vhi = static_cast<float>(vmax) - 1e-3f;
     std::vector<float>& us = out.scratch_u;
     std::vector<float>& vs = out.scratch_v;
     us.resize(static_cast<std::size_t>(w) + kWarpSpan), vs.resize(us.size());
@@ -66,7 +70,7 @@ void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, c
         // Pass 2: fixed-point bilinear samples.
         for (int c = 0; c < w; ++c) {
             const float u = us[static_cast<std::size_t>(c)], vv = vs[static_cast<std::size_t>(c)];
-            const bool seen = u >= 0.0f && u <= umax && vv >= vlo && vv <= vhi;
+            const bool seen = ridge::sample_seen(u, vv, width, band);
             v[c] = seen;
             g[c] = seen ? ridge::sample_fixed(src, width, ridge::fixed_coord(u), ridge::fixed_coord(vv)) : 0;
         }

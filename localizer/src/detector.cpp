@@ -141,7 +141,14 @@ std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<
     return std::array<double, 2>{best_u, best_v};
 }
 
-Detector::Detector(DetectorOptions options, std::optional<CameraModel> camera) : options_(options), camera_(std::move(camera)) {}
+Detector::Detector(DetectorOptions options, std::optional<CameraModel> camera)
+    : options_(options), camera_(std::move(camera)), engine_(make_engine(options.device)) {}
+
+Detector::~Detector() = default;
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+
+std::string Detector::device_name() const { return engine_->name(); }
 
 std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int height, int stride, double roll, double pitch) {
     if (!camera_) return detect_image_plane(bgr, width, height, stride);
@@ -154,11 +161,12 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     }
     cam.image_width = width, cam.image_height = height;
     const GroundHomography ground(cam, roll, pitch);
-    warp_birdseye(bgr, width, height, stride, ground.warp(spec), spec, birdseye_);
     RidgeOptions ro = options_.ridge;
     ro.levels = levels_for(options_.max_width_m / spec.resolution);
     ro.min_chain_length = static_cast<float>(options_.min_length_m / spec.resolution);
-    const auto pts = detect_ridges(birdseye_.grey.view(), birdseye_.valid.data(), ro, workspace_);
+    std::vector<RidgePoint> pts;
+    engine_->warp_detect_levels(bgr, width, height, stride, ground.warp(spec), spec, ro.params, ro.levels, birdseye_, pts);
+    finish_ridges(pts, ro);
     std::vector<Detection> out;
     out.reserve(pts.size());
     for (const auto& p : pts) {
@@ -187,7 +195,9 @@ std::vector<Detection> Detector::detect_image_plane(const std::uint8_t* bgr, int
         valid.assign(static_cast<std::size_t>(width) * height, 1);
         std::fill(valid.begin(), valid.begin() + static_cast<long>(std::min(horizon, height)) * width, 0);
     }
-    auto pts = detect_ridges(grey.view(), valid.empty() ? nullptr : valid.data(), ro, workspace_);
+    std::vector<RidgePoint> pts;
+    engine_->detect_levels(grey.view(), valid.empty() ? nullptr : valid.data(), ro.params, ro.levels, pts);
+    finish_ridges(pts, ro);
     std::optional<std::array<double, 2>> vp;
     if (horizon < 0) {
         vp = estimate_vanishing_point(pts, width, height);

@@ -14,11 +14,13 @@ constexpr float kPi = 3.14159265358979f;
 void horizontal5(const std::uint8_t* src, int w, float* row, float* s, float* d1, float* d2) {
     using namespace ridge;
     for (int x = 0; x < w; ++x) row[x] = static_cast<float>(src[x]);
-    for (int x = 2; x < w - 2; ++x) {
+    const int end = w - 2;
+#pragma GCC ivdep
+    for (int x = 2; x < end; ++x) {
         const float a = row[x - 2], b = row[x - 1], c = row[x], d = row[x + 1], e = row[x + 2];
-        s[x] = kS5[0] * (a + e) + kS5[1] * (b + d) + kS5[2] * c;
-        d1[x] = kD1_5[3] * (d - b) + kD1_5[4] * (e - a);
-        d2[x] = kD2_5[0] * (a + e) + kD2_5[2] * c;
+        s[x] = smooth5(a, b, c, d, e);
+        d1[x] = deriv5(a, b, c, d, e);
+        d2[x] = second5(a, b, c, d, e);
     }
 }
 
@@ -83,14 +85,13 @@ void ratio_map(const GreyView& img, const ridge::Params& params, RidgeWorkspace&
         using namespace ridge;
         // Scalars, not the struct: loads through it would keep the loop scalar.
         const float min_lap = params.min_laplacian, min_ratio = params.min_ratio, floor = params.gradient_floor;
-        constexpr float k0 = kS5[0], k1 = kS5[1], k2 = kS5[2], e0 = kD2_5[0], e2 = kD2_5[2], f3 = kD1_5[3], f4 = kD1_5[4];
         const int end = w - 2;
 #pragma GCC ivdep
         for (int x = 2; x < end; ++x) {
-            const float lxx = k0 * (b0[x] + b4[x]) + k1 * (b1[x] + b3[x]) + k2 * b2[x];
-            const float lyy = e0 * (s0[x] + s4[x]) + e2 * s2[x];
-            const float gx = k0 * (a0[x] + a4[x]) + k1 * (a1[x] + a3[x]) + k2 * a2[x];
-            const float gy = f3 * (s3[x] - s1[x]) + f4 * (s4[x] - s0[x]);
+            const float lxx = smooth5(b0[x], b1[x], b2[x], b3[x], b4[x]);
+            const float lyy = second5(s0[x], s1[x], s2[x], s3[x], s4[x]);
+            const float gx = smooth5(a0[x], a1[x], a2[x], a3[x], a4[x]);
+            const float gy = deriv5(s0[x], s1[x], s2[x], s3[x], s4[x]);
             o[x] = ratio_response(lxx, lyy, gx, gy, min_lap, min_ratio, floor);
         }
     }
@@ -136,14 +137,7 @@ void detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::P
             const float rm = r[static_cast<std::size_t>(y - dy) * w + (x - dx)];
             const float rp = r[static_cast<std::size_t>(y + dy) * w + (x + dx)];
             if (!ridge::is_maximum_across(rc, rm, rp)) continue;
-            RidgePoint p;
-            p.x = static_cast<float>(x) + t * nx;
-            p.y = static_cast<float>(y) + t * ny;
-            // The line runs perpendicular to its normal.
-            p.angle = wrap_angle(std::atan2(nx, -ny));
-            p.strength = strength;
-            p.ratio = rc;
-            out.push_back(p);
+            out.push_back(make_point(x, y, nx, ny, t, strength, rc));
         }
     }
 }
@@ -327,9 +321,9 @@ std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* v
     return detect_ridges(img, valid, options, ws);
 }
 
-std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options, RidgeWorkspace& ws) {
-    const int levels = std::clamp(options.levels, 1, 5);
-    std::vector<RidgePoint> all;
+void cpu_detect_levels(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params, int levels, RidgeWorkspace& ws,
+                       std::vector<RidgePoint>& all) {
+    levels = std::clamp(levels, 1, 5);
     GreyView view = img;
     const std::uint8_t* mask = valid;
     for (int k = 0; k < levels; ++k) {
@@ -345,18 +339,42 @@ std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* v
             }
             view = next.view();
         }
-        const float scale = static_cast<float>(1 << k);
-        const float shift = 0.5f * (scale - 1.0f);
         const std::size_t first = all.size();
-        detect_level(view, mask, options.params, ws, all);
-        for (std::size_t i = first; i < all.size(); ++i) {
-            auto& p = all[i];
-            p.x = p.x * scale + shift, p.y = p.y * scale + shift, p.level = k;
-        }
+        detect_level(view, mask, params, ws, all);
+        to_input_pixels(all, first, k);
     }
+}
+
+std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options, RidgeWorkspace& ws) {
+    std::vector<RidgePoint> all;
+    cpu_detect_levels(img, valid, options.params, options.levels, ws, all);
+    finish_ridges(all, options);
+    return all;
+}
+
+void finish_ridges(std::vector<RidgePoint>& all, const RidgeOptions& options) {
     suppress_across_levels(all);
     if (options.link) link_and_filter(all, options);
-    return all;
+}
+
+void to_input_pixels(std::vector<RidgePoint>& points, std::size_t first, int level) {
+    const float scale = static_cast<float>(1 << level);
+    const float shift = 0.5f * (scale - 1.0f);
+    for (std::size_t i = first; i < points.size(); ++i) {
+        auto& p = points[i];
+        p.x = p.x * scale + shift, p.y = p.y * scale + shift, p.level = level;
+    }
+}
+
+RidgePoint make_point(int x, int y, float nx, float ny, float t, float strength, float ratio) {
+    RidgePoint p;
+    p.x = static_cast<float>(x) + t * nx;
+    p.y = static_cast<float>(y) + t * ny;
+    // The line runs perpendicular to its normal.
+    p.angle = wrap_angle(std::atan2(nx, -ny));
+    p.strength = strength;
+    p.ratio = ratio;
+    return p;
 }
 
 } // namespace lanemap::loc

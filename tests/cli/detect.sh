@@ -40,8 +40,18 @@ mkdir -p frames && cp "$T/0000_image.png" "$T/0001_image.png" frames/
 check "directory: one CSV per image" test -s outdir/0000_image.csv -a -s outdir/0001_image.csv
 check "directory: overlays" test -s ovdir/0000_image.png -a -s ovdir/0001_image.png
 
-# Bad input: one line, exit 1, nothing written.
+# --device: cpu always works; cuda works with a GPU and is otherwise a one-line error.
+"$LANEMAP" detect "$T/0000_image.png" --device cpu -o cpu.csv -q
+check "--device cpu: same points as auto without a GPU or with one" test "$(wc -l <cpu.csv)" -eq "$(wc -l <pts.csv)"
 mkdir -p out
+if "$LANEMAP" detect "$T/0000_image.png" --device cuda -o gpu.csv -q 2>gpu.err; then
+  check "--device cuda: same points as the CPU" cmp -s cpu.csv gpu.csv
+else
+  expect_error "--device cuda without a GPU" "$LANEMAP" detect "$T/0000_image.png" --device cuda -o out/p.csv
+fi
+expect_error "--device bogus" "$LANEMAP" detect "$T/0000_image.png" --device tpu -o out/p.csv
+
+# Bad input: one line, exit 1, nothing written.
 expect_error "missing image" "$LANEMAP" detect "$WORK/none.png" -o out/p.csv
 echo "not an image" >fake.png
 expect_error "text file named .png" "$LANEMAP" detect fake.png -o out/p.csv

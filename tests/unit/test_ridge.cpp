@@ -76,6 +76,34 @@ TEST(Ridge, HessianOfAParabola) {
     EXPECT_NEAR(hyy, 0.5, 0.05);
 }
 
+TEST(Ridge, SharedTapsMatchTheKernels) {
+    // smooth5/deriv5/second5 and hessian9 (written for both CPU and GPU) against the kernel tables.
+    const float v[5] = {3, 17, 40, 22, 9};
+    float s = 0, d1 = 0, d2 = 0;
+    for (int i = 0; i < 5; ++i) s += ridge::kS5[i] * v[i], d1 += ridge::kD1_5[i] * v[i], d2 += ridge::kD2_5[i] * v[i];
+    EXPECT_FLOAT_EQ(ridge::smooth5(v[0], v[1], v[2], v[3], v[4]), s);
+    EXPECT_FLOAT_EQ(ridge::deriv5(v[0], v[1], v[2], v[3], v[4]), d1);
+    EXPECT_FLOAT_EQ(ridge::second5(v[0], v[1], v[2], v[3], v[4]), d2);
+    std::mt19937 rng(3);
+    GreyImage img(9, 9);
+    for (auto& px : img.pixels) px = static_cast<std::uint8_t>(rng() % 256);
+    double hxx = 0, hxy = 0, hyy = 0, gx = 0, gy = 0;
+    for (int j = 0; j < 9; ++j)
+        for (int i = 0; i < 9; ++i) {
+            const double p = img.at(i, j);
+            hxx += ridge::kD2_9[i] * ridge::kS9[j] * p, hyy += ridge::kS9[i] * ridge::kD2_9[j] * p;
+            hxy += ridge::kD1_9[i] * ridge::kD1_9[j] * p;
+            gx += ridge::kD1_9[i] * ridge::kS9[j] * p, gy += ridge::kS9[i] * ridge::kD1_9[j] * p;
+        }
+    float a, b, c, e, f;
+    ridge::hessian9(img.pixels.data() + 4 * 9 + 4, 9, &a, &b, &c, &e, &f);
+    EXPECT_NEAR(a, hxx, 1e-4);
+    EXPECT_NEAR(b, hxy, 1e-4);
+    EXPECT_NEAR(c, hyy, 1e-4);
+    EXPECT_NEAR(e, gx, 1e-4);
+    EXPECT_NEAR(f, gy, 1e-4);
+}
+
 TEST(Ridge, EigenTestRejectsBlobsAndDarkLines) {
     float nx, ny, s, t;
     ridge::Params p;

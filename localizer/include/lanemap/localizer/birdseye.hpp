@@ -15,6 +15,10 @@ struct BirdsEye {
     std::vector<float> scratch_u, scratch_v; ///< scratch: a row's source coordinates
 };
 
+/// The camera rows a grid of w x h pixels sees (the warp converts only those to grey), for a camera
+/// image of `height` rows.
+ridge::Band warp_band(const ridge::WarpParams& warp, int w, int h, int height);
+
 /// Warp a BGR camera image (8-bit, 3 channels, row stride in bytes) onto the grid.
 /// @param warp from GroundHomography::warp for the same spec
 void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,

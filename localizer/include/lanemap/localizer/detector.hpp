@@ -5,6 +5,10 @@
 #include "lanemap/localizer/birdseye.hpp"
 #include "lanemap/localizer/camera_model.hpp"
 #include "lanemap/localizer/ridge.hpp"
+#include "lanemap/localizer/ridge_engine.hpp"
+
+#include <memory>
+#include <string>
 
 #include <array>
 #include <cmath>
@@ -25,6 +29,8 @@ struct Detection {
 
 struct DetectorOptions {
     RidgeOptions ridge;
+    /// Where the pixel work runs (ridge_engine.hpp); the results are the same.
+    Device device = Device::cpu;
     BirdsEyeSpec birdseye;
     /// Image plane only: rows above this are sky and scenery; negative means estimate it from the lines.
     int horizon_row = -1;
@@ -54,14 +60,20 @@ struct DetectorOptions {
 
 class Detector {
 public:
+    /// Throws InputError when options.device is cuda and no GPU can be used.
     explicit Detector(DetectorOptions options, std::optional<CameraModel> camera = std::nullopt);
+    ~Detector();
+    Detector(Detector&&) noexcept;
+    Detector& operator=(Detector&&) noexcept;
 
     /// Detect in one BGR image (8-bit, 3 channels). roll/pitch: the vehicle's of the moment (IMU), radians.
     std::vector<Detection> detect(const std::uint8_t* bgr, int width, int height, int stride, double roll = 0.0, double pitch = 0.0);
 
     bool has_camera() const { return camera_.has_value(); }
+    /// The engine in use: "cpu" or "cuda:N (GPU)".
+    std::string device_name() const;
     const DetectorOptions& options() const { return options_; }
-    /// The last bird's-eye view searched (calibrated mode), for overlays.
+    /// The last bird's-eye view searched (calibrated mode, CPU engine), for overlays.
     const BirdsEye& last_birdseye() const { return birdseye_; }
     /// The horizon row used for the last image (image-plane mode).
     int last_horizon() const { return last_horizon_; }
@@ -72,7 +84,7 @@ private:
     DetectorOptions options_;
     std::optional<CameraModel> camera_;
     BirdsEye birdseye_;
-    RidgeWorkspace workspace_;
+    std::unique_ptr<RidgeEngine> engine_;
     int last_horizon_ = -1;
 };
 

@@ -82,6 +82,13 @@ void detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::P
 std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options);
 std::vector<RidgePoint> detect_ridges(const GreyView& img, const std::uint8_t* valid, const RidgeOptions& options, RidgeWorkspace& ws);
 
+/// After the levels: merge across levels, then link and filter (when options.link).
+void finish_ridges(std::vector<RidgePoint>& points, const RidgeOptions& options);
+/// Points [first, end) found at `level`: to pixels of the input image, level recorded.
+void to_input_pixels(std::vector<RidgePoint>& points, std::size_t first, int level);
+/// A level point from the cascade's results at pixel (x, y): normal, Steger offset, strength, ratio.
+RidgePoint make_point(int x, int y, float nx, float ny, float t, float strength, float ratio);
+
 /// Of points found at several levels near each other, keep the strongest level's.
 void suppress_across_levels(std::vector<RidgePoint>& points);
 

@@ -29,6 +29,13 @@ constexpr float kS9[9] = {1 / 256.f, 8 / 256.f, 28 / 256.f, 56 / 256.f, 70 / 256
 constexpr float kD1_9[9] = {-1 / 128.f, -6 / 128.f, -14 / 128.f, -14 / 128.f, 0.f, 14 / 128.f, 14 / 128.f, 6 / 128.f, 1 / 128.f};
 constexpr float kD2_9[9] = {1 / 64.f, 4 / 64.f, 4 / 64.f, -4 / 64.f, -10 / 64.f, -4 / 64.f, 4 / 64.f, 4 / 64.f, 1 / 64.f};
 
+/// The 5-tap kernels (kS5, kD1_5, kD2_5) applied to five samples a..e (centre c), in the one order of
+/// operations both paths use, so the CPU and the GPU compute the same floats. The taps are written
+/// out (device code cannot read host arrays); they are exact binary fractions.
+LANEMAP_HD float smooth5(float a, float b, float c, float d, float e) { return 0.0625f * (a + e) + 0.25f * (b + d) + 0.375f * c; }
+LANEMAP_HD float deriv5(float a, float b, float /*c*/, float d, float e) { return 0.25f * (d - b) + 0.125f * (e - a); }
+LANEMAP_HD float second5(float a, float /*b*/, float c, float /*d*/, float e) { return 0.25f * (a + e) + -0.5f * c; }
+
 /// The 9x9 derivatives at one pixel (p points at it; 4 pixels of margin on every side), using the
 /// kernels' symmetry: hxx, hxy, hyy of the Hessian and gx, gy of the gradient.
 LANEMAP_HD void hessian9(const std::uint8_t* p, int stride, float* hxx, float* hxy, float* hyy, float* gx, float* gy) {
@@ -183,15 +190,27 @@ LANEMAP_HD void lerp_source(float u0, float v0, float u1, float v1, int i, float
     *v = v0 + t * (v1 - v0);
 }
 
-/// Source pixel of bird's-eye pixel (c, r) the way the warp computes it.
-/// @return false when it is not seen by the camera
-LANEMAP_HD bool warp_source(const WarpParams& w, int c, int r, float* u, float* v) {
+/// Source coordinates of bird's-eye pixel (c, r) the way the warp computes them (the CPU computes the
+/// anchors once per span; a GPU thread computes its own).
+/// @return false when a span anchor is behind the camera
+LANEMAP_HD bool warp_coord(const WarpParams& w, int c, int r, float* u, float* v) {
     const int c0 = c - c % kWarpSpan;
     float u0 = 0, v0 = 0, u1 = 0, v1 = 0;
     if (!ground_to_image_raw(w, static_cast<float>(c0), static_cast<float>(r), &u0, &v0)) return false;
     if (!ground_to_image_raw(w, static_cast<float>(c0 + kWarpSpan), static_cast<float>(r), &u1, &v1)) return false;
     lerp_source(u0, v0, u1, v1, c - c0, u, v);
-    return inside_source(w, *u, *v);
+    return true;
+}
+
+/// The camera rows the warp converts to grey, [vmin, vmax] (see warp_band in birdseye.hpp).
+struct Band {
+    int vmin, vmax;
+};
+
+/// Whether a sample at (u, v) is taken: its 2x2 neighbourhood inside the image and the band.
+LANEMAP_HD bool sample_seen(float u, float v, int src_width, const Band& band) {
+    return u >= 0.0f && u <= static_cast<float>(src_width - 1) - 1e-3f && v >= static_cast<float>(band.vmin) &&
+           v <= static_cast<float>(band.vmax) - 1e-3f;
 }
 
 /// The detector's grey level of one BGR pixel: (R + G) / 2. Leaving blue out keeps yellow paint
