@@ -29,6 +29,7 @@ pkg_check_modules(SPATIALITE REQUIRED IMPORTED_TARGET spatialite)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
 find_package(OpenCVParts REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 include(LanemapWarnings)
 

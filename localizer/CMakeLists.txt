@@ -9,10 +9,13 @@ add_library(lanemap_localizer
   src/image_io.cpp
   src/lines.cpp
   src/ground_calibration.cpp
-  src/ridge_engine.cpp)
+  src/ridge_engine.cpp
+  src/icp.cpp
+  src/map_source.cpp
+  src/gnss_model.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
-target_link_libraries(lanemap_localizer PUBLIC lanemap::map PRIVATE OpenCVParts::OpenCVParts)
+target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen PRIVATE OpenCVParts::OpenCVParts PkgConfig::SQLITE3 ${GeographicLib_LIBRARIES})
 lanemap_warnings(lanemap_localizer)
 # sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
 target_compile_options(lanemap_localizer PRIVATE -fno-math-errno)

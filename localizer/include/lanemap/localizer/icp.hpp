@@ -1,0 +1,66 @@
+#pragma once
+// Point-to-line ICP with Levenberg-Marquardt over (tx, ty, theta): detected marking points in the
+// vehicle frame registered to map segments in a local metric frame, with a prior (GNSS and odometry)
+// so that the solution falls back to it where the map says nothing.
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace lanemap::loc {
+
+/// A vehicle pose in a local metric frame: x east, y north (metres), heading counter-clockwise from
+/// east (radians).
+struct Pose2 {
+    double x = 0, y = 0, theta = 0;
+};
+
+struct IcpPoint {
+    Eigen::Vector2d p;  ///< vehicle frame (x ahead, y left), metres
+    double angle = 0;   ///< direction of the marking at p, vehicle frame, radians
+    double weight = 1;  ///< > 0, e.g. the ridge strength over its median
+};
+
+struct IcpSegment {
+    Eigen::Vector2d a, b; ///< local frame, metres
+};
+
+struct IcpOptions {
+    /// Matching range, metres: it starts at half a lane (the farthest the nearest line is unambiguous)
+    /// and doubles up to max_range while fewer than min_matches points match.
+    double initial_range = 1.75, max_range = 7.0;
+    int min_matches = 20;
+    /// A point matches a segment only when their directions agree within this, degrees.
+    double angle_tolerance_deg = 15.0;
+    /// Huber threshold on the point-to-line distance, metres.
+    double huber = 0.10;
+    /// Expected residual of a good match, metres (scales the covariance).
+    double point_sigma = 0.05;
+    int max_iterations = 15;
+    double tolerance = 1e-5; ///< stop when the step is below this (metres, radians)
+};
+
+struct IcpResult {
+    Pose2 pose;
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity(); ///< of (x, y, theta)
+    int matched = 0;          ///< points matched in the last iteration
+    double residual_rms = 0;  ///< metres, matched points
+    int iterations = 0;
+    double range = 0;         ///< matching range used, metres
+    /// The direction (unit, local frame) the matches constrain least, and how weakly:
+    /// lambda_min / lambda_max of the translation block of J^T W J (0: the map says nothing along it).
+    Eigen::Vector2d weak_direction = Eigen::Vector2d::UnitX();
+    double weak_ratio = 0;
+    double cost = 0;          ///< final robust cost, matches plus prior
+};
+
+/// Registers `points` to `segments` starting from `initial`.
+/// @param prior pose the solution is pulled towards, with its information matrix (inverse covariance
+///        of x, y, theta); with no matches the result is the prior.
+/// @param segment_grid_cell spatial hashing of the segments, metres
+IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<IcpSegment>& segments, const Pose2& initial,
+                       const Pose2& prior, const Eigen::Matrix3d& prior_information, const IcpOptions& options = {});
+
+/// theta wrapped to (-pi, pi].
+double wrap_pi(double theta);
+
+} // namespace lanemap::loc

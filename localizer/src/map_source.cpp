@@ -1,0 +1,84 @@
+#include "lanemap/localizer/map_source.hpp"
+
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/store.hpp"
+#include "lanemap/map/tiles.hpp"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <filesystem>
+
+namespace lanemap::loc {
+namespace {
+
+class StoreSource : public MapSource {
+public:
+    explicit StoreSource(const std::string& path) : store_(Store::open(path, Store::Mode::read_only)) {}
+    std::vector<MapSegment> segments_near(LonLat p, double r) override { return store_.segments_near(p, r); }
+    std::string kind() const override { return "spatialite"; }
+
+private:
+    Store store_;
+};
+
+class TileSource : public MapSource {
+public:
+    explicit TileSource(const std::string& path) : reader_(path, 64) {}
+    std::vector<MapSegment> segments_near(LonLat p, double r) override { return reader_.segments_near(p, r); }
+    std::string kind() const override { return "mbtiles"; }
+
+private:
+    TileReader reader_;
+};
+
+bool has_tiles_table(const std::string& path) {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+        sqlite3_close(db);
+        return false;
+    }
+    sqlite3_stmt* st = nullptr;
+    bool found = false;
+    if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE name = 'tiles'", -1, &st, nullptr) == SQLITE_OK)
+        found = sqlite3_step(st) == SQLITE_ROW;
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return found;
+}
+
+} // namespace
+
+std::unique_ptr<MapSource> open_map_source(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path)) throw InputError("map '" + path + "' does not exist");
+    if (has_tiles_table(path)) return std::make_unique<TileSource>(path);
+    return std::make_unique<StoreSource>(path);
+}
+
+LocalMap::LocalMap(MapSource& source, const LocalProjection& projection, double radius_m, double refresh_m)
+    : source_(source), projection_(projection), radius_(radius_m), refresh_(refresh_m) {}
+
+const std::vector<IcpSegment>& LocalMap::around(const Point2& p) {
+    if (have_ && std::hypot(p.x - centre_.x, p.y - centre_.y) < refresh_) return segments_;
+    ++queries_;
+    centre_ = p;
+    have_ = true;
+    try {
+        const auto segs = source_.segments_near(projection_.reverse(p), radius_);
+        segments_.clear();
+        segments_.reserve(segs.size());
+        for (const auto& s : segs) {
+            if (s.style == MarkingStyle::none) continue; // unpainted edges are not seen
+            const auto a = projection_.forward(s.a), b = projection_.forward(s.b);
+            segments_.push_back({{a.x, a.y}, {b.x, b.y}});
+        }
+    } catch (const std::runtime_error& e) { // lanemap::Error and TileError
+        ++errors_;
+        last_error_ = e.what();
+        // Keep the last good segments; retry at the next refresh distance.
+    }
+    return segments_;
+}
+
+} // namespace lanemap::loc

@@ -1,0 +1,109 @@
+// The ICP on synthetic point sets with a known transform.
+#include "lanemap/localizer/icp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+namespace {
+
+using namespace lanemap::loc;
+constexpr double kPi = 3.14159265358979323846;
+
+// A road along x (lines at y = -5.25, -1.75, 1.75, 5.25) and a cross street along y at x = 40
+// (lines at x = 38, 42), in 10 m segments.
+std::vector<IcpSegment> map_segments(bool cross = true) {
+    std::vector<IcpSegment> s;
+    for (double y : {-5.25, -1.75, 1.75, 5.25})
+        for (double x = -20; x < 80; x += 10) s.push_back({{x, y}, {x + 10, y}});
+    if (cross)
+        for (double x : {38.0, 42.0})
+            for (double y = 6; y < 40; y += 10) s.push_back({{x, y}, {x, y + 10}});
+    return s;
+}
+
+// What the camera sees from `truth`: points on the lines from 5 to 35 m ahead, in the vehicle frame.
+std::vector<IcpPoint> observe(const std::vector<IcpSegment>& segs, const Pose2& truth, double noise, std::mt19937& rng) {
+    std::normal_distribution<double> n(0, noise);
+    std::vector<IcpPoint> pts;
+    const double c = std::cos(truth.theta), s = std::sin(truth.theta);
+    for (const auto& seg : segs) {
+        const Eigen::Vector2d d = seg.b - seg.a;
+        const double len = d.norm();
+        for (double t = 0; t < len; t += 0.1) {
+            const Eigen::Vector2d w = seg.a + d * (t / len);
+            const double dx = w.x() - truth.x, dy = w.y() - truth.y;
+            const double vx = c * dx + s * dy, vy = -s * dx + c * dy;
+            if (vx < 5 || vx > 35 || std::fabs(vy) > 8) continue;
+            pts.push_back({{vx + n(rng), vy + n(rng)}, std::atan2(d.y(), d.x()) - truth.theta, 1.0});
+        }
+    }
+    return pts;
+}
+
+Eigen::Matrix3d weak_prior() { return Eigen::Vector3d(1 / 4.0, 1 / 4.0, 1 / 0.01).asDiagonal(); }
+
+TEST(Icp, ConvergesToTheTruth) {
+    std::mt19937 rng(1);
+    const auto segs = map_segments();
+    const Pose2 truth{10.0, 0.3, 0.02};
+    const auto pts = observe(segs, truth, 0.02, rng);
+    ASSERT_GT(pts.size(), 500u);
+    const Pose2 start{10.8, -0.4, 0.035};
+    const auto r = icp_register(pts, segs, start, start, weak_prior());
+    EXPECT_NEAR(r.pose.x, truth.x, 0.05);
+    EXPECT_NEAR(r.pose.y, truth.y, 0.01);
+    EXPECT_NEAR(r.pose.theta, truth.theta, 0.001);
+    EXPECT_GT(r.matched, 400);
+    EXPECT_LT(r.residual_rms, 0.04);
+    // The cross street pins the position along the road too.
+    EXPECT_GT(r.weak_ratio, 0.01);
+}
+
+TEST(Icp, FallsBackToThePriorWithoutMatches) {
+    std::mt19937 rng(2);
+    const Pose2 prior{3.0, 4.0, 0.5};
+    const auto r = icp_register({}, map_segments(), prior, prior, weak_prior());
+    EXPECT_EQ(r.matched, 0);
+    EXPECT_NEAR(r.pose.x, 3.0, 1e-9);
+    EXPECT_NEAR(r.pose.y, 4.0, 1e-9);
+    EXPECT_NEAR(r.pose.theta, 0.5, 1e-9);
+    // Points that match nothing (far from every line, wrong direction) change nothing either.
+    std::vector<IcpPoint> stray;
+    for (int i = 0; i < 100; ++i) stray.push_back({{10.0 + i * 0.1, 0.0}, kPi / 2, 1.0});
+    const auto r2 = icp_register(stray, map_segments(false), prior, prior, weak_prior());
+    EXPECT_NEAR(r2.pose.x, 3.0, 1e-6);
+    EXPECT_NEAR(r2.pose.y, 4.0, 1e-6);
+}
+
+TEST(Icp, ReportsTheUnconstrainedDirectionOnAStraightRoad) {
+    std::mt19937 rng(3);
+    const auto segs = map_segments(false);
+    const Pose2 truth{5.0, -0.2, 0.0};
+    const auto pts = observe(segs, truth, 0.02, rng);
+    // The prior is 2 m off along the road and 0.5 m across it.
+    const Pose2 prior{7.0, 0.3, 0.0};
+    const auto r = icp_register(pts, segs, prior, prior, weak_prior());
+    EXPECT_LT(r.weak_ratio, 1e-3);
+    EXPECT_GT(std::fabs(r.weak_direction.x()), 0.999); // along x, the road
+    EXPECT_NEAR(r.pose.y, truth.y, 0.01);              // across: the map decides
+    EXPECT_NEAR(r.pose.x, prior.x, 0.01);              // along: the prior stays
+    EXPECT_GT(r.covariance(0, 0), 100 * r.covariance(1, 1));
+}
+
+TEST(Icp, RobustToOutliers) {
+    std::mt19937 rng(4);
+    const auto segs = map_segments();
+    const Pose2 truth{12.0, 0.1, -0.01};
+    auto pts = observe(segs, truth, 0.02, rng);
+    std::uniform_real_distribution<double> ux(5, 35), uy(-8, 8), ua(-0.3, 0.3);
+    const std::size_t n = pts.size();
+    for (std::size_t i = 0; i < n / 5; ++i) pts.push_back({{ux(rng), uy(rng)}, ua(rng), 1.0});
+    const auto r = icp_register(pts, segs, {12.4, 0.5, 0.0}, {12.4, 0.5, 0.0}, weak_prior());
+    EXPECT_NEAR(r.pose.y, truth.y, 0.02);
+    EXPECT_NEAR(r.pose.theta, truth.theta, 0.002);
+}
+
+} // namespace
