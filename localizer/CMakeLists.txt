@@ -12,7 +12,12 @@ add_library(lanemap_localizer
   src/ridge_engine.cpp
   src/icp.cpp
   src/map_source.cpp
-  src/gnss_model.cpp)
+  src/gnss_model.cpp
+  src/route.cpp
+  src/drive_log.cpp
+  src/simulator.cpp
+  src/localizer.cpp
+  src/evaluate.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen PRIVATE OpenCVParts::OpenCVParts PkgConfig::SQLITE3 ${GeographicLib_LIBRARIES})

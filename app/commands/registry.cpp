@@ -11,6 +11,9 @@ std::unique_ptr<Command> make_validate_command();
 std::unique_ptr<Command> make_tiles_command();
 std::unique_ptr<Command> make_calibrate_command();
 std::unique_ptr<Command> make_detect_command();
+std::unique_ptr<Command> make_simulate_command();
+std::unique_ptr<Command> make_localize_command();
+std::unique_ptr<Command> make_evaluate_command();
 
 std::vector<std::unique_ptr<Command>> all_commands() {
     std::vector<std::unique_ptr<Command>> out;
@@ -22,6 +25,9 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_tiles_command());
     out.push_back(make_calibrate_command());
     out.push_back(make_detect_command());
+    out.push_back(make_simulate_command());
+    out.push_back(make_localize_command());
+    out.push_back(make_evaluate_command());
     return out;
 }
 

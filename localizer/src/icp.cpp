@@ -172,7 +172,16 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     res.pose = {x.x(), x.y(), wrap_pi(x.z())};
     res.iterations = it;
     res.matched = static_cast<int>(matches.size());
-    res.cost = cost;
+    {
+        double unmatched = 0;
+        std::vector<char> used(points.size(), 0);
+        for (const auto& m : matches) used[static_cast<std::size_t>(m.point)] = 1;
+        const double a = o.initial_range;
+        const double per = a <= o.huber ? 0.5 * a * a : o.huber * (a - 0.5 * o.huber);
+        for (std::size_t i = 0; i < points.size(); ++i)
+            if (!used[i]) unmatched += points[i].weight * per;
+        res.cost = cost + unmatched;
+    }
     // Residual RMS of the matched points.
     {
         double ss = 0;

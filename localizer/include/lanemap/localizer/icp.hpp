@@ -50,7 +50,10 @@ struct IcpResult {
     /// lambda_min / lambda_max of the translation block of J^T W J (0: the map says nothing along it).
     Eigen::Vector2d weak_direction = Eigen::Vector2d::UnitX();
     double weak_ratio = 0;
-    double cost = 0;          ///< final robust cost, matches plus prior
+    /// Final cost: the robust cost of the matches, plus the prior, plus for every point that matched
+    /// nothing the cost of a match at the initial range. The last term is what tells lanes apart: the
+    /// lines of a wrong lane leave some detections (the far border) without a line.
+    double cost = 0;
 };
 
 /// Registers `points` to `segments` starting from `initial`.

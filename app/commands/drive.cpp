@@ -1,0 +1,261 @@
+// lanemap simulate, localize and evaluate: the localizer's closed loop.
+#include "../cli.hpp"
+#include "common.hpp"
+#include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/localizer/evaluate.hpp"
+#include "lanemap/localizer/localizer.hpp"
+#include "lanemap/localizer/simulator.hpp"
+#include "lanemap/map/atomic_file.hpp"
+
+#include <nlohmann/json.hpp>
+#include <osmium/util/progress_bar.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace lanemap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<LonLat> parse_route(const std::string& v) {
+    std::vector<LonLat> out;
+    std::stringstream ss(v);
+    std::string part;
+    while (std::getline(ss, part, ';')) {
+        double lat = 0, lon = 0;
+        char extra = 0;
+        if (std::sscanf(part.c_str(), "%lf,%lf%c", &lat, &lon, &extra) != 2 || lat < -90 || lat > 90 || lon < -180 || lon > 180)
+            throw UsageError("--route point '" + part + "' is not LAT,LON in degrees");
+        out.push_back({lon, lat});
+    }
+    if (out.size() < 2) throw UsageError("--route needs at least two LAT,LON points separated by ';'");
+    return out;
+}
+
+long parse_long(const std::string& v, const std::string& what, long min) {
+    try {
+        std::size_t used = 0;
+        const long n = std::stol(v, &used);
+        if (used == v.size() && n >= min) return n;
+    } catch (const std::exception&) {
+    }
+    throw UsageError(what + " '" + v + "' is not an integer >= " + std::to_string(min));
+}
+
+class SimulateCommand : public Command {
+public:
+    std::string name() const override { return "simulate"; }
+    std::string synopsis() const override { return "MAP.sqlite -o LOGDIR [--route LAT,LON;LAT,LON...] [--frames N] [--seed S] [--gnss MODEL]"; }
+    std::string description() const override {
+        return "Simulate a drive with known truth on a lane map and write it as a KITTI-layout log.\n\n"
+               "The car drives along lane centres (random turns, or the shortest lane path through --route),\n"
+               "changing lanes on multi-lane roads; camera frames are rendered from the map's marking lines over\n"
+               "textured asphalt with lighting changes, shadows, poles and a car ahead; pitch and roll follow the\n"
+               "suspension. GNSS: 'real' (default: white noise plus fast and slow biases fitted from the comma2k19\n"
+               "drive), 'none', SIGMA_W,SIGMA_B,TAU[,SIGMA_SLOW[,TAU_SLOW]] or a comma2k19 directory to fit.\n"
+               "LOGDIR gets image_02/, oxts/, camera.yaml and ground_truth.csv.";
+    }
+    std::vector<OptionSpec> options() const override {
+        return {{"output", 'o', "LOGDIR", "the log directory to write"},
+                {"route", 0, "LAT,LON;...", "drive through these points"},
+                {"frames", 0, "N", "frames at 10 Hz (default 300)"},
+                {"seed", 0, "S", "random seed (default 1)"},
+                {"gnss", 0, "MODEL", "GNSS error model (default real)"},
+                {"speed", 0, "M/S", "cruise speed (default 12)"},
+                {"overwrite", 0, "", "replace LOGDIR if it exists"},
+                quiet_option(),
+                json_option("the summary")};
+    }
+    void setup(const Args& args) override {
+        map_ = one_positional(args, "MAP.sqlite");
+        if (!fs::is_regular_file(map_)) throw InputError("map '" + map_ + "' does not exist");
+        const auto out = args.get("output");
+        if (!out) throw UsageError("missing -o LOGDIR");
+        out_ = *out;
+        if (fs::exists(out_) && !args.has("overwrite")) throw InputError("output '" + out_ + "' exists (use --overwrite to replace it)");
+        if (const auto r = args.get("route")) opt_.route = parse_route(*r);
+        if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_long(*f, "--frames", 1));
+        if (const auto s = args.get("seed")) opt_.seed = static_cast<std::uint64_t>(parse_long(*s, "--seed", 0));
+        if (const auto s = args.get("speed")) {
+            opt_.cruise_speed = std::atof(s->c_str());
+            if (!(opt_.cruise_speed > 1 && opt_.cruise_speed < 60)) throw UsageError("--speed '" + *s + "' is not 1..60 m/s");
+        }
+        opt_.gnss = loc::parse_gnss_model(args.get("gnss").value_or("real"));
+        progress_ = show_progress(args);
+        quiet_ = args.has("quiet");
+        json_ = args.has("json");
+    }
+    int run() override {
+        osmium::ProgressBar bar(static_cast<std::size_t>(opt_.frames), progress_);
+        const auto r = loc::simulate(map_, out_, opt_, [&](int done, int) { bar.update(static_cast<std::size_t>(done)); });
+        bar.done();
+        if (json_) {
+            nlohmann::ordered_json j{{"log", out_}, {"frames", r.frames}, {"length_m", r.length_m}, {"gnss_rms_m", r.gnss_rms}, {"gnss_model", opt_.gnss.source}};
+            std::cout << j.dump(2) << "\n";
+        } else if (!quiet_) {
+            std::fprintf(stderr, "lanemap: %s: %d frames, %.0f m driven, GNSS error RMS %.2f m (%s)\n", out_.c_str(), r.frames, r.length_m, r.gnss_rms,
+                         opt_.gnss.source.c_str());
+        }
+        return 0;
+    }
+
+private:
+    std::string map_, out_;
+    loc::SimOptions opt_;
+    bool progress_ = false, quiet_ = false, json_ = false;
+};
+
+class LocalizeCommand : public Command {
+public:
+    std::string name() const override { return "localize"; }
+    std::string synopsis() const override { return "MAP.sqlite|MAP.mbtiles --log LOGDIR -o TRAJ.csv [--device cpu|cuda|auto]"; }
+    std::string description() const override {
+        return "Replay a drive log through the detector and the ICP against a lane map.\n\n"
+               "MAP is the SpatiaLite map or its tiles (`lanemap tiles`). Per frame: odometry predicts, GNSS and\n"
+               "the prediction form the prior, the detector's points are registered to the map's segments. TRAJ.csv\n"
+               "has per frame time, lat, lon, heading, local x/y, covariance and the ICP's diagnostics. A corrupt\n"
+               "tile is reported and the localizer goes on with the prior.";
+    }
+    std::vector<OptionSpec> options() const override {
+        return {{"log", 0, "LOGDIR", "the drive log (KITTI layout)"},
+                {"output", 'o', "TRAJ.csv", "the trajectory to write"},
+                {"device", 0, "cpu|cuda|auto", "where the detector runs (default auto)"},
+                {"no-hypotheses", 0, "", "do not try the neighbouring lanes"},
+                {"overwrite", 0, "", "replace TRAJ.csv if it exists"},
+                quiet_option(),
+                json_option("the summary")};
+    }
+    void setup(const Args& args) override {
+        map_ = one_positional(args, "MAP");
+        const auto log = args.get("log");
+        if (!log) throw UsageError("missing --log LOGDIR");
+        log_dir_ = *log;
+        const auto out = args.get("output");
+        if (!out) throw UsageError("missing -o TRAJ.csv");
+        out_ = *out;
+        refuse_existing(out_, args);
+        opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
+        opt_.hypotheses = !args.has("no-hypotheses");
+        progress_ = show_progress(args);
+        quiet_ = args.has("quiet");
+        json_ = args.has("json");
+    }
+    int run() override {
+        const auto source = loc::open_map_source(map_);
+        const auto log = loc::read_log(log_dir_);
+        loc::Localizer localizer(*source, log.camera, opt_);
+        AtomicFile out(out_);
+        std::ofstream f(out.temp_path());
+        f << loc::traj_header() << "\n";
+        osmium::ProgressBar bar(log.frames.size(), progress_);
+        const auto t0 = std::chrono::steady_clock::now();
+        int map_errors = 0;
+        for (std::size_t i = 0; i < log.frames.size(); ++i) {
+            const auto& fr = log.frames[i];
+            const auto img = loc::load_bgr(fr.image);
+            auto row = localizer.step(img, fr.oxts, fr.time);
+            row.frame = static_cast<int>(i);
+            if (row.map_error && map_errors++ < 3 && !quiet_)
+                std::fprintf(stderr, "lanemap: warning: frame %zu: %s (going on with the GNSS prior)\n", i, localizer.local_map()->last_error().c_str());
+            f << loc::traj_line(row) << "\n";
+            bar.update(i + 1);
+        }
+        bar.done();
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        f.close();
+        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        out.commit();
+        const double fps = static_cast<double>(log.frames.size()) / std::max(s, 1e-9);
+        if (json_) {
+            nlohmann::ordered_json j{{"trajectory", out_}, {"frames", log.frames.size()}, {"seconds", s}, {"fps", fps},
+                                     {"map", source->kind()}, {"device", localizer.detector().device_name()}, {"map_errors", map_errors}};
+            std::cout << j.dump(2) << "\n";
+        } else if (!quiet_) {
+            std::fprintf(stderr, "lanemap: %s: %zu frames in %.2f s, %.0f frames per second (%s map, detector on %s)\n", out_.c_str(), log.frames.size(), s,
+                         fps, source->kind().c_str(), localizer.detector().device_name().c_str());
+        }
+        return 0;
+    }
+
+private:
+    std::string map_, log_dir_, out_;
+    loc::LocalizeOptions opt_;
+    bool progress_ = false, quiet_ = false, json_ = false;
+};
+
+nlohmann::ordered_json stats_json(const loc::ErrorStats& s) { return {{"rms", s.rms}, {"p95", s.p95}, {"max", s.max}, {"frames", s.n}}; }
+
+class EvaluateCommand : public Command {
+public:
+    std::string name() const override { return "evaluate"; }
+    std::string synopsis() const override { return "TRAJ.csv --truth LOGDIR/ground_truth.csv [--plot OUT.png] [--json]"; }
+    std::string description() const override {
+        return "Errors of a trajectory against the truth: lateral, longitudinal and heading (RMS, 95th percentile,\n"
+               "max), the share of frames in the right lane (|lateral error| under half the lane width), and the\n"
+               "same for the raw GNSS fixes. Longitudinal error is also split by whether the map constrained it\n"
+               "(curves, crossings) or not (straight roads). --plot draws error over distance.";
+    }
+    std::vector<OptionSpec> options() const override {
+        return {{"truth", 0, "CSV", "ground_truth.csv of the log"},
+                {"map", 0, "MAP.sqlite", "accepted for symmetry with localize (the truth carries the lane widths)"},
+                {"plot", 0, "OUT.png", "error over distance"},
+                {"overwrite", 0, "", "replace OUT.png if it exists"},
+                json_option("the figures")};
+    }
+    void setup(const Args& args) override {
+        traj_ = one_positional(args, "TRAJ.csv");
+        const auto t = args.get("truth");
+        if (!t) throw UsageError("missing --truth LOGDIR/ground_truth.csv");
+        truth_ = *t;
+        plot_ = args.get("plot").value_or("");
+        if (!plot_.empty()) refuse_existing(plot_, args);
+        json_ = args.has("json");
+    }
+    int run() override {
+        const auto e = loc::evaluate_trajectory(traj_, truth_);
+        if (!plot_.empty()) loc::plot_evaluation(e, plot_, "lanemap localize: " + fs::path(traj_).filename().string());
+        if (json_) {
+            nlohmann::ordered_json j{{"frames", e.frames}, {"distance_m", e.distance_m},
+                                     {"lateral_m", stats_json(e.lateral)}, {"longitudinal_m", stats_json(e.longitudinal)},
+                                     {"heading_deg", stats_json(e.heading_deg)}, {"right_lane", e.right_lane},
+                                     {"longitudinal_constrained_m", stats_json(e.longitudinal_constrained)},
+                                     {"longitudinal_unconstrained_m", stats_json(e.longitudinal_unconstrained)},
+                                     {"gnss", {{"lateral_m", stats_json(e.gnss_lateral)}, {"longitudinal_m", stats_json(e.gnss_longitudinal)}, {"right_lane", e.gnss_right_lane}}}};
+            if (!plot_.empty()) j["plot"] = plot_;
+            std::cout << j.dump(2) << "\n";
+            return 0;
+        }
+        std::printf("%d frames over %.0f m\n", e.frames, e.distance_m);
+        std::printf("%-28s %8s %8s %8s\n", "", "RMS", "p95", "max");
+        auto line = [](const char* what, const loc::ErrorStats& s, const char* unit) {
+            std::printf("%-28s %8.3f %8.3f %8.3f %s\n", what, s.rms, s.p95, s.max, unit);
+        };
+        line("lateral", e.lateral, "m");
+        line("longitudinal", e.longitudinal, "m");
+        line("  where the map constrains", e.longitudinal_constrained, "m");
+        line("  on straight stretches", e.longitudinal_unconstrained, "m");
+        line("heading", e.heading_deg, "deg");
+        line("GNSS lateral", e.gnss_lateral, "m");
+        line("GNSS longitudinal", e.gnss_longitudinal, "m");
+        std::printf("right lane: %.2f %% of frames (GNSS alone: %.2f %%)\n", 100 * e.right_lane, 100 * e.gnss_right_lane);
+        if (!plot_.empty()) std::printf("plot: %s\n", plot_.c_str());
+        return 0;
+    }
+
+private:
+    std::string traj_, truth_, plot_;
+    bool json_ = false;
+};
+
+} // namespace
+
+std::unique_ptr<Command> make_simulate_command() { return std::make_unique<SimulateCommand>(); }
+std::unique_ptr<Command> make_localize_command() { return std::make_unique<LocalizeCommand>(); }
+std::unique_ptr<Command> make_evaluate_command() { return std::make_unique<EvaluateCommand>(); }
+
+} // namespace lanemap::cli

@@ -1,0 +1,64 @@
+#pragma once
+// Drive logs in the KITTI raw layout, so that real KITTI drives replay as they are:
+//   LOGDIR/image_02/data/0000000000.png ...   camera frames
+//   LOGDIR/image_02/timestamps.txt            one "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" per frame
+//   LOGDIR/oxts/data/0000000000.txt ...       30 OXTS fields per frame (lat lon alt roll pitch yaw vn
+//                                             ve vf vl vu ax ay az af al au wx wy wz wf wl wu
+//                                             pos_accuracy vel_accuracy navstat numsats posmode
+//                                             velmode orimode)
+//   LOGDIR/oxts/timestamps.txt
+//   LOGDIR/camera.yaml                        the camera model (OpenCV YAML, camera_model.hpp)
+//   LOGDIR/ground_truth.csv                   where truth exists (simulated drives)
+// Angles in radians; yaw counter-clockwise from east; roll positive right side down (OXTS: left side
+// up), pitch positive nose down.
+#include "lanemap/localizer/camera_model.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace lanemap::loc {
+
+struct Oxts {
+    std::array<double, 30> f{};
+    double lat() const { return f[0]; }
+    double lon() const { return f[1]; }
+    double roll() const { return f[3]; }
+    double pitch() const { return f[4]; }
+    double yaw() const { return f[5]; }
+    double vf() const { return f[8]; }   ///< forward speed, m/s
+    double wu() const { return f[22]; }  ///< yaw rate about the up axis, rad/s
+    double pos_accuracy() const { return f[23]; }
+};
+
+struct LogFrame {
+    std::string image; ///< path of the frame's PNG
+    double time = 0;   ///< seconds since the log's first frame
+    Oxts oxts;
+};
+
+struct DriveLog {
+    std::string dir;
+    CameraModel camera;
+    std::vector<LogFrame> frames;
+};
+
+/// Reads a log directory; InputError naming the file on anything missing or malformed.
+DriveLog read_log(const std::string& dir);
+
+struct TruthRow {
+    int frame = 0;
+    double time = 0, lat = 0, lon = 0, heading = 0; ///< degrees, radians
+    double s = 0;          ///< distance driven, metres
+    int lane = 0;          ///< lane rank from the right
+    double lane_width = 3.5;
+};
+
+std::vector<TruthRow> read_truth(const std::string& path);
+void write_truth(const std::string& path, const std::vector<TruthRow>& rows);
+
+/// "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" for seconds after 2026-01-01 00:00:00, and back (seconds of day plus days).
+std::string kitti_timestamp(double seconds);
+double parse_kitti_timestamp(const std::string& text);
+
+} // namespace lanemap::loc

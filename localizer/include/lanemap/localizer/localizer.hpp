@@ -1,0 +1,66 @@
+#pragma once
+// The runtime localizer: per frame, odometry predicts the pose, GNSS and the prediction form the prior,
+// the detector finds marking points and the ICP registers them to the map around the prior. Lane
+// ambiguity: the ICP also starts one lane to each side and the lowest cost (matches plus the prior,
+// which carries the previous frames' lane) wins, so the estimate does not jump lanes on one frame's
+// evidence.
+#include "lanemap/localizer/detector.hpp"
+#include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/localizer/icp.hpp"
+#include "lanemap/localizer/image_io.hpp"
+#include "lanemap/localizer/map_source.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+
+namespace lanemap::loc {
+
+struct LocalizeOptions {
+    DetectorOptions detector;
+    IcpOptions icp;
+    double gnss_sigma = 0;        ///< metres per axis; 0: from the OXTS pos_accuracy field
+    double heading_sigma = 0.01;  ///< of the OXTS heading, radians
+    double lane_width = 3.5;      ///< hypothesis spacing, metres
+    bool hypotheses = true;
+    std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
+};
+
+struct TrajRow {
+    int frame = 0;
+    double time = 0, lat = 0, lon = 0, heading = 0;
+    double x = 0, y = 0; ///< local frame (origin: the first GNSS fix), metres
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+    int points = 0, matched = 0, iterations = 0, hypothesis = 0;
+    double residual_rms = 0, range = 0, weak_ratio = 0;
+    Eigen::Vector2d weak_direction = Eigen::Vector2d::UnitX();
+    bool map_error = false;
+    double gnss_lat = 0, gnss_lon = 0;
+};
+
+class Localizer {
+public:
+    Localizer(MapSource& map, const CameraModel& camera, LocalizeOptions options = {});
+    TrajRow step(const RasterImage& frame, const Oxts& oxts, double time);
+    const LocalMap* local_map() const { return local_map_.get(); }
+    const Detector& detector() const { return detector_; }
+
+private:
+    MapSource& map_;
+    LocalizeOptions o_;
+    Detector detector_;
+    std::optional<LocalProjection> proj_;
+    std::unique_ptr<LocalMap> local_map_;
+    bool started_ = false;
+    Pose2 pose_;
+    Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
+    double last_time_ = 0;
+    Oxts last_oxts_;
+};
+
+/// TRAJ.csv: the header and one row per frame.
+std::string traj_header();
+std::string traj_line(const TrajRow& r);
+
+} // namespace lanemap::loc

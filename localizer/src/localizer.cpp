@@ -1,0 +1,106 @@
+#include "lanemap/localizer/localizer.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace lanemap::loc {
+
+Localizer::Localizer(MapSource& map, const CameraModel& camera, LocalizeOptions options)
+    : map_(map), o_(std::move(options)), detector_(o_.detector, camera) {}
+
+TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
+    if (!proj_) {
+        proj_.emplace(LonLat{ox.lon(), ox.lat()});
+        local_map_ = std::make_unique<LocalMap>(map_, *proj_);
+    }
+    const Point2 g = proj_->forward({ox.lon(), ox.lat()});
+    const double sg = o_.gnss_sigma > 0 ? o_.gnss_sigma : std::clamp(ox.pos_accuracy(), 0.3, 20.0);
+    // Prediction from odometry (speed and yaw rate), or the first fix.
+    Pose2 pred;
+    Eigen::Matrix3d P;
+    if (!started_) {
+        pred = {g.x, g.y, ox.yaw()};
+        P = Eigen::Vector3d(sg * sg, sg * sg, o_.heading_sigma * o_.heading_sigma).asDiagonal();
+    } else {
+        const double dt = std::max(0.0, time - last_time_);
+        const double v = last_oxts_.vf(), w = last_oxts_.wu();
+        const double mid = pose_.theta + 0.5 * w * dt;
+        pred = {pose_.x + v * dt * std::cos(mid), pose_.y + v * dt * std::sin(mid), wrap_pi(pose_.theta + w * dt)};
+        Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+        J(0, 2) = -v * dt * std::sin(mid), J(1, 2) = v * dt * std::cos(mid);
+        const double sv = 0.02 * v * dt + 0.02, sw = 0.002 + 0.02 * std::fabs(w) * dt;
+        P = J * cov_ * J.transpose();
+        P += Eigen::Vector3d(sv * sv, sv * sv, sw * sw).asDiagonal();
+    }
+    // The prior: prediction and GNSS (position) and the OXTS heading, by information.
+    Eigen::Matrix3d info_gnss = Eigen::Vector3d(1 / (sg * sg), 1 / (sg * sg), 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
+    const Eigen::Matrix3d info_pred = P.inverse();
+    const Eigen::Matrix3d info = info_pred + info_gnss;
+    const Eigen::Vector3d xp(pred.x, pred.y, pred.theta);
+    const Eigen::Vector3d z(g.x, g.y, pred.theta + wrap_pi(ox.yaw() - pred.theta));
+    const Eigen::Vector3d mu = info.ldlt().solve(info_pred * xp + info_gnss * z);
+    const Pose2 prior{mu.x(), mu.y(), wrap_pi(mu.z())};
+    // Detect and register.
+    const auto dets = detector_.detect(frame.pixels.data(), frame.width, frame.height, frame.stride(), ox.roll(), ox.pitch());
+    std::vector<IcpPoint> pts;
+    std::vector<float> strengths;
+    for (const auto& d : dets) strengths.push_back(d.strength);
+    float median = 1;
+    if (!strengths.empty()) {
+        std::nth_element(strengths.begin(), strengths.begin() + static_cast<long>(strengths.size() / 2), strengths.end());
+        median = std::max(strengths[strengths.size() / 2], 1e-3f);
+    }
+    const std::size_t stride = std::max<std::size_t>(1, (dets.size() + o_.max_points - 1) / std::max<std::size_t>(o_.max_points, 1));
+    for (std::size_t i = 0; i < dets.size(); i += stride) {
+        const auto& d = dets[i];
+        pts.push_back({{d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0)});
+    }
+    const int errors_before = local_map_->errors();
+    const auto& segs = local_map_->around({prior.x, prior.y});
+    TrajRow row;
+    row.map_error = local_map_->errors() != errors_before;
+    IcpResult best;
+    best.cost = 1e300;
+    const double c = std::cos(prior.theta), s = std::sin(prior.theta);
+    const int n_hyp = o_.hypotheses ? 3 : 1;
+    for (int h = 0; h < n_hyp; ++h) {
+        const double shift = h == 0 ? 0.0 : (h == 1 ? o_.lane_width : -o_.lane_width);
+        const Pose2 init{prior.x - s * shift, prior.y + c * shift, prior.theta};
+        auto r = icp_register(pts, segs, init, prior, info, o_.icp);
+        if (r.cost < best.cost) {
+            best = r;
+            row.hypothesis = h;
+        }
+    }
+    pose_ = best.pose;
+    cov_ = best.covariance;
+    started_ = true;
+    last_time_ = time;
+    last_oxts_ = ox;
+    const LonLat ll = proj_->reverse({pose_.x, pose_.y});
+    row.time = time, row.lat = ll.lat, row.lon = ll.lon, row.heading = pose_.theta, row.x = pose_.x, row.y = pose_.y;
+    row.covariance = cov_;
+    row.points = static_cast<int>(dets.size()), row.matched = best.matched, row.iterations = best.iterations;
+    row.residual_rms = best.residual_rms, row.range = best.range, row.weak_ratio = best.weak_ratio, row.weak_direction = best.weak_direction;
+    row.gnss_lat = ox.lat(), row.gnss_lon = ox.lon();
+    return row;
+}
+
+std::string traj_header() {
+    return "frame,time,lat,lon,heading,x,y,cov_xx,cov_xy,cov_yy,cov_tt,points,matched,residual_rms,iterations,range,weak_dir_x,"
+           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon";
+}
+
+std::string traj_line(const TrajRow& r) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f", r.frame,
+                  r.time, r.lat, r.lon, r.heading, r.x, r.y, r.covariance(0, 0), r.covariance(0, 1), r.covariance(1, 1), r.covariance(2, 2),
+                  r.points, r.matched, r.residual_rms, r.iterations, r.range, r.weak_direction.x(), r.weak_direction.y(), r.weak_ratio,
+                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon);
+    return buf;
+}
+
+} // namespace lanemap::loc
