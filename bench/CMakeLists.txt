@@ -8,3 +8,8 @@ add_executable(bench_detect detect_bench.cpp)
 target_link_libraries(bench_detect PRIVATE lanemap::localizer OpenCVParts::OpenCVParts)
 set_target_properties(bench_detect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(bench_detect)
+
+add_executable(bench_localize localize_bench.cpp)
+target_link_libraries(bench_localize PRIVATE lanemap::localizer)
+set_target_properties(bench_localize PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+lanemap_warnings(bench_localize)

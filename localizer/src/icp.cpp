@@ -4,48 +4,66 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <vector>
 
 namespace lanemap::loc {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Segments bucketed on a grid so that a point looks at a few of them, not all.
+// Segments bucketed on a dense grid over their bounding box so that a point looks at a few of them.
 class SegmentGrid {
 public:
     SegmentGrid(const std::vector<IcpSegment>& segs, double cell) : segs_(segs), cell_(cell) {
+        if (segs.empty()) return;
+        double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+        for (const auto& s : segs) {
+            x0 = std::min({x0, s.a.x(), s.b.x()}), x1 = std::max({x1, s.a.x(), s.b.x()});
+            y0 = std::min({y0, s.a.y(), s.b.y()}), y1 = std::max({y1, s.a.y(), s.b.y()});
+        }
+        ox_ = x0, oy_ = y0;
+        nx_ = static_cast<int>((x1 - x0) / cell) + 1, ny_ = static_cast<int>((y1 - y0) / cell) + 1;
+        // Guard against a degenerate spread (a map of the whole world): cap the grid.
+        while (static_cast<long>(nx_) * ny_ > 4'000'000) cell_ *= 2, nx_ = static_cast<int>((x1 - x0) / cell_) + 1, ny_ = static_cast<int>((y1 - y0) / cell_) + 1;
+        start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+        std::vector<std::pair<int, int>> entries; // cell, segment
         for (std::size_t i = 0; i < segs.size(); ++i) {
             const auto& s = segs[i];
-            const int x0 = key(std::min(s.a.x(), s.b.x())), x1 = key(std::max(s.a.x(), s.b.x()));
-            const int y0 = key(std::min(s.a.y(), s.b.y())), y1 = key(std::max(s.a.y(), s.b.y()));
-            for (int y = y0; y <= y1; ++y)
-                for (int x = x0; x <= x1; ++x) cells_[pack(x, y)].push_back(static_cast<int>(i));
+            const int cx0 = kx(std::min(s.a.x(), s.b.x())), cx1 = kx(std::max(s.a.x(), s.b.x()));
+            const int cy0 = ky(std::min(s.a.y(), s.b.y())), cy1 = ky(std::max(s.a.y(), s.b.y()));
+            for (int y = cy0; y <= cy1; ++y)
+                for (int x = cx0; x <= cx1; ++x) entries.push_back({y * nx_ + x, static_cast<int>(i)});
             const Eigen::Vector2d d = s.b - s.a;
             const double len = d.norm();
             dir_.push_back(len > 0 ? Eigen::Vector2d(d / len) : Eigen::Vector2d::UnitX());
             len_.push_back(len);
         }
+        for (const auto& e : entries) ++start_[static_cast<std::size_t>(e.first) + 1];
+        for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+        items_.resize(entries.size());
+        std::vector<int> fill(start_.begin(), start_.end() - 1);
+        for (const auto& e : entries) items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.first)]++)] = e.second;
     }
-    // Nearest segment within range whose direction agrees; -1 when none. dist: signed along the normal.
-    int nearest(const Eigen::Vector2d& p, double dir_angle, double range, double max_sin, double* dist) const {
-        const Eigen::Vector2d d(std::cos(dir_angle), std::sin(dir_angle));
+    // Nearest segment within range whose direction (unit d) agrees; -1 when none.
+    int nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& d, double range, double max_sin, double* dist) const {
+        if (segs_.empty()) return -1;
         int best = -1;
         double best_abs = range;
-        const int x0 = key(p.x() - range), x1 = key(p.x() + range), y0 = key(p.y() - range), y1 = key(p.y() + range);
+        const int x0 = std::max(0, kx(p.x() - range)), x1 = std::min(nx_ - 1, kx(p.x() + range));
+        const int y0 = std::max(0, ky(p.y() - range)), y1 = std::min(ny_ - 1, ky(p.y() + range));
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) {
-                const auto it = cells_.find(pack(x, y));
-                if (it == cells_.end()) continue;
-                for (int i : it->second) {
+                const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+                for (int k = start_[c]; k < start_[c + 1]; ++k) {
+                    const int i = items_[static_cast<std::size_t>(k)];
                     const auto& u = dir_[static_cast<std::size_t>(i)];
                     if (std::fabs(d.x() * u.y() - d.y() * u.x()) > max_sin) continue;
-                    const auto& s = segs_[static_cast<std::size_t>(i)];
-                    const double t = (p - s.a).dot(u);
+                    const Eigen::Vector2d q = p - segs_[static_cast<std::size_t>(i)].a;
+                    const double t = q.dot(u);
                     // Only the segment's own stretch (with a little slack): past its ends the line
                     // does not exist.
                     if (t < -0.05 || t > len_[static_cast<std::size_t>(i)] + 0.05) continue;
-                    const double n = -(p - s.a).x() * u.y() + (p - s.a).y() * u.x();
+                    const double n = -q.x() * u.y() + q.y() * u.x();
                     if (std::fabs(n) < best_abs) best_abs = std::fabs(n), best = i, *dist = n;
                 }
             }
@@ -54,11 +72,12 @@ public:
     const Eigen::Vector2d& dir(int i) const { return dir_[static_cast<std::size_t>(i)]; }
 
 private:
-    int key(double v) const { return static_cast<int>(std::floor(v / cell_)); }
-    static long long pack(int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); }
+    int kx(double v) const { return std::clamp(static_cast<int>(std::floor((v - ox_) / cell_)), -1, nx_); }
+    int ky(double v) const { return std::clamp(static_cast<int>(std::floor((v - oy_) / cell_)), -1, ny_); }
     const std::vector<IcpSegment>& segs_;
-    double cell_;
-    std::unordered_map<long long, std::vector<int>> cells_;
+    double cell_, ox_ = 0, oy_ = 0;
+    int nx_ = 0, ny_ = 0;
+    std::vector<int> start_, items_;
     std::vector<Eigen::Vector2d> dir_;
     std::vector<double> len_;
 };
@@ -84,6 +103,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     const Eigen::Vector3d xp(prior.x, prior.y, prior.theta);
     double range = o.initial_range;
     std::vector<Match> matches;
+    // The points' directions once, as unit vectors in the vehicle frame.
+    std::vector<Eigen::Vector2d> pdir(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) pdir[i] = {std::cos(points[i].angle), std::sin(points[i].angle)};
     // Matches for a pose: nearest agreeing segment per point.
     auto match = [&](const Eigen::Vector3d& pose, double r) {
         matches.clear();
@@ -91,8 +113,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         for (std::size_t i = 0; i < points.size(); ++i) {
             const auto& q = points[i];
             const Eigen::Vector2d w(c * q.p.x() - s * q.p.y() + pose.x(), s * q.p.x() + c * q.p.y() + pose.y());
+            const Eigen::Vector2d d(c * pdir[i].x() - s * pdir[i].y(), s * pdir[i].x() + c * pdir[i].y());
             double dist = 0;
-            const int seg = grid.nearest(w, q.angle + pose.z(), r, max_sin, &dist);
+            const int seg = grid.nearest(w, d, r, max_sin, &dist);
             if (seg >= 0) matches.push_back({static_cast<int>(i), seg});
         }
     };
@@ -102,6 +125,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         match(x, range);
     }
     res.range = range;
+    // Graduated robustness: the Huber threshold starts at the matching range (far matches pull at full
+    // strength while the pose is far off) and halves on every re-match down to options.huber.
+    double huber = std::max(o.huber, 0.5 * range);
     // Robust cost and normal equations at a pose for the current matches.
     auto build = [&](const Eigen::Vector3d& pose, Eigen::Matrix3d* H, Eigen::Vector3d* g, Eigen::Matrix3d* Hm) {
         double cost = 0;
@@ -118,9 +144,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             // The seed's Jacobian: d/dt = n, d/dtheta = n . (dR/dtheta p).
             const Eigen::Vector3d J(n.x(), n.y(), n.x() * (-s * q.p.x() - c * q.p.y()) + n.y() * (c * q.p.x() - s * q.p.y()));
             const double a = std::fabs(r);
-            const double huber_w = a <= o.huber ? 1.0 : o.huber / a;
+            const double huber_w = a <= huber ? 1.0 : huber / a;
             const double wgt = q.weight * huber_w;
-            cost += q.weight * (a <= o.huber ? 0.5 * r * r : o.huber * (a - 0.5 * o.huber));
+            cost += q.weight * (a <= huber ? 0.5 * r * r : huber * (a - 0.5 * huber));
             h += wgt * J * J.transpose();
             gg += wgt * J * r;
         }
@@ -139,13 +165,19 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     double cost = build(x, &H, &g, &Hm);
     // Damping from the spectrum of J^T J (Nielsen's rule for the start and the updates).
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig0(H);
-    double mu = 1e-4 * std::max(eig0.eigenvalues().maxCoeff(), 1e-9);
+    double mu = 1e-6 * std::max(eig0.eigenvalues().maxCoeff(), 1e-9);
     double nu = 2;
-    int it = 0;
+    int it = 0, rematches = 0;
     for (; it < o.max_iterations; ++it) {
         const Eigen::Matrix3d A = H + mu * Eigen::Matrix3d(H.diagonal().cwiseMax(1e-9).asDiagonal());
         const Eigen::Vector3d step = A.ldlt().solve(-g);
         if (!step.allFinite()) break;
+        // Converged: the step is below the tolerance (at the optimum the gain is rounding noise and
+        // would only be rejected over and over).
+        if (step.head<2>().norm() < o.tolerance && std::fabs(step.z()) < 0.1 * o.tolerance) {
+            ++it;
+            break;
+        }
         const Eigen::Vector3d xn = x + step;
         Eigen::Matrix3d Hn, Hmn;
         Eigen::Vector3d gn;
@@ -153,13 +185,20 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         const double predicted = -(step.dot(g) + 0.5 * step.dot(H * step));
         const double rho = predicted > 0 ? (cost - cn) / predicted : -1;
         if (rho > 0) {
+            const double gain = cost - cn;
             x = xn, H = Hn, g = gn, Hm = Hmn, cost = cn;
             mu *= std::max(1.0 / 3.0, 1 - std::pow(2 * rho - 1, 3));
             nu = 2;
-            // Re-match at the new pose (the ICP step), then keep refining.
-            match(x, range);
-            cost = build(x, &H, &g, &Hm);
-            if (step.head<2>().norm() < o.tolerance && std::fabs(step.z()) < o.tolerance) {
+            // Re-match after a real move (the ICP step), up to 4 times; then the matches stay and the LM
+            // finishes on them. Stop when a step gains less than 1e-4 of the cost: what is left
+            // is motion along the direction the map hardly constrains, well inside its uncertainty.
+            const bool moved = step.head<2>().norm() > 0.01 || std::fabs(step.z()) > 0.0005 || huber > o.huber;
+            if (moved && rematches < 4) {
+                ++rematches;
+                match(x, range);
+                huber = std::max(o.huber, 0.5 * huber);
+                cost = build(x, &H, &g, &Hm);
+            } else if (gain < 1e-4 * cost) {
                 ++it;
                 break;
             }

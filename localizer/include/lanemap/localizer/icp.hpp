@@ -36,7 +36,7 @@ struct IcpOptions {
     /// Expected residual of a good match, metres (scales the covariance).
     double point_sigma = 0.05;
     int max_iterations = 15;
-    double tolerance = 1e-5; ///< stop when the step is below this (metres, radians)
+    double tolerance = 1e-4; ///< stop when the step is below this, metres (a tenth of it in radians)
 };
 
 struct IcpResult {

@@ -1,0 +1,60 @@
+# The localizer's closed loop on the sample town: generate, simulate 300 frames, localize against the
+# SpatiaLite map and against its tiles (the same trajectory), evaluate against floors; corrupt tiles
+# are reported and the localizer goes on with the GNSS prior.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
+"$LANEMAP" tiles town.sqlite -o town.mbtiles -q
+"$LANEMAP" simulate town.sqlite -o log --frames 300 --seed 3 -q
+check "simulate: 300 frames" test "$(ls log/image_02/data | wc -l)" -eq 300
+check "simulate: 300 OXTS records of 30 fields" bash -c "test \$(ls log/oxts/data | wc -l) -eq 300 && test \$(wc -w < log/oxts/data/0000000000.txt) -eq 30"
+check "simulate: truth" test "$(($(wc -l <log/ground_truth.csv) - 1))" -eq 300
+expect_error "simulate: existing LOGDIR" "$LANEMAP" simulate town.sqlite -o log --frames 3
+
+"$LANEMAP" localize town.sqlite --log log -o db.csv -q
+check "localize (SpatiaLite): exit 0" test $? -eq 0
+"$LANEMAP" localize town.mbtiles --log log -o tiles.csv -q
+check "localize (tiles): exit 0" test $? -eq 0
+# Tiles keep vertices to about 5 mm and split lines at tile borders, so the two runs agree to the
+# millimetre on most frames and to a few centimetres where the map leaves a direction to the prior.
+check "tiles give the database's trajectory (median 2 mm, max 3 cm, 0.1 deg)" python3 - db.csv tiles.csv <<'PY'
+import csv, math, statistics, sys
+a = list(csv.DictReader(open(sys.argv[1]))); b = list(csv.DictReader(open(sys.argv[2])))
+assert len(a) == len(b) == 300, (len(a), len(b))
+d = [math.hypot(float(p["x"]) - float(q["x"]), float(p["y"]) - float(q["y"])) for p, q in zip(a, b)]
+dh = max(abs(float(p["heading"]) - float(q["heading"])) for p, q in zip(a, b)) * 180 / math.pi
+print(f"difference: median {statistics.median(d) * 1000:.1f} mm, max {max(d) * 100:.2f} cm, heading max {dh:.4f} deg")
+sys.exit(0 if statistics.median(d) < 0.002 and max(d) < 0.03 and dh < 0.1 else 1)
+PY
+
+"$LANEMAP" evaluate db.csv --truth log/ground_truth.csv --plot err.png --json >eval.json
+check "evaluate: exit 0" test $? -eq 0
+check "evaluate: plot is a PNG" test "$(head -c 4 err.png | tail -c 3)" = "PNG"
+# Floors (measured 2026-12-14: lateral RMS about 1 cm, heading about 0.1 deg, right lane 100 %).
+check "lateral RMS <= 5 cm, heading RMS <= 0.2 deg, right lane >= 99.9 %, no worse than GNSS along" python3 - eval.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+print(f"lateral {e['lateral_m']['rms']:.3f} m, longitudinal {e['longitudinal_m']['rms']:.3f} m (GNSS {e['gnss']['longitudinal_m']['rms']:.3f}), "
+      f"heading {e['heading_deg']['rms']:.3f} deg, right lane {100 * e['right_lane']:.1f} %, GNSS lateral {e['gnss']['lateral_m']['rms']:.3f} m")
+ok = (e["lateral_m"]["rms"] <= 0.05 and e["heading_deg"]["rms"] <= 0.2 and e["right_lane"] >= 0.999
+      and e["longitudinal_m"]["rms"] <= 1.1 * e["gnss"]["longitudinal_m"]["rms"] + 0.05)
+sys.exit(0 if ok else 1)
+PY
+
+# Corrupt tiles: a warning naming the tile, every frame still written, no crash.
+cp town.mbtiles bad.mbtiles
+sqlite3 bad.mbtiles "UPDATE tiles SET tile_data = X'1F8B0800DEADBEEF'"
+"$LANEMAP" localize bad.mbtiles --log log -o bad.csv 2>bad.err
+check "corrupt tiles: exit 0" test $? -eq 0
+check "corrupt tiles: warning naming the tile" grep -q "warning: frame 0: .*tile" bad.err
+check "corrupt tiles: all 300 frames" test "$(($(wc -l <bad.csv) - 1))" -eq 300
+
+# Bad input: one line, exit 1, nothing written.
+mkdir -p out
+expect_error "localize: missing log" "$LANEMAP" localize town.sqlite --log nolog -o out/t.csv
+expect_error "localize: missing map" "$LANEMAP" localize none.sqlite --log log -o out/t.csv
+expect_error "evaluate: not a trajectory" "$LANEMAP" evaluate log/ground_truth.csv --truth log/ground_truth.csv
+expect_error "simulate: bad --gnss" "$LANEMAP" simulate town.sqlite -o out/l --gnss 1,2
+expect_error "simulate: bad --route" "$LANEMAP" simulate town.sqlite -o out/l --route 47.0,8.5
+check "bad input: nothing written" test -z "$(ls -A out)"
+finish
