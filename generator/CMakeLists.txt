@@ -8,6 +8,8 @@ add_library(lanemap_generator
   src/polygon_union.cpp
   src/validate.cpp
   src/tiles_export.cpp
+  src/lanelet2.cpp
+  src/compare.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)

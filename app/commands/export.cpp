@@ -13,7 +13,7 @@ namespace {
 class ExportCommand : public Command {
 public:
     std::string name() const override { return "export"; }
-    std::string synopsis() const override { return "MAP.sqlite -o OUT.osm|OUT.geojson [OPTIONS]"; }
+    std::string synopsis() const override { return "MAP.sqlite -o OUT.osm|OUT.lanelet2.osm|OUT.geojson [OPTIONS]"; }
     std::string description() const override {
         return "Export the marking lines of a map as OSM XML or RFC 7946 GeoJSON.\n\n"
                "The format follows the output's extension. OSM XML uses negative ids and upload='never',\n"
@@ -21,7 +21,7 @@ public:
                "way. GeoJSON features carry the same as properties.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "OUT", "the file to write (.osm, .geojson or .json)"},
+        return {{"output", 'o', "OUT", "the file to write (.osm, .lanelet2.osm, .geojson or .json)"},
                 {"roads", 0, "", "also export the OSM road centrelines"},
                 {"junctions", 0, "", "also export the junction areas"},
                 {"overwrite", 0, "", "replace OUT if it exists"},

@@ -14,6 +14,8 @@ std::unique_ptr<Command> make_detect_command();
 std::unique_ptr<Command> make_simulate_command();
 std::unique_ptr<Command> make_localize_command();
 std::unique_ptr<Command> make_evaluate_command();
+std::unique_ptr<Command> make_import_lanelet2_command();
+std::unique_ptr<Command> make_compare_command();
 
 std::vector<std::unique_ptr<Command>> all_commands() {
     std::vector<std::unique_ptr<Command>> out;
@@ -28,6 +30,8 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_simulate_command());
     out.push_back(make_localize_command());
     out.push_back(make_evaluate_command());
+    out.push_back(make_import_lanelet2_command());
+    out.push_back(make_compare_command());
     return out;
 }
 

@@ -1,4 +1,5 @@
 #include "lanemap/generator/export.hpp"
+#include "lanemap/generator/lanelet2.hpp"
 
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
@@ -193,12 +194,19 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
 } // namespace
 
 ExportFormat export_format_for(const std::string& path) {
+    if (ends_with(path, ".lanelet2.osm")) return ExportFormat::lanelet2;
     if (ends_with(path, ".osm")) return ExportFormat::osm_xml;
     if (ends_with(path, ".geojson") || ends_with(path, ".json")) return ExportFormat::geojson;
-    throw InputError("cannot tell the export format of '" + path + "' (use .osm, .geojson or .json)");
+    throw InputError("cannot tell the export format of '" + path + "' (use .osm, .lanelet2.osm, .geojson or .json)");
 }
 
 ExportSummary export_map(const Store& store, const ExportOptions& opt) {
+    if (opt.format == ExportFormat::lanelet2) {
+        const auto l = export_lanelet2(store, opt.output);
+        ExportSummary sum;
+        sum.markings = l.ways, sum.nodes = l.nodes, sum.lanelets = l.lanelets;
+        return sum;
+    }
     AtomicFile out(opt.output);
     ExportSummary sum;
     {

@@ -98,6 +98,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
                        const Pose2& prior, const Eigen::Matrix3d& prior_info, const IcpOptions& o) {
     IcpResult res;
     const SegmentGrid grid(segments, 2.0);
+    double wsum = 0;
+    for (const auto& q : points) wsum += q.weight;
+    const double wscale = wsum > o.effective_points ? o.effective_points / wsum : 1.0;
     const double max_sin = std::sin(o.angle_tolerance_deg * kPi / 180.0);
     Eigen::Vector3d x(initial.x, initial.y, initial.theta);
     const Eigen::Vector3d xp(prior.x, prior.y, prior.theta);
@@ -145,8 +148,8 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             const Eigen::Vector3d J(n.x(), n.y(), n.x() * (-s * q.p.x() - c * q.p.y()) + n.y() * (c * q.p.x() - s * q.p.y()));
             const double a = std::fabs(r);
             const double huber_w = a <= huber ? 1.0 : huber / a;
-            const double wgt = q.weight * huber_w;
-            cost += q.weight * (a <= huber ? 0.5 * r * r : huber * (a - 0.5 * huber));
+            const double wgt = wscale * q.weight * huber_w;
+            cost += wscale * q.weight * (a <= huber ? 0.5 * r * r : huber * (a - 0.5 * huber));
             h += wgt * J * J.transpose();
             gg += wgt * J * r;
         }
@@ -218,7 +221,7 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         const double a = o.initial_range;
         const double per = a <= o.huber ? 0.5 * a * a : o.huber * (a - 0.5 * o.huber);
         for (std::size_t i = 0; i < points.size(); ++i)
-            if (!used[i]) unmatched += points[i].weight * per;
+            if (!used[i]) unmatched += wscale * points[i].weight * per;
         res.cost = cost + unmatched;
     }
     // Residual RMS of the matched points.

@@ -178,28 +178,37 @@ std::vector<RouteSample> plan_route(const Store& store, const LocalProjection& p
         }
         if (seq.empty()) throw InputError("the route points lie at one junction");
     } else {
-        // A random drive: start on a long road, at each node prefer going straight on.
+        // A random drive: start on a long road, at each node prefer going straight on and avoid roads
+        // already driven. Maps with dead ends (a clipped extract, an HD map of a few streets) get
+        // several tries and the longest drive.
         std::vector<std::size_t> order(edges.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
         std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return edges[a].length > edges[b].length; });
-        std::size_t cur = order[rng() % std::min<std::size_t>(order.size(), 5)];
         std::map<std::int64_t, std::vector<std::size_t>> out_of;
         for (std::size_t i = 0; i < edges.size(); ++i) out_of[edges[i].from].push_back(i);
-        double total = 0;
-        while (total < o.length_m + 50 && seq.size() < 10000) {
-            seq.push_back(cur);
-            total += edges[cur].length;
-            std::vector<std::size_t> next;
-            std::vector<double> weight;
-            for (std::size_t i : out_of[edges[cur].to]) {
-                if (edges[i].road_id == edges[cur].road_id && out_of[edges[cur].to].size() > 1) continue; // no U-turn unless dead end
-                const double turn = edges_heading_diff(edge_heading_at(edges[cur], false), edge_heading_at(edges[i], true));
-                next.push_back(i);
-                weight.push_back(std::exp(-2.0 * std::fabs(turn)));
+        double best_total = -1;
+        for (int attempt = 0; attempt < 30 && best_total < o.length_m + 50; ++attempt) {
+            std::vector<std::size_t> walk;
+            std::vector<int> used(edges.size(), 0);
+            std::size_t cur = attempt == 0 ? order[rng() % std::min<std::size_t>(order.size(), 5)] : static_cast<std::size_t>(rng() % edges.size());
+            double total = 0;
+            while (total < o.length_m + 50 && walk.size() < 10000) {
+                walk.push_back(cur);
+                ++used[cur];
+                total += edges[cur].length;
+                std::vector<std::size_t> next;
+                std::vector<double> weight;
+                for (std::size_t i : out_of[edges[cur].to]) {
+                    if (edges[i].road_id == edges[cur].road_id && out_of[edges[cur].to].size() > 1) continue; // no U-turn unless dead end
+                    const double turn = edges_heading_diff(edge_heading_at(edges[cur], false), edge_heading_at(edges[i], true));
+                    next.push_back(i);
+                    weight.push_back(std::exp(-2.0 * std::fabs(turn)) / (1.0 + 4.0 * used[i]));
+                }
+                if (next.empty()) break;
+                std::discrete_distribution<std::size_t> pick(weight.begin(), weight.end());
+                cur = next[pick(rng)];
             }
-            if (next.empty()) break;
-            std::discrete_distribution<std::size_t> pick(weight.begin(), weight.end());
-            cur = next[pick(rng)];
+            if (total > best_total) best_total = total, seq = walk;
         }
     }
     // Lane centre points along the sequence, lane changes on multi-lane edges.

@@ -176,7 +176,9 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     for (int k = 0; k < o.frames; ++k) {
         const double t = k * dt;
         const RouteSample r = route_at(route, s);
-        const double speed = r.speed;
+        // At the end of the route the car brakes to a stop and waits.
+        const double to_end = route.back().s - s;
+        const double speed = std::min(r.speed, std::sqrt(std::max(0.0, 2 * 1.5 * to_end)));
         const double accel = k == 0 ? 0 : (speed - prev_speed) / dt;
         double dh = r.heading - prev_heading;
         while (dh > kPi) dh -= 2 * kPi;

@@ -4,7 +4,7 @@ source "$(dirname "$0")/lib.sh"
 "$LANEMAP" >/dev/null 2>&1; check "no arguments exits 1" test $? -eq 1
 check "--help lists the commands" bash -c "'$LANEMAP' --help | grep -q 'generate'"
 check "--version" bash -c "'$LANEMAP' --version | grep -q '^lanemap '"
-for cmd in generate lanes export info validate tiles calibrate detect simulate localize evaluate; do
+for cmd in generate lanes export info validate tiles calibrate detect simulate localize evaluate import-lanelet2 compare; do
   check "$cmd --help" bash -c "'$LANEMAP' $cmd --help | grep -q '^Usage: lanemap $cmd'"
 done
 expect_error "unknown command" "$LANEMAP" frobnicate

@@ -9,7 +9,7 @@ class Store;
 
 namespace lanemap::gen {
 
-enum class ExportFormat { osm_xml, geojson };
+enum class ExportFormat { osm_xml, geojson, lanelet2 };
 
 struct ExportOptions {
     std::string output;
@@ -24,9 +24,11 @@ struct ExportSummary {
     std::int64_t roads = 0;
     std::int64_t junctions = 0;
     std::int64_t nodes = 0; ///< OSM XML only
+    std::int64_t lanelets = 0; ///< Lanelet2 only
 };
 
-/// Format from the file name: .osm -> OSM XML, .geojson/.json -> GeoJSON; InputError otherwise.
+/// Format from the file name: .lanelet2.osm -> Lanelet2, .osm -> OSM XML, .geojson/.json -> GeoJSON;
+/// InputError otherwise.
 ExportFormat export_format_for(const std::string& path);
 
 ExportSummary export_map(const Store& store, const ExportOptions& options);

@@ -35,6 +35,10 @@ struct IcpOptions {
     double huber = 0.10;
     /// Expected residual of a good match, metres (scales the covariance).
     double point_sigma = 0.05;
+    /// Detections along one line are not independent (one paint line, one calibration): the points'
+    /// weights are scaled so that they count as at most this many independent measurements against
+    /// the prior.
+    double effective_points = 50.0;
     int max_iterations = 15;
     double tolerance = 1e-4; ///< stop when the step is below this, metres (a tenth of it in radians)
 };

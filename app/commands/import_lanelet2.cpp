@@ -1,0 +1,60 @@
+// lanemap import-lanelet2: a surveyed Lanelet2 HD map as a lanemap map (markings table).
+#include "../cli.hpp"
+#include "common.hpp"
+#include "lanemap/generator/lanelet2.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace lanemap::cli {
+namespace {
+
+class ImportLanelet2Command : public Command {
+public:
+    std::string name() const override { return "import-lanelet2"; }
+    std::string synopsis() const override { return "MAP.osm -o HD.sqlite [--overwrite] [--json]"; }
+    std::string description() const override {
+        return "Turn a Lanelet2 map (OSM XML) into a lanemap map: its painted line strings (line_thin, line_thick\n"
+               "with their solid/dashed subtypes, stop lines) become markings, middle where they bound two\n"
+               "lanelets and border otherwise, so a surveyed HD map can serve as the truth world or as the map.";
+    }
+    std::vector<OptionSpec> options() const override {
+        return {{"output", 'o', "HD.sqlite", "the map to write"}, {"overwrite", 0, "", "replace it if it exists"}, quiet_option(), json_option("the summary")};
+    }
+    void setup(const Args& args) override {
+        input_ = one_positional(args, "MAP.osm");
+        const auto out = args.get("output");
+        if (!out) throw UsageError("missing -o HD.sqlite");
+        output_ = *out;
+        overwrite_ = args.has("overwrite");
+        refuse_existing(output_, args);
+        quiet_ = args.has("quiet");
+        json_ = args.has("json");
+    }
+    int run() override {
+        const auto s = gen::import_lanelet2(input_, output_, overwrite_);
+        if (json_) {
+            std::cout << nlohmann::ordered_json{{"output", output_}, {"line_strings", s.line_strings}, {"lanelets", s.lanelets},
+                                                {"markings", s.markings}, {"skipped", s.skipped}, {"lanes", s.lanes}}
+                             .dump(2)
+                      << "\n";
+        } else if (!quiet_) {
+            std::fprintf(stderr, "lanemap: %s: %lld markings from %lld line strings (%lld not paint), %lld lanelets (%lld drivable lanes)\n", output_.c_str(),
+                         static_cast<long long>(s.markings), static_cast<long long>(s.line_strings), static_cast<long long>(s.skipped),
+                         static_cast<long long>(s.lanelets), static_cast<long long>(s.lanes));
+        }
+        return 0;
+    }
+
+private:
+    std::string input_, output_;
+    bool overwrite_ = false, quiet_ = false, json_ = false;
+};
+
+} // namespace
+
+std::unique_ptr<Command> make_import_lanelet2_command() { return std::make_unique<ImportLanelet2Command>(); }
+
+} // namespace lanemap::cli

@@ -1,0 +1,43 @@
+# Lanelet2: the surveyed Karlsruhe HD map imported, a 300-frame drive simulated on it and localized
+# against it; our map exported as Lanelet2 and read back; lanemap compare.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+need_data hdmap/karlsruhe-lanelet2-mapping-example.osm
+"$LANEMAP" import-lanelet2 "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" -o ka.sqlite --json >ka.json
+check "import: exit 0" test $? -eq 0
+check "import: 371 lanelets, 215 painted lines, over 300 drivable lanes" python3 -c "
+import json,sys; j=json.load(open('ka.json')); print(j); sys.exit(0 if j['lanelets']==371 and j['markings']==215 and j['lanes']>300 else 1)"
+check "import: dashed and solid lines, middle and border" test "$(sql ka.sqlite "SELECT count(DISTINCT style) || count(DISTINCT marking) FROM markings")" = "42"
+
+"$LANEMAP" simulate ka.sqlite -o log --frames 300 --seed 1 -q
+"$LANEMAP" localize ka.sqlite --log log -o traj.csv -q
+"$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --json >eval.json
+# Floors (measured 2026-12-14: lateral RMS 0.10 m, heading 0.13 deg, right lane 100 %): urban streets
+# with kerbs that carry no paint, so fewer lines than on the sample town.
+check "HD map loop: lateral RMS <= 0.2 m, heading RMS <= 0.3 deg, right lane >= 99 %" python3 - eval.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+print(f"lateral {e['lateral_m']['rms']:.3f} m (GNSS {e['gnss']['lateral_m']['rms']:.3f}), longitudinal {e['longitudinal_m']['rms']:.3f} m, "
+      f"heading {e['heading_deg']['rms']:.3f} deg, right lane {100 * e['right_lane']:.1f} %, {e['distance_m']:.0f} m")
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.2 and e["heading_deg"]["rms"] <= 0.3 and e["right_lane"] >= 0.99 else 1)
+PY
+
+# Our map as Lanelet2 and back: the same lines.
+"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
+"$LANEMAP" export town.sqlite -o town.lanelet2.osm -q
+check "export: lanelets with left and right bounds" bash -c "grep -c \"v='lanelet'\" town.lanelet2.osm | grep -qv '^0$' && grep -q \"role='left'\" town.lanelet2.osm"
+"$LANEMAP" import-lanelet2 town.lanelet2.osm -o back.sqlite -q
+"$LANEMAP" compare back.sqlite town.sqlite --json >cmp.json
+check "round trip: every line within 0.5 m both ways" python3 -c "
+import json,sys; j=json.load(open('cmp.json')); print(j['reference_sampled'], j['map_sampled'])
+sys.exit(0 if j['reference_sampled']['within_0_5_m'] > 0.999 and j['map_sampled']['within_0_5_m'] > 0.999 else 1)"
+
+mkdir -p out
+expect_error "import: missing file" "$LANEMAP" import-lanelet2 none.osm -o out/x.sqlite
+echo "<osm version='0.6'><node id='1' lat='49' lon='8'/>" >cut.osm
+expect_error "import: truncated XML" "$LANEMAP" import-lanelet2 cut.osm -o out/x.sqlite
+printf "<?xml version='1.0'?>\n<osm version='0.6'>\n</osm>\n" >empty.osm
+expect_error "import: no painted lines" "$LANEMAP" import-lanelet2 empty.osm -o out/x.sqlite
+expect_error "compare: missing map" "$LANEMAP" compare none.sqlite town.sqlite
+check "bad input: nothing written" test -z "$(ls -A out)"
+finish
