@@ -56,6 +56,7 @@ endif()
 message(STATUS "lanemap: CUDA detector ${LANEMAP_HAVE_CUDA}")
 add_subdirectory(cuda)
 add_subdirectory(localizer)
+add_subdirectory(editor)
 add_subdirectory(app)
 add_subdirectory(bench)
 

@@ -10,6 +10,7 @@ add_library(lanemap_generator
   src/tiles_export.cpp
   src/lanelet2.cpp
   src/compare.cpp
+  src/keep_edits.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)

@@ -67,3 +67,9 @@ lanemap_cli_test(hdmap hdmap.sh)
 # The ridge detector on real frames.
 lanemap_unit_test(test_tusimple data/test_tusimple.cpp)
 target_link_libraries(test_tusimple PRIVATE lanemap::localizer OpenCVParts::OpenCVParts)
+
+# The editor's document model (when Qt 6 is there).
+if(TARGET lanemap_editor_model)
+  lanemap_unit_test(test_editor_model unit/test_editor_model.cpp)
+  target_link_libraries(test_editor_model PRIVATE lanemap::editor_model)
+endif()

@@ -29,6 +29,7 @@ public:
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
+                {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"overwrite", 0, "", "replace MAP.sqlite if it exists"},
                 quiet_option(),
                 json_option("the summary")};
@@ -44,6 +45,7 @@ public:
         opt_.clip = !args.has("no-clip");
         opt_.include_service = args.has("service");
         opt_.junctions = !args.has("no-junctions");
+        opt_.keep_edits = args.get("keep-edits").value_or("");
         opt_.overwrite = args.has("overwrite");
         opt_.progress = show_progress(args);
         quiet_ = args.has("quiet");
@@ -58,6 +60,7 @@ public:
                                      {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
                                      {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins}, {"seconds", s.seconds}};
             j["warnings"] = s.warnings.by_kind;
+            if (!opt_.keep_edits.empty()) j["edits"] = {{"applied", s.edits_applied}, {"unplaced", s.edits_unplaced}};
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
             std::fprintf(stderr,
@@ -76,6 +79,12 @@ public:
             for (const auto& [kind, n] : s.warnings.by_kind) {
                 std::fprintf(stderr, "lanemap: warning: %lld x %s\n", static_cast<long long>(n), kind.c_str());
             }
+        }
+        // Edits that could not be placed are always reported: someone's hand work is at stake.
+        if (!opt_.keep_edits.empty() && !json_) {
+            std::fprintf(stderr, "lanemap: %d hand edits re-applied from %s, %zu could not be placed\n", s.edits_applied, opt_.keep_edits.c_str(),
+                         s.edits_unplaced.size());
+            for (const auto& u : s.edits_unplaced) std::fprintf(stderr, "lanemap: warning: edit not placed: %s\n", u.c_str());
         }
         return 0;
     }

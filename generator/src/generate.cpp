@@ -1,4 +1,5 @@
 #include "lanemap/generator/generate.hpp"
+#include "lanemap/generator/keep_edits.hpp"
 
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
@@ -132,6 +133,8 @@ GenerateSummary generate(const GenerateOptions& opt) {
     if (fs::exists(opt.output, ec) && !opt.overwrite) {
         throw InputError("output '" + opt.output + "' exists (use --overwrite to replace it)");
     }
+    if (!opt.keep_edits.empty() && !fs::is_regular_file(opt.keep_edits, ec)) throw InputError("--keep-edits map '" + opt.keep_edits + "' does not exist");
+    // --keep-edits may name the output itself: it is read before the new map replaces it.
     if (fs::exists(opt.output, ec) && fs::equivalent(opt.input, opt.output, ec)) {
         throw InputError("output '" + opt.output + "' is the input file");
     }
@@ -240,6 +243,12 @@ GenerateSummary generate(const GenerateOptions& opt) {
         const auto t_rows = std::chrono::steady_clock::now();
         store->restore_spatial_indexes();
         tx.commit();
+        if (!opt.keep_edits.empty()) {
+            const Store from = Store::open(opt.keep_edits, Store::Mode::read_only);
+            const auto kept = apply_kept_edits(*store, from);
+            sum.edits_applied = kept.applied;
+            sum.edits_unplaced = kept.unplaced;
+        }
         if (std::getenv("LANEMAP_TIMING")) {
             const auto t_end = std::chrono::steady_clock::now();
             auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };

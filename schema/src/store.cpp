@@ -332,6 +332,56 @@ std::int64_t Store::insert_marking(Marking& m) {
     return m.id;
 }
 
+void Store::update_marking(const Marking& m) {
+    Stmt s(impl_->db, "UPDATE markings SET marking = ?, style = ?, geom = ? WHERE id = ?");
+    s.bind(1, std::string(to_string(m.kind))).bind(2, std::string(to_string(m.style)));
+    s.bind_blob(3, detail::spatialite_linestring(m.geometry, 4326)).bind(4, m.id);
+    s.run();
+    if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no marking " + std::to_string(m.id) + " to update");
+}
+
+void Store::delete_marking(std::int64_t id) {
+    Stmt s(impl_->db, "DELETE FROM markings WHERE id = ?");
+    s.bind(1, id);
+    s.run();
+    if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no marking " + std::to_string(id) + " to delete");
+}
+
+void Store::set_review_status(std::int64_t junction_id, ReviewStatus status) {
+    Stmt s(impl_->db, "UPDATE junctions SET review_status = ? WHERE id = ?");
+    s.bind(1, std::string(to_string(status))).bind(2, junction_id);
+    s.run();
+    if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no junction " + std::to_string(junction_id));
+}
+
+std::int64_t Store::insert_edit(const Edit& e) {
+    Stmt s(impl_->db,
+           "INSERT INTO edits (time, object, object_id, action, osm_way_id, position, before_json, after_json) VALUES (?,?,?,?,?,?,?,?)");
+    s.bind(1, e.time).bind(2, e.object).bind(3, e.object_id).bind(4, e.action).bind(5, e.osm_way_id).bind(6, e.position);
+    s.bind(7, e.before_json).bind(8, e.after_json);
+    s.run();
+    return sqlite3_last_insert_rowid(impl_->db);
+}
+
+void Store::for_each_edit(const std::function<void(const Edit&)>& fn) const {
+    Stmt s(impl_->db, "SELECT id, time, object, object_id, action, osm_way_id, position, before_json, after_json FROM edits ORDER BY id");
+    while (s.step()) {
+        Edit e;
+        e.id = s.col_int(0), e.time = s.col_text(1), e.object = s.col_text(2), e.object_id = s.col_int(3);
+        e.action = s.col_text(4), e.osm_way_id = s.col_int(5), e.position = static_cast<int>(s.col_int(6));
+        e.before_json = s.col_text(7), e.after_json = s.col_text(8);
+        fn(e);
+    }
+}
+
+std::optional<Marking> Store::marking(std::int64_t id) const {
+    std::optional<Marking> out;
+    for_each_marking([&](const Marking& m) {
+        if (m.id == id) out = m;
+    });
+    return out;
+}
+
 std::int64_t Store::insert_junction(Junction& j) {
     auto& s = impl_->insert_junction;
     if (!s.prepared()) {

@@ -19,6 +19,7 @@ struct GenerateOptions {
     bool include_service = false;
     bool junctions = true;     ///< false: each way on its own, no graph, no trims (the plain generator)
     bool progress = false;     ///< draw osmium's progress bar on stderr
+    std::string keep_edits;    ///< a map whose recorded hand edits are re-applied (keep_edits.hpp)
 };
 
 struct GenerateSummary {
@@ -33,6 +34,8 @@ struct GenerateSummary {
     std::int64_t smooth_joins = 0;
     Warnings warnings;
     std::optional<Box> clip;
+    int edits_applied = 0;
+    std::vector<std::string> edits_unplaced;
     double seconds = 0.0;
 };
 

@@ -125,6 +125,19 @@ std::optional<JunctionKind> junction_kind_from(std::string_view s);
 std::optional<ReviewStatus> review_status_from(std::string_view s);
 
 /// A junction area: where three or more road ends meet (several nodes when short roads join them).
+/// A recorded hand edit (the `edits` table): object and action, the stable keys of a marking
+/// (osm_way_id, position) and the state before and after as JSON.
+struct Edit {
+    std::int64_t id = 0;
+    std::string time;   ///< ISO 8601 UTC
+    std::string object; ///< "marking" | "junction"
+    std::int64_t object_id = 0;
+    std::string action; ///< "modify" | "create" | "delete" | "review"
+    std::int64_t osm_way_id = 0;
+    int position = -1;
+    std::string before_json, after_json;
+};
+
 struct Junction {
     std::int64_t id = 0;
     std::vector<std::int64_t> osm_node_ids;

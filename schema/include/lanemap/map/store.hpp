@@ -68,6 +68,17 @@ public:
     /// Marks the roads with these ids as lying inside the junction.
     void set_road_junction(std::int64_t road_id, std::int64_t junction_id);
 
+    /// Replaces a marking's geometry, marking kind and style (the editor's modify). DatabaseError if absent.
+    void update_marking(const Marking& marking);
+    /// Deletes a marking (the editor's delete).
+    void delete_marking(std::int64_t id);
+    void set_review_status(std::int64_t junction_id, ReviewStatus status);
+    /// One recorded edit; returns its id.
+    std::int64_t insert_edit(const Edit& edit);
+    void for_each_edit(const std::function<void(const Edit&)>& fn) const;
+    /// A marking by id; nullopt when there is none.
+    std::optional<Marking> marking(std::int64_t id) const;
+
     void for_each_road(const std::function<void(const Road&)>& fn) const;
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;
     void for_each_junction(const std::function<void(const Junction&)>& fn) const;

@@ -1,0 +1,17 @@
+# The junction editor: a document model library (QtCore/QtGui only, driven by the tests) and the
+# lanemap-editor program (widgets, GDAL imagery). Built when Qt 6 is found.
+find_package(Qt6 COMPONENTS Core Gui Widgets QUIET)
+if(NOT Qt6_FOUND)
+  message(STATUS "lanemap: Qt 6 not found, the editor is not built")
+  return()
+endif()
+find_package(GDAL QUIET)
+set(CMAKE_AUTOMOC ON)
+add_library(lanemap_editor_model
+  model/src/document.cpp
+  model/include/lanemap/editor/document.hpp)
+add_library(lanemap::editor_model ALIAS lanemap_editor_model)
+target_include_directories(lanemap_editor_model PUBLIC model/include)
+target_link_libraries(lanemap_editor_model PUBLIC lanemap::map Qt6::Core Qt6::Gui)
+lanemap_warnings(lanemap_editor_model)
+set(LANEMAP_HAVE_EDITOR ON PARENT_SCOPE)

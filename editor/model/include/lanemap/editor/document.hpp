@@ -1,0 +1,119 @@
+#pragma once
+// The editor's document model: a lane map's markings and junctions in a local metric frame, the
+// selection, and every edit as a QUndoCommand (a drag of one node merges into one undo step). Depends
+// on QtCore and QtGui only, so tests drive it without widgets. Reads and writes through the shared map
+// library (lanemap::Store): saving is one transaction that also records each edit in the `edits`
+// table; an autosave journal beside the map keeps unsaved work across a crash.
+#include "lanemap/map/model.hpp"
+#include "lanemap/map/projection.hpp"
+
+#include <QObject>
+#include <QPointF>
+#include <QRectF>
+#include <QSet>
+#include <QString>
+#include <QUndoStack>
+#include <QVector>
+
+#include <map>
+#include <memory>
+#include <optional>
+
+namespace lanemap::editor {
+
+/// One marking line as the editor holds it.
+struct Line {
+    std::int64_t id = 0;         ///< the map's row id; negative for lines made in this session
+    std::int64_t road_id = 0, osm_way_id = 0;
+    int position = 0;
+    MarkingKind kind = MarkingKind::border;
+    MarkingStyle style = MarkingStyle::solid;
+    QVector<QPointF> points;     ///< local metres (x east, y north)
+    bool operator==(const Line& o) const {
+        return id == o.id && kind == o.kind && style == o.style && points == o.points;
+    }
+};
+
+struct JunctionItem {
+    std::int64_t id = 0;
+    JunctionKind kind = JunctionKind::other;
+    double complexity = 0;
+    ReviewStatus status = ReviewStatus::unreviewed;
+    std::vector<std::int64_t> osm_node_ids;
+    QVector<QPointF> polygon; ///< local metres
+    QPointF centre;
+};
+
+class Document : public QObject {
+    Q_OBJECT
+public:
+    /// Opens a map (throws lanemap::Error). The local frame's origin is the map's centre.
+    explicit Document(const QString& path, QObject* parent = nullptr);
+    ~Document() override;
+
+    const QString& path() const { return path_; }
+    const LocalProjection& projection() const { return *proj_; }
+    const std::map<std::int64_t, Line>& lines() const { return lines_; }
+    const Line* line(std::int64_t id) const;
+    const std::vector<JunctionItem>& junctions() const { return junctions_; }
+    QRectF bounds() const;
+    QUndoStack& undo_stack() { return undo_; }
+    bool dirty() const { return !undo_.isClean(); }
+
+    // Edits, each one undo step.
+    void move_node(std::int64_t line, int index, QPointF to); ///< consecutive moves of one node merge
+    void move_line(std::int64_t line, QPointF delta);
+    void insert_node(std::int64_t line, int after_index, QPointF at);
+    void delete_node(std::int64_t line, int index);        ///< a line left with one point is deleted
+    void delete_line(std::int64_t line);
+    std::int64_t add_line(const QVector<QPointF>& points, MarkingKind kind, MarkingStyle style);
+    std::int64_t split_line(std::int64_t line, int index); ///< returns the new second part
+    void join_lines(std::int64_t first, std::int64_t second); ///< second's points appended to first
+    void set_properties(std::int64_t line, MarkingKind kind, MarkingStyle style);
+    void set_review(std::int64_t junction, ReviewStatus status);
+
+    // Selection and snapping (tolerances in metres).
+    QSet<std::int64_t> selection;
+    std::optional<std::int64_t> line_at(QPointF p, double tolerance) const;
+    std::optional<std::pair<std::int64_t, int>> node_at(QPointF p, double tolerance) const;
+    void select_box(const QRectF& box);
+    QPointF snap(QPointF p, double tolerance, std::int64_t exclude_line = 0) const;
+
+    /// The junction review queue: needs_fix first, then unreviewed, by complexity (highest first).
+    std::vector<const JunctionItem*> review_queue() const;
+
+    /// Writes every change in one transaction, records them in `edits`, marks the stack clean and
+    /// removes the journal. Throws lanemap::Error (the map is then unchanged).
+    void save();
+
+    /// The autosave journal: ".NAME.journal.json" beside the map.
+    QString journal_path() const;
+    /// A journal from an earlier session that did not save (a crash).
+    bool recovery_available() const;
+    /// Applies the journal as one undo step.
+    void recover();
+    /// Drops the journal without applying it.
+    void discard_recovery();
+
+    // Used by the commands.
+    void apply_state(std::int64_t id, const std::optional<Line>& state);
+    void apply_review(std::int64_t junction, ReviewStatus status);
+
+signals:
+    void changed();
+
+private:
+    void write_journal();
+    std::int64_t next_new_id() { return next_new_--; }
+
+    QString path_;
+    std::unique_ptr<LocalProjection> proj_;
+    std::map<std::int64_t, Line> lines_;
+    std::map<std::int64_t, Line> original_; ///< as loaded
+    std::vector<JunctionItem> junctions_;
+    std::map<std::int64_t, ReviewStatus> original_review_;
+    QUndoStack undo_;
+    std::int64_t next_new_ = -1;
+};
+
+} // namespace lanemap::editor

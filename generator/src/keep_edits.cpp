@@ -1,0 +1,119 @@
+#include "lanemap/generator/keep_edits.hpp"
+
+#include "lanemap/map/error.hpp"
+#include "lanemap/map/geometry.hpp"
+#include "lanemap/map/projection.hpp"
+#include "lanemap/map/store.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace lanemap::gen {
+namespace {
+
+struct State {
+    std::vector<LonLat> geometry;
+    MarkingKind kind = MarkingKind::border;
+    MarkingStyle style = MarkingStyle::solid;
+};
+
+State parse_state(const std::string& json) {
+    State s;
+    const auto j = nlohmann::json::parse(json);
+    for (const auto& p : j.at("geometry")) s.geometry.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    s.kind = marking_kind_from(j.value("marking", "border")).value_or(MarkingKind::border);
+    s.style = marking_style_from(j.value("style", "solid")).value_or(MarkingStyle::solid);
+    return s;
+}
+
+// Mean distance of a's vertices to line b, metres.
+double mean_distance(const std::vector<LonLat>& a, const std::vector<LonLat>& b) {
+    if (a.empty() || b.size() < 2) return 1e9;
+    const LocalProjection proj(a.front());
+    Polyline pb;
+    for (const auto& p : b) pb.push_back(proj.forward(p));
+    double sum = 0;
+    for (const auto& p : a) {
+        const Point2 q = proj.forward(p);
+        double best = 1e18;
+        for (std::size_t i = 1; i < pb.size(); ++i) best = std::min(best, distance_to_segment(q, pb[i - 1], pb[i]));
+        sum += best;
+    }
+    return sum / static_cast<double>(a.size());
+}
+
+} // namespace
+
+KeptEdits apply_kept_edits(Store& to, const Store& from) {
+    std::vector<Edit> edits;
+    from.for_each_edit([&](const Edit& e) { edits.push_back(e); });
+    KeptEdits res;
+    if (edits.empty()) return res;
+    std::map<std::pair<std::int64_t, int>, std::vector<Marking>> by_key;
+    to.for_each_marking([&](const Marking& m) { by_key[{m.osm_way_id, m.position}].push_back(m); });
+    std::map<std::set<std::int64_t>, std::int64_t> junction_by_nodes;
+    to.for_each_junction([&](const Junction& j) { junction_by_nodes[{j.osm_node_ids.begin(), j.osm_node_ids.end()}] = j.id; });
+    Transaction tx(to);
+    auto describe = [](const Edit& e) {
+        return e.action + " of " + e.object + " " + std::to_string(e.object_id) + " (way " + std::to_string(e.osm_way_id) + ", line " + std::to_string(e.position) + ")";
+    };
+    for (const auto& e : edits) {
+        try {
+            if (e.object == "junction") {
+                const auto before = nlohmann::json::parse(e.before_json), after = nlohmann::json::parse(e.after_json);
+                std::set<std::int64_t> nodes;
+                for (const auto& n : before.at("osm_node_ids")) nodes.insert(n.get<std::int64_t>());
+                const auto it = junction_by_nodes.find(nodes);
+                const auto st = review_status_from(after.at("review_status").get<std::string>());
+                if (it == junction_by_nodes.end() || !st) {
+                    res.unplaced.push_back(describe(e) + ": no junction with the same OSM nodes");
+                    continue;
+                }
+                to.set_review_status(it->second, *st);
+            } else if (e.action == "create") {
+                const State after = parse_state(e.after_json);
+                Road road;
+                road.highway = "manual";
+                road.osm_way_id = e.osm_way_id;
+                road.geometry = after.geometry;
+                to.insert_road(road);
+                Marking m;
+                m.road_id = road.id, m.osm_way_id = e.osm_way_id, m.position = std::max(e.position, 0), m.kind = after.kind, m.style = after.style;
+                m.geometry = after.geometry;
+                to.insert_marking(m);
+            } else {
+                const State before = parse_state(e.before_json);
+                auto& cands = by_key[{e.osm_way_id, e.position}];
+                auto best = cands.end();
+                double bd = 5.0;
+                for (auto it = cands.begin(); it != cands.end(); ++it)
+                    if (const double d = mean_distance(before.geometry, it->geometry); d < bd) bd = d, best = it;
+                if (best == cands.end()) {
+                    res.unplaced.push_back(describe(e) + ": no such line near its old place in the new map");
+                    continue;
+                }
+                if (e.action == "delete") {
+                    to.delete_marking(best->id);
+                    cands.erase(best);
+                } else {
+                    const State after = parse_state(e.after_json);
+                    best->geometry = after.geometry, best->kind = after.kind, best->style = after.style;
+                    to.update_marking(*best);
+                }
+            }
+            Edit copy = e;
+            to.insert_edit(copy);
+            ++res.applied;
+        } catch (const nlohmann::json::exception& ex) {
+            res.unplaced.push_back(describe(e) + ": unreadable record (" + ex.what() + ")");
+        }
+    }
+    tx.commit();
+    return res;
+}
+
+} // namespace lanemap::gen
