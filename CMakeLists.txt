@@ -30,6 +30,7 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 pkg_check_modules(GEOS REQUIRED IMPORTED_TARGET geos)
 find_package(OpenCVParts REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GDAL REQUIRED)
 
 include(LanemapWarnings)
 

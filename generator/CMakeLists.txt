@@ -11,11 +11,12 @@ add_library(lanemap_generator
   src/lanelet2.cpp
   src/compare.cpp
   src/keep_edits.cpp
+  src/vector_import.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)
 target_include_directories(lanemap_generator PUBLIC include)
 target_link_libraries(lanemap_generator
   PUBLIC lanemap::map
-  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS ZLIB::ZLIB)
+  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS ZLIB::ZLIB GDAL::GDAL)
 lanemap_warnings(lanemap_generator)

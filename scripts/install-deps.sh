@@ -12,6 +12,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev
   libgtest-dev libyaml-cpp-dev libgeos-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
+  qt6-base-dev
   osmium-tool time bc
 )
 

@@ -2,6 +2,13 @@
 #include "../cli.hpp"
 #include "common.hpp"
 #include "lanemap/generator/generate.hpp"
+#include "lanemap/generator/vector_import.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -20,7 +27,12 @@ public:
                "INPUT is any file libosmium reads (.osm.pbf, .osm, .osm.bz2, .osm.gz, .opl). Each drivable\n"
                "road gets lanes+1 marking lines (marking=middle|border, with a style). Output is written\n"
                "to a temporary file and renamed into place only when complete. By default the map is cut\n"
-               "to the extract's bounds from the file header.";
+               "to the extract's bounds from the file header.\n\n"
+               "INPUT may also be a GDAL vector source of road centrelines (GeoJSON, GeoPackage, Shapefile):\n"
+               "--field maps attribute fields to OSM tags (e.g. --field lane_number=lanes --field\n"
+               "'road_type=highway:5=residential'), --tag sets defaults (e.g. --tag highway=residential).\n"
+               "--keep-edits FROM.sqlite re-applies the hand edits recorded in FROM and reports those that\n"
+               "could not be placed.";
     }
     std::vector<OptionSpec> options() const override {
         return {{"output", 'o', "MAP.sqlite", "the map to write (required)"},
@@ -30,6 +42,8 @@ public:
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
+                {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag (repeatable)", true},
+                {"tag", 0, "K=V", "GDAL vector input: a tag on every road unless a field sets it (repeatable)", true},
                 {"overwrite", 0, "", "replace MAP.sqlite if it exists"},
                 quiet_option(),
                 json_option("the summary")};
@@ -46,13 +60,35 @@ public:
         opt_.include_service = args.has("service");
         opt_.junctions = !args.has("no-junctions");
         opt_.keep_edits = args.get("keep-edits").value_or("");
+        for (const auto& f : args.all("field")) fields_.push_back(gen::parse_field_mapping(f));
+        for (const auto& t : args.all("tag")) {
+            const auto eq = t.find('=');
+            if (eq == std::string::npos || eq == 0) throw UsageError("--tag '" + t + "' is not K=V");
+            tags_[t.substr(0, eq)] = t.substr(eq + 1);
+        }
         opt_.overwrite = args.has("overwrite");
         opt_.progress = show_progress(args);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }
     int run() override {
-        const auto s = gen::generate(opt_);
+        // Not an OSM file: road centrelines from a GDAL vector source, through a temporary OSM file.
+        std::string temp_osm;
+        struct Remove {
+            std::string& p;
+            ~Remove() {
+                if (!p.empty()) std::remove(p.c_str());
+            }
+        } remove{temp_osm};
+        gen::GenerateOptions run_opt = opt_;
+        if (!gen::is_osm_file(opt_.input) && std::filesystem::is_regular_file(opt_.input)) {
+            const auto out_dir = std::filesystem::absolute(opt_.output).parent_path();
+            temp_osm = (out_dir / ("." + std::filesystem::path(opt_.output).filename().string() + ".vector-" + std::to_string(::getpid()) + ".osm")).string();
+            gen::vector_to_osm(opt_.input, fields_, tags_, temp_osm);
+            run_opt.input = temp_osm;
+            run_opt.clip = false;
+        }
+        const auto s = gen::generate(run_opt);
         if (json_) {
             nlohmann::ordered_json j{{"output", opt_.output},       {"ways_read", s.ways_read},
                                      {"highways", s.highways},      {"roads_used", s.roads_used},
@@ -91,6 +127,8 @@ public:
 
 private:
     gen::GenerateOptions opt_;
+    std::vector<gen::FieldMapping> fields_;
+    std::map<std::string, std::string> tags_;
     bool quiet_ = false;
     bool json_ = false;
 };

@@ -1,0 +1,118 @@
+// lanemap-editor MAP.sqlite [--imagery FILE] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]
+#include "main_window.hpp"
+
+#include "lanemap/map/error.hpp"
+
+#include <QApplication>
+#include <QFileInfo>
+#include <QImage>
+#include <QMessageBox>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+using namespace lanemap::editor;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& msg, int code = 1) {
+    std::fprintf(stderr, "lanemap: error: %s\n", msg.c_str());
+    std::exit(code);
+}
+
+const char* kUsage =
+    "Usage: lanemap-editor MAP.sqlite [--imagery FILE] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]\n\n"
+    "Hand-correct a lane map over aerial imagery (any raster GDAL reads). With --screenshot the view is\n"
+    "rendered to a PNG without a window: --center and --zoom (web map zoom level, 20 is about 0.1 m per\n"
+    "pixel) choose it, default the whole map.\n";
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::string map, imagery, shot, center;
+    double zoom = -1;
+    int w = 1280, h = 800;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&](const char* what) -> std::string {
+            if (i + 1 >= argc) fail(std::string("missing value for ") + what);
+            return argv[++i];
+        };
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (a == "--imagery") imagery = value("--imagery");
+        else if (a == "--screenshot") shot = value("--screenshot");
+        else if (a == "--center") center = value("--center");
+        else if (a == "--zoom") {
+            const std::string z = value("--zoom");
+            zoom = std::atof(z.c_str());
+            if (!(zoom > 0 && zoom < 30)) fail("--zoom '" + z + "' is not a zoom level (1..29)");
+        } else if (a == "--size") {
+            const std::string s = value("--size");
+            if (std::sscanf(s.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16 || w > 10000 || h > 10000) fail("--size '" + s + "' is not WxH");
+        } else if (!a.empty() && a[0] == '-') fail("unknown option '" + a + "' (see --help)");
+        else if (map.empty()) map = a;
+        else fail("more than one MAP given");
+    }
+    if (map.empty()) fail("no MAP.sqlite given (see --help)");
+    // A screenshot needs no display.
+    if (!shot.empty() && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+    // Qt wants a private runtime directory; headless machines (CI, ssh) often have none.
+    if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+        const auto dir = std::filesystem::temp_directory_path() / ("lanemap-runtime-" + std::to_string(::getuid()));
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);
+        std::filesystem::permissions(dir, std::filesystem::perms::owner_all, ec);
+        qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir.string()));
+    }
+    QApplication app(argc, argv);
+    try {
+        if (!QFileInfo::exists(QString::fromStdString(map))) throw lanemap::InputError("map '" + map + "' does not exist");
+        auto doc = std::make_unique<Document>(QString::fromStdString(map));
+        std::unique_ptr<Imagery> img;
+        if (!imagery.empty()) img = std::make_unique<Imagery>(QString::fromStdString(imagery), doc->projection());
+        if (!shot.empty()) {
+            ViewState v;
+            v.size = QSize(w, h);
+            const QRectF b = doc->bounds();
+            v.centre = b.center();
+            v.metres_per_px = std::max(b.width() / (w * 0.9), b.height() / (h * 0.9));
+            if (!center.empty()) {
+                double lat, lon;
+                if (std::sscanf(center.c_str(), "%lf,%lf", &lat, &lon) != 2) throw lanemap::InputError("--center '" + center + "' is not LAT,LON");
+                const auto p = doc->projection().forward({lon, lat});
+                v.centre = {p.x, p.y};
+                if (zoom < 0) zoom = 18;
+            }
+            if (zoom > 0) {
+                const double lat = doc->projection().reverse({v.centre.x(), v.centre.y()}).lat;
+                v.metres_per_px = 156543.03392 * std::cos(lat * M_PI / 180) / std::pow(2.0, zoom);
+            }
+            QImage out(v.size, QImage::Format_ARGB32);
+            QPainter p(&out);
+            render(p, *doc, img.get(), v, Layers{}, load_roads(*doc));
+            p.end();
+            // Atomic: a temporary beside the target, renamed when complete.
+            const std::string tmp = (std::filesystem::path(shot).parent_path() / ("." + std::filesystem::path(shot).filename().string() + ".tmp.png")).string();
+            if (!out.save(QString::fromStdString(tmp), "PNG")) throw lanemap::Error("cannot write '" + shot + "'");
+            std::filesystem::rename(tmp, shot);
+            std::fprintf(stderr, "lanemap: %s: %dx%d at %.3f m per pixel\n", shot.c_str(), w, h, v.metres_per_px);
+            return 0;
+        }
+        if (doc->recovery_available() &&
+            QMessageBox::question(nullptr, "lanemap-editor", "The last session ended without saving. Recover its changes?") == QMessageBox::Yes)
+            doc->recover();
+        MainWindow win(std::move(doc), std::move(img));
+        win.show();
+        return app.exec();
+    } catch (const lanemap::Error& e) {
+        fail(e.what());
+    } catch (const std::exception& e) {
+        fail(std::string("internal: ") + e.what(), 2);
+    }
+}

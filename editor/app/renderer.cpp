@@ -1,0 +1,154 @@
+#include "renderer.hpp"
+
+#include "lanemap/map/store.hpp"
+
+#include <QPainterPath>
+
+namespace lanemap::editor {
+
+QPointF ViewState::to_screen(QPointF p) const {
+    return {size.width() / 2.0 + (p.x() - centre.x()) / metres_per_px, size.height() / 2.0 - (p.y() - centre.y()) / metres_per_px};
+}
+
+QPointF ViewState::to_local(QPointF s) const {
+    return {centre.x() + (s.x() - size.width() / 2.0) * metres_per_px, centre.y() - (s.y() - size.height() / 2.0) * metres_per_px};
+}
+
+std::vector<QVector<QPointF>> load_roads(const Document& doc) {
+    std::vector<QVector<QPointF>> out;
+    const Store s = Store::open(doc.path().toStdString());
+    s.for_each_road([&](const Road& r) {
+        if (r.highway == "manual" || r.highway == "lanelet2") return;
+        QVector<QPointF> l;
+        for (const auto& p : r.geometry) {
+            const auto q = doc.projection().forward(p);
+            l.push_back({q.x, q.y});
+        }
+        out.push_back(std::move(l));
+    });
+    return out;
+}
+
+void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& v, const Layers& layers,
+            const std::vector<QVector<QPointF>>& roads) {
+    p.setRenderHint(QPainter::Antialiasing);
+    p.fillRect(QRect(QPoint(0, 0), v.size), QColor(40, 44, 52));
+    const QRectF area(v.to_local(QPointF(0, v.size.height())), v.to_local(QPointF(v.size.width(), 0)));
+    if (imagery && layers.imagery.visible) {
+        p.setOpacity(layers.imagery.opacity);
+        p.drawImage(QPoint(0, 0), imagery->view(area.normalized(), v.size));
+        p.setOpacity(1.0);
+    }
+    auto path_of = [&](const QVector<QPointF>& pts) {
+        QPainterPath path;
+        for (int i = 0; i < pts.size(); ++i) i == 0 ? path.moveTo(v.to_screen(pts[i])) : path.lineTo(v.to_screen(pts[i]));
+        return path;
+    };
+    if (layers.junctions.visible) {
+        p.setOpacity(layers.junctions.opacity);
+        for (const auto& j : doc.junctions()) {
+            const QColor c = j.status == ReviewStatus::needs_fix ? QColor(230, 60, 60) : j.status == ReviewStatus::reviewed ? QColor(60, 200, 90) : QColor(240, 170, 40);
+            QPainterPath path = path_of(j.polygon);
+            path.closeSubpath();
+            p.fillPath(path, c);
+        }
+        p.setOpacity(1.0);
+    }
+    if (layers.roads.visible) {
+        p.setOpacity(layers.roads.opacity);
+        p.setPen(QPen(QColor(120, 160, 255), 1.0, Qt::DotLine));
+        for (const auto& r : roads) p.drawPath(path_of(r));
+        p.setOpacity(1.0);
+    }
+    if (layers.markings.visible && v.metres_per_px > 0.3) {
+        // Zoomed out (lines a few pixels wide, dashes under a few pixels): every visible segment goes
+        // into one batch per colour and pattern, drawn without antialiasing in one call each. This is
+        // what keeps a frame of 100,000 lines fast; styles still differ (dashes as dots, doubles as one).
+        p.setOpacity(layers.markings.opacity);
+        p.setRenderHint(QPainter::Antialiasing, false);
+        const QRectF screen(QPointF(-10, -10), QSizeF(v.size.width() + 20, v.size.height() + 20));
+        std::vector<QLineF> batch[3]; // border solid, middle solid, dashed (either)
+        std::vector<QLineF> selected;
+        for (const auto& [id, l] : doc.lines()) {
+            if (l.style == MarkingStyle::none) continue;
+            auto& out = doc.selection.contains(id) ? selected
+                        : (l.style == MarkingStyle::dashed)   ? batch[2]
+                        : l.kind == MarkingKind::middle       ? batch[1]
+                                                              : batch[0];
+            QPointF a = v.to_screen(l.points[0]);
+            for (int i = 1; i < l.points.size(); ++i) {
+                const QPointF b = v.to_screen(l.points[i]);
+                if (screen.contains(a) || screen.contains(b)) out.emplace_back(a, b);
+                a = b;
+            }
+        }
+        const QColor colours[3] = {QColor(250, 250, 250), QColor(255, 215, 0), QColor(220, 220, 220)};
+        for (int k = 0; k < 3; ++k) {
+            QPen pen(colours[k], 1); // one pixel: paint is narrower than a pixel at these scales
+            if (k == 2 && 3.0 / v.metres_per_px >= 4) pen.setDashPattern({3.0 / v.metres_per_px, 9.0 / v.metres_per_px});
+            p.setPen(pen);
+            p.drawLines(batch[k].data(), static_cast<int>(batch[k].size()));
+        }
+        p.setPen(QPen(QColor(0, 200, 255), 3));
+        p.drawLines(selected.data(), static_cast<int>(selected.size()));
+        p.setRenderHint(QPainter::Antialiasing, true);
+        p.setOpacity(1.0);
+    } else if (layers.markings.visible) {
+        p.setOpacity(layers.markings.opacity);
+        // Paint is 0.1-0.2 m wide: at least 2 px so lines stay visible zoomed out.
+        const double w = std::max(2.0, 0.15 / v.metres_per_px);
+        for (const auto& [id, l] : doc.lines()) {
+            const bool sel = doc.selection.contains(id);
+            const QColor c = sel ? QColor(0, 200, 255) : l.kind == MarkingKind::middle ? QColor(255, 215, 0) : QColor(250, 250, 250);
+            const QPainterPath path = path_of(l.points);
+            auto stroke = [&](Qt::PenStyle style, double offset_px) {
+                QPen pen(c, w, style, Qt::FlatCap);
+                if (style == Qt::CustomDashLine) pen.setDashPattern({3.0 / v.metres_per_px / w, 9.0 / v.metres_per_px / w});
+                p.setPen(pen);
+                if (offset_px == 0) {
+                    p.drawPath(path);
+                    return;
+                }
+                // Double lines: the same path shifted by the offset along its normal, per segment.
+                for (int i = 1; i < l.points.size(); ++i) {
+                    const QPointF a = v.to_screen(l.points[i - 1]), b = v.to_screen(l.points[i]);
+                    const QPointF d = b - a;
+                    const double n = std::hypot(d.x(), d.y());
+                    if (n <= 0) continue;
+                    const QPointF o(-d.y() / n * offset_px, d.x() / n * offset_px);
+                    p.drawLine(a + o, b + o);
+                }
+            };
+            const double off = std::max(w, 0.1 / v.metres_per_px);
+            switch (l.style) {
+            case MarkingStyle::solid: stroke(Qt::SolidLine, 0); break;
+            case MarkingStyle::dashed: stroke(Qt::CustomDashLine, 0); break;
+            case MarkingStyle::double_solid: stroke(Qt::SolidLine, off), stroke(Qt::SolidLine, -off); break;
+            case MarkingStyle::solid_dashed: stroke(Qt::SolidLine, off), stroke(Qt::CustomDashLine, -off); break;
+            case MarkingStyle::dashed_solid: stroke(Qt::CustomDashLine, off), stroke(Qt::SolidLine, -off); break;
+            case MarkingStyle::none:
+                p.setPen(QPen(QColor(150, 150, 150), 1.0, Qt::DashDotLine));
+                p.drawPath(path);
+                break;
+            }
+            if (sel) {
+                p.setPen(Qt::NoPen);
+                p.setBrush(QColor(0, 200, 255));
+                for (const auto& q : l.points) p.drawEllipse(v.to_screen(q), 3.5, 3.5);
+                p.setBrush(Qt::NoBrush);
+            }
+        }
+        p.setOpacity(1.0);
+    }
+    // OpenStreetMap data needs its attribution wherever it is shown.
+    const QString attribution = QString::fromUtf8("© OpenStreetMap contributors");
+    QFont f = p.font();
+    f.setPixelSize(12);
+    p.setFont(f);
+    const QRect box(v.size.width() - 210, v.size.height() - 20, 205, 16);
+    p.fillRect(box, QColor(255, 255, 255, 180));
+    p.setPen(Qt::black);
+    p.drawText(box, Qt::AlignCenter, attribution);
+}
+
+} // namespace lanemap::editor
