@@ -85,8 +85,25 @@ int main(int argc, char** argv) {
     }
     std::sort(frames.begin(), frames.end());
     std::sort(plain.begin(), plain.end());
-    std::printf("100,000 markings in view (1920x1080): %.1f ms per frame (median of 10), plain QPainterPath per line %.1f ms; load %.0f ms\n",
+    // The window's way: a scene cache reused while panning and zooming, 100 frames of a pan with a
+    // zoom drift, re-rendering whenever the cache no longer covers the view.
+    SceneCache cache;
+    std::vector<double> cached;
+    int renders = 0;
+    for (int i = 0; i < 100; ++i) {
+        v.centre += QPointF(8, 5);
+        v.metres_per_px *= (i / 10) % 2 ? 1.01 : 0.99;
+        t0 = now_ms();
+        QPainter p(&img);
+        renders += cache.draw(p, doc, nullptr, v, layers, {});
+        p.end();
+        cached.push_back(now_ms() - t0);
+    }
+    std::sort(cached.begin(), cached.end());
+    std::printf("100,000 markings in view (1920x1080), a full render: %.1f ms (median of 10); a QPainterPath per line: %.1f ms; load %.0f ms\n",
                 frames[5], plain[5], load_many);
+    std::printf("pan and zoom through the scene cache: median %.1f ms, p95 %.1f ms, max %.1f ms per frame (%d re-renders in 100 frames)\n",
+                cached[50], cached[95], cached.back(), renders);
     std::printf("goal: <= 16 ms per frame\n");
     if (argc > 1) {
         t0 = now_ms();

@@ -26,11 +26,23 @@ MapWidget::MapWidget(Document& doc, Imagery* imagery, QWidget* parent) : QWidget
     const QRectF b = doc.bounds();
     view.centre = b.center();
     view.metres_per_px = std::max(b.width() / 1200.0, b.height() / 800.0);
-    connect(&doc_, &Document::changed, this, [this] { update(); });
+    connect(&doc_, &Document::changed, this, [this] {
+        cache_.invalidate();
+        update();
+    });
+    // Once the view is still, render it afresh at full quality.
+    settle_ = new QTimer(this);
+    settle_->setSingleShot(true);
+    settle_->setInterval(200);
+    connect(settle_, &QTimer::timeout, this, [this] {
+        cache_.invalidate();
+        update();
+    });
 }
 
 void MapWidget::zoom_to(QPointF c, double mpp) {
     view.centre = c, view.metres_per_px = mpp;
+    cache_.invalidate();
     update();
 }
 
@@ -39,7 +51,7 @@ void MapWidget::resizeEvent(QResizeEvent*) { view.size = size(); }
 void MapWidget::paintEvent(QPaintEvent*) {
     QPainter p(this);
     view.size = size();
-    lanemap::editor::render(p, doc_, imagery_, view, layers, roads_);
+    cache_.draw(p, doc_, imagery_, view, layers, roads_);
     if (drawing_ && !drawn_.isEmpty()) {
         p.setPen(QPen(QColor(0, 200, 255), 2, Qt::DashLine));
         for (int i = 1; i < drawn_.size(); ++i) p.drawLine(view.to_screen(drawn_[i - 1]), view.to_screen(drawn_[i]));
@@ -82,6 +94,7 @@ void MapWidget::mouseMoveEvent(QMouseEvent* e) {
     last_ = e->pos();
     if (panning_) {
         view.centre -= QPointF(d.x() * view.metres_per_px, -d.y() * view.metres_per_px);
+        settle_->start();
         update();
     } else if (dragging_) {
         // Snap to other lines' nodes; every move of the drag merges into one undo step.
@@ -105,6 +118,7 @@ void MapWidget::wheelEvent(QWheelEvent* e) {
     view.metres_per_px *= std::pow(0.8, e->angleDelta().y() / 120.0);
     const QPointF after = view.to_local(e->position());
     view.centre += before - after;
+    settle_->start();
     update();
 }
 
@@ -194,8 +208,8 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
         auto* op = new QSlider(Qt::Horizontal);
         op->setRange(0, 100);
         op->setValue(static_cast<int>(layer->opacity * 100));
-        connect(box, &QCheckBox::toggled, this, [this, layer = layer](bool on) { layer->visible = on, map_->update(); });
-        connect(op, &QSlider::valueChanged, this, [this, layer = layer](int v) { layer->opacity = v / 100.0, map_->update(); });
+        connect(box, &QCheckBox::toggled, this, [this, layer = layer](bool on) { layer->visible = on, map_->refresh(); });
+        connect(op, &QSlider::valueChanged, this, [this, layer = layer](int v) { layer->opacity = v / 100.0, map_->refresh(); });
         lv->addWidget(box);
         lv->addWidget(op);
     }

@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QListWidget>
 #include <QMainWindow>
+#include <QTimer>
 #include <QWidget>
 
 #include <memory>
@@ -23,6 +24,11 @@ public:
     ViewState view;
     Layers layers;
     void zoom_to(QPointF centre, double metres_per_px);
+    /// Layers or data changed: render afresh.
+    void refresh() {
+        cache_.invalidate();
+        update();
+    }
 
 protected:
     void paintEvent(QPaintEvent*) override;
@@ -37,6 +43,8 @@ private:
     Document& doc_;
     Imagery* imagery_;
     std::vector<QVector<QPointF>> roads_;
+    SceneCache cache_;
+    QTimer* settle_ = nullptr;
     QPoint press_, last_;
     std::optional<std::pair<std::int64_t, int>> dragging_;
     std::optional<std::int64_t> moving_line_;

@@ -151,4 +151,28 @@ void render(QPainter& p, const Document& doc, const Imagery* imagery, const View
     p.drawText(box, Qt::AlignCenter, attribution);
 }
 
+bool SceneCache::draw(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
+                      const std::vector<QVector<QPointF>>& roads) {
+    const double scale = valid_ ? cached_.metres_per_px / view.metres_per_px : 0;
+    // Where the view's corners fall in the cached picture.
+    const QPointF a = cached_.to_screen(view.to_local(QPointF(0, 0)));
+    const QPointF b = cached_.to_screen(view.to_local(QPointF(view.size.width(), view.size.height())));
+    const QRectF source(a, b);
+    const bool covers = valid_ && scale > 1 / 1.5 && scale < 1.5 && QRectF(QPointF(0, 0), QSizeF(cached_.size)).contains(source);
+    bool rendered = false;
+    if (!covers) {
+        cached_ = view;
+        cached_.size = view.size * 2;
+        image_ = QImage(cached_.size, QImage::Format_ARGB32_Premultiplied);
+        QPainter cp(&image_);
+        render(cp, doc, imagery, cached_, layers, roads);
+        valid_ = true;
+        rendered = true;
+    }
+    const QPointF a2 = cached_.to_screen(view.to_local(QPointF(0, 0)));
+    const QPointF b2 = cached_.to_screen(view.to_local(QPointF(view.size.width(), view.size.height())));
+    p.drawImage(QRectF(QPointF(0, 0), QSizeF(view.size)), image_, QRectF(a2, b2));
+    return rendered;
+}
+
 } // namespace lanemap::editor

@@ -31,6 +31,23 @@ struct Layers {
 void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
             const std::vector<QVector<QPointF>>& roads);
 
+/// A picture of the scene twice the view's size each way, reused while the view pans and zooms within
+/// a factor of 1.5 of it (drawn shifted and scaled), re-rendered when it no longer covers the view,
+/// when the document changes (invalidate) or, in the window, once the view has been still for a moment.
+/// Frames during pan and zoom then cost a blit, not a render of every line.
+class SceneCache {
+public:
+    /// Draws the scene for `view`. Returns true when it had to render anew.
+    bool draw(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
+              const std::vector<QVector<QPointF>>& roads);
+    void invalidate() { valid_ = false; }
+
+private:
+    QImage image_;
+    ViewState cached_;
+    bool valid_ = false;
+};
+
 /// The OSM centrelines of the map (local metres), for the roads layer.
 std::vector<QVector<QPointF>> load_roads(const Document& doc);
 
