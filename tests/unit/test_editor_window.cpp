@@ -1,0 +1,80 @@
+// The editor's window driven by synthetic mouse and key events (offscreen): select a line, drag one of
+// its nodes (one undo step), undo with Ctrl+Z, delete with Delete, step the review queue with N.
+#include "lanemap/generator/generate.hpp"
+#include "main_window.hpp"
+
+#include <QApplication>
+#include <QTest>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace {
+
+using namespace lanemap;
+using namespace lanemap::editor;
+namespace fs = std::filesystem;
+
+TEST(EditorWindow, MouseAndKeys) {
+    const auto dir = fs::temp_directory_path() / ("lanemap-window-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    gen::GenerateOptions o;
+    o.input = std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm";
+    o.output = (dir / "town.sqlite").string();
+    gen::generate(o);
+    auto doc = std::make_unique<Document>(QString::fromStdString(o.output));
+    Document* d = doc.get();
+    MainWindow win(std::move(doc), nullptr);
+    win.show();
+    win.activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&win)); // menu shortcuts need the active window
+    auto* map = win.findChild<MapWidget*>();
+    ASSERT_TRUE(map);
+    map->resize(1000, 700);
+    // Zoom onto the first node of the longest line and click on the line near it.
+    std::int64_t id = 0;
+    int n = 0;
+    for (const auto& [i, l] : d->lines())
+        if (l.points.size() > n) n = static_cast<int>(l.points.size()), id = i;
+    const QPointF node = d->line(id)->points[1];
+    map->zoom_to(node, 0.05);
+    map->view.size = map->size();
+    const QPoint at = map->view.to_screen(node).toPoint();
+    QTest::mouseClick(map, Qt::LeftButton, Qt::NoModifier, at);
+    ASSERT_TRUE(d->selection.contains(id));
+    // Drag the node 40 px right in several moves: one undo step.
+    QTest::mousePress(map, Qt::LeftButton, Qt::NoModifier, at);
+    for (int k = 1; k <= 8; ++k) {
+        QMouseEvent move(QEvent::MouseMove, QPointF(at + QPoint(5 * k, 0)), map->mapToGlobal(QPointF(at + QPoint(5 * k, 0))), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+        QApplication::sendEvent(map, &move);
+    }
+    QTest::mouseRelease(map, Qt::LeftButton, Qt::NoModifier, at + QPoint(40, 0));
+    EXPECT_EQ(d->undo_stack().count(), 1);
+    EXPECT_NEAR(d->line(id)->points[1].x() - node.x(), 40 * 0.05, 0.06);
+    QTest::keyClick(&win, Qt::Key_Z, Qt::ControlModifier);
+    EXPECT_EQ(d->line(id)->points[1], node);
+    // Select the line between two nodes (no node under the cursor), delete it, undo.
+    QTest::keyClick(map, Qt::Key_Escape);
+    const QPointF mid = (d->line(id)->points[1] + d->line(id)->points[2]) / 2;
+    QTest::mouseClick(map, Qt::LeftButton, Qt::NoModifier, map->view.to_screen(mid).toPoint());
+    ASSERT_TRUE(d->selection.contains(id));
+    QTest::keyClick(map, Qt::Key_Delete);
+    EXPECT_FALSE(d->line(id));
+    d->undo_stack().undo();
+    EXPECT_TRUE(d->line(id));
+    // The review queue: N moves to a junction and zooms there.
+    if (!d->junctions().empty()) {
+        QTest::keyClick(&win, Qt::Key_N);
+        EXPECT_NEAR(map->view.metres_per_px, 0.08, 1e-9);
+    }
+    fs::remove_all(dir);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    ::testing::InitGoogleTest(&argc, argv);
+    return RUN_ALL_TESTS();
+}
