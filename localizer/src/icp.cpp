@@ -97,7 +97,7 @@ double wrap_pi(double t) {
 IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<IcpSegment>& segments, const Pose2& initial,
                        const Pose2& prior, const Eigen::Matrix3d& prior_info, const IcpOptions& o) {
     IcpResult res;
-    const SegmentGrid grid(segments, 2.0);
+    const SegmentGrid grid(segments, 1.0);
     double wsum = 0;
     for (const auto& q : points) wsum += q.weight;
     const double wscale = wsum > o.effective_points ? o.effective_points / wsum : 1.0;
@@ -109,11 +109,14 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     // The points' directions once, as unit vectors in the vehicle frame.
     std::vector<Eigen::Vector2d> pdir(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) pdir[i] = {std::cos(points[i].angle), std::sin(points[i].angle)};
+    // Coarse to fine: the search and its re-matches use every stride-th point (weighted by the stride),
+    // the last iterations all of them. Points along a line are redundant; the answer is the same.
+    std::size_t stride = points.size() > 800 ? points.size() / 500 : 1;
     // Matches for a pose: nearest agreeing segment per point.
     auto match = [&](const Eigen::Vector3d& pose, double r) {
         matches.clear();
         const double c = std::cos(pose.z()), s = std::sin(pose.z());
-        for (std::size_t i = 0; i < points.size(); ++i) {
+        for (std::size_t i = 0; i < points.size(); i += stride) {
             const auto& q = points[i];
             const Eigen::Vector2d w(c * q.p.x() - s * q.p.y() + pose.x(), s * q.p.x() + c * q.p.y() + pose.y());
             const Eigen::Vector2d d(c * pdir[i].x() - s * pdir[i].y(), s * pdir[i].x() + c * pdir[i].y());
@@ -123,7 +126,7 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         }
     };
     match(x, range);
-    while (static_cast<int>(matches.size()) < o.min_matches && range < o.max_range) {
+    while (static_cast<int>(matches.size() * stride) < o.min_matches && range < o.max_range) {
         range = std::min(2 * range, o.max_range);
         match(x, range);
     }
@@ -148,8 +151,9 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             const Eigen::Vector3d J(n.x(), n.y(), n.x() * (-s * q.p.x() - c * q.p.y()) + n.y() * (c * q.p.x() - s * q.p.y()));
             const double a = std::fabs(r);
             const double huber_w = a <= huber ? 1.0 : huber / a;
-            const double wgt = wscale * q.weight * huber_w;
-            cost += wscale * q.weight * (a <= huber ? 0.5 * r * r : huber * (a - 0.5 * huber));
+            const double ws = wscale * static_cast<double>(stride) * q.weight;
+            const double wgt = ws * huber_w;
+            cost += ws * (a <= huber ? 0.5 * r * r : huber * (a - 0.5 * huber));
             h += wgt * J * J.transpose();
             gg += wgt * J * r;
         }
@@ -171,7 +175,8 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     double mu = 1e-6 * std::max(eig0.eigenvalues().maxCoeff(), 1e-9);
     double nu = 2;
     int it = 0, rematches = 0;
-    for (; it < o.max_iterations; ++it) {
+    auto lm = [&](int max_it, bool may_rematch) {
+    for (int k = 0; k < max_it && it < o.max_iterations; ++k, ++it) {
         const Eigen::Matrix3d A = H + mu * Eigen::Matrix3d(H.diagonal().cwiseMax(1e-9).asDiagonal());
         const Eigen::Vector3d step = A.ldlt().solve(-g);
         if (!step.allFinite()) break;
@@ -196,9 +201,11 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             // finishes on them. Stop when a step gains less than 1e-4 of the cost: what is left
             // is motion along the direction the map hardly constrains, well inside its uncertainty.
             const bool moved = step.head<2>().norm() > 0.01 || std::fabs(step.z()) > 0.0005 || huber > o.huber;
-            if (moved && rematches < 4) {
+            if (may_rematch && moved && rematches < 4) {
                 ++rematches;
-                match(x, range);
+                // Re-matching near the solution: a point's line is within a few Huber widths now,
+                // a shorter reach looks at fewer cells and segments.
+                match(x, std::min(range, std::max(0.5, 4 * huber)));
                 huber = std::max(o.huber, 0.5 * huber);
                 cost = build(x, &H, &g, &Hm);
             } else if (gain < 1e-4 * cost) {
@@ -210,6 +217,16 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             nu *= 2;
             if (mu > 1e12) break;
         }
+    }
+    };
+    lm(o.max_iterations, true);
+    if (stride > 1) {
+        // Fine: every point, matched near the coarse solution, a few iterations on those matches.
+        stride = 1;
+        match(x, std::min(range, std::max(0.5, 4 * huber)));
+        cost = build(x, &H, &g, &Hm);
+        mu = 1e-6 * std::max(H.diagonal().maxCoeff(), 1e-9), nu = 2;
+        lm(3, false);
     }
     res.pose = {x.x(), x.y(), wrap_pi(x.z())};
     res.iterations = it;
