@@ -49,9 +49,11 @@ double mean_distance(const std::vector<LonLat>& a, const std::vector<LonLat>& b)
 } // namespace
 
 KeptEdits apply_kept_edits(Store& to, const Store& from) {
+    KeptEdits res;
+    // Maps from before the edits table (schema 3) have nothing recorded.
+    if (from.schema_version() < 3) return res;
     std::vector<Edit> edits;
     from.for_each_edit([&](const Edit& e) { edits.push_back(e); });
-    KeptEdits res;
     if (edits.empty()) return res;
     std::map<std::pair<std::int64_t, int>, std::vector<Marking>> by_key;
     to.for_each_marking([&](const Marking& m) { by_key[{m.osm_way_id, m.position}].push_back(m); });
