@@ -17,7 +17,6 @@ struct Imagery::Impl {
     std::array<double, 6> gt{};
     std::array<double, 6> inv{};
     OGRCoordinateTransformationH to_raster = nullptr; ///< lon/lat -> raster CRS (null: the raster is lon/lat)
-    OGRCoordinateTransformationH from_raster = nullptr;
     const LocalProjection* proj = nullptr;
     int bands = 1, width = 0, height = 0;
     std::array<double, 3> lo{0, 0, 0}, hi{255, 255, 255};
@@ -53,7 +52,7 @@ Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_
     if (wkt && *wkt) {
         OGRSpatialReferenceH srs = OSRNewSpatialReference(wkt);
         OSRSetAxisMappingStrategy(srs, OAMS_TRADITIONAL_GIS_ORDER);
-        if (!OSRIsSame(srs, wgs84)) m.to_raster = OCTNewCoordinateTransformation(wgs84, srs), m.from_raster = OCTNewCoordinateTransformation(srs, wgs84);
+        if (!OSRIsSame(srs, wgs84)) m.to_raster = OCTNewCoordinateTransformation(wgs84, srs);
         OSRDestroySpatialReference(srs);
     }
     OSRDestroySpatialReference(wgs84);
@@ -85,22 +84,7 @@ Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_
 
 Imagery::~Imagery() {
     if (impl_->to_raster) OCTDestroyCoordinateTransformation(impl_->to_raster);
-    if (impl_->from_raster) OCTDestroyCoordinateTransformation(impl_->from_raster);
     if (impl_->ds) GDALClose(impl_->ds);
-}
-
-QRectF Imagery::bounds() const {
-    const auto& m = *impl_;
-    QRectF r;
-    for (int k = 0; k < 4; ++k) {
-        const double px = (k & 1) ? m.width : 0, py = (k & 2) ? m.height : 0;
-        double x = m.gt[0] + m.gt[1] * px + m.gt[2] * py, y = m.gt[3] + m.gt[4] * px + m.gt[5] * py, z = 0;
-        if (m.from_raster && !OCTTransform(m.from_raster, 1, &x, &y, &z)) continue;
-        const auto p = m.proj->forward({x, y});
-        const QRectF pt(QPointF(p.x, p.y), QSizeF(1e-9, 1e-9));
-        r = r.isNull() ? pt : r.united(pt);
-    }
-    return r;
 }
 
 QImage Imagery::view(const QRectF& area, QSize size) const {

@@ -22,8 +22,6 @@ public:
 
     /// The image for a view: `size` pixels showing local metres `area` (y up).
     QImage view(const QRectF& area, QSize size) const;
-    /// The raster's footprint in local metres.
-    QRectF bounds() const;
 
 private:
     struct Impl;

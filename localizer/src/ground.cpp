@@ -14,10 +14,6 @@ std::array<double, 2> BirdsEyeSpec::to_ground(double col, double row) const {
     return {x_max - row * resolution, half_width - col * resolution};
 }
 
-std::array<double, 2> BirdsEyeSpec::to_pixel(double x, double y) const {
-    return {(half_width - y) / resolution, (x_max - x) / resolution};
-}
-
 std::array<double, 9> camera_rotation(double roll, double pitch, double yaw) {
     // Level camera looking along the vehicle's x: x_cam = -y, y_cam = -z, z_cam = x.
     const double r0[9] = {0, -1, 0, 0, 0, -1, 1, 0, 0};

@@ -374,14 +374,6 @@ void Store::for_each_edit(const std::function<void(const Edit&)>& fn) const {
     }
 }
 
-std::optional<Marking> Store::marking(std::int64_t id) const {
-    std::optional<Marking> out;
-    for_each_marking([&](const Marking& m) {
-        if (m.id == id) out = m;
-    });
-    return out;
-}
-
 std::int64_t Store::insert_junction(Junction& j) {
     auto& s = impl_->insert_junction;
     if (!s.prepared()) {

@@ -24,7 +24,7 @@ ridge::Band warp_band(const ridge::WarpParams& warp, int w, int h, int height);
 void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
                    const BirdsEyeSpec& spec, BirdsEye& out);
 
-/// Grey conversion of a BGR image with the detector's weights ((R + G) / 2, see ridge::paint_grey).
+/// Grey conversion of a BGR image with the detector's weights (max(R, G), see ridge::paint_grey).
 GreyImage to_grey(const std::uint8_t* bgr, int width, int height, int stride);
 
 } // namespace lanemap::loc

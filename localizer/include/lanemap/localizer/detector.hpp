@@ -73,8 +73,6 @@ public:
     /// The engine in use: "cpu" or "cuda:N (GPU)".
     std::string device_name() const;
     const DetectorOptions& options() const { return options_; }
-    /// The last bird's-eye view searched (calibrated mode, CPU engine), for overlays.
-    const BirdsEye& last_birdseye() const { return birdseye_; }
     /// The horizon row used for the last image (image-plane mode).
     int last_horizon() const { return last_horizon_; }
 

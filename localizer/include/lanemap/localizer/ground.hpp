@@ -19,9 +19,8 @@ struct BirdsEyeSpec {
 
     int width() const;  ///< columns
     int height() const; ///< rows
-    /// Ground point (metres) of a (sub)pixel position and back.
+    /// Ground point (metres) of a (sub)pixel position.
     std::array<double, 2> to_ground(double col, double row) const;
-    std::array<double, 2> to_pixel(double x, double y) const;
 };
 
 /// Ground-to-image geometry for one frame. Angles of the vehicle come from the IMU (radians; roll

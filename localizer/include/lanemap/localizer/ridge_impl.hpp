@@ -213,7 +213,7 @@ LANEMAP_HD bool sample_seen(float u, float v, int src_width, const Band& band) {
            v <= static_cast<float>(band.vmax) - 1e-3f;
 }
 
-/// The detector's grey level of one BGR pixel: (R + G) / 2. Leaving blue out keeps yellow paint
+/// The detector's grey level of one BGR pixel: max(R, G). Leaving blue out keeps yellow paint
 /// brighter than the concrete around it (in luminance it is darker), white paint stays white.
 LANEMAP_HD float paint_grey(const std::uint8_t* bgr) { return static_cast<float>(bgr[1] > bgr[2] ? bgr[1] : bgr[2]); }
 
@@ -232,32 +232,6 @@ LANEMAP_HD std::uint8_t sample_fixed(const std::uint8_t* grey, int stride, int i
     const int top = p[0] * (one - fx) + p[1] * fx;
     const int bottom = p[stride] * (one - fx) + p[stride + 1] * fx;
     return static_cast<std::uint8_t>((top * (one - fy) + bottom * fy + (1 << (2 * kSubpixelBits - 1))) >> (2 * kSubpixelBits));
-}
-
-/// Bilinear sample of a grey image at (u, v) inside [0, w-1] x [0, h-1].
-LANEMAP_HD float sample_grey1(const std::uint8_t* grey, int width, int height, int stride, float u, float v) {
-    int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
-    u0 = u0 > width - 2 ? width - 2 : u0;
-    v0 = v0 > height - 2 ? height - 2 : v0;
-    const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
-    const std::uint8_t* p = grey + static_cast<long>(v0) * stride + u0;
-    const float g00 = p[0], g01 = p[1], g10 = p[stride], g11 = p[stride + 1];
-    const float top = g00 + fu * (g01 - g00), bottom = g10 + fu * (g11 - g10);
-    return top + fv * (bottom - top);
-}
-
-/// Grey level (paint_grey) of a BGR image at (u, v), bilinear; the same value as sample_grey1 on the
-/// image's paint_grey conversion; (u, v) inside [0, w-1] x [0, h-1].
-LANEMAP_HD float sample_grey(const std::uint8_t* bgr, int width, int height, int stride, float u, float v) {
-    int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
-    u0 = u0 > width - 2 ? width - 2 : u0;
-    v0 = v0 > height - 2 ? height - 2 : v0;
-    const float fu = u - static_cast<float>(u0), fv = v - static_cast<float>(v0);
-    const std::uint8_t* p = bgr + static_cast<long>(v0) * stride + 3 * u0;
-    const std::uint8_t* q = p + stride;
-    const float g00 = paint_grey(p), g01 = paint_grey(p + 3), g10 = paint_grey(q), g11 = paint_grey(q + 3);
-    const float top = g00 + fu * (g01 - g00), bottom = g10 + fu * (g11 - g10);
-    return top + fv * (bottom - top);
 }
 
 } // namespace lanemap::loc::ridge

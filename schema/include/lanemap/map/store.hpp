@@ -76,8 +76,6 @@ public:
     /// One recorded edit; returns its id.
     std::int64_t insert_edit(const Edit& edit);
     void for_each_edit(const std::function<void(const Edit&)>& fn) const;
-    /// A marking by id; nullopt when there is none.
-    std::optional<Marking> marking(std::int64_t id) const;
 
     void for_each_road(const std::function<void(const Road&)>& fn) const;
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;
