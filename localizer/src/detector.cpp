@@ -1,5 +1,6 @@
 #include "lanemap/localizer/detector.hpp"
 
+#include "lanemap/localizer/angles.hpp"
 #include "lanemap/localizer/ground.hpp"
 
 #include <algorithm>
@@ -10,12 +11,6 @@ namespace lanemap::loc {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-double wrap_half_turn(double a) {
-    while (a > kPi / 2) a -= kPi;
-    while (a <= -kPi / 2) a += kPi;
-    return a;
-}
 
 // Level 0 finds lines about 1..4 px wide; each level doubles that.
 int levels_for(double max_width_px) {

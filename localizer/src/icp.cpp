@@ -88,12 +88,6 @@ struct Match {
 
 } // namespace
 
-double wrap_pi(double t) {
-    while (t > kPi) t -= 2 * kPi;
-    while (t <= -kPi) t += 2 * kPi;
-    return t;
-}
-
 IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<IcpSegment>& segments, const Pose2& initial,
                        const Pose2& prior, const Eigen::Matrix3d& prior_info, const IcpOptions& o) {
     IcpResult res;

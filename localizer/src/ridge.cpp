@@ -1,5 +1,7 @@
 #include "lanemap/localizer/ridge.hpp"
 
+#include "lanemap/localizer/angles.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,7 +10,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
 
 // Row-wise horizontal 5-tap passes into three float rows: smoothing, first and second derivative.
 void horizontal5(const std::uint8_t* src, int w, float* row, float* s, float* d1, float* d2) {
@@ -22,12 +23,6 @@ void horizontal5(const std::uint8_t* src, int w, float* row, float* s, float* d1
         d1[x] = deriv5(a, b, c, d, e);
         d2[x] = second5(a, b, c, d, e);
     }
-}
-
-float wrap_angle(float a) {
-    while (a > kPi / 2) a -= kPi;
-    while (a <= -kPi / 2) a += kPi;
-    return a;
 }
 
 struct UnionFind {
@@ -371,7 +366,7 @@ RidgePoint make_point(int x, int y, float nx, float ny, float t, float strength,
     p.x = static_cast<float>(x) + t * nx;
     p.y = static_cast<float>(y) + t * ny;
     // The line runs perpendicular to its normal.
-    p.angle = wrap_angle(std::atan2(nx, -ny));
+    p.angle = wrap_half_turn(std::atan2(nx, -ny));
     p.strength = strength;
     p.ratio = ratio;
     return p;

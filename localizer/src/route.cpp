@@ -1,5 +1,7 @@
 #include "lanemap/localizer/route.hpp"
 
+#include "lanemap/localizer/angles.hpp"
+
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
@@ -14,7 +16,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct LaneRef {
     double offset; ///< centre offset from the way, metres, negative left
@@ -66,13 +67,6 @@ std::vector<Edge> build_edges(const Store& store, const LocalProjection& proj) {
     });
     if (edges.empty()) throw InputError("the map has no drivable lanes to simulate on");
     return edges;
-}
-
-double edges_heading_diff(double a, double b) {
-    double d = b - a;
-    while (d > kPi) d -= 2 * kPi;
-    while (d < -kPi) d += 2 * kPi;
-    return d;
 }
 
 double edge_heading_at(const Edge& e, bool start) {
@@ -143,10 +137,7 @@ RouteSample route_at(const std::vector<RouteSample>& route, double s) {
     RouteSample r = t < 0.5 ? a : b;
     r.p = {a.p.x + t * (b.p.x - a.p.x), a.p.y + t * (b.p.y - a.p.y)};
     r.s = s;
-    double dh = b.heading - a.heading;
-    while (dh > kPi) dh -= 2 * kPi;
-    while (dh < -kPi) dh += 2 * kPi;
-    r.heading = a.heading + t * dh;
+    r.heading = a.heading + t * wrap_pi(b.heading - a.heading);
     r.speed = a.speed + t * (b.speed - a.speed);
     r.curvature = a.curvature + t * (b.curvature - a.curvature);
     return r;
@@ -200,7 +191,7 @@ std::vector<RouteSample> plan_route(const Store& store, const LocalProjection& p
                 std::vector<double> weight;
                 for (std::size_t i : out_of[edges[cur].to]) {
                     if (edges[i].road_id == edges[cur].road_id && out_of[edges[cur].to].size() > 1) continue; // no U-turn unless dead end
-                    const double turn = edges_heading_diff(edge_heading_at(edges[cur], false), edge_heading_at(edges[i], true));
+                    const double turn = wrap_pi(edge_heading_at(edges[i], true) - edge_heading_at(edges[cur], false));
                     next.push_back(i);
                     weight.push_back(std::exp(-2.0 * std::fabs(turn)) / (1.0 + 4.0 * used[i]));
                 }
@@ -264,10 +255,7 @@ std::vector<RouteSample> plan_route(const Store& store, const LocalProjection& p
         route[i].heading = std::atan2(b.y - a.y, b.x - a.x);
     }
     for (std::size_t i = 1; i + 1 < route.size(); ++i) {
-        double dh = route[i + 1].heading - route[i - 1].heading;
-        while (dh > kPi) dh -= 2 * kPi;
-        while (dh < -kPi) dh += 2 * kPi;
-        route[i].curvature = dh / std::max(route[i + 1].s - route[i - 1].s, 1e-6);
+        route[i].curvature = wrap_pi(route[i + 1].heading - route[i - 1].heading) / std::max(route[i + 1].s - route[i - 1].s, 1e-6);
     }
     // Speed: cruise, slower in curves (smoothed curvature), accel limits both ways.
     for (auto& r : route) r.speed = std::min(o.cruise_speed, std::sqrt(o.max_lateral_accel / std::max(std::fabs(r.curvature), 1e-6)));

@@ -1,5 +1,7 @@
 #include "lanemap/localizer/simulator.hpp"
 
+#include "lanemap/localizer/angles.hpp"
+
 #include "lanemap/localizer/drive_log.hpp"
 #include "lanemap/localizer/ground.hpp"
 #include "lanemap/localizer/image_io.hpp"
@@ -180,9 +182,7 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
         const double to_end = route.back().s - s;
         const double speed = std::min(r.speed, std::sqrt(std::max(0.0, 2 * 1.5 * to_end)));
         const double accel = k == 0 ? 0 : (speed - prev_speed) / dt;
-        double dh = r.heading - prev_heading;
-        while (dh > kPi) dh -= 2 * kPi;
-        while (dh < -kPi) dh += 2 * kPi;
+        const double dh = wrap_pi(r.heading - prev_heading);
         const double yaw_rate = k == 0 ? r.curvature * speed : dh / dt;
         // Suspension: braking dips the nose, curves lean the body out, the road shakes a little.
         const double pitch = 0.006 * -accel + 0.0015 * std::sin(2 * kPi * t / 1.3) + 0.0007 * n01(rng);

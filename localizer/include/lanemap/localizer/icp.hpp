@@ -2,6 +2,8 @@
 // Point-to-line ICP with Levenberg-Marquardt over (tx, ty, theta): detected marking points in the
 // vehicle frame registered to map segments in a local metric frame, with a prior (GNSS and odometry)
 // so that the solution falls back to it where the map says nothing.
+#include "lanemap/localizer/angles.hpp"
+
 #include <Eigen/Core>
 
 #include <vector>
@@ -67,7 +69,5 @@ struct IcpResult {
 IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<IcpSegment>& segments, const Pose2& initial,
                        const Pose2& prior, const Eigen::Matrix3d& prior_information, const IcpOptions& options = {});
 
-/// theta wrapped to (-pi, pi].
-double wrap_pi(double theta);
 
 } // namespace lanemap::loc
