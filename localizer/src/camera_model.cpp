@@ -9,6 +9,16 @@
 
 namespace lanemap::loc {
 
+CameraModel CameraModel::for_image(int width, int height) const {
+    CameraModel cam = *this;
+    if (cam.image_width > 0 && cam.image_width != width) {
+        const double s = static_cast<double>(width) / cam.image_width;
+        cam.fx *= s, cam.fy *= s, cam.cx *= s, cam.cy *= s;
+    }
+    cam.image_width = width, cam.image_height = height;
+    return cam;
+}
+
 CameraModel CameraModel::load(const std::string& path) {
     if (!std::filesystem::exists(path)) throw InputError("camera file '" + path + "' does not exist");
     CameraModel c;

@@ -148,13 +148,7 @@ std::string Detector::device_name() const { return engine_->name(); }
 std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int height, int stride, double roll, double pitch) {
     if (!camera_) return detect_image_plane(bgr, width, height, stride);
     const auto& spec = options_.birdseye;
-    CameraModel cam = *camera_;
-    // A camera file may be for another size (a resized recording): scale the intrinsics.
-    if (cam.image_width > 0 && cam.image_width != width) {
-        const double s = static_cast<double>(width) / cam.image_width;
-        cam.fx *= s, cam.fy *= s, cam.cx *= s, cam.cy *= s;
-    }
-    cam.image_width = width, cam.image_height = height;
+    const CameraModel cam = camera_->for_image(width, height);
     const GroundHomography ground(cam, roll, pitch);
     RidgeOptions ro = options_.ridge;
     ro.levels = levels_for(options_.max_width_m / spec.resolution);

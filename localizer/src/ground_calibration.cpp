@@ -12,12 +12,7 @@ namespace lanemap::loc {
 GroundFit fit_ground_from_lanes(const std::uint8_t* bgr, int width, int height, int stride, const CameraModel& intrinsics,
                                 double lane_width) {
     if (!(lane_width > 0)) throw InputError("lane width must be positive, got " + std::to_string(lane_width));
-    CameraModel cam = intrinsics;
-    if (cam.image_width > 0 && cam.image_width != width) {
-        const double s = static_cast<double>(width) / cam.image_width;
-        cam.fx *= s, cam.fy *= s, cam.cx *= s, cam.cy *= s;
-    }
-    cam.image_width = width, cam.image_height = height;
+    CameraModel cam = intrinsics.for_image(width, height);
     // Image-plane detection, then every point undistorted (lines are straight only without the lens).
     Detector detector{DetectorOptions{}};
     const auto dets = detector.detect(bgr, width, height, stride);

@@ -19,6 +19,10 @@ struct CameraModel {
     double x_offset = 0.0; ///< metres forward of the vehicle origin
     double y_offset = 0.0; ///< metres left of it
 
+    /// The model for frames of width x height pixels: a file may be for another size (a resized
+    /// recording), so the intrinsics scale with the width.
+    CameraModel for_image(int width, int height) const;
+
     /// Throws lanemap::InputError when the file is missing or lacks the intrinsics.
     static CameraModel load(const std::string& path);
     /// Writes atomically.
