@@ -50,12 +50,7 @@ public:
             const auto cal = args.get("calib");
             if (!lw) throw UsageError("--ground needs --lane-width M");
             if (!cal) throw UsageError("--ground needs --calib CAM.yaml (the intrinsics)");
-            try {
-                lane_width_ = std::stod(*lw);
-            } catch (const std::exception&) {
-                throw UsageError("--lane-width '" + *lw + "' is not a number");
-            }
-            if (!(lane_width_ > 0)) throw UsageError("--lane-width must be positive, got '" + *lw + "'");
+            lane_width_ = parse_positive(*lw, "--lane-width");
             intrinsics_ = loc::CameraModel::load(*cal);
             output_ = *out0;
             refuse_existing(output_, args);

@@ -1,5 +1,7 @@
 #include "common.hpp"
 
+#include <cmath>
+
 #include <charconv>
 #include <filesystem>
 #include <vector>
@@ -32,6 +34,28 @@ Box parse_bbox(const std::string& v) {
         throw UsageError("--bbox '" + v + "' is empty or out of range");
     }
     return b;
+}
+
+long parse_integer(const std::string& v, const std::string& what, long min, long max) {
+    try {
+        std::size_t used = 0;
+        const long n = std::stol(v, &used);
+        if (used == v.size() && n >= min && n <= max) return n;
+    } catch (const std::exception&) {
+    }
+    if (min == std::numeric_limits<long>::min() || max != std::numeric_limits<long>::max())
+        throw UsageError(what + " '" + v + "' is not an integer");
+    throw UsageError(what + " '" + v + "' is not an integer >= " + std::to_string(min));
+}
+
+double parse_positive(const std::string& v, const std::string& what) {
+    try {
+        std::size_t used = 0;
+        const double d = std::stod(v, &used);
+        if (used == v.size() && d > 0 && std::isfinite(d)) return d;
+    } catch (const std::exception&) {
+    }
+    throw UsageError(what + " '" + v + "' is not a positive number");
 }
 
 std::string one_positional(const Args& args, const std::string& what) {

@@ -3,6 +3,7 @@
 #include "../cli.hpp"
 #include "lanemap/map/model.hpp"
 
+#include <limits>
 #include <string>
 
 namespace lanemap::cli {
@@ -11,6 +12,11 @@ namespace lanemap::cli {
 DrivingSide parse_driving_side(const std::string& v);
 /// "minlon,minlat,maxlon,maxlat" in degrees; UsageError on anything else or an empty box.
 Box parse_bbox(const std::string& v);
+/// An option's integer value in [min, max]; UsageError naming the option otherwise.
+long parse_integer(const std::string& v, const std::string& what, long min = std::numeric_limits<long>::min(),
+                   long max = std::numeric_limits<long>::max());
+/// An option's positive finite number; UsageError naming the option otherwise.
+double parse_positive(const std::string& v, const std::string& what);
 /// The single positional argument `what`; UsageError when missing or when there are more.
 std::string one_positional(const Args& args, const std::string& what);
 

@@ -31,8 +31,7 @@ public:
         if (args.positional().size() != 2) throw UsageError("expected MAP.sqlite REFERENCE.sqlite");
         map_ = args.positional()[0], ref_ = args.positional()[1];
         if (const auto c = args.get("coverage")) {
-            coverage_ = std::atof(c->c_str());
-            if (!(coverage_ > 0)) throw UsageError("--coverage '" + *c + "' is not a positive number");
+            coverage_ = parse_positive(*c, "--coverage");
         }
         json_ = args.has("json");
     }

@@ -95,7 +95,7 @@ public:
         }
         overwrite_ = args.has("overwrite");
         if (const auto c = args.get("calib")) camera_ = loc::CameraModel::load(*c);
-        if (const auto h = args.get("horizon")) options_.horizon_row = parse_int(*h, "--horizon");
+        if (const auto h = args.get("horizon")) options_.horizon_row = static_cast<int>(parse_integer(*h, "--horizon", std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
         if (const auto r = args.get("resolution")) options_.birdseye.resolution = parse_positive(*r, "--resolution");
         if (const auto w = args.get("half-width")) options_.birdseye.half_width = parse_positive(*w, "--half-width");
         if (const auto r = args.get("range")) {
@@ -158,25 +158,6 @@ public:
     }
 
 private:
-    static int parse_int(const std::string& v, const std::string& what) {
-        try {
-            std::size_t used = 0;
-            const int i = std::stoi(v, &used);
-            if (used == v.size()) return i;
-        } catch (const std::exception&) {
-        }
-        throw UsageError(what + " '" + v + "' is not an integer");
-    }
-    static double parse_positive(const std::string& v, const std::string& what) {
-        try {
-            std::size_t used = 0;
-            const double d = std::stod(v, &used);
-            if (used == v.size() && d > 0 && std::isfinite(d)) return d;
-        } catch (const std::exception&) {
-        }
-        throw UsageError(what + " '" + v + "' is not a positive number");
-    }
-
     std::vector<std::string> images_;
     std::string output_, overlay_, mask_;
     bool many_ = false, overwrite_ = false, quiet_ = false, json_ = false;

@@ -37,16 +37,6 @@ std::vector<LonLat> parse_route(const std::string& v) {
     return out;
 }
 
-long parse_long(const std::string& v, const std::string& what, long min) {
-    try {
-        std::size_t used = 0;
-        const long n = std::stol(v, &used);
-        if (used == v.size() && n >= min) return n;
-    } catch (const std::exception&) {
-    }
-    throw UsageError(what + " '" + v + "' is not an integer >= " + std::to_string(min));
-}
-
 class SimulateCommand : public Command {
 public:
     std::string name() const override { return "simulate"; }
@@ -79,10 +69,10 @@ public:
         out_ = *out;
         if (fs::exists(out_) && !args.has("overwrite")) throw InputError("output '" + out_ + "' exists (use --overwrite to replace it)");
         if (const auto r = args.get("route")) opt_.route = parse_route(*r);
-        if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_long(*f, "--frames", 1));
-        if (const auto s = args.get("seed")) opt_.seed = static_cast<std::uint64_t>(parse_long(*s, "--seed", 0));
+        if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_integer(*f, "--frames", 1));
+        if (const auto s = args.get("seed")) opt_.seed = static_cast<std::uint64_t>(parse_integer(*s, "--seed", 0));
         if (const auto s = args.get("speed")) {
-            opt_.cruise_speed = std::atof(s->c_str());
+            opt_.cruise_speed = parse_positive(*s, "--speed");
             if (!(opt_.cruise_speed > 1 && opt_.cruise_speed < 60)) throw UsageError("--speed '" + *s + "' is not 1..60 m/s");
         }
         opt_.gnss = loc::parse_gnss_model(args.get("gnss").value_or("real"));
