@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
             }
             QImage out(v.size, QImage::Format_ARGB32);
             QPainter p(&out);
-            render(p, *doc, img.get(), v, Layers{}, load_roads(*doc));
+            render(p, *doc, img.get(), v, Layers{}, doc->roads());
             p.end();
             // Atomic: a temporary beside the target, renamed when complete.
             const std::string tmp = (std::filesystem::path(shot).parent_path() / ("." + std::filesystem::path(shot).filename().string() + ".tmp.png")).string();

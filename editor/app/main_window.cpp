@@ -22,7 +22,6 @@ namespace lanemap::editor {
 MapWidget::MapWidget(Document& doc, Imagery* imagery, QWidget* parent) : QWidget(parent), doc_(doc), imagery_(imagery) {
     setFocusPolicy(Qt::StrongFocus);
     setMouseTracking(true);
-    roads_ = load_roads(doc);
     const QRectF b = doc.bounds();
     view.centre = b.center();
     view.metres_per_px = std::max(b.width() / 1200.0, b.height() / 800.0);
@@ -51,7 +50,7 @@ void MapWidget::resizeEvent(QResizeEvent*) { view.size = size(); }
 void MapWidget::paintEvent(QPaintEvent*) {
     QPainter p(this);
     view.size = size();
-    cache_.draw(p, doc_, imagery_, view, layers, roads_);
+    cache_.draw(p, doc_, imagery_, view, layers, doc_.roads());
     if (drawing_ && !drawn_.isEmpty()) {
         p.setPen(QPen(QColor(0, 200, 255), 2, Qt::DashLine));
         for (int i = 1; i < drawn_.size(); ++i) p.drawLine(view.to_screen(drawn_[i - 1]), view.to_screen(drawn_[i]));

@@ -42,7 +42,6 @@ protected:
 private:
     Document& doc_;
     Imagery* imagery_;
-    std::vector<QVector<QPointF>> roads_;
     SceneCache cache_;
     QTimer* settle_ = nullptr;
     QPoint press_, last_;

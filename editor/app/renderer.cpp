@@ -1,7 +1,5 @@
 #include "renderer.hpp"
 
-#include "lanemap/map/store.hpp"
-
 #include <QPainterPath>
 
 namespace lanemap::editor {
@@ -12,21 +10,6 @@ QPointF ViewState::to_screen(QPointF p) const {
 
 QPointF ViewState::to_local(QPointF s) const {
     return {centre.x() + (s.x() - size.width() / 2.0) * metres_per_px, centre.y() - (s.y() - size.height() / 2.0) * metres_per_px};
-}
-
-std::vector<QVector<QPointF>> load_roads(const Document& doc) {
-    std::vector<QVector<QPointF>> out;
-    const Store s = Store::open(doc.path().toStdString());
-    s.for_each_road([&](const Road& r) {
-        if (r.highway == "manual" || r.highway == "lanelet2") return;
-        QVector<QPointF> l;
-        for (const auto& p : r.geometry) {
-            const auto q = doc.projection().forward(p);
-            l.push_back({q.x, q.y});
-        }
-        out.push_back(std::move(l));
-    });
-    return out;
 }
 
 void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& v, const Layers& layers,

@@ -48,7 +48,4 @@ private:
     bool valid_ = false;
 };
 
-/// The OSM centrelines of the map (local metres), for the roads layer.
-std::vector<QVector<QPointF>> load_roads(const Document& doc);
-
 } // namespace lanemap::editor

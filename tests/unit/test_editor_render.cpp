@@ -38,7 +38,7 @@ TEST(EditorRender, SampleTownIsDrawn) {
     v.metres_per_px = doc.bounds().width() / 1200;
     QImage img(v.size, QImage::Format_ARGB32);
     QPainter p(&img);
-    render(p, doc, nullptr, v, Layers{}, load_roads(doc));
+    render(p, doc, nullptr, v, Layers{}, doc.roads());
     p.end();
     long bright = 0;
     std::set<QRgb> colours;
@@ -114,7 +114,7 @@ TEST(EditorRender, LasVegasLinesFallOnTheRoads) {
     std::printf("imagery roughness under the lines: %.2f of the image's\n", on);
     EXPECT_LT(on, 0.75);
     const Store store = Store::open(o.output);
-    std::vector<QVector<QPointF>> centres = load_roads(doc);
+    const std::vector<QVector<QPointF>>& centres = doc.roads();
     double worst = 0;
     store.for_each_marking([&](const Marking& m) {
         for (const auto& ll : m.geometry) {

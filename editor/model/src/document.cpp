@@ -128,6 +128,15 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
         original_review_[j.id] = j.review_status;
         junctions_.push_back(std::move(it));
     });
+    store.for_each_road([&](const Road& r) {
+        if (r.highway == "manual" || r.highway == "lanelet2") return;
+        QVector<QPointF> l;
+        for (const auto& p : r.geometry) {
+            const auto q = proj_->forward(p);
+            l.push_back({q.x, q.y});
+        }
+        roads_.push_back(std::move(l));
+    });
     original_ = lines_;
     connect(&undo_, &QUndoStack::indexChanged, this, [this] {
         write_journal();

@@ -56,6 +56,9 @@ public:
     const std::map<std::int64_t, Line>& lines() const { return lines_; }
     const Line* line(std::int64_t id) const;
     const std::vector<JunctionItem>& junctions() const { return junctions_; }
+    /// The OSM centrelines (local metres), read with the map; roads the editor or an import made for
+    /// their lines (highway=manual, lanelet2) are left out.
+    const std::vector<QVector<QPointF>>& roads() const { return roads_; }
     QRectF bounds() const;
     QUndoStack& undo_stack() { return undo_; }
     bool dirty() const { return !undo_.isClean(); }
@@ -111,6 +114,7 @@ private:
     std::map<std::int64_t, Line> lines_;
     std::map<std::int64_t, Line> original_; ///< as loaded
     std::vector<JunctionItem> junctions_;
+    std::vector<QVector<QPointF>> roads_;
     std::map<std::int64_t, ReviewStatus> original_review_;
     QUndoStack undo_;
     std::int64_t next_new_ = -1;
