@@ -198,6 +198,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         BuiltNetwork net = build_network(ways, nopt, sum.warnings);
         sum.tapers = net.tapers;
         sum.smooth_joins = net.smooth_joins;
+        sum.through_borders = net.through_borders;
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();

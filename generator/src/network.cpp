@@ -273,6 +273,36 @@ void sample_across(const Polyline& line, double from, double to, double step, do
     }
 }
 
+/// Where the offset line `v` crosses the cross-section of the source line at its vertex ext[i] (the
+/// bisector of the two segments' normals): the index k of the crossing segment v[k]-v[k+1] and the
+/// point. Of several crossings the one nearest where the join would lie. Used where the join at a way
+/// split was folded away: both pieces then cut the line at the same point, whichever window each saw.
+std::optional<std::pair<std::size_t, Point2>> node_crossing(const std::vector<std::pair<Point2, double>>& v,
+                                                            const Polyline& ext, std::size_t i, double d) {
+    if (i == 0 || i + 1 >= ext.size() || v.size() < 2) return std::nullopt;
+    auto normal = [](Point2 a, Point2 b) {
+        const double l = std::hypot(b.x - a.x, b.y - a.y);
+        return l > 0.0 ? Point2{(b.y - a.y) / l, -(b.x - a.x) / l} : Point2{0.0, 0.0};
+    };
+    const Point2 n0 = normal(ext[i - 1], ext[i]), n1 = normal(ext[i], ext[i + 1]);
+    Point2 n{n0.x + n1.x, n0.y + n1.y};
+    const double len = std::hypot(n.x, n.y);
+    if (len < 0.2) return std::nullopt; // a hairpin: no cross-section to speak of
+    n = {n.x / len, n.y / len};
+    const double expected = d / (len / 2.0); // where the miter point would lie along n
+    const double reach = 4.0 * std::abs(expected) + 1.0;
+    const Point2 c = ext[i], a{c.x - n.x * reach, c.y - n.y * reach}, b{c.x + n.x * reach, c.y + n.y * reach};
+    std::optional<std::pair<std::size_t, Point2>> best;
+    double best_gap = 1e300;
+    for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+        if (auto x = segment_intersection(v[k].first, v[k + 1].first, a, b)) {
+            const double t = (x->x - c.x) * n.x + (x->y - c.y) * n.y;
+            if (std::abs(t - expected) < best_gap) best_gap = std::abs(t - expected), best = std::pair{k, *x};
+        }
+    }
+    return best;
+}
+
 /// The offset line of `piece` computed on before + piece + after and cut where the piece begins and
 /// ends. At a bevelled join the owner keeps both bevel points, the other piece only its own.
 Polyline offset_through(const Polyline& piece, const Polyline& before, const Polyline& after, double d,
@@ -303,6 +333,8 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
     constexpr double eps = 1e-7;
     Polyline out;
     std::vector<Point2> start, end;
+    // Vertex indices of v kept between the ends (all, unless a folded join moves an end).
+    std::size_t k_lo = 0, k_hi = v.size();
     for (const auto& [p, sv] : v) {
         if (std::abs(sv - s0) <= eps && !before.empty()) start.push_back(p);
     }
@@ -311,30 +343,40 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
             if (sv <= eps) start.push_back(p);
         }
     } else if (start.empty()) {
-        // The join at the node was cut away with a fold: the piece starts at the first vertex past
-        // the node, where the other piece ends.
+        // The join at the node was cut away with a fold: the piece starts where the line crosses the
+        // node's cross-section, where the other piece ends.
+        if (auto x = node_crossing(v, ext, first, d)) {
+            start.push_back(x->second);
+            k_lo = x->first + 1;
+        }
     } else if (!own_start && start.size() > 1) {
         start.erase(start.begin(), start.end() - 1);
     }
     out.insert(out.end(), start.begin(), start.end());
     for (const auto& [p, sv] : v) {
-        if (sv > s0 + eps && sv < s1 - eps) out.push_back(p);
-    }
-    for (const auto& [p, sv] : v) {
         if (std::abs(sv - s1) <= eps) end.push_back(p);
     }
     if (!after.empty() && end.empty()) {
-        for (const auto& [p, sv] : v) {
-            if (sv > s1 + eps) {
-                end.push_back(p); // the first vertex past the node, where the other piece starts
-                break;
+        if (auto x = node_crossing(v, ext, last, d)) {
+            end.push_back(x->second); // where the other piece starts
+            k_hi = x->first + 1;
+        } else {
+            for (const auto& [p, sv] : v) {
+                if (sv > s1 + eps) {
+                    end.push_back(p); // no cross-section: the first vertex past the node
+                    break;
+                }
             }
         }
-    } else if (!after.empty() && !own_end && end.size() > 1) {
+    }
+    for (std::size_t k = k_lo; k < k_hi; ++k) {
+        if (v[k].second > s0 + eps && v[k].second < s1 - eps) out.push_back(v[k].first);
+    }
+    if (!after.empty() && !own_end && end.size() > 1) {
         end.resize(1);
     }
     out.insert(out.end(), end.begin(), end.end());
-    return remove_reversals(remove_duplicates(out, 1e-6));
+    return remove_reversals(remove_duplicates(out, 1e-6), std::max(0.5, std::abs(d)));
 }
 
 struct Arm {
@@ -948,6 +990,80 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             if (!used[k]) extend(ma[k], t.a.at_start, eb[nearest(ob, oa[k])]);
         }
         ++out.tapers;
+    }
+    // 8. A through road at a T keeps its far border: where the road runs straight on (within 30
+    //    degrees) with the same lines and the side road joins from one side only, the border opposite
+    //    the side road is not interrupted. It runs along the area's far edge, so it stays out of it.
+    for (std::size_t mi = 0; mi < members.size(); ++mi) {
+        if (members[mi].size() != 1 || out.junctions[mi].kind != JunctionKind::T) continue;
+        const JNode& j = jnodes[members[mi][0]];
+        if (j.ends.size() != 3) continue;
+        const LocalProjection proj(j.loc);
+        Point2 dir[3];
+        bool ok = true;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const End& end = j.ends[k];
+            const Polyline o = outward_line(edges[end.edge], end.at_start, proj, 10.0);
+            const int bi = built_of[end.edge];
+            if (o.size() < 2 || bi < 0 || out.road_junction[bi] >= 0 || out.roads[bi].markings.size() < 2 ||
+                ways[edges[end.edge].way].roundabout) {
+                ok = false;
+                break;
+            }
+            const double l = std::hypot(o.back().x, o.back().y);
+            dir[k] = {o.back().x / l, o.back().y / l};
+        }
+        if (!ok) continue;
+        auto angle = [&](int x, int y) {
+            return std::acos(std::clamp(dir[x].x * dir[y].x + dir[x].y * dir[y].y, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+        };
+        int side = -1;
+        for (int c = 0; c < 3; ++c) {
+            const int x = (c + 1) % 3, y = (c + 2) % 3;
+            if (angle(x, y) >= 150.0 && angle(c, x) >= 30.0 && angle(c, y) >= 30.0) side = c;
+        }
+        if (side < 0) continue;
+        // Traverse a -> node -> b; the side road lies right of it when it turns clockwise from a's way in.
+        End a = j.ends[(side + 1) % 3], b = j.ends[(side + 2) % 3];
+        Point2 da = dir[(side + 1) % 3];
+        const Point2 dc = dir[side];
+        const bool c_right = (-da.x) * dc.y - (-da.y) * dc.x < 0.0; // travelling in along -da
+        const auto& la = layout_of(a.edge);
+        const auto& lb = layout_of(b.edge);
+        const Edge& ea = edges[a.edge];
+        const Edge& eb = edges[b.edge];
+        const auto off_a = traversal_offsets(la, !a.at_start, placement_shift(la, a.at_start ? ea.way_s0 : ea.way_s1, way_length[ea.way]));
+        const auto off_b = traversal_offsets(lb, b.at_start, placement_shift(lb, b.at_start ? eb.way_s0 : eb.way_s1, way_length[eb.way]));
+        if (!same_offsets(off_a, off_b)) continue;
+        // The far border in traversal offsets: leftmost when the side road is on the right.
+        const double far = c_right ? off_a.front() : off_a.back();
+        auto far_marking = [&](const End& e, bool own_direction) -> Marking* {
+            for (auto& m : out.roads[built_of[e.edge]].markings) {
+                if (std::abs((own_direction ? m.offset : -m.offset) - far) < 0.01 && m.kind == MarkingKind::border) return &m;
+            }
+            return nullptr;
+        };
+        Marking* ma = far_marking(a, !a.at_start);
+        Marking* mb = far_marking(b, b.at_start);
+        if (!ma || !mb || ma->geometry.size() < 2 || mb->geometry.size() < 2) continue;
+        const LonLat from = a.at_start ? ma->geometry.front() : ma->geometry.back();
+        const LonLat to = b.at_start ? mb->geometry.front() : mb->geometry.back();
+        // Only where the bridge keeps to the area's edge (a long, skewed area may put it across the
+        // middle): inside by more than a few centimetres, the border would cross the side road.
+        Polyline area;
+        for (const auto& p : out.junctions[mi].polygon) area.push_back(proj.forward(p));
+        const Point2 p0 = proj.forward(from), p1 = proj.forward(to);
+        const double span = std::hypot(p1.x - p0.x, p1.y - p0.y);
+        bool along_edge = area.size() >= 4;
+        for (double u = 0.0; along_edge && u <= span; u += 0.25) {
+            const double f = span > 0.0 ? u / span : 0.0;
+            const Point2 q{p0.x + f * (p1.x - p0.x), p0.y + f * (p1.y - p0.y)};
+            along_edge = !inside_ring(area, q) || distance_to_ring(area, q) <= 0.04;
+        }
+        if (!along_edge) continue;
+        if (a.at_start) ma->geometry.insert(ma->geometry.begin(), to);
+        else ma->geometry.push_back(to);
+        ++out.through_borders;
     }
     if (std::getenv("LANEMAP_TIMING")) {
         const auto tp5 = std::chrono::steady_clock::now();

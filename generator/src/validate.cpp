@@ -162,6 +162,37 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
             for (std::size_t k = i + 2; k + 1 < g.size() && !crosses; ++k) crosses = crossing(g[i], g[i + 1], g[k], g[k + 1]).has_value();
         if (crosses) self_crossing_roads.insert(r.id);
     }
+    // Half the carriageway of each road: its widest marking offset.
+    std::unordered_map<std::int64_t, double> half_width;
+    for (const auto& m : marks) half_width[m.road_id] = std::max(half_width[m.road_id], std::abs(m.offset));
+    // Metres from p to the line g, and the nearest point of g (in the plane's metres).
+    auto nearest_on_line = [&](Point2 p, const std::vector<LonLat>& g, Point2& foot) {
+        double best = 1e300;
+        for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+            const Point2 a = pl.at(g[i]), b = pl.at(g[i + 1]);
+            const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+            const double t = l2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
+            const Point2 f{a.x + t * dx, a.y + t * dy};
+            const double d = std::hypot(p.x - f.x, p.y - f.y);
+            if (d < best) best = d, foot = f;
+        }
+        return best;
+    };
+    // Lines of two connected roads that cross where their centrelines run closer than their half
+    // widths together, farther from every shared node than the roads are wide: the carriageways
+    // overlap in the data (a loop folded back beside itself, a fork drawn inside its own width), which
+    // no trimming fixes. Near a shared node a crossing stays the generator's fault.
+    auto drawn_too_close = [&](const Road& r1, const Road& r2, LonLat at) {
+        const double w = half_width[r1.id] + half_width[r2.id];
+        for (const std::int64_t n : {r1.from_node, r1.to_node}) {
+            if (n != r2.from_node && n != r2.to_node) continue;
+            const LonLat node = n == r1.from_node ? r1.geometry.front() : r1.geometry.back();
+            if (pl.to_segment(at, node, node) < 2.0 * w + 10.0) return false;
+        }
+        Point2 f1{}, f2{};
+        nearest_on_line(pl.at(at), r1.geometry, f1);
+        return nearest_on_line(f1, r2.geometry, f2) < w - 0.1;
+    };
     auto add = [&](Level lv, const std::string& kind, const Marking& m, std::int64_t other, LonLat at, std::string detail) {
         rep.findings.push_back({lv, kind, m.id, other, m.osm_way_id, at.lon, at.lat, std::move(detail)});
         ++(lv == Level::error ? rep.errors : rep.warnings)[kind];
@@ -266,6 +297,9 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
                 const bool abut = m1.kind == MarkingKind::border && m2.kind == MarkingKind::border && sin_angle < std::sin(10.0 * kDeg);
                 if (abut) {
                     add(Level::warning, "crossing", m1, m2.id, at, "the edges of two carriageways side by side touch (they abut)");
+                } else if (connected && drawn_too_close(*r1, *r2, at)) {
+                    add(Level::warning, "crossing", m1, m2.id, at,
+                        "connected roads drawn closer than their widths away from their shared node (an OSM geometry to fix by hand)");
                 } else if (connected) {
                     add(Level::error, "crossing", m1, m2.id, at, "lines of connected roads cross outside a junction area");
                 } else {

@@ -73,28 +73,40 @@ void emit_join(std::vector<Vertex>& out, Point2 p, Point2 n0, Point2 n1, double 
 
 /// Drops offset vertices that lie closer to the source line than the offset (the inner side of bends
 /// tighter than the offset folds back over the source). Source segments are searched within the
-/// arclength window a fold can span. First and last vertices stay.
+/// arclength window a fold can span. First and last vertices stay. Where vertices were dropped, the
+/// offset segments on either side of the gap meet at their crossing when they have one (the corner
+/// of the inner side), rather than a chord cutting across it; the crossing takes the arclength of
+/// the dropped vertex nearest to it, so a join at a way split keeps its place.
 std::vector<Vertex> drop_too_close(const std::vector<Vertex>& v, const Polyline& src, const std::vector<double>& s,
                                    double d) {
     const double window = std::numbers::pi * std::abs(d) + 1e-6;
     const double limit = std::abs(d) * (1.0 - 1e-6) - 1e-9;
     std::vector<Vertex> out;
     out.reserve(v.size());
-    std::size_t lo = 0;
+    std::size_t lo = 0, last_kept = 0;
     for (std::size_t k = 0; k < v.size(); ++k) {
-        if (k == 0 || k + 1 == v.size()) {
-            out.push_back(v[k]);
-            continue;
-        }
-        while (lo + 1 < src.size() && s[lo + 1] < v[k].s - window) ++lo;
         bool close = false;
-        for (std::size_t i = lo; i + 1 < src.size() && s[i] <= v[k].s + window; ++i) {
-            if (distance_to_segment(v[k].p, src[i], src[i + 1]) < limit) {
-                close = true;
-                break;
+        if (k != 0 && k + 1 != v.size()) {
+            while (lo + 1 < src.size() && s[lo + 1] < v[k].s - window) ++lo;
+            for (std::size_t i = lo; i + 1 < src.size() && s[i] <= v[k].s + window; ++i) {
+                if (distance_to_segment(v[k].p, src[i], src[i + 1]) < limit) {
+                    close = true;
+                    break;
+                }
             }
         }
-        if (!close) out.push_back(v[k]);
+        if (close) continue;
+        if (k > last_kept + 1) {
+            if (auto x = intersect(v[last_kept].p, v[last_kept + 1].p, v[k - 1].p, v[k].p)) {
+                std::size_t nearest = last_kept + 1;
+                for (std::size_t j = last_kept + 2; j < k; ++j) {
+                    if (dist(v[j].p, *x) < dist(v[nearest].p, *x)) nearest = j;
+                }
+                out.push_back({*x, v[nearest].s});
+            }
+        }
+        out.push_back(v[k]);
+        last_kept = k;
     }
     return out;
 }
@@ -135,7 +147,12 @@ Polyline remove_reversals(Polyline out, double max_length) {
             const Point2 a = sub(out[k], out[k - 1]), b = sub(out[k + 1], out[k]);
             const double la = norm(a), lb = norm(b);
             if (std::min(la, lb) < max_length && dot(a, b) < -0.5 * la * lb) {
-                out.erase(out.begin() + static_cast<std::ptrdiff_t>(k));
+                // A short hook at an end (the cut end of an offset line folded over a bend) goes with
+                // its end point, so the line ends where it turned; elsewhere the turning point goes.
+                std::size_t drop = k;
+                if (k + 2 == out.size() && lb < la) drop = k + 1;
+                else if (k == 1 && la < lb) drop = 0;
+                out.erase(out.begin() + static_cast<std::ptrdiff_t>(drop));
                 changed = true;
                 break;
             }
@@ -221,7 +238,8 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
     if (out.size() < 2) { // everything collapsed: keep a degenerate but two-point line
         out = {v.front().first, v.back().first};
     }
-    return remove_reversals(out);
+    // A fold left at a cut end is at most about the offset long.
+    return remove_reversals(out, std::max(0.5, std::abs(d)));
 }
 
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 mn, Point2 mx) {

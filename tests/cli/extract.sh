@@ -56,13 +56,11 @@ for key in schema_version source_file source_timestamp driving_side generator_ve
 done
 check "attribution" test "$(sql "$MAP" "SELECT value FROM meta WHERE key = 'attribution'")" = "© OpenStreetMap contributors"
 
-# Validation: findings are printed; the error count may not grow past the ceiling recorded for this
-# extract (the ratchet in tests/cli/validate_ceilings.txt; 0 for the sample town).
-"$LANEMAP" validate "$MAP" >"$WORK/validate.txt"
+# Validation: findings are printed; no error-level finding is allowed (exit 0), on every extract.
+status=0
+"$LANEMAP" validate "$MAP" >"$WORK/validate.txt" || status=$?
 cat "$WORK/validate.txt"
-errors=$(tail -1 "$WORK/validate.txt" | awk '{print $1}')
-ceiling=$(awk -v f="$(basename "$rel")" '$1 == f {print $2}' "$(dirname "$0")/validate_ceilings.txt")
-check "validate: $errors error findings, ceiling ${ceiling:-missing}" test -n "$ceiling" -a "$errors" -le "${ceiling:-0}"
+check "validate: no error finding (exit $status: $(tail -1 "$WORK/validate.txt"))" test "$status" -eq 0
 
 sum_before=$(md5sum "$MAP" | cut -d' ' -f1)
 expect_error "second run without --overwrite fails" "$LANEMAP" generate "$INPUT" -o "$MAP"

@@ -2,6 +2,7 @@
 // areas and their kinds.
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/network.hpp"
+#include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
 
 #include <gtest/gtest.h>
@@ -129,6 +130,22 @@ TEST(Network, TJunctionAndMerge) {
     auto net = build_network(t, {}, w);
     ASSERT_EQ(net.junctions.size(), 1u);
     EXPECT_EQ(net.junctions[0].kind, JunctionKind::T);
+    // The side road joins from the south (right of the secondary's drawing direction): the northern
+    // border (left, offset -3.25) runs on across the junction to the next piece's border; the middle
+    // line and the southern border stop at the area.
+    EXPECT_EQ(net.through_borders, 1);
+    const auto& west = road_of(net, 1, 0).markings;
+    const auto& east = road_of(net, 1, 1).markings;
+    ASSERT_EQ(west.size(), 3u);
+    EXPECT_LT(dist(local(west[0].geometry.back()), local(east[0].geometry.front())), 0.01);
+    EXPECT_NEAR(local(west[0].geometry.back()).y, 3.25, 0.05);
+    EXPECT_GT(local(west[0].geometry.back()).x, 2.0);
+    EXPECT_LT(local(west[1].geometry.back()).x, -2.0);
+    EXPECT_LT(local(west[2].geometry.back()).x, -2.0);
+    // A side road at a fine angle (a fork), or a bend in the through road, keeps nothing across.
+    std::vector<WayInput> bend{way(1, {1, 10, 2}, {{-100, 0}, {0, 0}, {70, 70}}, {{"highway", "secondary"}}),
+                               way(2, {10, 3}, {{0, 0}, {0, -80}}, {{"highway", "residential"}})};
+    EXPECT_EQ(build_network(bend, {}, w).through_borders, 0);
 
     std::vector<WayInput> m{way(1, {1, 10}, {{-200, 0}, {0, 0}}, {{"highway", "motorway"}}),
                             way(2, {3, 10}, {{-200, -40}, {-60, -8}, {0, 0}}, {{"highway", "motorway_link"}}),
@@ -211,4 +228,56 @@ TEST(Network, PlacementStartAndEndMoveTheLines) {
     EXPECT_NEAR(local(right.front()).y, -7.0, 0.03);
     EXPECT_NEAR(local(right.back()).y, 0.0, 0.03);
     EXPECT_NE(net.roads[0].road.layout.placement.find("placement:start=left_of:1"), std::string::npos);
+}
+
+TEST(Network, RightAngleWaySplitWithAShortLastSegment) {
+    // Baltimore, node 49504775 (Ward Court into Branchwater Court): a right-angle bend at a way split
+    // whose last segment before the node (2.2 m) is shorter than the border's offset (3 m). The inner
+    // border's join is folded away; both pieces must still meet at the same point, and neither may
+    // run along the other's line.
+    const Tags t{{"highway", "residential"}};
+    std::vector<WayInput> ways{way(1, {1, 2, 3}, {{-48.08, -2.34}, {-2.24, 0.11}, {0, 0}}, t),
+                               way(2, {3, 4}, {{0, 0}, {2.50, -38.18}}, t)};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.smooth_joins, 1);
+    const auto& a = road_of(net, 1).markings;
+    const auto& b = road_of(net, 2).markings;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const Point2 end = local(a[k].geometry.back()), start = local(b[k].geometry.front());
+        EXPECT_LT(dist(end, start), 0.01) << k;
+        // The first way's lines end near the node, not somewhere down the second way.
+        EXPECT_GT(end.y, -4.0) << k;
+        EXPECT_LT(start.x, 4.0) << k;
+    }
+}
+
+TEST(Network, TaperAfterASharpBendDoesNotCrossItself) {
+    // Monaco, node 268388223 (Avenue Virginie Hériot): a two-way street turns sharply 7 m before it
+    // becomes one-way. The taper's lines must not cross the lines they start from.
+    std::vector<WayInput> ways{
+        way(1, {1, 2, 3, 4}, {{22.76, 62.56}, {15.76, 46.98}, {-3.22, 7.46}, {0, 0}}, {{"highway", "residential"}}),
+        way(2, {4, 5, 6, 7, 8}, {{0, 0}, {10.13, -7.24}, {46.0, -30.6}, {53.4, -37.6}, {83.7, -64.0}},
+            {{"highway", "residential"}, {"oneway", "yes"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.tapers, 1);
+    std::vector<std::vector<Point2>> lines;
+    for (const auto& r : net.roads)
+        for (const auto& m : r.markings) {
+            lines.emplace_back();
+            for (const auto& p : m.geometry) lines.back().push_back(local(p));
+        }
+    for (std::size_t a = 0; a < lines.size(); ++a)
+        for (std::size_t b = a + 1; b < lines.size(); ++b)
+            for (std::size_t i = 0; i + 1 < lines[a].size(); ++i)
+                for (std::size_t k = 0; k + 1 < lines[b].size(); ++k) {
+                    const auto x = segment_intersection(lines[a][i], lines[a][i + 1], lines[b][k], lines[b][k + 1]);
+                    // Touching at a shared end point is how a taper starts.
+                    if (x && std::min({dist(*x, lines[a][i]), dist(*x, lines[a][i + 1])}) > 1e-6 &&
+                        std::min({dist(*x, lines[b][k]), dist(*x, lines[b][k + 1])}) > 1e-6) {
+                        ADD_FAILURE() << "lines " << a << " and " << b << " cross at " << x->x << ", " << x->y;
+                    }
+                }
 }

@@ -32,6 +32,7 @@ struct GenerateSummary {
     std::int64_t junctions = 0;
     std::int64_t tapers = 0;
     std::int64_t smooth_joins = 0;
+    std::int64_t through_borders = 0; ///< T junctions whose through road keeps its far border
     Warnings warnings;
     std::optional<Box> clip;
     int edits_applied = 0;

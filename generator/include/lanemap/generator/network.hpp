@@ -45,6 +45,7 @@ struct BuiltNetwork {
     std::vector<Junction> junctions;
     std::int64_t tapers = 0;         ///< layout changes at way splits bridged by a taper
     std::int64_t smooth_joins = 0;   ///< way splits joined without a break
+    std::int64_t through_borders = 0; ///< T junctions whose through road keeps its far border across
 };
 
 BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& options, Warnings& warnings);
