@@ -56,7 +56,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     const std::size_t stride = std::max<std::size_t>(1, (dets.size() + o_.max_points - 1) / std::max<std::size_t>(o_.max_points, 1));
     for (std::size_t i = 0; i < dets.size(); i += stride) {
         const auto& d = dets[i];
-        pts.push_back({{d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0)});
+        pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0)));
     }
     const int errors_before = local_map_->errors();
     const auto& segs = local_map_->around({prior.x, prior.y});

@@ -37,7 +37,7 @@ std::vector<IcpPoint> observe(const std::vector<IcpSegment>& segs, const Pose2& 
             const double dx = w.x() - truth.x, dy = w.y() - truth.y;
             const double vx = c * dx + s * dy, vy = -s * dx + c * dy;
             if (vx < 5 || vx > 35 || std::fabs(vy) > 8) continue;
-            pts.push_back({{vx + n(rng), vy + n(rng)}, std::atan2(d.y(), d.x()) - truth.theta, 1.0});
+            pts.push_back(IcpPoint::at({vx + n(rng), vy + n(rng)}, std::atan2(d.y(), d.x()) - truth.theta));
         }
     }
     return pts;
@@ -72,7 +72,7 @@ TEST(Icp, FallsBackToThePriorWithoutMatches) {
     EXPECT_NEAR(r.pose.theta, 0.5, 1e-9);
     // Points that match nothing (far from every line, wrong direction) change nothing either.
     std::vector<IcpPoint> stray;
-    for (int i = 0; i < 100; ++i) stray.push_back({{10.0 + i * 0.1, 0.0}, kPi / 2, 1.0});
+    for (int i = 0; i < 100; ++i) stray.push_back(IcpPoint::at({10.0 + i * 0.1, 0.0}, kPi / 2));
     const auto r2 = icp_register(stray, map_segments(false), prior, prior, weak_prior());
     EXPECT_NEAR(r2.pose.x, 3.0, 1e-6);
     EXPECT_NEAR(r2.pose.y, 4.0, 1e-6);
@@ -100,7 +100,7 @@ TEST(Icp, RobustToOutliers) {
     auto pts = observe(segs, truth, 0.02, rng);
     std::uniform_real_distribution<double> ux(5, 35), uy(-8, 8), ua(-0.3, 0.3);
     const std::size_t n = pts.size();
-    for (std::size_t i = 0; i < n / 5; ++i) pts.push_back({{ux(rng), uy(rng)}, ua(rng), 1.0});
+    for (std::size_t i = 0; i < n / 5; ++i) pts.push_back(IcpPoint::at({ux(rng), uy(rng)}, ua(rng)));
     const auto r = icp_register(pts, segs, {12.4, 0.5, 0.0}, {12.4, 0.5, 0.0}, weak_prior());
     EXPECT_NEAR(r.pose.y, truth.y, 0.02);
     EXPECT_NEAR(r.pose.theta, truth.theta, 0.002);

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include <vector>
 
 namespace lanemap::loc {
@@ -17,9 +19,13 @@ struct Pose2 {
 };
 
 struct IcpPoint {
-    Eigen::Vector2d p;  ///< vehicle frame (x ahead, y left), metres
-    double angle = 0;   ///< direction of the marking at p, vehicle frame, radians
-    double weight = 1;  ///< > 0, e.g. the ridge strength over its median
+    Eigen::Vector2d p;   ///< vehicle frame (x ahead, y left), metres
+    Eigen::Vector2d dir; ///< unit direction of the marking at p, vehicle frame (sign irrelevant)
+    double weight = 1;   ///< > 0, e.g. the ridge strength over its median
+    /// From the marking's direction as an angle, radians counter-clockwise from x.
+    static IcpPoint at(Eigen::Vector2d p, double angle, double weight = 1) {
+        return {p, {std::cos(angle), std::sin(angle)}, weight};
+    }
 };
 
 struct IcpSegment {
