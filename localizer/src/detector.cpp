@@ -89,6 +89,44 @@ void filter_by_perspective(std::vector<RidgePoint>& pts, const std::array<double
     });
 }
 
+// Bird's-eye: chains at least 3 m long lying along a ray from the camera's foot point (fx, fy) and
+// starting beyond `near`: the ground image of something upright (see
+// DetectorOptions::upright_tolerance_m). The chain's axis from its points' positions: their own
+// directions are biased on the widening streak an upright thing makes.
+void drop_upright(std::vector<Detection>& dets, double fx, double fy, double near, double tolerance) {
+    struct Acc {
+        std::vector<std::array<double, 2>> p;
+        double near = 1e30;
+    };
+    std::map<int, Acc> acc;
+    for (const auto& d : dets) {
+        if (d.chain < 0) continue;
+        auto& a = acc[d.chain];
+        const double x = d.x - fx, y = d.y - fy;
+        a.p.push_back({x, y});
+        a.near = std::min(a.near, std::hypot(x, y));
+    }
+    std::map<int, bool> upright;
+    for (const auto& [id, a] : acc) {
+        if (a.p.size() < 3 || a.near <= near) continue;
+        double mx = 0, my = 0;
+        for (const auto& q : a.p) mx += q[0], my += q[1];
+        mx /= static_cast<double>(a.p.size()), my /= static_cast<double>(a.p.size());
+        double cxx = 0, cxy = 0, cyy = 0;
+        for (const auto& q : a.p) cxx += (q[0] - mx) * (q[0] - mx), cxy += (q[0] - mx) * (q[1] - my), cyy += (q[1] - my) * (q[1] - my);
+        const double th = 0.5 * std::atan2(2 * cxy, cxx - cyy), ux = std::cos(th), uy = std::sin(th);
+        double lo = 1e30, hi = -1e30;
+        for (const auto& q : a.p) {
+            const double t = (q[0] - mx) * ux + (q[1] - my) * uy;
+            lo = std::min(lo, t), hi = std::max(hi, t);
+        }
+        // Distance from the foot point (the origin here) to the chain's axis through its centroid.
+        const double off = std::fabs(mx * uy - my * ux);
+        if (hi - lo >= 3.0 && off < tolerance + 0.01 * std::hypot(mx, my)) upright[id] = true;
+    }
+    if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
+}
+
 } // namespace
 
 std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<RidgePoint>& points, int width, int height) {
@@ -170,6 +208,7 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
         if (const auto uv = ground.ground_to_image(g[0], g[1])) d.u = static_cast<float>((*uv)[0]), d.v = static_cast<float>((*uv)[1]);
         out.push_back(d);
     }
+    if (options_.upright_tolerance_m > 0) drop_upright(out, cam.x_offset, cam.y_offset, spec.x_min + 1.0, options_.upright_tolerance_m);
     return out;
 }
 

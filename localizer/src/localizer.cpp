@@ -31,12 +31,29 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         pred = {pose_.x + v * dt * std::cos(mid), pose_.y + v * dt * std::sin(mid), wrap_pi(pose_.theta + w * dt)};
         Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
         J(0, 2) = -v * dt * std::sin(mid), J(1, 2) = v * dt * std::cos(mid);
-        const double sv = 0.02 * v * dt + 0.02, sw = 0.002 + 0.02 * std::fabs(w) * dt;
+        // Odometry noise over this step: along the track from the speed, across it a little,
+        // heading from the yaw rate (see LocalizeOptions), in the frame of the motion.
+        // A speed scale error and a gyro bias last (odometry_correlation_s): counted as white noise
+        // that grows over that time as much as the lasting error does, so the GNSS can still bound
+        // the drift along the road where the map cannot.
+        const double ds = std::fabs(v) * dt;
+        const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
+        const double s_along = o_.speed_error * ds * lasting + 0.002, s_across = 0.002;
+        const double s_head = (o_.yaw_rate_noise + o_.gyro_bias * lasting) * dt + o_.yaw_rate_error * std::fabs(w) * dt;
+        Eigen::Matrix2d R;
+        R << std::cos(mid), -std::sin(mid), std::sin(mid), std::cos(mid);
         P = J * cov_ * J.transpose();
-        P += Eigen::Vector3d(sv * sv, sv * sv, sw * sw).asDiagonal();
+        P.topLeftCorner<2, 2>() += R * Eigen::Vector2d(s_along * s_along, s_across * s_across).asDiagonal() * R.transpose();
+        P(2, 2) += s_head * s_head;
     }
     // The prior: prediction and GNSS (position) and the OXTS heading, by information.
-    Eigen::Matrix3d info_gnss = Eigen::Vector3d(1 / (sg * sg), 1 / (sg * sg), 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
+    // GNSS errors are a slowly wandering bias, not independent from frame to frame: each fix counts
+    // as 1 / (correlation time / frame interval) of an independent one, so a run of fixes does not
+    // pull harder than one fix per correlation time can.
+    const double dt_fix = started_ ? std::max(time - last_time_, 1e-3) : o_.gnss_correlation_s;
+    const double sg_eff2 = sg * sg * std::max(1.0, o_.gnss_correlation_s / dt_fix);
+    // The OXTS heading is the INS's own fusion: taken as it is, frame by frame.
+    Eigen::Matrix3d info_gnss = Eigen::Vector3d(1 / sg_eff2, 1 / sg_eff2, 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
     const Eigen::Matrix3d info_pred = P.inverse();
     const Eigen::Matrix3d info = info_pred + info_gnss;
     const Eigen::Vector3d xp(pred.x, pred.y, pred.theta);
@@ -75,8 +92,22 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             row.hypothesis = h;
         }
     }
+    // The registration is used only where it is a fit: enough matched points, and lines that lie on
+    // the map's (residual RMS). Otherwise the prior stands: a few points matched by chance (a pole's
+    // foot, paint the map lacks) or a zebra's stripes matched a stripe off would pull the pose away
+    // and the next frames would follow.
+    row.icp_used = best.matched >= o_.min_matches && best.residual_rms <= o_.max_residual_rms;
+    if (!row.icp_used) {
+        best.pose = prior;
+        best.covariance = info.inverse();
+    }
     pose_ = best.pose;
+    // The ICP's covariance counts detection noise only; what it shares from frame to frame (the
+    // calibration, the map's own error, paint the detector centres a little off) is added so that the
+    // next prediction does not hold a biased pose against new evidence.
     cov_ = best.covariance;
+    cov_(0, 0) += o_.model_sigma * o_.model_sigma, cov_(1, 1) += o_.model_sigma * o_.model_sigma;
+    cov_(2, 2) += o_.model_heading_sigma * o_.model_heading_sigma;
     started_ = true;
     last_time_ = time;
     last_oxts_ = ox;
@@ -91,15 +122,15 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
 
 std::string traj_header() {
     return "frame,time,lat,lon,heading,x,y,cov_xx,cov_xy,cov_yy,cov_tt,points,matched,residual_rms,iterations,range,weak_dir_x,"
-           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon";
+           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used";
 }
 
 std::string traj_line(const TrajRow& r) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f", r.frame,
+    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f,%d", r.frame,
                   r.time, r.lat, r.lon, r.heading, r.x, r.y, r.covariance(0, 0), r.covariance(0, 1), r.covariance(1, 1), r.covariance(2, 2),
                   r.points, r.matched, r.residual_rms, r.iterations, r.range, r.weak_direction.x(), r.weak_direction.y(), r.weak_ratio,
-                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon);
+                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon, r.icp_used ? 1 : 0);
     return buf;
 }
 

@@ -115,6 +115,38 @@ TEST(Ground, BirdsEyeDetectionInMetres) {
     EXPECT_GT(static_cast<double>(along), 0.9 * static_cast<double>(d.size()));
 }
 
+TEST(Ground, UprightPoleIsNotPaint) {
+    // A 12 cm pole standing 15 m ahead and 4 m to the left, drawn up from its foot to the top of the
+    // image: on the ground plane it is a streak along the ray from the camera. The lane lines stay, the
+    // pole goes (and is found without the filter, so the test can fail).
+    const auto cam = test_camera();
+    auto img = render_lanes(cam, 1.75);
+    const GroundHomography g(cam, 0, 0);
+    const auto foot = g.ground_to_image(15.0, 4.0), side = g.ground_to_image(15.0, 3.88);
+    ASSERT_TRUE(foot && side);
+    const int u0 = static_cast<int>(std::lround((*side)[0])), u1 = static_cast<int>(std::lround((*foot)[0]));
+    for (int v = 0; v <= static_cast<int>((*foot)[1]); ++v)
+        for (int u = std::min(u0, u1); u <= std::max(u0, u1); ++u) {
+            std::uint8_t* q = img.row(v) + 3 * u;
+            q[0] = q[1] = q[2] = 230;
+        }
+    auto on_pole = [](const std::vector<Detection>& d) {
+        std::size_t n = 0;
+        for (const auto& p : d) n += p.x > 14.5 && std::fabs(p.y / p.x - 4.0 / 15.0) < 0.02;
+        return n;
+    };
+    DetectorOptions keep_all;
+    keep_all.upright_tolerance_m = 0;
+    Detector plain(keep_all, cam);
+    EXPECT_GT(on_pole(plain.detect(img.pixels.data(), img.width, img.height, img.stride())), 20u);
+    Detector det(DetectorOptions{}, cam);
+    const auto d = det.detect(img.pixels.data(), img.width, img.height, img.stride());
+    EXPECT_EQ(on_pole(d), 0u);
+    std::size_t near_line = 0;
+    for (const auto& p : d) near_line += std::fabs(std::fabs(p.y) - 1.75) < 0.05;
+    EXPECT_GT(near_line, 500u);
+}
+
 TEST(Ground, BirdsEyeFollowsImuPitch) {
     // The same road seen with the nose 1 degree down: given that pitch the lines stay at +-1.75 m.
     const auto cam = test_camera();

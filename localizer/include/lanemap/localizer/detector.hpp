@@ -54,6 +54,13 @@ struct DetectorOptions {
     std::array<double, 2> width_per_row{0.02, 0.12};
     /// Bird's-eye only: the shortest line kept, metres (turned into pixels at the grid resolution).
     double min_length_m = 0.6;
+    /// Bird's-eye only: upright things (poles, posts, sign legs) stand on the ground at one point and
+    /// their image runs up from it, so on the ground plane they become a streak along the ray from the
+    /// camera's foot point. A chain at least 3 m long whose axis passes within this of that point
+    /// (metres, plus 1 % of its distance) and which starts beyond the view's near edge is dropped; a
+    /// lane line passing right under the camera (a lane change) is seen again once it reaches the
+    /// near edge. 0 keeps them.
+    double upright_tolerance_m = 0.15;
     /// Marking widths searched, metres (bird's-eye) — they choose the pyramid levels.
     double min_width_m = 0.08, max_width_m = 0.40;
 };

@@ -22,6 +22,18 @@ struct LocalizeOptions {
     IcpOptions icp;
     double gnss_sigma = 0;        ///< metres per axis; 0: from the OXTS pos_accuracy field
     double heading_sigma = 0.01;  ///< of the OXTS heading, radians
+    /// How long GNSS errors stay alike, seconds (the fast bias of the fit to the comma2k19 drive:
+    /// 5.8 s); 0: every fix independent.
+    double gnss_correlation_s = 5.0;
+    /// Odometry: speed error (fraction of the distance), yaw-rate noise and gyro bias (rad/s), yaw-rate
+    /// error (fraction), and how long the speed error and the bias stay alike (seconds).
+    double speed_error = 0.01, yaw_rate_noise = 0.005, gyro_bias = 0.001, yaw_rate_error = 0.02;
+    double odometry_correlation_s = 10.0;
+    /// Error the ICP's covariance does not see, shared by consecutive frames (metres, radians).
+    double model_sigma = 0.02, model_heading_sigma = 0.001;
+    /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
+    int min_matches = 15;
+    double max_residual_rms = 0.15;
     double lane_width = 3.5;      ///< hypothesis spacing, metres
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
@@ -36,6 +48,7 @@ struct TrajRow {
     double residual_rms = 0, range = 0, weak_ratio = 0;
     Eigen::Vector2d weak_direction = Eigen::Vector2d::UnitX();
     bool map_error = false;
+    bool icp_used = false; ///< the registration passed the fit test (else the pose is the prior)
     double gnss_lat = 0, gnss_lon = 0;
 };
 
