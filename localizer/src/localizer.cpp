@@ -97,9 +97,16 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // foot, paint the map lacks) or a zebra's stripes matched a stripe off would pull the pose away
     // and the next frames would follow.
     row.icp_used = best.matched >= o_.min_matches && best.residual_rms <= o_.max_residual_rms;
+    // Along the road the map says little, and what it says can alias (two stop lines, a crossing's
+    // stripes): a jump along the heading well beyond what the prior allows is such an alias, not a fix.
+    const Eigen::Matrix3d prior_cov = info.inverse();
+    const Eigen::Vector2d along(std::cos(prior.theta), std::sin(prior.theta));
+    const double jump = along.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
+    const double s_along = std::sqrt(std::max(0.0, along.dot(prior_cov.topLeftCorner<2, 2>() * along)));
+    if (std::fabs(jump) > std::max(o_.min_along_gate_m, o_.along_gate_sigmas * s_along)) row.icp_used = false;
     if (!row.icp_used) {
         best.pose = prior;
-        best.covariance = info.inverse();
+        best.covariance = prior_cov;
     }
     pose_ = best.pose;
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the

@@ -201,7 +201,8 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
             std::uint8_t* row = img.row(v);
             for (int u = 0; u < img.width; ++u) {
                 double grey = 175 + 20 * (static_cast<double>(v) / img.height); // sky and scenery
-                const double xn = (u + 0.5 - cam.cx) / cam.fx, yn = (v + 0.5 - cam.cy) / cam.fy;
+                // OpenCV's convention, as the camera file says: pixel (u, v) is centred on (u, v).
+                const double xn = (u - cam.cx) / cam.fx, yn = (v - cam.cy) / cam.fy;
                 const double ray[3] = {R[0] * xn + R[3] * yn + R[6], R[1] * xn + R[4] * yn + R[7], R[2] * xn + R[5] * yn + R[8]};
                 if (v > horizon + 1 && ray[2] < -1e-6) {
                     const double sc = cam.mount_height / -ray[2];

@@ -12,15 +12,15 @@ check "import: dashed and solid lines, middle and border" test "$(sql ka.sqlite 
 "$LANEMAP" simulate ka.sqlite -o log --frames 300 --seed 1 -q
 "$LANEMAP" localize ka.sqlite --log log -o traj.csv -q
 "$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --json >eval.json
-# Floors (measured 2026-12-14: lateral RMS 0.081 m, 0.014 m after the first 2 s, heading 0.13 deg, right
-# lane 100 %, along 0.63 m against GNSS 0.78 m): urban streets whose kerbs carry no paint, and a start
-# at a junction where only oblique lines are in view.
-check "HD map loop: lateral RMS <= 0.15 m, heading RMS <= 0.25 deg, right lane >= 99 %, along <= GNSS" python3 - eval.json <<'PY'
+# Floors (measured 2026-12-14: lateral RMS 0.024 m, heading 0.079 deg, right lane 100 %, along 0.49 m
+# against GNSS 0.78 m): urban streets whose kerbs carry no paint, and a start at a junction where only
+# oblique lines are in view, so the floors leave more room than on the sample town.
+check "HD map loop: lateral RMS <= 0.06 m, heading RMS <= 0.15 deg, right lane >= 99 %, along <= GNSS" python3 - eval.json <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 print(f"lateral {e['lateral_m']['rms']:.3f} m (GNSS {e['gnss']['lateral_m']['rms']:.3f}), longitudinal {e['longitudinal_m']['rms']:.3f} m, "
       f"heading {e['heading_deg']['rms']:.3f} deg, right lane {100 * e['right_lane']:.1f} %, {e['distance_m']:.0f} m")
-sys.exit(0 if e["lateral_m"]["rms"] <= 0.15 and e["heading_deg"]["rms"] <= 0.25 and e["right_lane"] >= 0.99
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.06 and e["heading_deg"]["rms"] <= 0.15 and e["right_lane"] >= 0.99
          and e["longitudinal_m"]["rms"] <= e["gnss"]["longitudinal_m"]["rms"] else 1)
 PY
 

@@ -22,7 +22,8 @@ import csv, math, statistics, sys
 a = list(csv.DictReader(open(sys.argv[1]))); b = list(csv.DictReader(open(sys.argv[2])))
 assert len(a) == len(b) == 300, (len(a), len(b))
 d = [math.hypot(float(p["x"]) - float(q["x"]), float(p["y"]) - float(q["y"])) for p, q in zip(a, b)]
-dh = max(abs(float(p["heading"]) - float(q["heading"])) for p, q in zip(a, b)) * 180 / math.pi
+# Headings wrap at +-pi: the difference is taken on the circle.
+dh = max(abs(math.remainder(float(p["heading"]) - float(q["heading"]), 2 * math.pi)) for p, q in zip(a, b)) * 180 / math.pi
 print(f"difference: median {statistics.median(d) * 1000:.1f} mm, max {max(d) * 100:.2f} cm, heading max {dh:.4f} deg")
 sys.exit(0 if statistics.median(d) < 0.002 and max(d) < 0.03 and dh < 0.1 else 1)
 PY
@@ -30,14 +31,14 @@ PY
 "$LANEMAP" evaluate db.csv --truth log/ground_truth.csv --plot err.png --json >eval.json
 check "evaluate: exit 0" test $? -eq 0
 check "evaluate: plot is a PNG" test "$(head -c 4 err.png | tail -c 3)" = "PNG"
-# Floors (measured 2026-12-14 on this seed: lateral RMS 0.6 cm, heading 0.077 deg, right lane 100 %, along
-# the road 0.05 m against GNSS 0.25 m; seed 1: 2.0 cm, 0.083 deg, 0.41 m against 0.96 m).
-check "lateral RMS <= 5 cm, heading RMS <= 0.15 deg, right lane >= 99.9 %, along <= 0.75 x GNSS" python3 - eval.json <<'PY'
+# Floors (measured 2026-12-14 on this seed: lateral RMS 0.5 cm, heading 0.024 deg, right lane 100 %, along
+# the road 0.06 m against GNSS 0.25 m; seed 1: 1.5 cm, 0.028 deg, 0.43 m against 0.96 m).
+check "lateral RMS <= 5 cm, heading RMS <= 0.1 deg, right lane >= 99.9 %, along <= 0.75 x GNSS" python3 - eval.json <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 print(f"lateral {e['lateral_m']['rms']:.3f} m, longitudinal {e['longitudinal_m']['rms']:.3f} m (GNSS {e['gnss']['longitudinal_m']['rms']:.3f}), "
       f"heading {e['heading_deg']['rms']:.3f} deg, right lane {100 * e['right_lane']:.1f} %, GNSS lateral {e['gnss']['lateral_m']['rms']:.3f} m")
-ok = (e["lateral_m"]["rms"] <= 0.05 and e["heading_deg"]["rms"] <= 0.15 and e["right_lane"] >= 0.999
+ok = (e["lateral_m"]["rms"] <= 0.05 and e["heading_deg"]["rms"] <= 0.1 and e["right_lane"] >= 0.999
       and e["longitudinal_m"]["rms"] <= 0.75 * e["gnss"]["longitudinal_m"]["rms"])
 sys.exit(0 if ok else 1)
 PY

@@ -21,7 +21,7 @@ struct LocalizeOptions {
     DetectorOptions detector;
     IcpOptions icp;
     double gnss_sigma = 0;        ///< metres per axis; 0: from the OXTS pos_accuracy field
-    double heading_sigma = 0.01;  ///< of the OXTS heading, radians
+    double heading_sigma = 0.005; ///< of the OXTS heading, radians
     /// How long GNSS errors stay alike, seconds (the fast bias of the fit to the comma2k19 drive:
     /// 5.8 s); 0: every fix independent.
     double gnss_correlation_s = 5.0;
@@ -34,6 +34,8 @@ struct LocalizeOptions {
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
     double max_residual_rms = 0.15;
+    /// ... and a move along the heading of at most this many prior sigmas (at least min_along_gate_m).
+    double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
     double lane_width = 3.5;      ///< hypothesis spacing, metres
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
