@@ -31,11 +31,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         pred = {pose_.x + v * dt * std::cos(mid), pose_.y + v * dt * std::sin(mid), wrap_pi(pose_.theta + w * dt)};
         Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
         J(0, 2) = -v * dt * std::sin(mid), J(1, 2) = v * dt * std::cos(mid);
-        // Odometry noise over this step: along the track from the speed, across it a little,
-        // heading from the yaw rate (see LocalizeOptions), in the frame of the motion.
-        // A speed scale error and a gyro bias last (odometry_correlation_s): counted as white noise
-        // that grows over that time as much as the lasting error does, so the GNSS can still bound
-        // the drift along the road where the map cannot.
+        // Odometry noise over this step, in the frame of the motion: along the track from the speed,
+        // across it a little, heading from the yaw rate (see LocalizeOptions). A speed scale error
+        // and a gyro bias last (odometry_correlation_s): counted as white noise that grows over that
+        // time as much as the lasting error does, so the GNSS can still bound the drift along the
+        // road where the map cannot.
         const double ds = std::fabs(v) * dt;
         const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
         const double s_along = o_.speed_error * ds * lasting + 0.002, s_across = 0.002;
@@ -113,8 +113,10 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // calibration, the map's own error, paint the detector centres a little off) is added so that the
     // next prediction does not hold a biased pose against new evidence.
     cov_ = best.covariance;
-    cov_(0, 0) += o_.model_sigma * o_.model_sigma, cov_(1, 1) += o_.model_sigma * o_.model_sigma;
-    cov_(2, 2) += o_.model_heading_sigma * o_.model_heading_sigma;
+    if (row.icp_used) {
+        cov_(0, 0) += o_.model_sigma * o_.model_sigma, cov_(1, 1) += o_.model_sigma * o_.model_sigma;
+        cov_(2, 2) += o_.model_heading_sigma * o_.model_heading_sigma;
+    }
     started_ = true;
     last_time_ = time;
     last_oxts_ = ox;
