@@ -73,7 +73,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     const std::size_t stride = std::max<std::size_t>(1, (dets.size() + o_.max_points - 1) / std::max<std::size_t>(o_.max_points, 1));
     for (std::size_t i = 0; i < dets.size(); i += stride) {
         const auto& d = dets[i];
-        pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0)));
+        // A pixel's footprint grows with the distance: a point r metres ahead is placed about r / r0
+        // times worse than one at r0 = full_weight_range_m, so beyond r0 it weighs (r0 / r)^2.
+        const double r = std::hypot(d.x, d.y), r0 = o_.full_weight_range_m;
+        const double range_w = r > r0 ? (r0 / r) * (r0 / r) : 1.0;
+        pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0) * range_w));
     }
     const int errors_before = local_map_->errors();
     const auto& segs = local_map_->around({prior.x, prior.y});

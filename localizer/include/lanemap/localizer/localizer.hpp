@@ -39,6 +39,10 @@ struct LocalizeOptions {
     double lane_width = 3.5;      ///< hypothesis spacing, metres
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
+    /// Points farther than this (metres) weigh less, as (range / distance)^2: their place on the
+    /// ground is known worse in proportion to the distance (on curves and oblique lines, where the
+    /// error along the view shows, it matters most).
+    double full_weight_range_m = 15.0;
 };
 
 struct TrajRow {
