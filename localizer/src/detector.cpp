@@ -19,6 +19,29 @@ int levels_for(double max_width_px) {
     return levels;
 }
 
+/// A point set's principal axis: centroid, unit direction and extent along it.
+struct Axis {
+    double mx = 0, my = 0, ux = 1, uy = 0, length = 0;
+};
+
+Axis principal_axis(const std::vector<std::array<double, 2>>& pts) {
+    Axis a;
+    if (pts.empty()) return a;
+    for (const auto& q : pts) a.mx += q[0], a.my += q[1];
+    a.mx /= static_cast<double>(pts.size()), a.my /= static_cast<double>(pts.size());
+    double cxx = 0, cxy = 0, cyy = 0;
+    for (const auto& q : pts) cxx += (q[0] - a.mx) * (q[0] - a.mx), cxy += (q[0] - a.mx) * (q[1] - a.my), cyy += (q[1] - a.my) * (q[1] - a.my);
+    const double th = 0.5 * std::atan2(2 * cxy, cxx - cyy);
+    a.ux = std::cos(th), a.uy = std::sin(th);
+    double lo = 1e30, hi = -1e30;
+    for (const auto& q : pts) {
+        const double t = (q[0] - a.mx) * a.ux + (q[1] - a.my) * a.uy;
+        lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+    a.length = hi - lo;
+    return a;
+}
+
 struct ChainLine {
     int id;
     double mx, my, ax, ay, length;
@@ -31,19 +54,11 @@ std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const 
     for (const auto& p : points)
         if (p.chain >= 0) by_chain[p.chain].push_back(&p);
     std::vector<ChainLine> lines;
+    std::vector<std::array<double, 2>> xy;
     for (const auto& [id, pts] : by_chain) {
-        double mx = 0, my = 0;
-        for (const auto* p : pts) mx += p->x, my += p->y;
-        mx /= static_cast<double>(pts.size()), my /= static_cast<double>(pts.size());
-        double cxx = 0, cxy = 0, cyy = 0;
-        for (const auto* p : pts) cxx += (p->x - mx) * (p->x - mx), cxy += (p->x - mx) * (p->y - my), cyy += (p->y - my) * (p->y - my);
-        const double th = 0.5 * std::atan2(2 * cxy, cxx - cyy);
-        const double ax = std::cos(th), ay = std::sin(th);
-        double lo = 1e30, hi = -1e30;
-        for (const auto* p : pts) {
-            const double t = (p->x - mx) * ax + (p->y - my) * ay;
-            lo = std::min(lo, t), hi = std::max(hi, t);
-        }
+        xy.clear();
+        for (const auto* p : pts) xy.push_back({p->x, p->y});
+        const Axis axis = principal_axis(xy);
         std::vector<float> st;
         for (const auto* p : pts) st.push_back(p->strength);
         std::nth_element(st.begin(), st.begin() + static_cast<long>(st.size() / 2), st.end());
@@ -57,7 +72,7 @@ std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const 
             std::nth_element(sines.begin(), sines.begin() + static_cast<long>(sines.size() / 2), sines.end());
             vp_sine = sines[sines.size() / 2];
         }
-        lines.push_back({id, mx, my, ax, ay, hi - lo, st[st.size() / 2], vp_sine});
+        lines.push_back({id, axis.mx, axis.my, axis.ux, axis.uy, axis.length, st[st.size() / 2], vp_sine});
     }
     return lines;
 }
@@ -109,20 +124,10 @@ void drop_upright(std::vector<Detection>& dets, double fx, double fy, double nea
     std::map<int, bool> upright;
     for (const auto& [id, a] : acc) {
         if (a.p.size() < 3 || a.near <= near) continue;
-        double mx = 0, my = 0;
-        for (const auto& q : a.p) mx += q[0], my += q[1];
-        mx /= static_cast<double>(a.p.size()), my /= static_cast<double>(a.p.size());
-        double cxx = 0, cxy = 0, cyy = 0;
-        for (const auto& q : a.p) cxx += (q[0] - mx) * (q[0] - mx), cxy += (q[0] - mx) * (q[1] - my), cyy += (q[1] - my) * (q[1] - my);
-        const double th = 0.5 * std::atan2(2 * cxy, cxx - cyy), ux = std::cos(th), uy = std::sin(th);
-        double lo = 1e30, hi = -1e30;
-        for (const auto& q : a.p) {
-            const double t = (q[0] - mx) * ux + (q[1] - my) * uy;
-            lo = std::min(lo, t), hi = std::max(hi, t);
-        }
+        const Axis axis = principal_axis(a.p);
         // Distance from the foot point (the origin here) to the chain's axis through its centroid.
-        const double off = std::fabs(mx * uy - my * ux);
-        if (hi - lo >= 3.0 && off < tolerance + 0.01 * std::hypot(mx, my)) upright[id] = true;
+        const double off = std::fabs(axis.mx * axis.uy - axis.my * axis.ux);
+        if (axis.length >= 3.0 && off < tolerance + 0.01 * std::hypot(axis.mx, axis.my)) upright[id] = true;
     }
     if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
 }

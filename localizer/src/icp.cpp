@@ -53,7 +53,7 @@ public:
     }
     // Nearest segment within range whose direction (unit d) agrees; -1 when none. A hint (the
     // segment this point matched before, or -1) that agrees bounds the search by its own distance:
-    // the answer is the same, found in fewer cells.
+    // the same answer (up to a tie between equally near segments), found in fewer cells.
     int nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& d, double range, double max_sin, double* dist, int hint = -1) const {
         if (!segs_ || segs_->empty()) return -1;
         int best = -1;
@@ -116,7 +116,6 @@ struct Row {
 struct Scratch {
     SegmentGrid grid;
     std::vector<Match> matches;
-    std::vector<Eigen::Vector2d> pdir;
     std::vector<int> last;
     std::vector<Row> rows;
     std::vector<char> used;
@@ -138,10 +137,6 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
     const Eigen::Vector3d xp(prior.x, prior.y, prior.theta);
     double range = o.initial_range;
     auto& matches = scratch.matches;
-    // The points' directions once, as unit vectors in the vehicle frame.
-    auto& pdir = scratch.pdir;
-    pdir.resize(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) pdir[i] = points[i].dir;
     // Coarse to fine: the search and its re-matches use every stride-th point (weighted by the stride),
     // the last iterations all of them. Points along a line are redundant; the answer is the same.
     std::size_t stride = points.size() > 800 ? points.size() / 500 : 1;
@@ -156,7 +151,7 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
         for (std::size_t i = 0; i < points.size(); i += stride) {
             const auto& q = points[i];
             const Eigen::Vector2d w(c * q.p.x() - s * q.p.y() + pose.x(), s * q.p.x() + c * q.p.y() + pose.y());
-            const Eigen::Vector2d d(c * pdir[i].x() - s * pdir[i].y(), s * pdir[i].x() + c * pdir[i].y());
+            const Eigen::Vector2d d(c * q.dir.x() - s * q.dir.y(), s * q.dir.x() + c * q.dir.y());
             double dist = 0;
             // The previous point of this pass (points come chain by chain) when this one has none.
             int hint = last[i] >= 0 ? last[i] : last[i - i % coarse_stride];
