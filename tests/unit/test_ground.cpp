@@ -37,7 +37,8 @@ RasterImage render_lanes(const CameraModel& cam, double half, double roll = 0, d
         for (int u = 0; u < img.width; ++u) {
             double cover = 0;
             for (int s = 0; s < 4; ++s) {
-                const auto p = g.image_to_ground(u + 0.25 + 0.5 * (s % 2), v + 0.25 + 0.5 * (s / 2));
+                // Pixel (u, v) is centred on (u, v) (OpenCV): samples a quarter pixel around it.
+                const auto p = g.image_to_ground(u - 0.25 + 0.5 * (s % 2), v - 0.25 + 0.5 * (s / 2));
                 if (!p) continue;
                 cover += 0.25 * (std::fabs(std::fabs((*p)[1]) - half) < 0.075 && (*p)[0] < 80 ? 1.0 : 0.0);
             }
