@@ -199,6 +199,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.tapers = net.tapers;
         sum.smooth_joins = net.smooth_joins;
         sum.through_borders = net.through_borders;
+        sum.gores = net.gores;
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();

@@ -991,11 +991,14 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         }
         ++out.tapers;
     }
-    // 8. A through road at a T keeps its far border: where the road runs straight on (within 30
-    //    degrees) with the same lines and the side road joins from one side only, the border opposite
-    //    the side road is not interrupted. It runs along the area's far edge, so it stays out of it.
+    // 8. Lines that run on through a T, a merge or a diverge. Where two ends leave in line (within 30
+    //    degrees) with the same lines and the third joins from one side: the border opposite it is
+    //    not interrupted; it runs along the area's far edge, so it stays out of the area. Where the
+    //    third joins at a fine angle (a slip road merging or diverging), the facing borders of it and
+    //    of the through end beside it meet at a gore nose, and the V between them leaves the area.
     for (std::size_t mi = 0; mi < members.size(); ++mi) {
-        if (members[mi].size() != 1 || out.junctions[mi].kind != JunctionKind::T) continue;
+        const JunctionKind kind = out.junctions[mi].kind;
+        if (members[mi].size() != 1 || (kind != JunctionKind::T && kind != JunctionKind::merge && kind != JunctionKind::diverge)) continue;
         const JNode& j = jnodes[members[mi][0]];
         if (j.ends.size() != 3) continue;
         const LocalProjection proj(j.loc);
@@ -1018,15 +1021,35 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
             return std::acos(std::clamp(dir[x].x * dir[y].x + dir[x].y * dir[y].y, -1.0, 1.0)) * 180.0 / std::numbers::pi;
         };
         int side = -1;
+        bool fine = false;
         for (int c = 0; c < 3; ++c) {
             const int x = (c + 1) % 3, y = (c + 2) % 3;
-            if (angle(x, y) >= 150.0 && angle(c, x) >= 30.0 && angle(c, y) >= 30.0) side = c;
+            if (angle(x, y) < 150.0) continue;
+            const double narrow = std::min(angle(c, x), angle(c, y));
+            if (narrow >= 30.0) side = c, fine = false;
+            else if (kind != JunctionKind::T) side = c, fine = true;
         }
         if (side < 0) continue;
+        // Outward offsets of an end's lines (negative: left, looking away from the node).
+        auto outward = [&](const End& e, const Marking& m) { return e.at_start ? m.offset : -m.offset; };
+        auto border_at = [&](const End& e, bool leftmost) -> Marking* {
+            Marking* best = nullptr;
+            for (auto& m : out.roads[built_of[e.edge]].markings) {
+                if (m.kind != MarkingKind::border || m.geometry.size() < 2) continue;
+                if (!best || (leftmost ? outward(e, m) < outward(e, *best) : outward(e, m) > outward(e, *best))) best = &m;
+            }
+            return best;
+        };
+        auto node_end = [](const End& e, const Marking& m) { return e.at_start ? m.geometry.front() : m.geometry.back(); };
+        auto extend = [](const End& e, Marking& m, LonLat p) {
+            if (e.at_start) m.geometry.insert(m.geometry.begin(), p);
+            else m.geometry.push_back(p);
+        };
+        Polyline area;
+        for (const auto& p : out.junctions[mi].polygon) area.push_back(proj.forward(p));
         // Traverse a -> node -> b; the side road lies right of it when it turns clockwise from a's way in.
-        End a = j.ends[(side + 1) % 3], b = j.ends[(side + 2) % 3];
-        Point2 da = dir[(side + 1) % 3];
-        const Point2 dc = dir[side];
+        const End a = j.ends[(side + 1) % 3], b = j.ends[(side + 2) % 3], c = j.ends[side];
+        const Point2 da = dir[(side + 1) % 3], db = dir[(side + 2) % 3], dc = dir[side];
         const bool c_right = (-da.x) * dc.y - (-da.y) * dc.x < 0.0; // travelling in along -da
         const auto& la = layout_of(a.edge);
         const auto& lb = layout_of(b.edge);
@@ -1035,35 +1058,42 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
         const auto off_a = traversal_offsets(la, !a.at_start, placement_shift(la, a.at_start ? ea.way_s0 : ea.way_s1, way_length[ea.way]));
         const auto off_b = traversal_offsets(lb, b.at_start, placement_shift(lb, b.at_start ? eb.way_s0 : eb.way_s1, way_length[eb.way]));
         if (!same_offsets(off_a, off_b)) continue;
-        // The far border in traversal offsets: leftmost when the side road is on the right.
-        const double far = c_right ? off_a.front() : off_a.back();
-        auto far_marking = [&](const End& e, bool own_direction) -> Marking* {
-            for (auto& m : out.roads[built_of[e.edge]].markings) {
-                if (std::abs((own_direction ? m.offset : -m.offset) - far) < 0.01 && m.kind == MarkingKind::border) return &m;
+        // A bridge from one line end to another is kept only where it keeps to the area's edge (a long,
+        // skewed area may put it across the middle): inside by more than a few centimetres, it would
+        // cross the other road's way in.
+        auto along_edge = [&](LonLat from, LonLat to) {
+            const Point2 p0 = proj.forward(from), p1 = proj.forward(to);
+            const double span = std::hypot(p1.x - p0.x, p1.y - p0.y);
+            bool ok = area.size() >= 4;
+            for (double u = 0.0; ok && u <= span; u += 0.25) {
+                const double f = span > 0.0 ? u / span : 0.0;
+                const Point2 q{p0.x + f * (p1.x - p0.x), p0.y + f * (p1.y - p0.y)};
+                ok = !inside_ring(area, q) || distance_to_ring(area, q) <= 0.04;
             }
-            return nullptr;
+            return ok;
         };
-        Marking* ma = far_marking(a, !a.at_start);
-        Marking* mb = far_marking(b, b.at_start);
-        if (!ma || !mb || ma->geometry.size() < 2 || mb->geometry.size() < 2) continue;
-        const LonLat from = a.at_start ? ma->geometry.front() : ma->geometry.back();
-        const LonLat to = b.at_start ? mb->geometry.front() : mb->geometry.back();
-        // Only where the bridge keeps to the area's edge (a long, skewed area may put it across the
-        // middle): inside by more than a few centimetres, the border would cross the side road.
-        Polyline area;
-        for (const auto& p : out.junctions[mi].polygon) area.push_back(proj.forward(p));
-        const Point2 p0 = proj.forward(from), p1 = proj.forward(to);
-        const double span = std::hypot(p1.x - p0.x, p1.y - p0.y);
-        bool along_edge = area.size() >= 4;
-        for (double u = 0.0; along_edge && u <= span; u += 0.25) {
-            const double f = span > 0.0 ? u / span : 0.0;
-            const Point2 q{p0.x + f * (p1.x - p0.x), p0.y + f * (p1.y - p0.y)};
-            along_edge = !inside_ring(area, q) || distance_to_ring(area, q) <= 0.04;
+        // The far border: a's leftmost outward line is its right in traversal, b's leftmost its left.
+        Marking* ma = border_at(a, !c_right);
+        Marking* mb = border_at(b, c_right);
+        if (ma && mb && along_edge(node_end(a, *ma), node_end(b, *mb))) extend(a, *ma, node_end(b, *mb)), ++out.through_borders;
+        if (!fine) continue;
+        // A slip road at a fine angle: x is the through end it runs beside, y the other. Its border
+        // facing x and x's border on its side end at their common corner, the gore's nose (step 4
+        // trims both to it); its outer border runs on into y's border on that side, along the area's
+        // edge, as the carriageway's edge does where a lane merges or leaves.
+        const bool x_is_b = angle(side, (side + 2) % 3) < angle(side, (side + 1) % 3);
+        const End x = x_is_b ? b : a, y = x_is_b ? a : b;
+        const Point2 dx = x_is_b ? db : da;
+        const bool c_left_of_x = dx.x * dc.y - dx.y * dc.x > 0.0;
+        Marking* mx = border_at(x, c_left_of_x);
+        Marking* mc = border_at(c, !c_left_of_x);
+        if (mx && mc) {
+            const Point2 px = proj.forward(node_end(x, *mx)), pc = proj.forward(node_end(c, *mc));
+            if (std::hypot(px.x - pc.x, px.y - pc.y) < 0.05) ++out.gores;
         }
-        if (!along_edge) continue;
-        if (a.at_start) ma->geometry.insert(ma->geometry.begin(), to);
-        else ma->geometry.push_back(to);
-        ++out.through_borders;
+        Marking* mo = border_at(c, c_left_of_x);
+        Marking* my = border_at(y, !c_left_of_x);
+        if (mo && my && mo != mc && along_edge(node_end(c, *mo), node_end(y, *my))) extend(c, *mo, node_end(y, *my)), ++out.through_borders;
     }
     if (std::getenv("LANEMAP_TIMING")) {
         const auto tp5 = std::chrono::steady_clock::now();

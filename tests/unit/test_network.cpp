@@ -155,6 +155,31 @@ TEST(Network, TJunctionAndMerge) {
     EXPECT_EQ(net.junctions[0].kind, JunctionKind::merge);
 }
 
+TEST(Network, SlipRoadMergeKeepsTheCarriagewayEdges) {
+    // A one-lane slip road merges into a two-lane motorway from the right at about 13 degrees. The
+    // motorway's left border runs on across the area; the slip road's outer (right) border runs on
+    // into the motorway's right border beyond the merge; the facing borders meet at the gore's nose.
+    const Tags mw{{"highway", "motorway"}, {"lanes", "2"}};
+    std::vector<WayInput> ways{way(1, {1, 10}, {{-200, 0}, {0, 0}}, mw),
+                               way(2, {3, 10}, {{-200, -46}, {0, 0}}, {{"highway", "motorway_link"}}),
+                               way(3, {10, 4}, {{0, 0}, {200, 0}}, mw)};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    EXPECT_EQ(net.junctions[0].kind, JunctionKind::merge);
+    EXPECT_EQ(net.through_borders, 2);
+    EXPECT_EQ(net.gores, 1);
+    const auto& before = road_of(net, 1).markings;
+    const auto& after = road_of(net, 3).markings;
+    const auto& slip = road_of(net, 2).markings;
+    // Left border (offset -3.75, y = +3.75): continuous from before to after.
+    EXPECT_LT(dist(local(before.front().geometry.back()), local(after.front().geometry.front())), 0.01);
+    // The slip road's right border ends where the motorway's right border begins after the merge.
+    EXPECT_LT(dist(local(slip.back().geometry.back()), local(after.back().geometry.front())), 0.01);
+    // The slip road's left border and the motorway's right border before the merge share the nose.
+    EXPECT_LT(dist(local(slip.front().geometry.back()), local(before.back().geometry.back())), 0.05);
+}
+
 TEST(Network, RoundaboutEntries) {
     std::vector<Point2> ring;
     std::vector<std::int64_t> ids;

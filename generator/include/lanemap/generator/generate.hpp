@@ -32,7 +32,8 @@ struct GenerateSummary {
     std::int64_t junctions = 0;
     std::int64_t tapers = 0;
     std::int64_t smooth_joins = 0;
-    std::int64_t through_borders = 0; ///< T junctions whose through road keeps its far border
+    std::int64_t through_borders = 0; ///< T junctions, merges and diverges whose through road keeps its far border
+    std::int64_t gores = 0;           ///< merges and diverges whose facing borders meet at a gore nose
     Warnings warnings;
     std::optional<Box> clip;
     int edits_applied = 0;

@@ -45,7 +45,8 @@ struct BuiltNetwork {
     std::vector<Junction> junctions;
     std::int64_t tapers = 0;         ///< layout changes at way splits bridged by a taper
     std::int64_t smooth_joins = 0;   ///< way splits joined without a break
-    std::int64_t through_borders = 0; ///< T junctions whose through road keeps its far border across
+    std::int64_t through_borders = 0; ///< T junctions, merges and diverges whose through road keeps its far border
+    std::int64_t gores = 0;          ///< merges and diverges whose facing borders meet at a gore nose
 };
 
 BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& options, Warnings& warnings);
