@@ -12,7 +12,9 @@ add_library(lanemap_localizer
   src/ridge_engine.cpp
   src/icp.cpp
   src/map_source.cpp
+  src/drive_csv.cpp
   src/gnss_model.cpp
+  src/odometry_model.cpp
   src/route.cpp
   src/drive_log.cpp
   src/simulator.cpp

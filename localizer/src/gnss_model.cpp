@@ -1,9 +1,10 @@
 #include "lanemap/localizer/gnss_model.hpp"
 
+#include "drive_csv.hpp"
+
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/projection.hpp"
 
-#include <GeographicLib/Geocentric.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -14,45 +15,7 @@
 #include <vector>
 
 namespace lanemap::loc {
-namespace {
-
-std::vector<std::vector<double>> read_csv(const std::string& path, std::size_t min_cols) {
-    std::ifstream f(path);
-    if (!f) throw InputError("cannot read '" + path + "'");
-    std::string line;
-    std::getline(f, line); // header
-    std::vector<std::vector<double>> rows;
-    int n = 1;
-    while (std::getline(f, line)) {
-        ++n;
-        if (line.empty()) continue;
-        std::vector<double> row;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) {
-            try {
-                row.push_back(std::stod(cell));
-            } catch (const std::exception&) {
-                throw InputError("'" + path + "' line " + std::to_string(n) + ": '" + cell + "' is not a number");
-            }
-        }
-        if (row.size() < min_cols) throw InputError("'" + path + "' line " + std::to_string(n) + " has " + std::to_string(row.size()) + " columns");
-        rows.push_back(std::move(row));
-    }
-    if (rows.size() < 20) throw InputError("'" + path + "' has too few rows to fit a model");
-    return rows;
-}
-
-double stddev(const std::vector<double>& v) {
-    double m = 0;
-    for (double x : v) m += x;
-    m /= static_cast<double>(v.size());
-    double s = 0;
-    for (double x : v) s += (x - m) * (x - m);
-    return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-
-} // namespace
+using drive_csv::stddev;
 
 GnssModel default_gnss_model() {
     // fit_gnss_model("../shared/data/gnss/comma2k19-example1"), 2026-12-14; test_gnss checks it.
@@ -61,19 +24,12 @@ GnssModel default_gnss_model() {
 
 GnssFit fit_gnss_model(const std::string& dir) {
     namespace fs = std::filesystem;
-    const auto fixes = read_csv((fs::path(dir) / "gnss_ublox.csv").string(), 3);
-    const auto fused = read_csv((fs::path(dir) / "pose_fused.csv").string(), 4);
-    const auto& earth = GeographicLib::Geocentric::WGS84();
-    std::vector<double> ft, fe, fn;
-    double lat0 = 0, lon0 = 0, h = 0;
-    earth.Reverse(fused[0][1], fused[0][2], fused[0][3], lat0, lon0, h);
-    const LocalProjection proj(LonLat{lon0, lat0});
-    for (const auto& r : fused) {
-        double lat, lon;
-        earth.Reverse(r[1], r[2], r[3], lat, lon, h);
-        const auto p = proj.forward({lon, lat});
-        ft.push_back(r[0]), fe.push_back(p.x), fn.push_back(p.y);
-    }
+    const auto fixes = drive_csv::read((fs::path(dir) / "gnss_ublox.csv").string(), 3);
+    const auto fused = drive_csv::read_fused_pose(dir);
+    const auto& ft = fused.t;
+    const auto& fe = fused.east;
+    const auto& fn = fused.north;
+    const LocalProjection proj(LonLat{fused.lon0, fused.lat0});
     std::vector<double> ee, en, times;
     for (const auto& r : fixes) {
         const double t = r[0];

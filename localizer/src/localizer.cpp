@@ -38,7 +38,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // road where the map cannot.
         const double ds = std::fabs(v) * dt;
         const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
-        const double s_along = o_.speed_error * ds * lasting + 0.002, s_across = 0.002;
+        const double s_along = o_.speed_error * ds * lasting + o_.speed_noise * dt + 0.002, s_across = 0.002;
         const double s_head = (o_.yaw_rate_noise + o_.gyro_bias * lasting) * dt + o_.yaw_rate_error * std::fabs(w) * dt;
         Eigen::Matrix2d R;
         R << std::cos(mid), -std::sin(mid), std::sin(mid), std::cos(mid);

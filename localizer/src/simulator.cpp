@@ -1,5 +1,7 @@
 #include "lanemap/localizer/simulator.hpp"
 
+#include "lanemap/localizer/odometry_model.hpp"
+
 #include "lanemap/localizer/angles.hpp"
 
 #include "lanemap/localizer/drive_log.hpp"
@@ -141,10 +143,11 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     const PaintIndex paint = paint_from(store, proj);
     std::mt19937_64 rng(o.seed * 7919 + 13);
     std::normal_distribution<double> n01(0, 1);
-    // Odometry errors that last the whole drive (drawn apart, so the rest of the log does not change
-    // with them): a wheel-speed scale (tyre radius, 0.5 %) and a gyro bias (0.0005 rad/s, 0.03 deg/s).
+    // Odometry errors as the real drive's (odometry_model.hpp): a wheel-speed scale and a gyro bias
+    // for the whole drive (drawn apart, so the rest of the log does not change with them), and noise.
+    const OdometryModel odo = default_odometry_model();
     std::mt19937_64 rng_odo(o.seed * 104729 + 7);
-    const double speed_scale = 1 + 0.005 * n01(rng_odo), gyro_bias = 0.0005 * n01(rng_odo);
+    const double speed_scale = 1 + odo.speed_scale_error * n01(rng_odo), gyro_bias = odo.gyro_bias * n01(rng_odo);
     std::vector<Shadow> shadows;
     if (o.distractors)
         for (double s = 20; s < route.back().s; s += 25 + 20 * std::fabs(n01(rng))) {
@@ -270,9 +273,9 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
         ox.f[3] = roll + 0.0005 * n01(rng), ox.f[4] = pitch + 0.0005 * n01(rng);
         ox.f[5] = r.heading + 0.003 * n01(rng); // a fused heading, about 0.2 deg of noise
         ox.f[6] = speed * std::sin(r.heading), ox.f[7] = speed * std::cos(r.heading);
-        ox.f[8] = speed * (speed_scale + 0.005 * n01(rng)), ox.f[9] = 0, ox.f[10] = 0;
+        ox.f[8] = speed * speed_scale + odo.speed_noise * n01(rng), ox.f[9] = 0, ox.f[10] = 0;
         ox.f[14] = accel, ox.f[15] = speed * yaw_rate;
-        ox.f[22] = yaw_rate + gyro_bias + 0.002 * n01(rng);
+        ox.f[22] = yaw_rate + gyro_bias + odo.gyro_noise * n01(rng);
         ox.f[23] = std::hypot(o.gnss.sigma_slow + o.gnss.sigma_bias, o.gnss.sigma_white);
         ox.f[24] = 0.05, ox.f[25] = 4, ox.f[26] = 10, ox.f[27] = 5, ox.f[28] = 5, ox.f[29] = 6;
         {

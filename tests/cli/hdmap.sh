@@ -12,7 +12,7 @@ check "import: dashed and solid lines, middle and border" test "$(sql ka.sqlite 
 "$LANEMAP" simulate ka.sqlite -o log --frames 300 --seed 1 -q
 "$LANEMAP" localize ka.sqlite --log log -o traj.csv -q
 "$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --json >eval.json
-# Floors (measured 2026-12-14: lateral RMS 0.023 m, heading 0.075 deg, right lane 100 %, along 0.51 m
+# Floors (measured 2026-12-14: lateral RMS 0.024 m, heading 0.075 deg, right lane 100 %, along 0.64 m
 # against GNSS 0.78 m): urban streets whose kerbs carry no paint, and a start at a junction where only
 # oblique lines are in view, so the floors leave more room than on the sample town.
 check "HD map loop: lateral RMS <= 0.06 m, heading RMS <= 0.15 deg, right lane >= 99 %, along <= GNSS" python3 - eval.json <<'PY'

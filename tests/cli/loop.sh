@@ -31,8 +31,8 @@ PY
 "$LANEMAP" evaluate db.csv --truth log/ground_truth.csv --plot err.png --json >eval.json
 check "evaluate: exit 0" test $? -eq 0
 check "evaluate: plot is a PNG" test "$(head -c 4 err.png | tail -c 3)" = "PNG"
-# Floors (measured 2026-12-14 on this seed: lateral RMS 0.5 cm, heading 0.024 deg, right lane 100 %, along
-# the road 0.06 m against GNSS 0.25 m; seed 1: 1.5 cm, 0.028 deg, 0.43 m against 0.96 m).
+# Floors (measured 2026-12-14 on this seed: lateral RMS 0.5 cm, heading 0.030 deg, right lane 100 %, along
+# the road 0.17 m against GNSS 0.25 m; seed 1: 0.9 cm, 0.032 deg, 0.26 m against 0.96 m).
 check "lateral RMS <= 5 cm, heading RMS <= 0.1 deg, right lane >= 99.9 %, along <= 0.75 x GNSS" python3 - eval.json <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))

@@ -1,5 +1,7 @@
 // The GNSS error model: the fit from the real drive, and the generator's statistics.
 #include "lanemap/localizer/gnss_model.hpp"
+#include "lanemap/localizer/localizer.hpp"
+#include "lanemap/localizer/odometry_model.hpp"
 
 #include "lanemap/map/error.hpp"
 
@@ -29,6 +31,27 @@ TEST(Gnss, FitFromTheRealDrive) {
     // The model's total matches the drive's error.
     const double total = std::sqrt(2 * (d.sigma_white * d.sigma_white + d.sigma_bias * d.sigma_bias + d.sigma_slow * d.sigma_slow));
     EXPECT_NEAR(total, fit.rms_error, 0.1);
+}
+
+TEST(Odometry, FitFromTheRealDrive) {
+    const auto dir = std::filesystem::path(LANEMAP_DATA_DIR) / "gnss" / "comma2k19-example1";
+    if (!std::filesystem::exists(dir / "can_speed.csv")) GTEST_SKIP() << "no comma2k19 drive at " << dir << " (shared data missing)";
+    const auto fit = fit_odometry_model(dir.string());
+    std::printf("speed: scale %.4f, noise %.3f m/s (%d samples); yaw rate: bias %+.5f rad/s, noise %.4f rad/s over 0.1 s (%d samples)\n",
+                fit.speed_scale, fit.model.speed_noise, fit.speed_samples, fit.gyro_bias, fit.model.gyro_noise, fit.gyro_samples);
+    EXPECT_GT(fit.speed_samples, 3000);
+    EXPECT_GT(fit.gyro_samples, 5000);
+    // The built-in default is this fit.
+    const auto d = default_odometry_model();
+    EXPECT_NEAR(d.speed_scale_error, fit.model.speed_scale_error, 0.0005);
+    EXPECT_NEAR(d.speed_noise, fit.model.speed_noise, 0.002);
+    EXPECT_NEAR(d.gyro_bias, fit.model.gyro_bias, 0.00005);
+    EXPECT_NEAR(d.gyro_noise, fit.model.gyro_noise, 0.0005);
+    // The localizer assumes no better odometry than this car had.
+    const LocalizeOptions o;
+    EXPECT_GE(o.speed_error, d.speed_scale_error);
+    EXPECT_GE(o.gyro_bias, d.gyro_bias);
+    EXPECT_GE(o.yaw_rate_noise, d.gyro_noise);
 }
 
 TEST(Gnss, GeneratorHasTheModelsStatistics) {

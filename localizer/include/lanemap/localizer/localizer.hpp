@@ -25,9 +25,11 @@ struct LocalizeOptions {
     /// How long GNSS errors stay alike, seconds (the fast bias of the fit to the comma2k19 drive:
     /// 5.8 s); 0: every fix independent.
     double gnss_correlation_s = 5.0;
-    /// Odometry: speed error (fraction of the distance), yaw-rate noise and gyro bias (rad/s), yaw-rate
-    /// error (fraction), and how long the speed error and the bias stay alike (seconds).
-    double speed_error = 0.01, yaw_rate_noise = 0.005, gyro_bias = 0.001, yaw_rate_error = 0.02;
+    /// Odometry: speed scale error (fraction of the distance), speed noise (m/s), yaw-rate noise and
+    /// gyro bias (rad/s), yaw-rate error (fraction), and how long the scale error and the bias stay
+    /// alike (seconds). None lower than the real drive's fit (odometry_model.hpp: 0.8 %, 0.05 m/s,
+    /// 0.011 rad/s, 0.0006 rad/s; test_gnss checks).
+    double speed_error = 0.01, speed_noise = 0.06, yaw_rate_noise = 0.015, gyro_bias = 0.001, yaw_rate_error = 0.02;
     double odometry_correlation_s = 10.0;
     /// Error the ICP's covariance does not see, shared by consecutive frames (metres, radians).
     double model_sigma = 0.02, model_heading_sigma = 0.001;
