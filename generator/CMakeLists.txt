@@ -5,6 +5,8 @@ add_library(lanemap_generator
   src/lanes.cpp
   src/clip.cpp
   src/network.cpp
+  src/network_geometry.cpp
+  src/through_lines.cpp
   src/polygon_union.cpp
   src/validate.cpp
   src/tiles_export.cpp
