@@ -7,39 +7,6 @@
 #include <numbers>
 
 namespace lanemap::gen::net {
-namespace {
-
-/// Where the offset line `v` crosses the cross-section of the source line at its vertex ext[i] (the
-/// bisector of the two segments' normals): the index k of the crossing segment v[k]-v[k+1] and the
-/// point. Of several crossings the one nearest where the join would lie. Used where the join at a way
-/// split was folded away: both pieces then cut the line at the same point, whichever window each saw.
-std::optional<std::pair<std::size_t, Point2>> node_crossing(const std::vector<std::pair<Point2, double>>& v,
-                                                            const Polyline& ext, std::size_t i, double d) {
-    if (i == 0 || i + 1 >= ext.size() || v.size() < 2) return std::nullopt;
-    auto normal = [](Point2 a, Point2 b) {
-        const double l = std::hypot(b.x - a.x, b.y - a.y);
-        return l > 0.0 ? Point2{(b.y - a.y) / l, -(b.x - a.x) / l} : Point2{0.0, 0.0};
-    };
-    const Point2 n0 = normal(ext[i - 1], ext[i]), n1 = normal(ext[i], ext[i + 1]);
-    Point2 n{n0.x + n1.x, n0.y + n1.y};
-    const double len = std::hypot(n.x, n.y);
-    if (len < 0.2) return std::nullopt; // a hairpin: no cross-section to speak of
-    n = {n.x / len, n.y / len};
-    const double expected = d / (len / 2.0); // where the miter point would lie along n
-    const double reach = 4.0 * std::abs(expected) + 1.0;
-    const Point2 c = ext[i], a{c.x - n.x * reach, c.y - n.y * reach}, b{c.x + n.x * reach, c.y + n.y * reach};
-    std::optional<std::pair<std::size_t, Point2>> best;
-    double best_gap = 1e300;
-    for (std::size_t k = 0; k + 1 < v.size(); ++k) {
-        if (auto x = segment_intersection(v[k].first, v[k + 1].first, a, b)) {
-            const double t = (x->x - c.x) * n.x + (x->y - c.y) * n.y;
-            if (std::abs(t - expected) < best_gap) best_gap = std::abs(t - expected), best = std::pair{k, *x};
-        }
-    }
-    return best;
-}
-
-} // namespace
 
 double metres_between(LonLat a, LonLat b) {
     const double k = 6378137.0 * std::numbers::pi / 180.0;
@@ -234,8 +201,6 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
     constexpr double eps = 1e-7;
     Polyline out;
     std::vector<Point2> start, end;
-    // Vertex indices of v kept between the ends (all, unless a folded join moves an end).
-    std::size_t k_lo = 0, k_hi = v.size();
     for (const auto& [p, sv] : v) {
         if (std::abs(sv - s0) <= eps && !before.empty()) start.push_back(p);
     }
@@ -244,36 +209,26 @@ Polyline offset_through(const Polyline& piece, const Polyline& before, const Pol
             if (sv <= eps) start.push_back(p);
         }
     } else if (start.empty()) {
-        // The join at the node was cut away with a fold: the piece starts where the line crosses the
-        // node's cross-section, where the other piece ends.
-        if (auto x = node_crossing(v, ext, first, d)) {
-            start.push_back(x->second);
-            k_lo = x->first + 1;
-        }
+        // The join at the node was cut away with a fold: the piece starts at the first vertex past
+        // the node, where the other piece ends.
     } else if (!own_start && start.size() > 1) {
         start.erase(start.begin(), start.end() - 1);
     }
     out.insert(out.end(), start.begin(), start.end());
     for (const auto& [p, sv] : v) {
+        if (sv > s0 + eps && sv < s1 - eps) out.push_back(p);
+    }
+    for (const auto& [p, sv] : v) {
         if (std::abs(sv - s1) <= eps) end.push_back(p);
     }
     if (!after.empty() && end.empty()) {
-        if (auto x = node_crossing(v, ext, last, d)) {
-            end.push_back(x->second); // where the other piece starts
-            k_hi = x->first + 1;
-        } else {
-            for (const auto& [p, sv] : v) {
-                if (sv > s1 + eps) {
-                    end.push_back(p); // no cross-section: the first vertex past the node
-                    break;
-                }
+        for (const auto& [p, sv] : v) {
+            if (sv > s1 + eps) {
+                end.push_back(p); // the first vertex past the node, where the other piece starts
+                break;
             }
         }
-    }
-    for (std::size_t k = k_lo; k < k_hi; ++k) {
-        if (v[k].second > s0 + eps && v[k].second < s1 - eps) out.push_back(v[k].first);
-    }
-    if (!after.empty() && !own_end && end.size() > 1) {
+    } else if (!after.empty() && !own_end && end.size() > 1) {
         end.resize(1);
     }
     out.insert(out.end(), end.begin(), end.end());
