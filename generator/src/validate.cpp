@@ -165,18 +165,11 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
     // Half the carriageway of each road: its widest marking offset.
     std::unordered_map<std::int64_t, double> half_width;
     for (const auto& m : marks) half_width[m.road_id] = std::max(half_width[m.road_id], std::abs(m.offset));
-    // Metres from p to the line g, and the nearest point of g (in the plane's metres).
-    auto nearest_on_line = [&](Point2 p, const std::vector<LonLat>& g, Point2& foot) {
-        double best = 1e300;
-        for (std::size_t i = 0; i + 1 < g.size(); ++i) {
-            const Point2 a = pl.at(g[i]), b = pl.at(g[i + 1]);
-            const double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
-            const double t = l2 > 0.0 ? std::clamp(((p.x - a.x) * dx + (p.y - a.y) * dy) / l2, 0.0, 1.0) : 0.0;
-            const Point2 f{a.x + t * dx, a.y + t * dy};
-            const double d = std::hypot(p.x - f.x, p.y - f.y);
-            if (d < best) best = d, foot = f;
-        }
-        return best;
+    // The road's centreline in the plane's metres.
+    auto plane_line = [&](const std::vector<LonLat>& g) {
+        Polyline out;
+        for (const auto& p : g) out.push_back(pl.at(p));
+        return out;
     };
     // Lines of two connected roads that cross where their centrelines run closer than their half
     // widths together, farther from every shared node than the roads are wide: the carriageways
@@ -187,11 +180,13 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
         for (const std::int64_t n : {r1.from_node, r1.to_node}) {
             if (n != r2.from_node && n != r2.to_node) continue;
             const LonLat node = n == r1.from_node ? r1.geometry.front() : r1.geometry.back();
-            if (pl.to_segment(at, node, node) < 2.0 * w + 10.0) return false;
+            if (pl.dist(at, node) < 2.0 * w + 10.0) return false;
         }
-        Point2 f1{}, f2{};
-        nearest_on_line(pl.at(at), r1.geometry, f1);
-        return nearest_on_line(f1, r2.geometry, f2) < w - 0.1;
+        // From the crossing to r1's centreline, and from there to r2's.
+        const Polyline g1 = plane_line(r1.geometry), g2 = plane_line(r2.geometry);
+        const Point2 f1 = point_at(g1, arclength_of(g1, pl.at(at)));
+        const Point2 f2 = point_at(g2, arclength_of(g2, f1));
+        return std::hypot(f1.x - f2.x, f1.y - f2.y) < w - 0.1;
     };
     auto add = [&](Level lv, const std::string& kind, const Marking& m, std::int64_t other, LonLat at, std::string detail) {
         rep.findings.push_back({lv, kind, m.id, other, m.osm_way_id, at.lon, at.lat, std::move(detail)});
