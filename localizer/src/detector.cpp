@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace lanemap::loc {
 namespace {
@@ -121,13 +122,13 @@ void drop_upright(std::vector<Detection>& dets, double fx, double fy, double nea
         a.p.push_back({x, y});
         a.near = std::min(a.near, std::hypot(x, y));
     }
-    std::map<int, bool> upright;
+    std::set<int> upright;
     for (const auto& [id, a] : acc) {
         if (a.p.size() < 3 || a.near <= near) continue;
         const Axis axis = principal_axis(a.p);
         // Distance from the foot point (the origin here) to the chain's axis through its centroid.
         const double off = std::fabs(axis.mx * axis.uy - axis.my * axis.ux);
-        if (axis.length >= 3.0 && off < tolerance + 0.01 * std::hypot(axis.mx, axis.my)) upright[id] = true;
+        if (axis.length >= 3.0 && off < tolerance + 0.01 * std::hypot(axis.mx, axis.my)) upright.insert(id);
     }
     if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
 }
