@@ -65,6 +65,9 @@ int main(int argc, char** argv) {
             auto specs = c->options();
             c->setup(parse_args(specs, args));
             return c->run();
+        } catch (const lanemap::Interrupted& e) {
+            std::cerr << "lanemap: error: " << e.what() << "\n";
+            return 130;
         } catch (const lanemap::Error& e) {
             std::cerr << "lanemap: error: " << e.what() << "\n";
             return 1;

@@ -22,7 +22,7 @@ add_library(lanemap_localizer
   src/evaluate.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
-target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen PRIVATE OpenCVParts::OpenCVParts PkgConfig::SQLITE3 ${GeographicLib_LIBRARIES})
+target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts PkgConfig::SQLITE3 ${GeographicLib_LIBRARIES})
 lanemap_warnings(lanemap_localizer)
 # sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
 target_compile_options(lanemap_localizer PRIVATE -fno-math-errno)

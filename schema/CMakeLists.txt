@@ -11,6 +11,8 @@ add_library(lanemap_map
   src/layout_json.cpp
   src/store.cpp
   src/atomic_file.cpp
+  src/output_guard.cpp
+  src/temp_registry.cpp
   src/tiles.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
 add_library(lanemap::map ALIAS lanemap_map)

@@ -53,7 +53,7 @@ public:
             lane_width_ = parse_positive(*lw, "--lane-width");
             intrinsics_ = loc::CameraModel::load(*cal);
             output_ = *out0;
-            refuse_existing(output_, args);
+            check_output(output_, args, {ground_, *cal});
             if (!args.positional().empty()) throw UsageError("--ground takes no other IMAGES");
             quiet_ = args.has("quiet");
             json_ = args.has("json");
@@ -70,8 +70,8 @@ public:
             throw UsageError("--square '" + *sq + "' is not a number");
         }
         output_ = *out0;
-        refuse_existing(output_, args);
         images_ = loc::image_files(args.positional());
+        check_output(output_, args, images_);
         if (images_.empty()) throw UsageError("no IMAGES given");
         quiet_ = args.has("quiet");
         json_ = args.has("json");

@@ -1,5 +1,8 @@
 #include "common.hpp"
 
+#include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/map/output_guard.hpp"
+
 #include <cmath>
 
 #include <charconv>
@@ -65,7 +68,8 @@ std::string one_positional(const Args& args, const std::string& what) {
     return p[0];
 }
 
-void refuse_existing(const std::string& path, const Args& args) {
+void check_output(const std::string& path, const Args& args, const std::vector<std::string>& inputs) {
+    refuse_output_over_input(path, inputs, loc::log_input_names());
     if (std::filesystem::exists(path) && !args.has("overwrite")) {
         throw InputError("output '" + path + "' exists (use --overwrite to replace it)");
     }

@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace lanemap::cli {
 
@@ -20,8 +21,9 @@ double parse_positive(const std::string& v, const std::string& what);
 /// The single positional argument `what`; UsageError when missing or when there are more.
 std::string one_positional(const Args& args, const std::string& what);
 
-/// InputError when `path` exists and --overwrite was not given.
-void refuse_existing(const std::string& path, const Args& args);
+/// InputError when `path` is one of `inputs` (or a file a log directory among them holds), whatever
+/// --overwrite says, or when it exists and --overwrite was not given.
+void check_output(const std::string& path, const Args& args, const std::vector<std::string>& inputs);
 
 OptionSpec driving_side_option();
 OptionSpec quiet_option();

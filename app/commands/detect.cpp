@@ -4,6 +4,7 @@
 #include "lanemap/localizer/detector.hpp"
 #include "lanemap/localizer/image_io.hpp"
 #include "lanemap/map/atomic_file.hpp"
+#include "lanemap/map/output_guard.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -89,9 +90,18 @@ public:
             for (const std::string* d : {&output_, &overlay_, &mask_})
                 if (!d->empty() && fs::exists(*d) && !fs::is_directory(*d))
                     throw UsageError("with several images '" + *d + "' must be a directory");
-        } else {
+        }
+        inputs_ = images_;
+        if (const auto c = args.get("calib")) inputs_.push_back(*c);
+        refuse_same_outputs({output_, overlay_, mask_});
+        if (!many_) {
+            // Every output checked before the first is written: no CSV left behind when the overlay
+            // cannot be written.
             for (const std::string* f : {&output_, &overlay_, &mask_})
-                if (!f->empty()) refuse_existing(*f, args);
+                if (!f->empty()) {
+                    check_output(*f, args, inputs_);
+                    AtomicFile::check_target(*f);
+                }
         }
         overwrite_ = args.has("overwrite");
         if (const auto c = args.get("calib")) camera_ = loc::CameraModel::load(*c);
@@ -121,7 +131,25 @@ public:
         loc::Detector detector(options_, camera_);
         nlohmann::ordered_json summary = nlohmann::ordered_json::array();
         double total_ms = 0;
-        for (const auto& path : images_) {
+        std::size_t done = 0;
+        try {
+            for (const auto& path : images_) {
+                detect_one(detector, path, summary, total_ms);
+                ++done;
+            }
+        } catch (const Error& e) {
+            if (done == 0) throw;
+            throw InputError(std::string(e.what()) + " (the outputs of the " + std::to_string(done) + " image(s) before it, up to '" +
+                             fs::path(images_[done - 1]).stem().string() + "', are written; the rest are not)");
+        }
+        if (json_) std::cout << summary.dump(2) << "\n";
+        else if (!quiet_ && many_) std::fprintf(stderr, "lanemap: %zu images, %.1f ms per image\n", images_.size(), total_ms / static_cast<double>(images_.size()));
+        return 0;
+    }
+
+private:
+    void detect_one(loc::Detector& detector, const std::string& path, nlohmann::ordered_json& summary, double& total_ms) {
+        {
             const auto img = loc::load_bgr(path);
             const auto t0 = std::chrono::steady_clock::now();
             const auto dets = detector.detect(img.pixels.data(), img.width, img.height, img.stride());
@@ -129,7 +157,14 @@ public:
             total_ms += ms;
             const std::string stem = fs::path(path).stem().string();
             const std::string csv = many_ ? (fs::path(output_) / (stem + ".csv")).string() : output_;
-            if (many_ && !overwrite_ && fs::exists(csv)) throw InputError("'" + csv + "' exists (use --overwrite to replace it)");
+            const std::string ovl = overlay_.empty() ? "" : many_ ? (fs::path(overlay_) / (stem + ".png")).string() : overlay_;
+            const std::string msk = mask_.empty() ? "" : many_ ? (fs::path(mask_) / (stem + ".png")).string() : mask_;
+            if (many_)
+                for (const std::string* f : {&csv, &ovl, &msk}) {
+                    if (f->empty()) continue;
+                    refuse_output_over_input(*f, inputs_);
+                    if (!overwrite_ && fs::exists(*f)) throw InputError("'" + *f + "' exists (use --overwrite to replace it)");
+                }
             write_csv(csv, dets);
             if (!overlay_.empty()) {
                 loc::RasterImage ov = img;
@@ -138,7 +173,7 @@ public:
                     const std::uint8_t col[3] = {static_cast<std::uint8_t>(64 + (h >> 8) % 192), static_cast<std::uint8_t>(64 + (h >> 16) % 192), 255};
                     paint(ov, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 1, col);
                 }
-                save_png(many_ ? (fs::path(overlay_) / (stem + ".png")).string() : overlay_, ov);
+                save_png(ovl, ov);
             }
             if (!mask_.empty()) {
                 loc::RasterImage m;
@@ -146,19 +181,15 @@ public:
                 m.pixels.assign(static_cast<std::size_t>(m.width) * m.height, 0);
                 const std::uint8_t white[1] = {255};
                 for (const auto& d : dets) paint(m, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 0, white);
-                save_png(many_ ? (fs::path(mask_) / (stem + ".png")).string() : mask_, m);
+                save_png(msk, m);
             }
             summary.push_back({{"image", path}, {"points", dets.size()}, {"ms", ms}, {"device", detector.device_name()},
                                {"horizon_row", detector.has_camera() ? nlohmann::ordered_json() : nlohmann::ordered_json(detector.last_horizon())}});
             if (!quiet_ && !json_) std::fprintf(stderr, "lanemap: %s: %zu points (%.1f ms)\n", path.c_str(), dets.size(), ms);
         }
-        if (json_) std::cout << summary.dump(2) << "\n";
-        else if (!quiet_ && many_) std::fprintf(stderr, "lanemap: %zu images, %.1f ms per image\n", images_.size(), total_ms / static_cast<double>(images_.size()));
-        return 0;
     }
 
-private:
-    std::vector<std::string> images_;
+    std::vector<std::string> images_, inputs_;
     std::string output_, overlay_, mask_;
     bool many_ = false, overwrite_ = false, quiet_ = false, json_ = false;
     std::optional<loc::CameraModel> camera_;

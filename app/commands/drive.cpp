@@ -67,7 +67,8 @@ public:
         const auto out = args.get("output");
         if (!out) throw UsageError("missing -o LOGDIR");
         out_ = *out;
-        if (fs::exists(out_) && !args.has("overwrite")) throw InputError("output '" + out_ + "' exists (use --overwrite to replace it)");
+        check_output(out_, args, {map_});
+        opt_.overwrite = args.has("overwrite");
         if (const auto r = args.get("route")) opt_.route = parse_route(*r);
         if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_integer(*f, "--frames", 1));
         if (const auto s = args.get("seed")) opt_.seed = static_cast<std::uint64_t>(parse_integer(*s, "--seed", 0));
@@ -128,7 +129,7 @@ public:
         const auto out = args.get("output");
         if (!out) throw UsageError("missing -o TRAJ.csv");
         out_ = *out;
-        refuse_existing(out_, args);
+        check_output(out_, args, {map_, log_dir_});
         opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
         opt_.hypotheses = !args.has("no-hypotheses");
         progress_ = show_progress(args);
@@ -203,7 +204,7 @@ public:
         if (!t) throw UsageError("missing --truth LOGDIR/ground_truth.csv");
         truth_ = *t;
         plot_ = args.get("plot").value_or("");
-        if (!plot_.empty()) refuse_existing(plot_, args);
+        if (!plot_.empty()) check_output(plot_, args, {traj_, truth_});
         json_ = args.has("json");
     }
     int run() override {

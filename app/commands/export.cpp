@@ -35,7 +35,7 @@ public:
         opt_.format = gen::export_format_for(opt_.output);
         opt_.roads = args.has("roads");
         opt_.junctions = args.has("junctions");
-        refuse_existing(opt_.output, args);
+        check_output(opt_.output, args, {map_});
         quiet_ = args.has("quiet");
     }
     int run() override {

@@ -29,7 +29,7 @@ public:
         if (!out) throw UsageError("missing -o HD.sqlite");
         output_ = *out;
         overwrite_ = args.has("overwrite");
-        refuse_existing(output_, args);
+        check_output(output_, args, {input_});
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }

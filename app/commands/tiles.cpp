@@ -44,7 +44,7 @@ public:
                 throw UsageError("--zoom '" + *z + "' is not a number");
             }
         }
-        refuse_existing(opt_.output, args);
+        check_output(opt_.output, args, {map_});
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }

@@ -6,6 +6,7 @@
 #include "lanemap/generator/network.hpp"
 #include "lanemap/generator/clip.hpp"
 #include "lanemap/map/atomic_file.hpp"
+#include "lanemap/map/output_guard.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
@@ -130,14 +131,12 @@ GenerateSummary generate(const GenerateOptions& opt) {
     if (!fs::exists(opt.input, ec)) throw InputError("input '" + opt.input + "' does not exist");
     if (fs::is_directory(opt.input, ec)) throw InputError("input '" + opt.input + "' is a directory");
     if (opt.output.empty()) throw InputError("no output given (-o MAP.sqlite)");
+    refuse_output_over_input(opt.output, {opt.input});
     if (fs::exists(opt.output, ec) && !opt.overwrite) {
         throw InputError("output '" + opt.output + "' exists (use --overwrite to replace it)");
     }
     if (!opt.keep_edits.empty() && !fs::is_regular_file(opt.keep_edits, ec)) throw InputError("--keep-edits map '" + opt.keep_edits + "' does not exist");
     // --keep-edits may name the output itself: it is read before the new map replaces it.
-    if (fs::exists(opt.output, ec) && fs::equivalent(opt.input, opt.output, ec)) {
-        throw InputError("output '" + opt.output + "' is the input file");
-    }
 
     GenerateSummary sum;
     AtomicFile out(opt.output);

@@ -3,6 +3,8 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +114,80 @@ void write_truth(const std::string& path, const std::vector<TruthRow>& rows) {
         if (!f) throw Error("cannot write '" + out.temp_path() + "'");
     }
     out.commit();
+}
+
+void write_log_marker(const std::string& dir, const std::string& what, const nlohmann::ordered_json& extra) {
+    nlohmann::ordered_json j{{"written_by", "lanemap " + what}};
+    for (const auto& [k, v] : extra.items()) j[k] = v;
+    AtomicFile out((fs::path(dir) / kLogMarker).string());
+    {
+        std::ofstream f(out.temp_path());
+        // Paths and names from the user may hold any bytes: replace what is not UTF-8 instead of failing.
+        f << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+    }
+    out.commit();
+}
+
+const std::vector<std::string>& log_input_names() {
+    static const std::vector<std::string> names{"camera.yaml", "ground_truth.csv", kLogMarker, "image_00", "image_01", "image_02", "image_03", "oxts"};
+    return names;
+}
+
+namespace {
+
+bool numbered(const std::string& name, const std::string& ext) {
+    if (name.size() != 10 + ext.size() || name.compare(10, ext.size(), ext) != 0) return false;
+    return std::all_of(name.begin(), name.begin() + 10, [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// A frame or OXTS folder: data/ of numbered files, timestamps.txt, (OXTS) dataformat.txt.
+bool stream_dir_ok(const fs::path& d, const std::string& ext, std::string* why) {
+    std::error_code ec;
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string n = it->path().filename().string();
+        if (n == "timestamps.txt" || n == "dataformat.txt") continue;
+        if (n == "data" && it->is_directory()) {
+            for (fs::directory_iterator jt(it->path(), ec); !ec && jt != end; jt.increment(ec))
+                if (!numbered(jt->path().filename().string(), ext)) {
+                    *why = "'" + jt->path().string() + "' is not a frame";
+                    return false;
+                }
+            continue;
+        }
+        *why = "'" + it->path().string() + "' is not part of a log";
+        return false;
+    }
+    return !ec;
+}
+
+} // namespace
+
+bool is_lanemap_log(const std::string& dir, std::string* why) {
+    std::string dummy;
+    if (!why) why = &dummy;
+    std::error_code ec;
+    bool marker = false, camera = false, empty = true;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        empty = false;
+        const std::string n = it->path().filename().string();
+        if (n == kLogMarker) marker = true;
+        else if (n == "camera.yaml") camera = true;
+        else if (n == "ground_truth.csv") continue;
+        else if (it->is_directory() && (n == "oxts" || (n.size() == 8 && n.compare(0, 6, "image_") == 0 && n[6] == '0' && n[7] >= '0' && n[7] <= '3'))) {
+            if (!stream_dir_ok(it->path(), n == "oxts" ? ".txt" : ".png", why)) return false;
+        } else {
+            *why = "'" + it->path().string() + "' is not part of a log";
+            return false;
+        }
+    }
+    if (ec) {
+        *why = "cannot list '" + dir + "': " + ec.message();
+        return false;
+    }
+    if (empty || marker || camera) return true;
+    *why = "no " + std::string(kLogMarker) + " or camera.yaml in it";
+    return false;
 }
 
 } // namespace lanemap::loc

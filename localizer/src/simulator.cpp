@@ -1,5 +1,7 @@
 #include "lanemap/localizer/simulator.hpp"
 
+#include "lanemap/map/output_guard.hpp"
+
 #include "lanemap/localizer/odometry_model.hpp"
 
 #include "lanemap/localizer/angles.hpp"
@@ -155,24 +157,13 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
             const double side = n01(rng) > 0 ? 1 : -1;
             shadows.push_back({{r.p.x - std::sin(r.heading) * side * (2 + 3 * std::fabs(n01(rng))), r.p.y + std::cos(r.heading) * side * 3}, 1.5 + std::fabs(n01(rng))});
         }
-    // Write under a temporary name; rename when complete.
-    const fs::path final_dir(out_dir);
-    if (final_dir.has_parent_path() && !fs::is_directory(final_dir.parent_path()))
-        throw InputError("output directory '" + final_dir.parent_path().string() + "' does not exist");
-    const fs::path tmp = final_dir.parent_path() / ("." + final_dir.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    fs::remove_all(tmp);
+    // Write under a temporary name; move into place when complete. An existing directory is replaced
+    // only when it is a log lanemap wrote, and never when it is (or holds) the map.
+    refuse_output_over_input(out_dir, {world}, log_input_names());
+    AtomicDir out(out_dir, o.overwrite, is_lanemap_log);
+    const fs::path tmp(out.temp_path());
     fs::create_directories(tmp / "image_02" / "data");
     fs::create_directories(tmp / "oxts" / "data");
-    struct Cleanup {
-        fs::path p;
-        bool done = false;
-        ~Cleanup() {
-            if (!done) {
-                std::error_code ec;
-                fs::remove_all(p, ec);
-            }
-        }
-    } cleanup{tmp};
     cam.save((tmp / "camera.yaml").string());
     std::ofstream img_ts(tmp / "image_02" / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
     GnssError gnss(o.gnss, o.seed * 31 + 7);
@@ -290,13 +281,13 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
         prev_heading = r.heading, prev_speed = speed;
         s += speed * dt;
         if (progress) progress(k + 1, o.frames);
+        check_interrupted();
     }
     img_ts.close(), oxts_ts.close();
     if (!img_ts || !oxts_ts) throw Error("cannot write the timestamps under '" + tmp.string() + "'");
     write_truth((tmp / "ground_truth.csv").string(), truth);
-    if (fs::exists(final_dir)) fs::remove_all(final_dir);
-    fs::rename(tmp, final_dir);
-    cleanup.done = true;
+    write_log_marker(tmp.string(), "simulate", {{"source", "simulated"}, {"map", fs::path(world).filename().string()}, {"seed", o.seed}, {"frames", o.frames}});
+    out.commit();
     res.frames = o.frames;
     res.length_m = s;
     res.gnss_rms = std::sqrt(gss / o.frames);

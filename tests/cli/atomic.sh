@@ -29,6 +29,8 @@ for sig in TERM INT KILL; do
     fi
   fi
   before=$(md5sum "$MAP" | cut -d' ' -f1)
-  rm -f "$WORK"/.map.sqlite.tmp-* # SIGKILL cannot be caught: its temporary file stays, the map does not
 done
+# SIGKILL cannot be caught: its temporary file stays until the next run to that output clears it.
+"$LANEMAP" generate "$SRC/samples/town.osm" -o "$MAP" --overwrite -q
+check "the next run clears a killed run's temporary file" test -z "$(ls -A "$WORK" | grep '\.tmp-')"
 finish

@@ -13,6 +13,8 @@
 // up), pitch positive nose down.
 #include "lanemap/localizer/camera_model.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -56,6 +58,18 @@ struct TruthRow {
 
 std::vector<TruthRow> read_truth(const std::string& path);
 void write_truth(const std::string& path, const std::vector<TruthRow>& rows);
+
+/// The file every log that lanemap writes holds: what wrote it, from what (JSON). Its presence, and
+/// nothing in the directory but a log's own entries, is what lets --overwrite replace the directory.
+inline constexpr const char* kLogMarker = "lanemap-log.json";
+/// Writes the marker into `dir`: {"written_by": "lanemap <what>", ...extra}.
+void write_log_marker(const std::string& dir, const std::string& what, const nlohmann::ordered_json& extra);
+/// True when `dir` holds nothing but a log's own entries (frames named by number, timestamps, OXTS
+/// records, camera.yaml, ground_truth.csv, the marker) and lanemap wrote it (the marker, or a
+/// camera.yaml in a log of the old layout). Otherwise false, with the first stranger in `why`.
+bool is_lanemap_log(const std::string& dir, std::string* why);
+/// The first path components inside a log that its readers read: no output may be written there.
+const std::vector<std::string>& log_input_names();
 
 /// "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" for seconds after 2026-01-01 00:00:00, and back (seconds of day plus days).
 std::string kitti_timestamp(double seconds);

@@ -23,6 +23,7 @@ struct SimOptions {
     CameraModel camera;               ///< image size, intrinsics, mount; see default_sim_camera()
     double cruise_speed = 12.0;       ///< m/s
     bool distractors = true;          ///< shadows, poles, a vehicle ahead
+    bool overwrite = false;           ///< replace an existing log lanemap wrote (never anything else)
 };
 
 /// 640x360, f = 520 px, 1.4 m up, pitched 2 degrees down, 1.5 m ahead of the rear axle, no distortion.

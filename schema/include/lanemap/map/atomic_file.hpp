@@ -14,6 +14,10 @@ public:
     /// Removes the temporary file unless commit() ran.
     ~AtomicFile();
 
+    /// Throws InputError when `path` cannot be an output: its directory is missing or not writable,
+    /// or it is a directory. Lets a command check all its outputs before it writes the first.
+    static void check_target(const std::string& path);
+
     /// Where to write: ".NAME.tmp-PID" in the target's directory (same file system, so rename is atomic).
     const std::string& temp_path() const { return temp_; }
     const std::string& path() const { return path_; }

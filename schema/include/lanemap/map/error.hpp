@@ -25,3 +25,13 @@ public:
 };
 
 } // namespace lanemap
+
+namespace lanemap {
+
+/// A signal (SIGINT, SIGTERM, SIGHUP) ended the work; the CLI exits 130.
+class Interrupted : public Error {
+public:
+    using Error::Error;
+};
+
+} // namespace lanemap
