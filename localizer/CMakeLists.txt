@@ -18,6 +18,7 @@ add_library(lanemap_localizer
   src/route.cpp
   src/drive_log.cpp
   src/simulator.cpp
+  src/kitti_import.cpp
   src/localizer.cpp
   src/evaluate.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)

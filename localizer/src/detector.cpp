@@ -11,7 +11,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Level 0 finds lines about 1..4 px wide; each level doubles that.
 int levels_for(double max_width_px) {

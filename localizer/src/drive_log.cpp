@@ -27,7 +27,9 @@ std::string kitti_timestamp(double seconds) {
 double parse_kitti_timestamp(const std::string& text) {
     int y, mo, d, h, mi;
     double sec;
-    if (std::sscanf(text.c_str(), "%d-%d-%d %d:%d:%lf", &y, &mo, &d, &h, &mi, &sec) != 6) throw InputError("bad timestamp '" + text + "'");
+    if (std::sscanf(text.c_str(), "%d-%d-%d %d:%d:%lf", &y, &mo, &d, &h, &mi, &sec) != 6 || y < 1900 || y > 3000 || mo < 1 || mo > 12 || d < 1 ||
+        d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || !(sec >= 0 && sec < 61))
+        throw InputError("bad timestamp '" + printable(text) + "' (not YYYY-MM-DD HH:MM:SS.fraction)");
     // Days since an epoch are enough for differences within a log (months as 31 days is fine: a log
     // does not span a month end in practice, and only differences are used).
     const double days = (y * 12.0 + mo) * 31.0 + d;
@@ -41,8 +43,16 @@ std::vector<double> read_timestamps(const fs::path& p) {
     if (!f) throw InputError("log: cannot read '" + p.string() + "'");
     std::vector<double> t;
     std::string line;
-    while (std::getline(f, line))
-        if (!line.empty()) t.push_back(parse_kitti_timestamp(line));
+    int n = 0;
+    while (std::getline(f, line)) {
+        ++n;
+        if (line.empty()) continue;
+        try {
+            t.push_back(parse_kitti_timestamp(line));
+        } catch (const InputError& e) {
+            throw InputError("log: '" + p.string() + "' line " + std::to_string(n) + ": " + e.what());
+        }
+    }
     return t;
 }
 
@@ -57,26 +67,72 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& ext) {
 
 } // namespace
 
+Oxts read_oxts_record(const std::string& path) {
+    std::ifstream f(path);
+    if (!f) throw InputError("log: cannot read '" + path + "'");
+    Oxts o;
+    std::string tok;
+    for (int k = 0; k < 30; ++k) {
+        if (!(f >> tok)) throw InputError("log: '" + path + "' has " + std::to_string(k) + " numbers, not 30");
+        char* end = nullptr;
+        const double d = std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str() || *end != '\0' || !std::isfinite(d))
+            throw InputError("log: '" + path + "' field " + std::to_string(k + 1) + " '" + tok.substr(0, 40) + "' is not a finite number");
+        o.f[static_cast<std::size_t>(k)] = d;
+    }
+    auto bad = [&](const char* what, double v) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.6g", v);
+        throw InputError("log: '" + path + "': " + what + " " + b + " is out of range");
+    };
+    constexpr double pi = 3.14159265358979323846;
+    if (!(std::fabs(o.lat()) < 90)) bad("latitude", o.lat());
+    if (!(std::fabs(o.lon()) <= 180)) bad("longitude", o.lon());
+    if (!(std::fabs(o.roll()) <= pi)) bad("roll", o.roll());
+    if (!(std::fabs(o.pitch()) <= pi / 2)) bad("pitch", o.pitch());
+    if (!(std::fabs(o.yaw()) <= 2 * pi)) bad("yaw", o.yaw());
+    for (int k = 6; k <= 10; ++k)
+        if (!(std::fabs(o.f[static_cast<std::size_t>(k)]) <= 150)) bad("a velocity (m/s)", o.f[static_cast<std::size_t>(k)]);
+    for (int k = 17; k <= 22; ++k)
+        if (!(std::fabs(o.f[static_cast<std::size_t>(k)]) <= 20)) bad("an angular rate (rad/s)", o.f[static_cast<std::size_t>(k)]);
+    if (!(o.pos_accuracy() >= 0 && o.pos_accuracy() < 1e4)) bad("the position accuracy (m)", o.pos_accuracy());
+    return o;
+}
+
+std::string log_camera_dir(const std::string& dir) {
+    const fs::path root(dir);
+    std::error_code ec;
+    if (fs::is_directory(root / "image_02" / "data", ec)) return "image_02";
+    for (const char* c : {"image_00", "image_01", "image_03"})
+        if (fs::is_directory(root / c / "data", ec)) return c;
+    throw InputError("log '" + dir + "' has no frames (no image_0N/data folder)");
+}
+
 DriveLog read_log(const std::string& dir) {
     if (!fs::is_directory(dir)) throw InputError("log '" + dir + "' is not a directory");
     DriveLog log;
     log.dir = dir;
     const fs::path root(dir);
     log.camera = CameraModel::load((root / "camera.yaml").string());
-    const auto images = files_in(root / "image_02" / "data", ".png");
+    const std::string cam = log_camera_dir(dir);
+    const auto images = files_in(root / cam / "data", ".png");
     const auto oxts = files_in(root / "oxts" / "data", ".txt");
-    const auto times = read_timestamps(root / "image_02" / "timestamps.txt");
-    if (images.empty()) throw InputError("log '" + dir + "' has no frames in image_02/data");
+    const auto times = read_timestamps(root / cam / "timestamps.txt");
+    if (images.empty()) throw InputError("log '" + dir + "' has no frames in " + cam + "/data");
     if (images.size() != oxts.size() || images.size() != times.size())
         throw InputError("log '" + dir + "': " + std::to_string(images.size()) + " images, " + std::to_string(oxts.size()) + " oxts records and " +
                          std::to_string(times.size()) + " timestamps do not match");
     for (std::size_t i = 0; i < images.size(); ++i) {
+        // Time runs forward, by less than a limit per frame: a logger's garbage (1e308 s, a clock
+        // that jumps back) is named here, not replayed as a drive of centuries.
+        if (!std::isfinite(times[i])) throw InputError("log '" + dir + "': timestamp " + std::to_string(i + 1) + " is not a time");
+        if (i > 0 && !(times[i] >= times[i - 1] - 1e-3 && times[i] - times[i - 1] <= kMaxFrameGap))
+            throw InputError("log '" + dir + "': timestamp " + std::to_string(i + 1) + " is " + std::to_string(times[i] - times[i - 1]) +
+                             " s after the one before (frames must follow within 0 to " + std::to_string(static_cast<int>(kMaxFrameGap)) + " s)");
         LogFrame fr;
         fr.image = images[i].string();
         fr.time = times[i] - times[0];
-        std::ifstream f(oxts[i]);
-        for (int k = 0; k < 30; ++k)
-            if (!(f >> fr.oxts.f[static_cast<std::size_t>(k)])) throw InputError("log: '" + oxts[i].string() + "' has fewer than 30 numbers");
+        fr.oxts = read_oxts_record(oxts[i].string());
         log.frames.push_back(std::move(fr));
     }
     return log;

@@ -1,4 +1,5 @@
 #include "lanemap/localizer/evaluate.hpp"
+#include "lanemap/localizer/angles.hpp"
 
 #include "lanemap/localizer/drive_log.hpp"
 #include "lanemap/localizer/icp.hpp"
@@ -17,7 +18,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct TrajIn {
     double lat, lon, heading, weak_ratio, gnss_lat, gnss_lon;

@@ -1,4 +1,5 @@
 #include "lanemap/localizer/icp.hpp"
+#include "lanemap/localizer/angles.hpp"
 
 #include <Eigen/Dense>
 
@@ -9,7 +10,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Segments bucketed on a dense grid over their bounding box so that a point looks at a few of them.
 class SegmentGrid {

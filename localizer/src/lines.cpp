@@ -1,4 +1,5 @@
 #include "lanemap/localizer/lines.hpp"
+#include "lanemap/localizer/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace lanemap::loc {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Total least squares line through weighted points.
 Line2 fit(const std::vector<const OrientedPoint*>& pts) {

@@ -27,7 +27,6 @@ namespace lanemap::loc {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 // One straight piece of a painted line: where the dashes are and how wide it is.
 struct PaintSeg {

@@ -45,8 +45,19 @@ struct DriveLog {
     std::vector<LogFrame> frames;
 };
 
-/// Reads a log directory; InputError naming the file on anything missing or malformed.
+/// The longest time between two frames a log may have, seconds.
+inline constexpr double kMaxFrameGap = 10.0;
+
+/// Reads a log directory; InputError naming the file on anything missing or malformed: timestamps
+/// that do not parse, run back or jump by more than kMaxFrameGap, OXTS fields that are not finite
+/// or out of their physical range.
 DriveLog read_log(const std::string& dir);
+/// One OXTS record (30 numbers); InputError naming the file and the field when one is not a finite
+/// number or out of its physical range (latitude, angles, speeds, rates, accuracy).
+Oxts read_oxts_record(const std::string& path);
+/// The frame folder of a log: image_02 when there (simulated logs, KITTI's left colour camera), else
+/// the one image_00/01/03 present (a KITTI import of that camera).
+std::string log_camera_dir(const std::string& dir);
 
 struct TruthRow {
     int frame = 0;

@@ -3,6 +3,7 @@
 // the CLI prints it as "lanemap: error: <message>".
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace lanemap {
 
@@ -27,6 +28,25 @@ public:
 } // namespace lanemap
 
 namespace lanemap {
+
+/// Text from an input file made safe for a one-line message: control bytes (terminal escape
+/// sequences, newlines) as \xNN, cut to `max` bytes with "..." after.
+inline std::string printable(std::string_view text, std::size_t max = 80) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size() && i < max; ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (c < 0x20 || c == 0x7f) {
+            const char* hex = "0123456789abcdef";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    if (text.size() > max) out += "...";
+    return out;
+}
 
 /// A signal (SIGINT, SIGTERM, SIGHUP) ended the work; the CLI exits 130.
 class Interrupted : public Error {
