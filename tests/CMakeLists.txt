@@ -64,6 +64,7 @@ lanemap_cli_test(tiles tiles.sh)
 lanemap_cli_test(detect detect.sh)
 lanemap_cli_test(loop loop.sh)
 lanemap_cli_test(hdmap hdmap.sh)
+lanemap_cli_test(kitti kitti.sh)
 
 # The ridge detector on real frames.
 lanemap_unit_test(test_tusimple data/test_tusimple.cpp)

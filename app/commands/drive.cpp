@@ -184,7 +184,7 @@ nlohmann::ordered_json stats_json(const loc::ErrorStats& s) { return {{"rms", s.
 class EvaluateCommand : public Command {
 public:
     std::string name() const override { return "evaluate"; }
-    std::string synopsis() const override { return "TRAJ.csv --truth LOGDIR/ground_truth.csv [--plot OUT.png] [--json]"; }
+    std::string synopsis() const override { return "TRAJ.csv --truth LOGDIR/ground_truth.csv [--plot OUT.png] [--map MAP --log LOGDIR] [--json]"; }
     std::string description() const override {
         return "Errors of a trajectory against the truth: lateral, longitudinal and heading (RMS, 95th percentile,\n"
                "max), the share of frames in the right lane (|lateral error| under half the lane width), and the\n"
@@ -193,7 +193,9 @@ public:
     }
     std::vector<OptionSpec> options() const override {
         return {{"truth", 0, "CSV", "ground_truth.csv of the log"},
-                {"map", 0, "MAP.sqlite", "accepted for symmetry with localize (the truth carries the lane widths)"},
+                {"map", 0, "MAP", "with --log: the detector and the map seen with the true pose"},
+                {"log", 0, "LOGDIR", "with --map: the log the trajectory came from"},
+                {"every", 0, "N", "with --map/--log: look at every N-th frame (default 1)"},
                 {"plot", 0, "OUT.png", "error over distance"},
                 {"overwrite", 0, "", "replace OUT.png if it exists"},
                 json_option("the figures")};
@@ -204,20 +206,32 @@ public:
         if (!t) throw UsageError("missing --truth LOGDIR/ground_truth.csv");
         truth_ = *t;
         plot_ = args.get("plot").value_or("");
-        if (!plot_.empty()) check_output(plot_, args, {traj_, truth_});
+        map_ = args.get("map").value_or("");
+        log_ = args.get("log").value_or("");
+        if (map_.empty() != log_.empty()) throw UsageError("--map and --log go together (the detections of the log against the map)");
+        if (const auto n = args.get("every")) every_ = static_cast<int>(parse_integer(*n, "--every", 1, 1000000));
+        if (!plot_.empty()) check_output(plot_, args, {traj_, truth_, args.get("map").value_or(""), args.get("log").value_or("")});
         json_ = args.has("json");
     }
     int run() override {
         const auto e = loc::evaluate_trajectory(traj_, truth_);
         if (!plot_.empty()) loc::plot_evaluation(e, plot_, "lanemap localize: " + fs::path(traj_).filename().string());
+        std::optional<loc::DetectionCheck> dc;
+        if (!map_.empty()) dc = loc::check_detections(map_, log_, truth_, every_);
         if (json_) {
             nlohmann::ordered_json j{{"frames", e.frames}, {"distance_m", e.distance_m},
                                      {"lateral_m", stats_json(e.lateral)}, {"longitudinal_m", stats_json(e.longitudinal)},
                                      {"heading_deg", stats_json(e.heading_deg)}, {"right_lane", e.right_lane},
                                      {"longitudinal_constrained_m", stats_json(e.longitudinal_constrained)},
                                      {"longitudinal_unconstrained_m", stats_json(e.longitudinal_unconstrained)},
+                                     {"icp_used", e.icp_used}, {"diverged_frames", e.diverged}, {"fallbacks", e.fallbacks},
                                      {"gnss", {{"lateral_m", stats_json(e.gnss_lateral)}, {"longitudinal_m", stats_json(e.gnss_longitudinal)}, {"right_lane", e.gnss_right_lane}}}};
             if (!plot_.empty()) j["plot"] = plot_;
+            if (dc)
+                j["detections"] = {{"frames", dc->frames}, {"points_per_frame", dc->points_per_frame}, {"share_within_m", dc->within_m},
+                                   {"share_within", dc->share_within}, {"frames_without_map", dc->frames_without_map},
+                                   {"map_offset_m", {{"median", dc->offset_median}, {"p25", dc->offset_p25}, {"p75", dc->offset_p75},
+                                                     {"abs_median", dc->offset_abs_median}, {"points", dc->offset_points}}}};
             std::cout << j.dump(2) << "\n";
             return 0;
         }
@@ -234,12 +248,26 @@ public:
         line("GNSS lateral", e.gnss_lateral, "m");
         line("GNSS longitudinal", e.gnss_longitudinal, "m");
         std::printf("right lane: %.2f %% of frames (GNSS alone: %.2f %%)\n", 100 * e.right_lane, 100 * e.gnss_right_lane);
+        std::printf("ICP used on %.1f %% of frames; %d frame(s) over 1 m lateral\n", 100 * e.icp_used, e.diverged);
+        if (!e.fallbacks.empty()) {
+            std::printf("the prior stood:");
+            for (const auto& [why, n] : e.fallbacks) std::printf(" %s %d", why.c_str(), n);
+            std::printf("\n");
+        }
+        if (dc) {
+            std::printf("detections with the true pose: %.0f points per frame, %.1f %% within %.2f m of a map line (%d frame(s) without map)\n",
+                        dc->points_per_frame, 100 * dc->share_within, dc->within_m, dc->frames_without_map);
+            std::printf("map lines from the paint (map minus paint, left positive, %d points within 1.5 m): median %+.2f m, quartiles %+.2f / %+.2f m, "
+                        "median distance %.2f m\n",
+                        dc->offset_points, dc->offset_median, dc->offset_p25, dc->offset_p75, dc->offset_abs_median);
+        }
         if (!plot_.empty()) std::printf("plot: %s\n", plot_.c_str());
         return 0;
     }
 
 private:
-    std::string traj_, truth_, plot_;
+    std::string traj_, truth_, plot_, map_, log_;
+    int every_ = 1;
     bool json_ = false;
 };
 

@@ -390,7 +390,14 @@ void apply_carriageway_width(const Ctx& c, std::vector<Slot>& lanes, bool lane_w
 /// Offset of the OSM line from the carriageway's left edge; placement honoured where tagged.
 double centre_offset(const Ctx& c, const std::vector<Slot>& lanes, const std::vector<double>& edge, int oneway,
                      std::string& used, const std::string& at = "") {
-    const double middle = edge.back() / 2.0;
+    // Untagged, the way lies in the middle of the lanes that carry traffic: mappers draw it along the
+    // centre line, and parking strips, cycle lanes and shoulders widen the road outward from there
+    // (seen on the real KITTI drive: Haid-und-Neu-Strasse, lanes=4 with parking:lane:left, whose way
+    // lies on the painted centre line, 1.1 m from the middle of the whole width).
+    double first = edge.back(), last = 0.0;
+    for (std::size_t i = 0; i < lanes.size(); ++i)
+        if (is_motor(lanes[i].lane.type)) first = std::min(first, edge[i]), last = std::max(last, edge[i + 1]);
+    const double middle = last > first ? (first + last) / 2.0 : edge.back() / 2.0;
     struct Source {
         std::string key;
         Direction dir;

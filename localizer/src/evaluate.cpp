@@ -1,7 +1,9 @@
 #include "lanemap/localizer/evaluate.hpp"
 #include "lanemap/localizer/angles.hpp"
 
+#include "lanemap/localizer/detector.hpp"
 #include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/localizer/map_source.hpp"
 #include "lanemap/localizer/icp.hpp"
 #include "lanemap/localizer/image_io.hpp"
 #include "lanemap/map/error.hpp"
@@ -21,6 +23,8 @@ namespace {
 
 struct TrajIn {
     double lat, lon, heading, weak_ratio, gnss_lat, gnss_lon;
+    bool icp_used = false;  ///< absent in old trajectories: false
+    std::string fallback;   ///< why the prior stood (empty: the registration was used)
 };
 
 std::map<int, TrajIn> read_traj(const std::string& path) {
@@ -41,21 +45,35 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
     };
     const std::size_t cf = col("frame"), clat = col("lat"), clon = col("lon"), ch = col("heading"), cw = col("weak_ratio"), cgl = col("gnss_lat"),
                       cgo = col("gnss_lon");
+    const auto optional_col = [&](const std::string& name) {
+        const auto it = std::find(cols.begin(), cols.end(), name);
+        return it == cols.end() ? cols.size() : static_cast<std::size_t>(it - cols.begin());
+    };
+    const std::size_t cu = optional_col("icp_used"), cfb = optional_col("fallback");
     std::map<int, TrajIn> out;
     int n = 1;
     while (std::getline(f, line)) {
         ++n;
         if (line.empty()) continue;
-        std::vector<double> v;
+        std::vector<std::string> v;
         std::stringstream ss(line);
         std::string c;
-        try {
-            while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
-        } catch (const std::exception&) {
-            throw InputError("'" + path + "' line " + std::to_string(n) + ": '" + c + "' is not a number");
-        }
+        while (std::getline(ss, c, ',')) v.push_back(c);
+        if (!line.empty() && line.back() == ',') v.emplace_back();
         if (v.size() < cols.size()) throw InputError("'" + path + "' line " + std::to_string(n) + " is short");
-        out[static_cast<int>(v[cf])] = {v[clat], v[clon], v[ch], v[cw], v[cgl], v[cgo]};
+        // Only the columns used are numbers to check; each must be finite, within its range.
+        auto num = [&](std::size_t k, double limit) {
+            char* end = nullptr;
+            const double d = std::strtod(v[k].c_str(), &end);
+            if (v[k].empty() || *end != '\0' || !std::isfinite(d) || std::fabs(d) > limit)
+                throw InputError("'" + path + "' line " + std::to_string(n) + ": " + cols[k] + " '" + printable(v[k], 40) + "' is not a number in range");
+            return d;
+        };
+        const double frame = num(cf, 1e9);
+        TrajIn t{num(clat, 90), num(clon, 180), num(ch, 100), num(cw, 1e12), num(cgl, 90), num(cgo, 180)};
+        if (cu < cols.size()) t.icp_used = num(cu, 1) != 0;
+        if (cfb < cols.size()) t.fallback = v[cfb];
+        out[static_cast<int>(frame)] = t;
     }
     return out;
 }
@@ -100,6 +118,9 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
         hd.push_back(wrap_pi(r.heading - t.heading) * 180 / kPi);
         (r.weak_ratio > 0.05 ? lon_c : lon_u).push_back(a);
         in_lane += std::fabs(b) < 0.5 * t.lane_width;
+        e.diverged += std::fabs(b) > 1.0;
+        e.icp_used += r.icp_used ? 1 : 0;
+        if (!r.icp_used && !r.fallback.empty()) ++e.fallbacks[r.fallback];
         gnss_in_lane += std::fabs(gb) < 0.5 * t.lane_width;
         e.s.push_back(t.s), e.lat_err.push_back(b), e.lon_err.push_back(a), e.gnss_lat_err.push_back(gb), e.gnss_lon_err.push_back(ga);
         e.distance_m = t.s;
@@ -111,7 +132,71 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
     e.gnss_lateral = error_stats(glat), e.gnss_longitudinal = error_stats(glon);
     e.right_lane = static_cast<double>(in_lane) / e.frames;
     e.gnss_right_lane = static_cast<double>(gnss_in_lane) / e.frames;
+    e.icp_used /= e.frames;
     return e;
+}
+
+DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every, double within_m) {
+    const auto log = read_log(log_dir);
+    const auto truth = read_truth(truth_csv);
+    if (truth.empty()) throw InputError("'" + truth_csv + "' has no rows");
+    auto source = open_map_source(map_path);
+    const LocalProjection proj(LonLat{truth[0].lon, truth[0].lat});
+    LocalMap local(*source, proj);
+    DetectorOptions dopt;
+    Detector detector(dopt, log.camera);
+    DetectionCheck out;
+    out.within_m = within_m;
+    std::vector<double> offsets, dists;
+    long points = 0, within = 0;
+    for (const auto& t : truth) {
+        if (t.frame < 0 || static_cast<std::size_t>(t.frame) >= log.frames.size() || t.frame % std::max(every, 1) != 0) continue;
+        const auto& fr = log.frames[static_cast<std::size_t>(t.frame)];
+        const Point2 p = proj.forward({t.lon, t.lat});
+        const auto& segs = local.around(p);
+        const auto img = load_bgr(fr.image);
+        const auto dets = detector.detect(img.pixels.data(), img.width, img.height, img.stride(), fr.oxts.roll(), fr.oxts.pitch());
+        ++out.frames;
+        const double c = std::cos(t.heading), s = std::sin(t.heading);
+        bool near_map = false;
+        for (const auto& seg : segs)
+            if (std::hypot(0.5 * (seg.a.x() + seg.b.x()) - p.x, 0.5 * (seg.a.y() + seg.b.y()) - p.y) < 15 + 0.5 * (seg.b - seg.a).norm()) near_map = true;
+        if (!near_map) ++out.frames_without_map;
+        for (const auto& d : dets) {
+            if (std::isnan(d.x)) continue;
+            ++points;
+            const Eigen::Vector2d q(p.x + c * d.x - s * d.y, p.y + s * d.x + c * d.y);
+            double best = 1e9;
+            Eigen::Vector2d foot;
+            for (const auto& seg : segs) {
+                const Eigen::Vector2d ab = seg.b - seg.a;
+                const double l2 = ab.squaredNorm();
+                if (l2 < 1e-9) continue;
+                const double u = std::clamp((q - seg.a).dot(ab) / l2, 0.0, 1.0);
+                const Eigen::Vector2d f = seg.a + u * ab;
+                const double dist = (q - f).norm();
+                if (dist < best) best = dist, foot = f;
+            }
+            within += best < within_m;
+            if (best < 1.5) {
+                offsets.push_back(-s * (foot.x() - q.x()) + c * (foot.y() - q.y()));
+                dists.push_back(best);
+            }
+        }
+    }
+    if (out.frames == 0) throw InputError("no frame of '" + log_dir + "' is in '" + truth_csv + "'");
+    out.points_per_frame = static_cast<double>(points) / out.frames;
+    out.share_within = points ? static_cast<double>(within) / static_cast<double>(points) : 0.0;
+    out.offset_points = static_cast<int>(offsets.size());
+    auto quantile = [](std::vector<double> v, double q) {
+        if (v.empty()) return 0.0;
+        const auto k = static_cast<std::size_t>(std::clamp(q * static_cast<double>(v.size() - 1), 0.0, static_cast<double>(v.size() - 1)));
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+        return v[k];
+    };
+    out.offset_median = quantile(offsets, 0.5), out.offset_p25 = quantile(offsets, 0.25), out.offset_p75 = quantile(offsets, 0.75);
+    out.offset_abs_median = quantile(dists, 0.5);
+    return out;
 }
 
 void plot_evaluation(const Evaluation& e, const std::string& png, const std::string& title) {

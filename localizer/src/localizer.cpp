@@ -38,7 +38,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // road where the map cannot.
         const double ds = std::fabs(v) * dt;
         const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
-        const double s_along = o_.speed_error * ds * lasting + o_.speed_noise * dt + 0.002, s_across = 0.002;
+        const double s_along = o_.speed_error * ds * lasting + o_.speed_noise * dt + 0.002;
+        const double s_across = o_.course_offset * ds * lasting + 0.002;
         const double s_head = (o_.yaw_rate_noise + o_.gyro_bias * lasting) * dt + o_.yaw_rate_error * std::fabs(w) * dt;
         Eigen::Matrix2d R;
         R << std::cos(mid), -std::sin(mid), std::sin(mid), std::cos(mid);
@@ -100,14 +101,33 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // the map's (residual RMS). Otherwise the prior stands: a few points matched by chance (a pole's
     // foot, paint the map lacks) or a zebra's stripes matched a stripe off would pull the pose away
     // and the next frames would follow.
-    row.icp_used = best.matched >= o_.min_matches && best.residual_rms <= o_.max_residual_rms;
+    // Matches must also be a fair share of what the detector saw: a few dozen of a thousand points
+    // lying on a line by chance (a rail, a kerb beside a map line) are no registration.
+    const int min_matched = std::max(o_.min_matches, static_cast<int>(std::ceil(o_.min_matched_share * static_cast<double>(pts.size()))));
+    row.icp_used = best.matched >= min_matched && best.residual_rms <= o_.max_residual_rms;
+    if (segs.empty()) row.fallback = Fallback::no_map;
+    else if (best.matched < min_matched) row.fallback = Fallback::few_matches;
+    else if (best.residual_rms > o_.max_residual_rms) row.fallback = Fallback::residual;
     // Along the road the map says little, and what it says can alias (two stop lines, a crossing's
     // stripes): a jump along the heading well beyond what the prior allows is such an alias, not a fix.
     const Eigen::Matrix3d prior_cov = info.inverse();
     const Eigen::Vector2d along(std::cos(prior.theta), std::sin(prior.theta));
     const double jump = along.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     const double s_along = std::sqrt(std::max(0.0, along.dot(prior_cov.topLeftCorner<2, 2>() * along)));
-    if (std::fabs(jump) > std::max(o_.min_along_gate_m, o_.along_gate_sigmas * s_along)) row.icp_used = false;
+    if (row.icp_used && std::fabs(jump) > std::max(o_.min_along_gate_m, o_.along_gate_sigmas * s_along)) {
+        row.icp_used = false;
+        row.fallback = Fallback::jump_along;
+    }
+    // Across the road the prior bounds the move too: a registration that lands a lane or more away
+    // from where GNSS and odometry put the car, beyond what their covariance allows, matched other
+    // lines (a tram's rails, a kerb, a map drawn off the paint), and the pose would follow it for good.
+    const Eigen::Vector2d across(-along.y(), along.x());
+    const double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
+    const double s_across = std::sqrt(std::max(0.0, across.dot(prior_cov.topLeftCorner<2, 2>() * across)));
+    if (row.icp_used && std::fabs(move_across) > std::max(o_.min_across_gate_m, o_.across_gate_sigmas * s_across)) {
+        row.icp_used = false;
+        row.fallback = Fallback::jump_across;
+    }
     if (!row.icp_used) {
         best.pose = prior;
         best.covariance = prior_cov;
@@ -133,17 +153,29 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     return row;
 }
 
+const char* to_string(Fallback f) {
+    switch (f) {
+    case Fallback::none: return "";
+    case Fallback::no_map: return "no_map";
+    case Fallback::few_matches: return "few_matches";
+    case Fallback::residual: return "residual";
+    case Fallback::jump_along: return "jump_along";
+    case Fallback::jump_across: return "jump_across";
+    }
+    return "";
+}
+
 std::string traj_header() {
     return "frame,time,lat,lon,heading,x,y,cov_xx,cov_xy,cov_yy,cov_tt,points,matched,residual_rms,iterations,range,weak_dir_x,"
-           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used";
+           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used,fallback";
 }
 
 std::string traj_line(const TrajRow& r) {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f,%d", r.frame,
+    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f,%d,%s", r.frame,
                   r.time, r.lat, r.lon, r.heading, r.x, r.y, r.covariance(0, 0), r.covariance(0, 1), r.covariance(1, 1), r.covariance(2, 2),
                   r.points, r.matched, r.residual_rms, r.iterations, r.range, r.weak_direction.x(), r.weak_direction.y(), r.weak_ratio,
-                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon, r.icp_used ? 1 : 0);
+                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon, r.icp_used ? 1 : 0, to_string(r.fallback));
     return buf;
 }
 

@@ -263,3 +263,18 @@ TEST(Lanes, SingleLaneServiceRoad) {
     EXPECT_EQ(l.lanes[0].direction, Direction::both);
     EXPECT_EQ(l.both_ways, 1);
 }
+
+// Untagged, the way lies on the middle of the traffic lanes, not of the whole width: parking, cycle
+// lanes and shoulders on one side widen the road outward (the real KITTI drive's Haid-und-Neu-Strasse,
+// lanes=4 with parking:lane:left, has its way on the painted centre line).
+TEST(Lanes, WayLiesInTheMiddleOfTheTrafficLanes) {
+    const auto l = read({{"highway", "secondary"}, {"lanes", "4"}, {"parking:lane:left", "parallel"}});
+    ASSERT_EQ(l.markings.size(), 6u);
+    // The centre line (between the directions) is at offset 0; the parking strip is beyond the left border of traffic.
+    EXPECT_NEAR(l.markings[3].offset, 0.0, 1e-9);
+    EXPECT_NEAR(-l.markings[1].offset, l.markings[5].offset, 1e-9);
+    EXPECT_LT(l.markings[0].offset, l.markings[1].offset - 1.5); // offsets grow to the right
+    // Both sides alike: the middle of the whole width, as before.
+    const auto both = read({{"highway", "secondary"}, {"lanes", "2"}, {"cycleway", "lane"}});
+    EXPECT_NEAR(both.markings.front().offset, -both.markings.back().offset, 1e-9);
+}

@@ -1,6 +1,7 @@
 #pragma once
 // Trajectory against truth: lateral, longitudinal and heading error (in the frame of the true pose),
 // the share of frames in the right lane, the same for the raw GNSS fixes, and a plot.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,36 @@ struct Evaluation {
     double right_lane = 0; ///< share of frames with |lateral error| under half the lane width
     ErrorStats gnss_lateral, gnss_longitudinal;
     double gnss_right_lane = 0;
+    double icp_used = 0;     ///< share of frames whose pose is the registration (not the prior)
+    int diverged = 0;        ///< frames with |lateral error| over 1 m
+    std::map<std::string, int> fallbacks; ///< why the prior stood, frames by reason (TRAJ.csv `fallback`)
     std::vector<double> s, lat_err, lon_err, gnss_lat_err, gnss_lon_err; ///< per frame, for plots
 };
 
 /// Reads TRAJ.csv (traj_header columns) and ground_truth.csv; frames are matched by number.
 /// Throws InputError.
 Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& truth_csv);
+
+/// The detector and the map seen with the true pose: each frame's marking points placed on the ground
+/// with the truth, against the map's lines. Tells how much of what the detector finds is paint the
+/// map has (the simulator is as hard as reality when this agrees between a real and a simulated
+/// drive), and how far, and which way, the map's lines lie from the paint.
+struct DetectionCheck {
+    int frames = 0;               ///< frames looked at
+    double points_per_frame = 0;  ///< detections per frame (on the ground)
+    double share_within = 0;      ///< of all points, the share within `within_m` of a map line
+    double within_m = 0.25;
+    int offset_points = 0;        ///< points within 1.5 m of a line, where the offset is measured
+    /// The map line minus the paint across the heading, metres, left positive: median and quartiles.
+    double offset_median = 0, offset_p25 = 0, offset_p75 = 0;
+    double offset_abs_median = 0; ///< median distance of those points to their line
+    int frames_without_map = 0;   ///< frames with no map line within 15 m
+};
+
+/// Runs the detector over every `every`-th frame of the log at `log_dir` with the poses of
+/// `truth_csv` against the map at `map_path`. Throws InputError.
+DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every = 1,
+                                double within_m = 0.25);
 
 /// Error over distance: lateral and longitudinal panels, localizer and GNSS. Writes a PNG atomically.
 void plot_evaluation(const Evaluation& e, const std::string& png, const std::string& title);

@@ -31,13 +31,20 @@ struct LocalizeOptions {
     /// 0.011 rad/s, 0.0006 rad/s; test_gnss checks).
     double speed_error = 0.01, speed_noise = 0.06, yaw_rate_noise = 0.015, gyro_bias = 0.001, yaw_rate_error = 0.02;
     double odometry_correlation_s = 10.0;
+    /// The car moves a little off the heading the INS reports, for long (the IMU's mounting, side
+    /// slip): radians, a lasting error like the speed scale. The real KITTI drive: its OXTS yaw and
+    /// its course over ground differ by 0.36 deg (0.15-0.58 deg over 107 m).
+    double course_offset = 0.007;
     /// Error the ICP's covariance does not see, shared by consecutive frames (metres, radians).
     double model_sigma = 0.02, model_heading_sigma = 0.001;
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
+    double min_matched_share = 0.1; ///< ... and at least this share of the points given to the ICP
     double max_residual_rms = 0.15;
     /// ... and a move along the heading of at most this many prior sigmas (at least min_along_gate_m).
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
+    /// ... and across it at most this many prior sigmas (at least min_across_gate_m).
+    double across_gate_sigmas = 3.0, min_across_gate_m = 1.0;
     double lane_width = 3.5;      ///< hypothesis spacing, metres
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
@@ -46,6 +53,17 @@ struct LocalizeOptions {
     /// error along the view shows, it matters most).
     double full_weight_range_m = 15.0;
 };
+
+/// Why a frame's pose is the prior and not the registration (TRAJ.csv column `fallback`).
+enum class Fallback {
+    none,        ///< the registration was used
+    no_map,      ///< no map lines around (a junction area, the edge of the map)
+    few_matches, ///< too few detections near the map's lines
+    residual,    ///< they match, but do not lie on the lines: map and paint disagree
+    jump_along,  ///< the registration moved the pose along the road beyond the prior's gate
+    jump_across, ///< ... or across it: another line was taken for the one the car is beside
+};
+const char* to_string(Fallback f);
 
 struct TrajRow {
     int frame = 0;
@@ -57,6 +75,7 @@ struct TrajRow {
     Eigen::Vector2d weak_direction = Eigen::Vector2d::UnitX();
     bool map_error = false;
     bool icp_used = false; ///< the registration passed the fit test (else the pose is the prior)
+    Fallback fallback = Fallback::none;
     double gnss_lat = 0, gnss_lon = 0;
 };
 

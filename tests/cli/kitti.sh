@@ -1,0 +1,73 @@
+# The real KITTI drive: import-kitti turns it into a log (camera from the day's calibration, RTK truth,
+# GNSS degraded by the fitted model), localize replays it against the map generated from the 2015 OSM
+# of those streets, evaluate judges it against the RTK truth and measures the map against the paint
+# with the true pose. Bad drives and calibrations are one error line and leave no log.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+KD="$DATA/kitti/2011_09_26"
+DRIVE="$KD/2011_09_26_drive_0001_sync"
+need_data kitti/2011_09_26/2011_09_26_drive_0001_sync/oxts/data/0000000000.txt
+need_data osm/karlsruhe-kitti-0001-2015.osm
+"$LANEMAP" generate "$DATA/osm/karlsruhe-kitti-0001-2015.osm" -o ka.sqlite -q || { fail "generate"; finish; }
+"$LANEMAP" import-kitti "$DRIVE" -o log --map ka.sqlite --json >import.json
+check "import-kitti: exit 0" test $? -eq 0
+check "import: 108 frames over about 107 m; camera 0 is 1242x375, f 721.5 px, 1.6-1.7 m up (KITTI: 1.65 m), level within 1 deg" python3 - import.json <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); c = j["camera"]; print(j)
+ok = j["frames"] == 108 and 100 < j["length_m"] < 115 and c["width"] == 1242 and c["height"] == 375 and abs(c["fx"] - 721.5377) < 0.01
+ok = ok and 1.6 < c["height_m"] < 1.7 and abs(c["pitch_deg"]) < 1 and abs(c["roll_deg"]) < 1 and abs(c["yaw_deg"]) < 1
+# Camera 0 sits ahead of the IMU (about 1.08 m) and right of it (about 0.31 m): KITTI's set-up drawing.
+ok = ok and 1.0 < c["x_offset_m"] < 1.2 and -0.4 < c["y_offset_m"] < -0.2 and j["lanes_found"] > 50
+sys.exit(0 if ok else 1)
+PY
+check "the log links the real frames and says what wrote it" bash -c 'test -L log/image_00/data/0000000000.png && grep -q "import-kitti" log/lanemap-log.json && grep -q "0.93" log/lanemap-log.json'
+check "the truth is the OXTS pose; the fixes are degraded" python3 - log "$DRIVE" <<'PY'
+import sys, math
+log, drive = sys.argv[1], sys.argv[2]
+truth = open(f"{log}/ground_truth.csv").read().splitlines()[1:]
+t0 = truth[0].split(","); raw = open(f"{drive}/oxts/data/0000000000.txt").read().split()
+fix = open(f"{log}/oxts/data/0000000000.txt").read().split()
+same = abs(float(t0[2]) - float(raw[0])) < 1e-8 and abs(float(t0[3]) - float(raw[1])) < 1e-8
+moved = math.hypot((float(fix[0]) - float(raw[0])) * 111e3, (float(fix[1]) - float(raw[1])) * 73e3)
+print("fix minus truth at frame 0: %.2f m" % moved)
+sys.exit(0 if same and len(truth) == 108 and 0.01 < moved < 10 else 1)
+PY
+"$LANEMAP" import-kitti "$DRIVE" -o log2 --seed 1 -q && check "the same seed gives the same log" diff -q log/oxts/data/0000000050.txt log2/oxts/data/0000000050.txt
+
+# Bad input: one line, exit 1, no log.
+expect_error "calibration folder without the files" "$LANEMAP" import-kitti "$DRIVE" -o bad1 --calib "$WORK" -q
+check "no log after a missing calibration" test ! -e bad1 -a -z "$(ls -A | grep '\.tmp-')"
+mkdir -p fake/drive/image_00/data fake/drive/oxts/data && cp "$KD"/calib_*.txt fake/
+expect_error "drive without frames" "$LANEMAP" import-kitti fake/drive -o bad2 -q
+cp "$DRIVE"/image_00/data/000000000[0-2].png fake/drive/image_00/data/ && head -3 "$DRIVE/image_00/timestamps.txt" >fake/drive/image_00/timestamps.txt
+cp "$DRIVE"/oxts/data/000000000[0-1].txt fake/drive/oxts/data/ && head -2 "$DRIVE/oxts/timestamps.txt" >fake/drive/oxts/timestamps.txt
+expect_error "frames and OXTS records that do not pair up" "$LANEMAP" import-kitti fake/drive -o bad3 -q
+cp "$DRIVE/oxts/data/0000000002.txt" fake/drive/oxts/data/ && head -3 "$DRIVE/oxts/timestamps.txt" >fake/drive/oxts/timestamps.txt
+sed -i 's/^[^ ]*/1e300/' fake/drive/oxts/data/0000000001.txt
+expect_error "an OXTS latitude of 1e300" "$LANEMAP" import-kitti fake/drive -o bad4 -q
+sed -i 's/^P_rect_00: [^ ]*/P_rect_00: nan/' fake/calib_cam_to_cam.txt
+expect_error "a calibration value that is not a number" "$LANEMAP" import-kitti fake/drive -o bad5 -q
+check "no log and no temporary left by the bad runs" test -z "$(ls -d bad* .bad* 2>/dev/null)"
+expect_error "import over the drive itself" "$LANEMAP" import-kitti "$DRIVE" -o "$DRIVE" --overwrite -q
+
+# The drive replayed against the OSM map. Measured 2026-12-16 (seed 1): lateral RMS 1.03 m
+# against the degraded GNSS's 0.38 m, the ICP used on no frame: with the true pose only 13 % of the
+# detector's points lie within 0.25 m of a map line (rails, kerbs, ballast and a map 0.36 m off the
+# paint), so every registration fails the fit test and the prior (GNSS and odometry) stands. These
+# floors hold the localizer to what it must do when the map does not fit: never snap to another
+# line (no frame more than 2 m off), stay in the right lane, and say why in TRAJ.csv.
+"$LANEMAP" localize ka.sqlite --log log -o traj.csv -q || fail "localize"
+"$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --map ka.sqlite --log log --every 5 --json >eval.json
+check "real drive: right lane on >= 99 % of frames, lateral RMS <= 1.5 m, no frame over 2 m, heading RMS <= 0.5 deg; every fallback has its reason" python3 - eval.json traj.csv <<'PY'
+import csv, json, sys
+e = json.load(open(sys.argv[1])); rows = list(csv.DictReader(open(sys.argv[2])))
+print({k: e[k] for k in ("lateral_m", "heading_deg", "right_lane", "icp_used", "diverged_frames", "fallbacks", "detections")})
+reasons = all(r["fallback"] != "" for r in rows if r["icp_used"] == "0")
+ok = e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 1.5 and e["lateral_m"]["max"] <= 2.0 and e["heading_deg"]["rms"] <= 0.5 and reasons
+d = e["detections"]
+# The map measured from the paint: some hundreds of points per frame, the offset of the 2015 OSM lines
+# within a metre of the paint of 2011, and the share within 0.25 m reported (not judged here).
+ok = ok and d["frames"] >= 20 and d["points_per_frame"] > 100 and abs(d["map_offset_m"]["median"]) < 1.0 and 0 <= d["share_within"] <= 1
+sys.exit(0 if ok else 1)
+PY
+finish
