@@ -128,6 +128,20 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
     }
+    // A move of half a lane or more across the road (the registration settled in a neighbouring
+    // lane) is taken only when it fits on several frames in a row: one frame's alias (rails beside the
+    // road, a map drawn off the paint) must not move the car a lane over.
+    const int side = std::fabs(move_across) > 0.5 * o_.lane_width ? (move_across > 0 ? 1 : -1) : 0;
+    if (row.icp_used && side != 0) {
+        pending_lane_count_ = side == pending_lane_ ? pending_lane_count_ + 1 : 1;
+        pending_lane_ = side;
+        if (pending_lane_count_ < o_.lane_change_frames) {
+            row.icp_used = false;
+            row.fallback = Fallback::lane_unconfirmed;
+        }
+    } else {
+        pending_lane_ = 0, pending_lane_count_ = 0;
+    }
     if (!row.icp_used) {
         best.pose = prior;
         best.covariance = prior_cov;
@@ -161,6 +175,7 @@ const char* to_string(Fallback f) {
     case Fallback::residual: return "residual";
     case Fallback::jump_along: return "jump_along";
     case Fallback::jump_across: return "jump_across";
+    case Fallback::lane_unconfirmed: return "lane_unconfirmed";
     }
     return "";
 }

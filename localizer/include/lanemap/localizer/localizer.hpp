@@ -39,13 +39,14 @@ struct LocalizeOptions {
     double model_sigma = 0.02, model_heading_sigma = 0.001;
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
-    double min_matched_share = 0.1; ///< ... and at least this share of the points given to the ICP
+    double min_matched_share = 0.25; ///< ... and at least this share of the points given to the ICP
     double max_residual_rms = 0.15;
     /// ... and a move along the heading of at most this many prior sigmas (at least min_along_gate_m).
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
     /// ... and across it at most this many prior sigmas (at least min_across_gate_m).
     double across_gate_sigmas = 3.0, min_across_gate_m = 1.0;
     double lane_width = 3.5;      ///< hypothesis spacing, metres
+    int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
     /// Points farther than this (metres) weigh less, as (range / distance)^2: their place on the
@@ -62,6 +63,7 @@ enum class Fallback {
     residual,    ///< they match, but do not lie on the lines: map and paint disagree
     jump_along,  ///< the registration moved the pose along the road beyond the prior's gate
     jump_across, ///< ... or across it: another line was taken for the one the car is beside
+    lane_unconfirmed, ///< a neighbouring lane fitted, on fewer frames in a row than lane_change_frames
 };
 const char* to_string(Fallback f);
 
@@ -97,6 +99,7 @@ private:
     Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
     double last_time_ = 0;
     Oxts last_oxts_;
+    int pending_lane_ = 0, pending_lane_count_ = 0; ///< the side (+1 left, -1 right) a lane over that fitted, on how many frames in a row
 };
 
 /// TRAJ.csv: the header and one row per frame.
