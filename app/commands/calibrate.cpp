@@ -61,14 +61,15 @@ public:
         }
         const auto board = args.get("chessboard");
         if (!board) throw UsageError("missing --chessboard COLSxROWS (or --ground IMAGE)");
-        if (std::sscanf(board->c_str(), "%dx%d", &cols_, &rows_) != 2) throw UsageError("--chessboard '" + *board + "' is not COLSxROWS");
+        // Inner corners per row and column: a real board has a few to a few dozen (OpenCV's corner
+        // search grows with their product and never ends on absurd sizes).
+        char extra = 0;
+        if (std::sscanf(board->c_str(), "%dx%d%c", &cols_, &rows_, &extra) != 2 || cols_ < 2 || rows_ < 2 || cols_ > 100 || rows_ > 100)
+            throw UsageError("--chessboard '" + printable(*board) + "' is not COLSxROWS with 2 to 100 inner corners each");
         const auto sq = args.get("square");
         if (!sq) throw UsageError("missing --square M");
-        try {
-            square_ = std::stod(*sq);
-        } catch (const std::exception&) {
-            throw UsageError("--square '" + *sq + "' is not a number");
-        }
+        square_ = parse_positive(*sq, "--square");
+        if (square_ > 10) throw UsageError("--square '" + printable(*sq) + "' is not a square size in metres (0 to 10)");
         output_ = *out0;
         images_ = loc::image_files(args.positional());
         check_output(output_, args, images_);

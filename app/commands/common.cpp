@@ -46,9 +46,10 @@ long parse_integer(const std::string& v, const std::string& what, long min, long
         if (used == v.size() && n >= min && n <= max) return n;
     } catch (const std::exception&) {
     }
-    if (min == std::numeric_limits<long>::min() || max != std::numeric_limits<long>::max())
-        throw UsageError(what + " '" + v + "' is not an integer");
-    throw UsageError(what + " '" + v + "' is not an integer >= " + std::to_string(min));
+    if (min == std::numeric_limits<long>::min() && max == std::numeric_limits<long>::max())
+        throw UsageError(what + " '" + printable(v) + "' is not an integer");
+    if (max == std::numeric_limits<long>::max()) throw UsageError(what + " '" + printable(v) + "' is not an integer >= " + std::to_string(min));
+    throw UsageError(what + " '" + printable(v) + "' is not an integer from " + std::to_string(min) + " to " + std::to_string(max));
 }
 
 double parse_positive(const std::string& v, const std::string& what) {
@@ -58,7 +59,7 @@ double parse_positive(const std::string& v, const std::string& what) {
         if (used == v.size() && d > 0 && std::isfinite(d)) return d;
     } catch (const std::exception&) {
     }
-    throw UsageError(what + " '" + v + "' is not a positive number");
+    throw UsageError(what + " '" + printable(v) + "' is not a positive number");
 }
 
 std::string one_positional(const Args& args, const std::string& what) {

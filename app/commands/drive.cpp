@@ -29,8 +29,8 @@ std::vector<LonLat> parse_route(const std::string& v) {
     while (std::getline(ss, part, ';')) {
         double lat = 0, lon = 0;
         char extra = 0;
-        if (std::sscanf(part.c_str(), "%lf,%lf%c", &lat, &lon, &extra) != 2 || lat < -90 || lat > 90 || lon < -180 || lon > 180)
-            throw UsageError("--route point '" + part + "' is not LAT,LON in degrees");
+        if (std::sscanf(part.c_str(), "%lf,%lf%c", &lat, &lon, &extra) != 2 || !(lat >= -90 && lat <= 90) || !(lon >= -180 && lon <= 180))
+            throw UsageError("--route point '" + printable(part) + "' is not LAT,LON in degrees");
         out.push_back({lon, lat});
     }
     if (out.size() < 2) throw UsageError("--route needs at least two LAT,LON points separated by ';'");
@@ -70,7 +70,7 @@ public:
         check_output(out_, args, {map_});
         opt_.overwrite = args.has("overwrite");
         if (const auto r = args.get("route")) opt_.route = parse_route(*r);
-        if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_integer(*f, "--frames", 1));
+        if (const auto f = args.get("frames")) opt_.frames = static_cast<int>(parse_integer(*f, "--frames", 1, 1000000));
         if (const auto s = args.get("seed")) opt_.seed = static_cast<std::uint64_t>(parse_integer(*s, "--seed", 0));
         if (const auto s = args.get("speed")) {
             opt_.cruise_speed = parse_positive(*s, "--speed");
@@ -139,24 +139,38 @@ public:
     int run() override {
         const auto source = loc::open_map_source(map_);
         const auto log = loc::read_log(log_dir_);
+        if (!quiet_) {
+            for (std::size_t k = 0; k < log.skipped.size() && k < 5; ++k)
+                std::fprintf(stderr, "lanemap: warning: frame %s (left out)\n", printable(log.skipped[k], 200).c_str());
+            if (log.skipped.size() > 5) std::fprintf(stderr, "lanemap: warning: %zu more frames left out\n", log.skipped.size() - 5);
+            if (!log.ended.empty()) std::fprintf(stderr, "lanemap: warning: frame %s\n", printable(log.ended, 200).c_str());
+        }
         loc::Localizer localizer(*source, log.camera, opt_);
         AtomicFile out(out_);
         std::ofstream f(out.temp_path());
         f << loc::traj_header() << "\n";
         osmium::ProgressBar bar(log.frames.size(), progress_);
         const auto t0 = std::chrono::steady_clock::now();
-        int map_errors = 0;
+        int map_errors = 0, bad_images = 0;
         for (std::size_t i = 0; i < log.frames.size(); ++i) {
             const auto& fr = log.frames[i];
-            const auto img = loc::load_bgr(fr.image);
+            loc::RasterImage img;
+            try {
+                img = loc::load_bgr(fr.image);
+            } catch (const InputError& e) {
+                // A frame that does not decode is left out; the drive goes on with the next.
+                if (bad_images++ < 5 && !quiet_) std::fprintf(stderr, "lanemap: warning: frame %d left out: %s\n", fr.index, e.what());
+                continue;
+            }
             auto row = localizer.step(img, fr.oxts, fr.time);
-            row.frame = static_cast<int>(i);
+            row.frame = fr.index;
             if (row.map_error && map_errors++ < 3 && !quiet_)
                 std::fprintf(stderr, "lanemap: warning: frame %zu: %s (going on with the GNSS prior)\n", i, localizer.local_map()->last_error().c_str());
             f << loc::traj_line(row) << "\n";
             bar.update(i + 1);
         }
         bar.done();
+        if (bad_images == static_cast<int>(log.frames.size())) throw InputError("log '" + log_dir_ + "': no frame image could be read");
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         f.close();
         if (!f) throw Error("cannot write '" + out.temp_path() + "'");

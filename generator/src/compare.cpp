@@ -1,5 +1,6 @@
 #include "lanemap/generator/compare.hpp"
 
+#include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
@@ -24,13 +25,12 @@ public:
     void add(Point2 a, Point2 b) {
         const auto i = static_cast<int>(segs_.size());
         segs_.push_back({a, b});
-        for (int y = key(std::min(a.y, b.y)); y <= key(std::max(a.y, b.y)); ++y)
-            for (int x = key(std::min(a.x, b.x)); x <= key(std::max(a.x, b.x)); ++x) cells_[pack(x, y)].push_back(i);
+        for_each_cell_along(a.x, a.y, b.x, b.y, cell_, 0.0, [&](std::int64_t x, std::int64_t y) { cells_[pack(x, y)].push_back(i); });
     }
     double distance(Point2 p, double bound) const {
         double best = bound;
-        for (int y = key(p.y - bound); y <= key(p.y + bound); ++y)
-            for (int x = key(p.x - bound); x <= key(p.x + bound); ++x) {
+        for (auto y = key(p.y - bound); y <= key(p.y + bound); ++y)
+            for (auto x = key(p.x - bound); x <= key(p.x + bound); ++x) {
                 const auto it = cells_.find(pack(x, y));
                 if (it == cells_.end()) continue;
                 for (int i : it->second) best = std::min(best, distance_to_segment(p, segs_[static_cast<std::size_t>(i)].a, segs_[static_cast<std::size_t>(i)].b));
@@ -40,8 +40,8 @@ public:
     bool empty() const { return segs_.empty(); }
 
 private:
-    int key(double v) const { return static_cast<int>(std::floor(v / cell_)); }
-    static long long pack(int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); }
+    std::int64_t key(double v) const { return grid_key(v, cell_); }
+    static long long pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ static_cast<std::uint32_t>(y); }
     double cell_;
     std::vector<Seg> segs_;
     std::unordered_map<long long, std::vector<int>> cells_;

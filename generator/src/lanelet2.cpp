@@ -17,6 +17,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -129,7 +132,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             road.osm_way_id = id;
             road.highway = "lanelet2";
             road.name = l.type + (l.subtype.empty() ? "" : ":" + l.subtype);
-            road.tags_json = "{\"type\":\"" + l.type + "\",\"subtype\":\"" + l.subtype + "\"}";
+            road.tags_json = nlohmann::json{{"type", l.type}, {"subtype", l.subtype}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             road.geometry = l.geometry;
             store.insert_road(road);
             Marking m;
@@ -144,7 +147,9 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
         if (sum.markings == 0) throw InputError("'" + input + "' has no painted line strings (line_thin, line_thick, stop_line)");
         // Drivable lanelets as one-lane roads along their centrelines (no markings of their own), so
         // that the simulator can drive the HD map: successors share their bounds' end nodes.
-        const LocalProjection proj(c.ways.begin()->second.geometry.front());
+        // The origin: the first line string with a place (a way without nodes has none).
+        const auto with_nodes = std::find_if(c.ways.begin(), c.ways.end(), [](const auto& w) { return w.second.geometry.size() >= 2; });
+        const LocalProjection proj(with_nodes->second.geometry.front());
         auto pair_node = [](std::int64_t a, std::int64_t b) { return -static_cast<std::int64_t>((static_cast<std::uint64_t>(a) * 1000003u) ^ static_cast<std::uint64_t>(b)) - 1; };
         for (const auto& ll : c.lanelet_list) {
             if (ll.subtype != "road" && ll.subtype != "highway" && !ll.subtype.empty()) continue;
@@ -187,7 +192,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             Road road;
             road.osm_way_id = ll.id;
             road.highway = "lanelet2_lane";
-            road.tags_json = "{\"type\":\"lanelet\",\"subtype\":\"" + ll.subtype + "\"}";
+            road.tags_json = nlohmann::json{{"type", "lanelet"}, {"subtype", ll.subtype}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             for (const auto& p : centre) road.geometry.push_back(proj.reverse(p));
             road.from_node = pair_node(lf, rf);
             road.to_node = pair_node(lt, rl);

@@ -1,5 +1,6 @@
 #include "lanemap/generator/validate.hpp"
 
+#include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/store.hpp"
 
@@ -103,15 +104,10 @@ struct Grid {
     std::int64_t key(std::int64_t cx, std::int64_t cy) const { return (cx << 32) ^ (cy & 0xffffffff); }
     template <typename Fn>
     void cover(LonLat a, LonLat b, Fn&& fn) const {
-        const auto x0 = static_cast<std::int64_t>(std::floor(std::min(a.lon, b.lon) / cell));
-        const auto x1 = static_cast<std::int64_t>(std::floor(std::max(a.lon, b.lon) / cell));
-        const auto y0 = static_cast<std::int64_t>(std::floor(std::min(a.lat, b.lat) / cell));
-        const auto y1 = static_cast<std::int64_t>(std::floor(std::max(a.lat, b.lat) / cell));
-        for (auto x = x0; x <= x1; ++x)
-            for (auto y = y0; y <= y1; ++y) fn(key(x, y));
+        for_each_cell_along(a.lon, a.lat, b.lon, b.lat, cell, 0.0, [&](std::int64_t cx, std::int64_t cy) { fn(key(cx, cy)); });
     }
     void insert(LonLat a, LonLat b, std::uint32_t id) {
-        cover(a, b, [&](std::int64_t k) { cells[k].push_back(id); });
+        for_each_cell_along(a.lon, a.lat, b.lon, b.lat, cell, 0.0, [&](std::int64_t cx, std::int64_t cy) { cells[key(cx, cy)].push_back(id); });
     }
 };
 

@@ -38,22 +38,15 @@ double parse_kitti_timestamp(const std::string& text) {
 
 namespace {
 
-std::vector<double> read_timestamps(const fs::path& p) {
+/// The lines of a timestamps file, unparsed (each frame's is checked with the frame).
+std::vector<std::string> read_timestamp_lines(const fs::path& p) {
     std::ifstream f(p);
     if (!f) throw InputError("log: cannot read '" + p.string() + "'");
-    std::vector<double> t;
+    std::vector<std::string> out;
     std::string line;
-    int n = 0;
-    while (std::getline(f, line)) {
-        ++n;
-        if (line.empty()) continue;
-        try {
-            t.push_back(parse_kitti_timestamp(line));
-        } catch (const InputError& e) {
-            throw InputError("log: '" + p.string() + "' line " + std::to_string(n) + ": " + e.what());
-        }
-    }
-    return t;
+    while (std::getline(f, line))
+        if (!line.empty()) out.push_back(line);
+    return out;
 }
 
 std::vector<fs::path> files_in(const fs::path& dir, const std::string& ext) {
@@ -117,24 +110,49 @@ DriveLog read_log(const std::string& dir) {
     const std::string cam = log_camera_dir(dir);
     const auto images = files_in(root / cam / "data", ".png");
     const auto oxts = files_in(root / "oxts" / "data", ".txt");
-    const auto times = read_timestamps(root / cam / "timestamps.txt");
+    const auto times = read_timestamp_lines(root / cam / "timestamps.txt");
     if (images.empty()) throw InputError("log '" + dir + "' has no frames in " + cam + "/data");
     if (images.size() != oxts.size() || images.size() != times.size())
         throw InputError("log '" + dir + "': " + std::to_string(images.size()) + " images, " + std::to_string(oxts.size()) + " oxts records and " +
                          std::to_string(times.size()) + " timestamps do not match");
+    // A car's logger writes garbage sometimes: a frame with a bad time or record is left out and
+    // named, the rest replays; time runs forward, and a gap beyond the limit ends the drive there.
+    double first = 0, last = 0;
     for (std::size_t i = 0; i < images.size(); ++i) {
-        // Time runs forward, by less than a limit per frame: a logger's garbage (1e308 s, a clock
-        // that jumps back) is named here, not replayed as a drive of centuries.
-        if (!std::isfinite(times[i])) throw InputError("log '" + dir + "': timestamp " + std::to_string(i + 1) + " is not a time");
-        if (i > 0 && !(times[i] >= times[i - 1] - 1e-3 && times[i] - times[i - 1] <= kMaxFrameGap))
-            throw InputError("log '" + dir + "': timestamp " + std::to_string(i + 1) + " is " + std::to_string(times[i] - times[i - 1]) +
-                             " s after the one before (frames must follow within 0 to " + std::to_string(static_cast<int>(kMaxFrameGap)) + " s)");
+        const std::string name = images[i].filename().string();
+        double t = 0;
+        try {
+            t = parse_kitti_timestamp(times[i]);
+        } catch (const InputError& e) {
+            log.skipped.push_back(name + ": " + e.what());
+            continue;
+        }
+        if (!log.frames.empty() && t < last - 1e-3) {
+            log.skipped.push_back(name + ": its timestamp runs " + std::to_string(last - t) + " s back");
+            continue;
+        }
+        if (!log.frames.empty() && t - last > kMaxFrameGap) {
+            log.ended = name + ": " + std::to_string(t - last) + " s after the frame before (more than " + std::to_string(static_cast<int>(kMaxFrameGap)) +
+                        " s): the replay ends before it";
+            break;
+        }
         LogFrame fr;
+        try {
+            fr.oxts = read_oxts_record(oxts[i].string());
+        } catch (const InputError& e) {
+            log.skipped.push_back(name + ": " + e.what());
+            continue;
+        }
+        if (log.frames.empty()) first = t;
+        last = t;
+        fr.index = static_cast<int>(i);
         fr.image = images[i].string();
-        fr.time = times[i] - times[0];
-        fr.oxts = read_oxts_record(oxts[i].string());
+        fr.time = t - first;
         log.frames.push_back(std::move(fr));
     }
+    if (log.frames.empty())
+        throw InputError("log '" + dir + "': no good frame (" + std::to_string(log.skipped.size()) + " bad; the first: " +
+                         (log.skipped.empty() ? std::string("none") : log.skipped.front()) + ")");
     return log;
 }
 
@@ -152,6 +170,9 @@ std::vector<TruthRow> read_truth(const std::string& path) {
         TruthRow r;
         if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf,%d,%lf", &r.frame, &r.time, &r.lat, &r.lon, &r.heading, &r.s, &r.lane, &r.lane_width) != 8)
             throw InputError("'" + path + "' line " + std::to_string(n) + " is malformed");
+        if (!(std::fabs(r.lat) < 90 && std::fabs(r.lon) <= 180 && std::fabs(r.heading) <= 100 && std::isfinite(r.time) && std::isfinite(r.s) &&
+              r.lane_width > 0 && r.lane_width < 50))
+            throw InputError("'" + path + "' line " + std::to_string(n) + ": a value is not finite or out of range (" + printable(line, 120) + ")");
         rows.push_back(r);
     }
     return rows;

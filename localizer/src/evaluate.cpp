@@ -150,8 +150,10 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
     std::vector<double> offsets, dists;
     long points = 0, within = 0;
     for (const auto& t : truth) {
-        if (t.frame < 0 || static_cast<std::size_t>(t.frame) >= log.frames.size() || t.frame % std::max(every, 1) != 0) continue;
-        const auto& fr = log.frames[static_cast<std::size_t>(t.frame)];
+        if (t.frame % std::max(every, 1) != 0) continue;
+        const auto fit = std::find_if(log.frames.begin(), log.frames.end(), [&](const LogFrame& f) { return f.index == t.frame; });
+        if (fit == log.frames.end()) continue;
+        const auto& fr = *fit;
         const Point2 p = proj.forward({t.lon, t.lat});
         const auto& segs = local.around(p);
         const auto img = load_bgr(fr.image);

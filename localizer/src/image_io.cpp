@@ -6,16 +6,74 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <unistd.h>
+#include <vector>
 
 namespace lanemap::loc {
 namespace {
 
+/// Width and height from a PNG's IHDR or a JPEG's start-of-frame, before anything is decoded; 0, 0
+/// for other formats (OpenCV's own limit applies to those).
+std::pair<std::uint64_t, std::uint64_t> header_size(const std::vector<unsigned char>& b) {
+    auto be16 = [&](std::size_t i) { return static_cast<std::uint64_t>(b[i]) << 8 | b[i + 1]; };
+    auto be32 = [&](std::size_t i) { return be16(i) << 16 | be16(i + 2); };
+    static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (b.size() >= 24 && std::equal(png, png + 8, b.begin())) return {be32(16), be32(20)};
+    if (b.size() >= 4 && b[0] == 0xFF && b[1] == 0xD8) {
+        std::size_t i = 2;
+        while (i + 9 < b.size() && b[i] == 0xFF) {
+            const unsigned char m = b[i + 1];
+            if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) return {be16(i + 7), be16(i + 5)};
+            i += 2 + static_cast<std::size_t>(be16(i + 2));
+        }
+    }
+    return {0, 0};
+}
+
+/// Runs fn with stderr sent to /dev/null: libpng and libjpeg print their own lines for a damaged file,
+/// and lanemap's error must be the one line the user sees.
+template <typename Fn>
+auto quietly(Fn&& fn) {
+    std::fflush(stderr);
+    const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
+    if (saved >= 0 && null >= 0) ::dup2(null, 2);
+    struct Restore {
+        int saved, null;
+        ~Restore() {
+            std::fflush(stderr);
+            if (saved >= 0) ::dup2(saved, 2), ::close(saved);
+            if (null >= 0) ::close(null);
+        }
+    } restore{saved, null};
+    return fn();
+}
+
 RasterImage load(const std::string& path, int flags, int channels) {
     if (!std::filesystem::is_regular_file(path)) throw InputError("image '" + path + "' does not exist");
-    cv::Mat m = cv::imread(path, flags);
-    if (m.empty()) throw InputError("cannot decode image '" + path + "'");
+    std::vector<unsigned char> bytes;
+    {
+        std::ifstream f(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+        if (!f && !f.eof()) throw InputError("cannot read image '" + path + "'");
+    }
+    // The size from the header first: a small file can claim a huge image (a 389 KB PNG of
+    // 20,000 x 20,000 px decodes to 1.2 GB).
+    const auto [w, h] = header_size(bytes);
+    if (w > kMaxImageSide || h > kMaxImageSide || w * h > kMaxImagePixels)
+        throw InputError("image '" + path + "' is " + std::to_string(w) + " x " + std::to_string(h) + " px, more than lanemap reads (" +
+                         std::to_string(kMaxImagePixels / 1000000) + " megapixels, " + std::to_string(kMaxImageSide) + " px a side)");
+    cv::Mat m;
+    try {
+        m = quietly([&] { return cv::imdecode(bytes, flags); });
+    } catch (const cv::Exception& e) {
+        throw InputError("cannot decode image '" + path + "': " + e.err);
+    }
+    if (m.empty()) throw InputError("cannot decode image '" + path + "' (damaged or not an image)");
     RasterImage out;
     out.width = m.cols, out.height = m.rows, out.channels = channels;
     out.pixels.resize(static_cast<std::size_t>(m.cols) * m.rows * channels);

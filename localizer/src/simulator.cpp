@@ -1,5 +1,6 @@
 #include "lanemap/localizer/simulator.hpp"
 
+#include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/output_guard.hpp"
 
 #include "lanemap/localizer/odometry_model.hpp"
@@ -42,10 +43,7 @@ public:
     explicit PaintIndex(std::vector<PaintSeg> segs) : segs_(std::move(segs)) {
         for (std::size_t i = 0; i < segs_.size(); ++i) {
             const auto& s = segs_[i];
-            const int x0 = key(std::min(s.a.x, s.b.x) - 0.5), x1 = key(std::max(s.a.x, s.b.x) + 0.5);
-            const int y0 = key(std::min(s.a.y, s.b.y) - 0.5), y1 = key(std::max(s.a.y, s.b.y) + 0.5);
-            for (int y = y0; y <= y1; ++y)
-                for (int x = x0; x <= x1; ++x) cells_[pack(x, y)].push_back(static_cast<int>(i));
+            for_each_cell_along(s.a.x, s.a.y, s.b.x, s.b.y, 2.0, 0.5, [&](std::int64_t x, std::int64_t y) { cells_[pack(x, y)].push_back(static_cast<int>(i)); });
         }
     }
     /// Paint cover in [0, 1] at world point p for a pixel footprint fp (metres).
@@ -74,8 +72,8 @@ public:
     }
 
 private:
-    static int key(double v) { return static_cast<int>(std::floor(v / 2.0)); }
-    static long long pack(int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); }
+    static std::int64_t key(double v) { return grid_key(v, 2.0); }
+    static long long pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ static_cast<std::uint32_t>(y); }
     std::vector<PaintSeg> segs_;
     std::unordered_map<long long, std::vector<int>> cells_;
 };

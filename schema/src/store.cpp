@@ -76,11 +76,21 @@ public:
         const auto* t = sqlite3_column_text(s_, i);
         return t ? std::string(reinterpret_cast<const char*>(t), sqlite3_column_bytes(s_, i)) : std::string{};
     }
-    std::vector<LonLat> col_linestring(int i) const {
-        return detail::parse_linestring_wkb(sqlite3_column_blob(s_, i), sqlite3_column_bytes(s_, i));
+    /// The geometry column read raw and checked here (wkb.hpp), never through SpatiaLite's AsBinary():
+    /// a damaged blob is an error naming the table and row, not a crash inside SpatiaLite.
+    std::vector<LonLat> col_linestring(int i, const char* table, std::int64_t id) const {
+        try {
+            return detail::parse_spatialite_linestring(sqlite3_column_blob(s_, i), static_cast<std::size_t>(sqlite3_column_bytes(s_, i)));
+        } catch (const DatabaseError& e) {
+            throw DatabaseError(std::string(table) + " row " + std::to_string(id) + ": " + e.what());
+        }
     }
-    std::vector<LonLat> col_polygon(int i) const {
-        return detail::parse_polygon_wkb(sqlite3_column_blob(s_, i), sqlite3_column_bytes(s_, i));
+    std::vector<LonLat> col_polygon(int i, const char* table, std::int64_t id) const {
+        try {
+            return detail::parse_spatialite_polygon(sqlite3_column_blob(s_, i), static_cast<std::size_t>(sqlite3_column_bytes(s_, i)));
+        } catch (const DatabaseError& e) {
+            throw DatabaseError(std::string(table) + " row " + std::to_string(id) + ": " + e.what());
+        }
     }
 
 private:
@@ -399,7 +409,7 @@ void Store::set_road_junction(std::int64_t road_id, std::int64_t junction_id) {
 
 void Store::for_each_junction(const std::function<void(const Junction&)>& fn) const {
     Stmt s(impl_->db,
-           "SELECT id, osm_node_ids, degree, kind, complexity, review_status, AsBinary(geom) FROM junctions ORDER BY id");
+           "SELECT id, osm_node_ids, degree, kind, complexity, review_status, geom FROM junctions ORDER BY id");
     while (s.step()) {
         Junction j;
         j.id = s.col_int(0);
@@ -419,14 +429,14 @@ void Store::for_each_junction(const std::function<void(const Junction&)>& fn) co
         j.kind = *k;
         j.complexity = s.col_double(4);
         j.review_status = *r;
-        j.polygon = s.col_polygon(6);
+        j.polygon = s.col_polygon(6, "junctions", j.id);
         fn(j);
     }
 }
 
 void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
     Stmt s(impl_->db,
-           "SELECT id, osm_way_id, highway, name, layout, tags, AsBinary(geom), from_node, to_node, "
+           "SELECT id, osm_way_id, highway, name, layout, tags, geom, from_node, to_node, "
            "coalesce(junction_id, 0) FROM roads ORDER BY id");
     while (s.step()) {
         Road r;
@@ -436,7 +446,7 @@ void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
         r.name = s.col_text(3);
         r.layout = layout_from_json(s.col_text(4));
         r.tags_json = s.col_text(5);
-        r.geometry = s.col_linestring(6);
+        r.geometry = s.col_linestring(6, "roads", r.id);
         r.from_node = s.col_int(7);
         r.to_node = s.col_int(8);
         r.junction_id = s.col_int(9);
@@ -446,7 +456,7 @@ void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
 
 void Store::for_each_marking(const std::function<void(const Marking&)>& fn) const {
     Stmt s(impl_->db,
-           "SELECT id, road_id, osm_way_id, marking, style, position, offset_m, AsBinary(geom) "
+           "SELECT id, road_id, osm_way_id, marking, style, position, offset_m, geom "
            "FROM markings ORDER BY id");
     while (s.step()) {
         Marking m;
@@ -463,7 +473,7 @@ void Store::for_each_marking(const std::function<void(const Marking&)>& fn) cons
         m.style = *st;
         m.position = static_cast<int>(s.col_int(5));
         m.offset = s.col_double(6);
-        m.geometry = s.col_linestring(7);
+        m.geometry = s.col_linestring(7, "markings", m.id);
         fn(m);
     }
 }
@@ -472,7 +482,7 @@ std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
     auto& s = impl_->near;
     if (!s.prepared()) {
         s = Stmt(impl_->db,
-                 "SELECT id, marking, style, AsBinary(geom) FROM markings WHERE ROWID IN (SELECT pkid FROM "
+                 "SELECT id, marking, style, geom FROM markings WHERE ROWID IN (SELECT pkid FROM "
                  "idx_markings_geom WHERE xmax >= ? AND xmin <= ? AND ymax >= ? AND ymin <= ?)");
     }
     const NearFrame frame(p);
@@ -483,7 +493,7 @@ std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
         const auto id = s.col_int(0);
         const auto kind = marking_kind_from(s.col_text(1)).value_or(MarkingKind::border);
         const auto style = marking_style_from(s.col_text(2)).value_or(MarkingStyle::solid);
-        const auto g = s.col_linestring(3);
+        const auto g = s.col_linestring(3, "markings", id);
         for (std::size_t i = 0; i + 1 < g.size(); ++i) {
             if (frame.distance(g[i], g[i + 1]) <= radius_m) out.push_back({g[i], g[i + 1], id, kind, style});
         }

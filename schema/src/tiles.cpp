@@ -57,7 +57,10 @@ LonLat tile_lonlat(double x, double y, int z) {
 TileId tile_of(LonLat p, int z) {
     double x = 0, y = 0;
     tile_coords(p, z, x, y);
-    return {z, static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
+    // Clamped to the tiles of the zoom: any coordinate (a damaged map's) gives a defined tile.
+    const double last = std::ldexp(1.0, z) - 1;
+    const auto clamp_tile = [&](double v) { return static_cast<int>(std::clamp(std::isfinite(v) ? std::floor(v) : 0.0, 0.0, last)); };
+    return {z, clamp_tile(x), clamp_tile(y)};
 }
 
 std::string inflate_tile(const std::string& data, TileId id) {
@@ -264,6 +267,11 @@ TileReader::TileReader(const std::string& path, std::size_t cache_tiles) : cache
     }
     auto z = m.find("maxzoom");
     zoom_ = z == m.end() ? 0 : std::atoi(z->second.c_str());
+    if (zoom_ < 0 || zoom_ > 22 || (z != m.end() && z->second.find_first_not_of("0123456789") != std::string::npos)) {
+        sqlite3_close(db_);
+        db_ = nullptr;
+        throw InputError("'" + path + "': maxzoom '" + printable(z->second) + "' is not a zoom level from 0 to 22");
+    }
 }
 
 TileReader::~TileReader() {

@@ -20,4 +20,13 @@ std::string spatialite_polygon(const std::vector<LonLat>& ring, int srid);
 /// Throws DatabaseError on anything but a 2D LINESTRING.
 std::vector<LonLat> parse_linestring_wkb(const void* data, std::size_t size);
 
+/// SpatiaLite's BLOB geometry read here, every byte checked, so that no SpatiaLite code walks a damaged
+/// blob (a bad disk, a bad copy, a tool that wrote it wrongly): the start, end and MBR markers, either
+/// byte order, the class (LINESTRING or POLYGON in XY, XYZ, XYM or XYZM; Z and M dropped), counts that
+/// fit the blob's size exactly, finite coordinates within the geographic range. Throws DatabaseError
+/// saying what is wrong.
+std::vector<LonLat> parse_spatialite_linestring(const void* data, std::size_t size);
+/// The outer ring of a POLYGON blob, checked the same way.
+std::vector<LonLat> parse_spatialite_polygon(const void* data, std::size_t size);
+
 } // namespace lanemap::detail

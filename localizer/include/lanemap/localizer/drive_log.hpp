@@ -34,6 +34,7 @@ struct Oxts {
 };
 
 struct LogFrame {
+    int index = 0;     ///< the frame's number in the log (its file name), kept when others are skipped
     std::string image; ///< path of the frame's PNG
     double time = 0;   ///< seconds since the log's first frame
     Oxts oxts;
@@ -43,14 +44,19 @@ struct DriveLog {
     std::string dir;
     CameraModel camera;
     std::vector<LogFrame> frames;
+    /// Frames left out, each with why (a bad OXTS record, a timestamp that runs back), and where the
+    /// replay ends early (a gap in time longer than kMaxFrameGap: the rest is another drive).
+    std::vector<std::string> skipped;
+    std::string ended;
 };
 
 /// The longest time between two frames a log may have, seconds.
 inline constexpr double kMaxFrameGap = 10.0;
 
-/// Reads a log directory; InputError naming the file on anything missing or malformed: timestamps
-/// that do not parse, run back or jump by more than kMaxFrameGap, OXTS fields that are not finite
-/// or out of their physical range.
+/// Reads a log directory. A frame whose timestamp does not parse or runs back, or whose OXTS record
+/// has a field that is not finite or out of its physical range, is left out and named in `skipped`;
+/// a gap longer than kMaxFrameGap ends the log there (`ended`). InputError naming the file when the
+/// layout is broken (missing folders, counts that do not match) or no frame is good.
 DriveLog read_log(const std::string& dir);
 /// One OXTS record (30 numbers); InputError naming the file and the field when one is not a finite
 /// number or out of its physical range (latitude, angles, speeds, rates, accuracy).

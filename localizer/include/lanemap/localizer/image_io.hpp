@@ -15,7 +15,12 @@ struct RasterImage {
     std::uint8_t* row(int y) { return pixels.data() + static_cast<std::size_t>(y) * stride(); }
 };
 
-/// Reads any image OpenCV decodes as BGR. Throws InputError naming the file.
+/// The largest image read: 50 megapixels (an 8K frame is 33), 20,000 px a side; checked in the PNG or
+/// JPEG header before decoding.
+inline constexpr std::uint64_t kMaxImagePixels = 50'000'000, kMaxImageSide = 20'000;
+
+/// Reads any image OpenCV decodes as BGR. Throws InputError naming the file: missing, damaged (one
+/// line, libpng's and libjpeg's own messages held back) or larger than kMaxImagePixels.
 RasterImage load_bgr(const std::string& path);
 /// Reads an image as grey (e.g. a lane mask). Throws InputError.
 RasterImage load_grey(const std::string& path);

@@ -1,0 +1,86 @@
+# Regression cases of the reliability issue, each a crash, hang or wrong message before its fix:
+# mutated logs (absurd timestamps and OXTS fields), evaluate on non-finite headings, Lanelet2 ways
+# without nodes and tags with backslashes, images whose header claims a huge size or whose data is
+# cut, absurd option values, an MBTiles with an absurd zoom. Each ends within its time limit with
+# exit 0 (the bad frames left out, with a warning) or one error line.
+source "$(dirname "$0")/lib.sh"
+cd "$WORK"
+T() { timeout 60 "$@"; } # a hang is a failure, not a stuck suite
+"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q || { fail "generate"; finish; }
+"$LANEMAP" simulate town.sqlite -o log --frames 30 -q || { fail "simulate"; finish; }
+
+# Logs: one bad record or timestamp is left out with a warning; a log bad throughout is one error.
+mutate_log() { # NAME: a copy of log to damage
+  rm -rf "$1" && cp -r log "$1" && rm -f "$1/lanemap-log.json"
+}
+mutate_log yaw && sed -i 's/^\(\([^ ]* \)\{22\}\)[^ ]*/\11e300/' yaw/oxts/data/0000000005.txt
+T "$LANEMAP" localize town.sqlite --log yaw -o yaw.csv 2>yaw.err
+check "yaw rate 1e300 on one frame: replayed, that frame left out and named ($(head -1 yaw.err))" \
+  bash -c "test \$(($(wc -l <yaw.csv) - 1)) -eq 29 && grep -q '0000000005.*angular rate' yaw.err && ! grep -qi nan yaw.csv"
+for ts in 1e308 -1e308 -inf 9223372036854775807; do
+  mutate_log ts && sed -i "3s/.*/$ts/" ts/image_02/timestamps.txt
+  T "$LANEMAP" localize town.sqlite --log ts -o ts.csv --overwrite 2>ts.err
+  check "frame timestamp $ts: replayed without it" bash -c "test \$(($(wc -l <ts.csv) - 1)) -eq 29 && grep -q 'left out' ts.err"
+done
+mutate_log back && sed -i '10s/.*/2026-01-01 00:00:00.000000000/; 11s/.*/2026-01-01 00:00:00.050000000/' back/image_02/timestamps.txt
+T "$LANEMAP" localize town.sqlite --log back -o back.csv --overwrite 2>back.err
+check "timestamps that run back: those frames left out" bash -c "test \$(($(wc -l <back.csv) - 1)) -lt 30 && grep -q 'runs .* back' back.err"
+mutate_log allbad && for f in allbad/oxts/data/*.txt; do sed -i 's/^[^ ]*/1e300/' "$f"; done
+expect_error "every OXTS record bad: one error" T "$LANEMAP" localize town.sqlite --log allbad -o allbad.csv
+check "no trajectory from a log bad throughout" test ! -e allbad.csv
+"$LANEMAP" tiles town.sqlite -o town.mbtiles -q
+T "$LANEMAP" localize town.mbtiles --log yaw -o yawt.csv -q
+check "the same log against the tiles" test "$(($(wc -l <yawt.csv) - 1))" -eq 29
+
+# evaluate: headings of inf or 1e300 in either file (an endless wrap_pi loop before).
+"$LANEMAP" localize town.sqlite --log log -o traj.csv -q
+for v in inf 1e300 nan; do
+  awk -F, -v v="$v" 'BEGIN{OFS=","} NR==5{$5=v} {print}' traj.csv >bad_traj.csv
+  expect_error "evaluate: trajectory heading $v" T "$LANEMAP" evaluate bad_traj.csv --truth log/ground_truth.csv
+  awk -F, -v v="$v" 'BEGIN{OFS=","} NR==5{$5=v} {print}' log/ground_truth.csv >bad_truth.csv
+  expect_error "evaluate: truth heading $v" T "$LANEMAP" evaluate traj.csv --truth bad_truth.csv
+done
+
+# Lanelet2: a way without nodes first (SIGSEGV before), a tag value with a backslash and a quote.
+cat >ll.osm <<'OSM'
+<?xml version="1.0"?>
+<osm version="0.6">
+  <node id="1" lat="49.0" lon="8.4"/><node id="2" lat="49.001" lon="8.4"/>
+  <way id="-5"><tag k="type" v="line_thin"/><tag k="subtype" v="solid"/></way>
+  <way id="7"><nd ref="1"/><nd ref="2"/><tag k="type" v="line_thin"/><tag k="subtype" v="da\shed&quot;x"/></way>
+</osm>
+OSM
+T "$LANEMAP" import-lanelet2 ll.osm -o ll.sqlite -q
+check "import-lanelet2: a way without nodes is no crash" test $? -eq 0
+check "import-lanelet2: tags are valid JSON with a backslash in a value" python3 -c "
+import json, sqlite3; [json.loads(t) for (t,) in sqlite3.connect('ll.sqlite').execute('SELECT tags FROM roads')]"
+
+# Images: a small PNG whose header claims 20,000 x 20,000 px or 40,000 px wide; a PNG cut in half.
+python3 - <<'PY'
+import struct, zlib
+def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+def png(path, w, h, rows):
+    raw = zlib.compress(b"\0" * (w * 3 + 1) * rows, 9)
+    open(path, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) + chunk(b"IDAT", raw) + chunk(b"IEND", b""))
+png("huge.png", 20000, 20000, 100)
+png("wide.png", 40000, 10, 10)
+d = open("log/image_02/data/0000000000.png", "rb").read()
+open("cut.png", "wb").write(d[: len(d) // 2])
+PY
+expect_error "detect: a PNG header of 20,000 x 20,000 px" T "$LANEMAP" detect huge.png -o a.csv
+expect_error "detect: a PNG header of 40,000 px" T "$LANEMAP" detect wide.png -o a.csv
+expect_error "detect: a truncated PNG is one line" T "$LANEMAP" detect cut.png -o a.csv
+
+# Options: absurd sizes are usage errors, not hangs or internal errors.
+expect_error "calibrate --chessboard 100000x100000" T "$LANEMAP" calibrate --chessboard 100000x100000 --square 0.02 huge.png -o c.yaml
+expect_error "calibrate --chessboard 2147483647x2" T "$LANEMAP" calibrate --chessboard 2147483647x2 --square 0.02 huge.png -o c.yaml
+expect_error "calibrate --square inf" T "$LANEMAP" calibrate --chessboard 9x6 --square inf huge.png -o c.yaml
+expect_error "simulate --frames 2147483648" T "$LANEMAP" simulate town.sqlite -o x --frames 2147483648
+check "  ... says the range" grep -q "from 1 to" err.txt
+expect_error "simulate --route nan,nan;nan,nan" T "$LANEMAP" simulate town.sqlite -o x --route 'nan,nan;nan,nan'
+check "  ... names the point" grep -q "'nan,nan' is not LAT,LON" err.txt
+
+# MBTiles whose maxzoom is 99 (a shift by 99 before).
+cp town.mbtiles z99.mbtiles && sqlite3 z99.mbtiles "UPDATE metadata SET value = '99' WHERE name = 'maxzoom'"
+expect_error "localize on MBTiles of maxzoom 99" T "$LANEMAP" localize z99.mbtiles --log log -o z.csv
+finish
