@@ -13,6 +13,16 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake" "/usr/share/cm
 
 option(BUILD_TESTING "Build the tests" ON)
 option(LANEMAP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# libFuzzer targets in tests/fuzz (clang; scripts/fuzz.sh configures it): everything built with the
+# fuzzer's coverage and AddressSanitizer + UndefinedBehaviorSanitizer.
+option(LANEMAP_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(LANEMAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LANEMAP_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -60,6 +70,9 @@ add_subdirectory(localizer)
 add_subdirectory(editor)
 add_subdirectory(app)
 add_subdirectory(bench)
+if(LANEMAP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(BUILD_TESTING)
   enable_testing()

@@ -364,6 +364,7 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
         if (pa.empty() || pb.empty()) continue;
         // A line end meets the other road where it touches one of its lines' end segments (a line that
         // ends at a taper runs into the first segment of the line that goes on).
+        const auto node_id = node; // a structured binding: lambdas capture a copy (clang 14 cannot capture bindings)
         auto check = [&](const auto& from, const auto& to) {
             for (const auto& [m, p, unused] : from) {
                 (void)unused;
@@ -371,7 +372,7 @@ ValidationReport validate(const Store& store, const ValidateOptions& opt) {
                 for (const auto& e : to) best = std::min(best, pl.to_segment(p, e.p, e.q));
                 if (best > opt.gap_tolerance) {
                     char buf[80];
-                    std::snprintf(buf, sizeof buf, "%.3f m gap at node %lld", best, static_cast<long long>(node));
+                    std::snprintf(buf, sizeof buf, "%.3f m gap at node %lld", best, static_cast<long long>(node_id));
                     add(Level::error, "gap_at_split", *m, 0, p, buf);
                 }
             }

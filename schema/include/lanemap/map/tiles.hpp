@@ -1,6 +1,7 @@
 #pragma once
 // Vector tiles of the markings (Mapbox Vector Tile 2.1 in MBTiles): the tile grid, decoding, and a
 // reader with a small cache that the in-car localizer uses instead of the SpatiaLite map.
+#include "lanemap/map/error.hpp"
 #include "lanemap/map/model.hpp"
 
 #include <cstdint>
@@ -39,10 +40,10 @@ struct NearFrame {
     double kx = 0, ky = 0; ///< metres per degree of longitude, latitude
 };
 
-/// Error in a tile's data, naming the tile.
-class TileError : public std::runtime_error {
+/// Error in a tile's data, naming the tile: bad input (one error line, exit 1), not an internal error.
+class TileError : public InputError {
 public:
-    using std::runtime_error::runtime_error;
+    using InputError::InputError;
 };
 
 /// One marking line (or the part of it inside one tile) with its attributes.

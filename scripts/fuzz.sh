@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# libFuzzer over lanemap's readers (tests/fuzz), built with clang, ASan and UBSan in ./build-fuzz.
+#   bash scripts/fuzz.sh [TARGET|all] [SECONDS]     fuzz each target for SECONDS (default 60)
+#   bash scripts/fuzz.sh regress                   run every target once over its regression inputs
+# Targets: fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm. Seed corpora come from samples/ and the
+# shared data; every input that ever crashed or hung is kept in tests/fuzz/regressions/TARGET/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+TARGETS=(fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm)
+WHAT=${1:-all}
+SECONDS_EACH=${2:-60}
+command -v clang++ >/dev/null || { echo "lanemap: error: fuzzing needs clang (apt-get install clang)" >&2; exit 1; }
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANEMAP_FUZZ=ON -DBUILD_TESTING=OFF -DLANEMAP_CUDA=OFF >/dev/null
+cmake --build build-fuzz -j"${JOBS:-2}" --target "${TARGETS[@]}"
+DATA=${LANEMAP_DATA:-../shared/data}
+seed() { # TARGET DIR: a seed corpus
+  local t=$1 d=$2
+  mkdir -p "$d"
+  cp -n tests/fuzz/regressions/"$t"/* "$d"/ 2>/dev/null || true
+  case $t in
+    fuzz_osm) cp -n samples/town.osm "$d"/town.osm ;;
+    fuzz_tags) python3 - "$d" <<'PY'
+import json, glob, os, sys, re
+d = sys.argv[1]
+i = 0
+for line in open("samples/town.osm", encoding="utf-8"):
+    pass
+ways = re.findall(r"<way[^>]*>(.*?)</way>", open("samples/town.osm", encoding="utf-8").read(), re.S)
+for w in ways:
+    tags = re.findall(r'<tag k="([^"]*)" v="([^"]*)"', w)
+    open(os.path.join(d, f"town-{i}"), "w").write("\n".join(f"{k}={v}" for k, v in tags)); i += 1
+PY
+      ;;
+    fuzz_log)
+      for f in "$DATA"/kitti/2011_09_26/2011_09_26_drive_0001_sync/oxts/data/000000000[0-3].txt "$DATA"/kitti/2011_09_26/calib_cam_to_cam.txt; do
+        [ -e "$f" ] && cp -n "$f" "$d"/
+      done; true ;;
+    fuzz_blob|fuzz_tile)
+      [ -e build/lanemap ] || return 0
+      local tmp; tmp=$(mktemp -d)
+      build/lanemap generate samples/town.osm -o "$tmp/t.sqlite" -q
+      if [ "$t" = fuzz_blob ]; then
+        python3 -c "
+import sqlite3, sys
+db = sqlite3.connect('$tmp/t.sqlite')
+for i, (g,) in enumerate(db.execute('SELECT geom FROM markings LIMIT 20').fetchall() + db.execute('SELECT geom FROM junctions LIMIT 5').fetchall()):
+    open('$d/blob-%d' % i, 'wb').write(g)"
+      else
+        build/lanemap tiles "$tmp/t.sqlite" -o "$tmp/t.mbtiles" -q
+        python3 -c "
+import sqlite3
+for i, (g,) in enumerate(sqlite3.connect('$tmp/t.mbtiles').execute('SELECT tile_data FROM tiles LIMIT 20')):
+    open('$d/tile-%d' % i, 'wb').write(g)"
+      fi
+      rm -rf "$tmp" ;;
+  esac
+}
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+if [ "$WHAT" = regress ]; then
+  for t in "${TARGETS[@]}"; do
+    mkdir -p tests/fuzz/regressions/$t
+    files=(tests/fuzz/regressions/$t/*)
+    [ -e "${files[0]}" ] || { echo "$t: no regression inputs"; continue; }
+    build-fuzz/tests/fuzz/$t -runs=0 "${files[@]}" >/dev/null 2>&1 || { echo "lanemap: error: $t fails on its regression inputs" >&2; exit 1; }
+    echo "$t: ${#files[@]} regression inputs pass"
+  done
+  exit 0
+fi
+[ "$WHAT" = all ] && list=("${TARGETS[@]}") || list=("$WHAT")
+for t in "${list[@]}"; do
+  corpus=build-fuzz/corpus/$t
+  seed "$t" "$corpus"
+  mkdir -p build-fuzz/artifacts/$t
+  echo "== $t for ${SECONDS_EACH} s"
+  build-fuzz/tests/fuzz/$t "$corpus" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -artifact_prefix=build-fuzz/artifacts/$t/ -print_final_stats=1 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Done" || true
+  if ls build-fuzz/artifacts/$t/* >/dev/null 2>&1; then
+    echo "lanemap: error: $t found inputs that fail: build-fuzz/artifacts/$t/ (copy them to tests/fuzz/regressions/$t/ with the fix)" >&2
+    exit 1
+  fi
+done

@@ -1,0 +1,34 @@
+// libFuzzer: the readers of a drive log and of KITTI's calibration files: an OXTS record, a KITTI
+// timestamp and a calibration file, each from the same bytes. Values or an InputError, bounded.
+#include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/localizer/kitti_import.hpp"
+#include "lanemap/map/error.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using namespace lanemap;
+    static const std::string path = "/tmp/lanemap-fuzz-log-" + std::to_string(::getpid()) + ".txt";
+    {
+        std::ofstream f(path, std::ios::binary);
+        f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    }
+    try {
+        (void)loc::read_oxts_record(path);
+    } catch (const InputError&) {
+    }
+    try {
+        (void)loc::parse_kitti_timestamp(std::string(reinterpret_cast<const char*>(data), size));
+    } catch (const InputError&) {
+    }
+    try {
+        const loc::KittiCalibFile calib(path);
+        (void)calib.get("P_rect_00", 12);
+    } catch (const InputError&) {
+    }
+    return 0;
+}
