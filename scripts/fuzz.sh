@@ -58,12 +58,17 @@ for i, (g,) in enumerate(sqlite3.connect('$tmp/t.mbtiles').execute('SELECT tile_
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 if [ "$WHAT" = regress ]; then
+  # Every seed and regression input once (what CI runs): a reader that crashes, leaks or trips a
+  # sanitizer on any of them fails.
   for t in "${TARGETS[@]}"; do
-    mkdir -p tests/fuzz/regressions/$t
-    files=(tests/fuzz/regressions/$t/*)
-    [ -e "${files[0]}" ] || { echo "$t: no regression inputs"; continue; }
-    build-fuzz/tests/fuzz/$t -runs=0 "${files[@]}" >/dev/null 2>&1 || { echo "lanemap: error: $t fails on its regression inputs" >&2; exit 1; }
-    echo "$t: ${#files[@]} regression inputs pass"
+    corpus=build-fuzz/corpus/$t
+    seed "$t" "$corpus"
+    n=$(find "$corpus" -type f | wc -l)
+    if ! build-fuzz/tests/fuzz/$t -runs=0 -timeout=10 "$corpus" >build-fuzz/$t.regress.log 2>&1; then
+      echo "lanemap: error: $t fails on an input of its corpus (see build-fuzz/$t.regress.log)" >&2
+      exit 1
+    fi
+    echo "$t: $n inputs of its corpus pass"
   done
   exit 0
 fi

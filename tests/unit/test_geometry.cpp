@@ -150,3 +150,32 @@ TEST(Geometry, ShortReversalsRemoved) {
     // A real hairpin (long legs) stays.
     EXPECT_EQ(remove_reversals({{0, 0}, {10, 0}, {0, 1}}).size(), 3u);
 }
+
+#include "lanemap/map/grid_cells.hpp"
+
+#include <random>
+#include <set>
+
+// The grids' cells along a segment: every point of the segment, moved by up to the margin, lies in a
+// cell reported once; and a segment across a continent costs cells along it, not its bounding box.
+TEST(GridCells, EveryCellWithinTheMarginOnce) {
+    std::mt19937 r(1);
+    std::uniform_real_distribution<double> u(-50, 50);
+    for (int k = 0; k < 3000; ++k) {
+        const double ax = u(r), ay = u(r), cell = 0.5 + std::fabs(u(r)) / 10, m = (k % 2) * std::fabs(u(r)) / 20;
+        const double bx = k % 7 == 0 ? ax : u(r), by = k % 11 == 0 ? ay : u(r);
+        std::set<std::pair<std::int64_t, std::int64_t>> got;
+        bool dup = false;
+        lanemap::for_each_cell_along(ax, ay, bx, by, cell, m, [&](std::int64_t x, std::int64_t y) { dup |= !got.insert({x, y}).second; });
+        ASSERT_FALSE(dup) << k;
+        for (int i = 0; i <= 100; ++i)
+            for (double ox : {-m, 0.0, m})
+                for (double oy : {-m, 0.0, m}) {
+                    const double t = i / 100.0, x = ax + t * (bx - ax) + 0.999 * ox, y = ay + t * (by - ay) + 0.999 * oy;
+                    ASSERT_TRUE(got.count({lanemap::grid_key(x, cell), lanemap::grid_key(y, cell)})) << k;
+                }
+    }
+    long n = 0;
+    lanemap::for_each_cell_along(0, 0, 5e6, 3e6, 2.0, 0.0, [&](std::int64_t, std::int64_t) { ++n; });
+    EXPECT_LT(n, 5'000'000); // about (5e6 + 3e6) / 2 cells, not 4e12
+}

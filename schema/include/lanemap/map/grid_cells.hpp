@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 
 namespace lanemap {
 
@@ -16,26 +15,29 @@ inline std::int64_t grid_key(double v, double cell) {
 }
 
 /// Calls fn(cx, cy) once for every cell (side `cell`, same units as the coordinates) within `margin`
-/// of the segment a-b. Nothing for non-finite coordinates.
+/// of the segment a-b (a superset of at most a cell's width more). Nothing for non-finite coordinates.
 template <typename Fn>
 void for_each_cell_along(double ax, double ay, double bx, double by, double cell, double margin, Fn&& fn) {
     if (!(std::isfinite(ax) && std::isfinite(ay) && std::isfinite(bx) && std::isfinite(by)) || !(cell > 0)) return;
-    const double len = std::hypot(bx - ax, by - ay);
-    // Steps of half a cell, each covering the cells within margin + a cell of the point: every cell the
-    // widened segment touches is among them.
-    const double steps_d = std::min(std::ceil(len / (0.5 * cell)), 1e7);
-    const auto steps = static_cast<std::int64_t>(steps_d);
-    const double r = margin + 0.5 * cell;
-    std::vector<std::pair<std::int64_t, std::int64_t>> keys;
-    for (std::int64_t i = 0; i <= steps; ++i) {
-        const double t = steps ? static_cast<double>(i) / static_cast<double>(steps) : 0.0;
-        const double x = ax + t * (bx - ax), y = ay + t * (by - ay);
-        for (auto cx = grid_key(x - r, cell); cx <= grid_key(x + r, cell); ++cx)
-            for (auto cy = grid_key(y - r, cell); cy <= grid_key(y + r, cell); ++cy) keys.emplace_back(cx, cy);
+    // Column by column along the segment's longer axis: in each column, the cells of the other axis
+    // that the segment, widened by the margin, spans. Exact, and each cell once.
+    const bool steep = std::fabs(by - ay) > std::fabs(bx - ax);
+    double u0 = steep ? ay : ax, v0 = steep ? ax : ay, u1 = steep ? by : bx, v1 = steep ? bx : by;
+    if (u1 < u0) std::swap(u0, u1), std::swap(v0, v1);
+    const double du = u1 - u0, dv = v1 - v0;
+    for (auto cu = grid_key(u0 - margin, cell); cu <= grid_key(u1 + margin, cell); ++cu) {
+        // The part of the segment within this column widened by the margin.
+        const double lo = std::max(u0, static_cast<double>(cu) * cell - margin), hi = std::min(u1, static_cast<double>(cu + 1) * cell + margin);
+        double va = v0, vb = v0;
+        if (du > 0) {
+            va = v0 + dv * (std::clamp(lo, u0, u1) - u0) / du;
+            vb = v0 + dv * (std::clamp(hi, u0, u1) - u0) / du;
+        } else {
+            va = std::min(v0, v1), vb = std::max(v0, v1);
+        }
+        for (auto cv = grid_key(std::min(va, vb) - margin, cell); cv <= grid_key(std::max(va, vb) + margin, cell); ++cv)
+            steep ? fn(cv, cu) : fn(cu, cv);
     }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    for (const auto& [cx, cy] : keys) fn(cx, cy);
 }
 
 } // namespace lanemap
