@@ -4,6 +4,7 @@
 #include "lanemap/map/store.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <malloc.h>
 #include <iostream>
 #include <new>
@@ -70,6 +71,10 @@ int main(int argc, char** argv) {
             return 130;
         } catch (const lanemap::Error& e) {
             std::cerr << "lanemap: error: " << e.what() << "\n";
+            return 1;
+        } catch (const std::filesystem::filesystem_error& e) {
+            // A path the system refuses (too long, no permission, not a directory): the user's to fix.
+            std::cerr << "lanemap: error: " << e.code().message() << ": '" << lanemap::printable(e.path1().string(), 120) << "'\n";
             return 1;
         } catch (const std::bad_alloc&) {
             std::cerr << "lanemap: error: out of memory\n";

@@ -45,7 +45,8 @@ CameraModel CameraModel::load(const std::string& path) {
         if (!fs["y_offset"].empty()) fs["y_offset"] >> c.y_offset;
     } catch (const cv::Exception& e) {
         // e.err is OpenCV's one-line reason; e.msg adds source locations and a newline.
-        throw InputError("camera file '" + path + "' is not OpenCV YAML: " + e.err);
+        throw InputError("camera file '" + path + "' is not an OpenCV YAML camera (camera_matrix must be a 3x3 !!opencv-matrix, the rest numbers; OpenCV: " +
+                         printable(e.err) + ")");
     }
     if (!(c.fx > 0 && c.fy > 0)) throw InputError("camera file '" + path + "': focal lengths must be positive");
     if (!(c.mount_height > 0)) throw InputError("camera file '" + path + "': camera_height must be positive");

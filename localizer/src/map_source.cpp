@@ -51,7 +51,9 @@ bool has_tiles_table(const std::string& path) {
 } // namespace
 
 std::unique_ptr<MapSource> open_map_source(const std::string& path) {
-    if (!std::filesystem::is_regular_file(path)) throw InputError("map '" + path + "' does not exist");
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw InputError("map '" + path + "' is a directory, not a map");
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError("map '" + path + "' does not exist");
     if (has_tiles_table(path)) return std::make_unique<TileSource>(path);
     return std::make_unique<StoreSource>(path);
 }

@@ -156,6 +156,8 @@ struct Store::Impl {
             throw InputError("cannot open database '" + p + "': " + msg);
         }
         sqlite3_extended_result_codes(db, 1);
+        // Another program's write lock: wait up to 2 s, then say so (not "not an SQLite database").
+        sqlite3_busy_timeout(db, 2000);
         splite_cache = spatialite_alloc_connection();
         spatialite_init_ex(db, splite_cache, 0);
         exec(db, "PRAGMA foreign_keys = ON", "pragma");
@@ -219,13 +221,18 @@ Store Store::create(const std::string& path) {
 }
 
 Store Store::open(const std::string& path, Mode mode) {
-    if (!std::filesystem::exists(path)) throw InputError("'" + path + "' does not exist");
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw InputError("'" + path + "' does not exist");
+    if (std::filesystem::is_directory(path, ec)) throw InputError("'" + path + "' is a directory, not a map");
     auto impl = std::make_unique<Impl>();
     impl->open(path, (mode == Mode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_NOMUTEX);
     int version = 0;
     try {
         version = impl->user_version();
-    } catch (const DatabaseError&) {
+    } catch (const DatabaseError& e) {
+        const int code = sqlite3_errcode(impl->db);
+        if (code == SQLITE_BUSY || code == SQLITE_LOCKED || std::string(e.what()).find("locked") != std::string::npos)
+            throw InputError("'" + path + "' is locked by another program (a write in progress); try again when it is done");
         throw InputError("'" + path + "' is not an SQLite database");
     }
     if (version > latest_schema_version()) {

@@ -83,4 +83,32 @@ check "  ... names the point" grep -q "'nan,nan' is not LAT,LON" err.txt
 # MBTiles whose maxzoom is 99 (a shift by 99 before).
 cp town.mbtiles z99.mbtiles && sqlite3 z99.mbtiles "UPDATE metadata SET value = '99' WHERE name = 'maxzoom'"
 expect_error "localize on MBTiles of maxzoom 99" T "$LANEMAP" localize z99.mbtiles --log log -o z.csv
+# Messages: a directory given as a map, a map locked by another program's write, a too-long name,
+# a camera file of the wrong shape: each one line that says what is wrong.
+mkdir -p adir
+expect_error "a directory as the map" T "$LANEMAP" info adir
+check "  ... says it is a directory" grep -q "is a directory" err.txt
+python3 - "$LANEMAP" <<'PY'
+import sqlite3, subprocess, sys
+db = sqlite3.connect("town.sqlite"); db.execute("BEGIN EXCLUSIVE")
+p = subprocess.run([sys.argv[1], "info", "town.sqlite"], capture_output=True, text=True)
+db.rollback()
+open("locked.txt", "w").write(f"{p.returncode}\n{p.stderr}")
+PY
+check "a locked map: exit 1, 'locked', one line ($(tail -1 locked.txt))" bash -c "head -1 locked.txt | grep -qx 1 && grep -q 'is locked by another program' locked.txt && test \$(wc -l <locked.txt) -eq 2"
+expect_error "an output name longer than the system allows" T "$LANEMAP" export town.sqlite -o "$(printf 'a%.0s' $(seq 300)).geojson"
+printf '%%YAML:1.0\n---\ncamera_matrix: 5\n' >shape.yaml
+expect_error "a camera file of the wrong shape" T "$LANEMAP" detect log/image_02/data/0000000000.png --calib shape.yaml -o s.csv
+check "  ... says what a camera file needs" grep -q "3x3" err.txt
+
+# Two runs writing the same map at once: each writes its own temporary and renames it, so the map is
+# one of them, whole; no temporary is left.
+"$LANEMAP" generate "$SRC/samples/town.osm" -o same.sqlite -q &
+a=$!
+"$LANEMAP" generate "$SRC/samples/town.osm" -o same.sqlite --overwrite -q 2>/dev/null &
+b=$!
+wait $a; ra=$?; wait $b; rb=$?
+check "two generate -o SAME at once: at least one succeeds ($ra, $rb), the other fails with one line or succeeds" test "$ra" -eq 0 -o "$rb" -eq 0
+check "  ... the map is whole" bash -c "test \"\$(sqlite3 same.sqlite 'PRAGMA integrity_check')\" = ok && '$LANEMAP' validate same.sqlite >/dev/null"
+check "  ... no temporary left" test -z "$(ls -A | grep '^\.same\.sqlite\.tmp-')"
 finish
