@@ -33,4 +33,24 @@ done
 # SIGKILL cannot be caught: its temporary file stays until the next run to that output clears it.
 "$LANEMAP" generate "$SRC/samples/town.osm" -o "$MAP" --overwrite -q
 check "the next run clears a killed run's temporary file" test -z "$(ls -A "$WORK" | grep '\.tmp-')"
+
+# The same for tiles: SIGKILL at several moments keeps the old tiles whole.
+"$LANEMAP" generate "$BIG" -o "$WORK/big.sqlite" -q && "$LANEMAP" tiles "$WORK/big.sqlite" -o "$WORK/big.mbtiles" -q || fail "tiles of $BIG"
+tb=$(md5sum "$WORK/big.mbtiles" | cut -d' ' -f1)
+for delay in 0.05 0.2 0.4; do
+  "$LANEMAP" tiles "$WORK/big.sqlite" -o "$WORK/big.mbtiles" --overwrite -q &
+  pid=$!
+  sleep "$delay"
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid"
+  rc=$?
+  if [ "$rc" -eq 0 ]; then
+    check "tiles finished before SIGKILL at ${delay} s: readable" test "$(sqlite3 "$WORK/big.mbtiles" 'PRAGMA integrity_check')" = ok
+  else
+    check "tiles SIGKILL at ${delay} s: old tiles unchanged" test "$(md5sum "$WORK/big.mbtiles" | cut -d' ' -f1)" = "$tb"
+  fi
+  tb=$(md5sum "$WORK/big.mbtiles" | cut -d' ' -f1)
+done
+"$LANEMAP" tiles "$WORK/big.sqlite" -o "$WORK/big.mbtiles" --overwrite -q
+check "the next tiles run clears the killed runs' temporaries" test -z "$(ls -A "$WORK" | grep '\.big\.mbtiles\.tmp-')"
 finish
