@@ -3,6 +3,7 @@
 #include "cli.hpp"
 #include "lanemap/map/store.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <malloc.h>
@@ -14,11 +15,13 @@ namespace {
 void print_overview(std::ostream& os, const std::vector<std::unique_ptr<lanemap::cli::Command>>& cmds) {
     os << "Usage: lanemap COMMAND [ARGS]\n\n"
           "Lane-marking maps from OpenStreetMap. Commands:\n";
+    std::size_t width = 0;
+    for (const auto& c : cmds) width = std::max(width, c->name().size());
     for (const auto& c : cmds) {
         std::string d = c->description();
         d = d.substr(0, d.find('\n'));
         std::string n = "  " + c->name();
-        n.resize(14, ' ');
+        n.resize(width + 4, ' ');
         os << n << d << "\n";
     }
     os << "\n'lanemap COMMAND --help' describes one command. Data derived from OpenStreetMap is\n"
