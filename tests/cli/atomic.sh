@@ -53,4 +53,18 @@ for delay in 0.05 0.2 0.4; do
 done
 "$LANEMAP" tiles "$WORK/big.sqlite" -o "$WORK/big.mbtiles" --overwrite -q
 check "the next tiles run clears the killed runs' temporaries" test -z "$(ls -A "$WORK" | grep '\.big\.mbtiles\.tmp-')"
+
+# tiles while a generate replaces its input: a reader keeps the file it opened (the rename gives the
+# path a new file), so every tiles run reads one whole map, old or new.
+"$LANEMAP" generate "$BIG" -o "$WORK/big.sqlite" --overwrite -q &
+gen=$!
+bad=0 runs=0
+while kill -0 "$gen" 2>/dev/null || [ "$runs" -lt 2 ]; do
+  runs=$((runs + 1))
+  "$LANEMAP" tiles "$WORK/big.sqlite" -o "$WORK/race.mbtiles" --overwrite -q 2>"$WORK/race.err" || { bad=$((bad + 1)); cat "$WORK/race.err"; }
+  [ "$(sqlite3 "$WORK/race.mbtiles" 'PRAGMA integrity_check')" = ok ] || bad=$((bad + 1))
+  [ "$runs" -ge 50 ] && break
+done
+wait "$gen"
+check "tiles while generate replaces its input: $runs runs, each whole" test "$bad" -eq 0 -a $? -eq 0
 finish
