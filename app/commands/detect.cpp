@@ -149,44 +149,42 @@ public:
 
 private:
     void detect_one(loc::Detector& detector, const std::string& path, nlohmann::ordered_json& summary, double& total_ms) {
-        {
-            const auto img = loc::load_bgr(path);
-            const auto t0 = std::chrono::steady_clock::now();
-            const auto dets = detector.detect(img.pixels.data(), img.width, img.height, img.stride());
-            const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            total_ms += ms;
-            const std::string stem = fs::path(path).stem().string();
-            const std::string csv = many_ ? (fs::path(output_) / (stem + ".csv")).string() : output_;
-            const std::string ovl = overlay_.empty() ? "" : many_ ? (fs::path(overlay_) / (stem + ".png")).string() : overlay_;
-            const std::string msk = mask_.empty() ? "" : many_ ? (fs::path(mask_) / (stem + ".png")).string() : mask_;
-            if (many_)
-                for (const std::string* f : {&csv, &ovl, &msk}) {
-                    if (f->empty()) continue;
-                    refuse_output_over_input(*f, inputs_);
-                    if (!overwrite_ && fs::exists(*f)) throw InputError("'" + *f + "' exists (use --overwrite to replace it)");
-                }
-            write_csv(csv, dets);
-            if (!overlay_.empty()) {
-                loc::RasterImage ov = img;
-                for (const auto& d : dets) {
-                    const unsigned h = static_cast<unsigned>(d.chain) * 2654435761u;
-                    const std::uint8_t col[3] = {static_cast<std::uint8_t>(64 + (h >> 8) % 192), static_cast<std::uint8_t>(64 + (h >> 16) % 192), 255};
-                    paint(ov, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 1, col);
-                }
-                save_png(ovl, ov);
+        const auto img = loc::load_bgr(path);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto dets = detector.detect(img.pixels.data(), img.width, img.height, img.stride());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        total_ms += ms;
+        const std::string stem = fs::path(path).stem().string();
+        const std::string csv = many_ ? (fs::path(output_) / (stem + ".csv")).string() : output_;
+        const std::string ovl = overlay_.empty() ? "" : many_ ? (fs::path(overlay_) / (stem + ".png")).string() : overlay_;
+        const std::string msk = mask_.empty() ? "" : many_ ? (fs::path(mask_) / (stem + ".png")).string() : mask_;
+        if (many_)
+            for (const std::string* f : {&csv, &ovl, &msk}) {
+                if (f->empty()) continue;
+                refuse_output_over_input(*f, inputs_);
+                if (!overwrite_ && fs::exists(*f)) throw InputError("'" + *f + "' exists (use --overwrite to replace it)");
             }
-            if (!mask_.empty()) {
-                loc::RasterImage m;
-                m.width = img.width, m.height = img.height, m.channels = 1;
-                m.pixels.assign(static_cast<std::size_t>(m.width) * m.height, 0);
-                const std::uint8_t white[1] = {255};
-                for (const auto& d : dets) paint(m, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 0, white);
-                save_png(msk, m);
+        write_csv(csv, dets);
+        if (!overlay_.empty()) {
+            loc::RasterImage ov = img;
+            for (const auto& d : dets) {
+                const unsigned h = static_cast<unsigned>(d.chain) * 2654435761u;
+                const std::uint8_t col[3] = {static_cast<std::uint8_t>(64 + (h >> 8) % 192), static_cast<std::uint8_t>(64 + (h >> 16) % 192), 255};
+                paint(ov, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 1, col);
             }
-            summary.push_back({{"image", path}, {"points", dets.size()}, {"ms", ms}, {"device", detector.device_name()},
-                               {"horizon_row", detector.has_camera() ? nlohmann::ordered_json() : nlohmann::ordered_json(detector.last_horizon())}});
-            if (!quiet_ && !json_) std::fprintf(stderr, "lanemap: %s: %zu points (%.1f ms)\n", path.c_str(), dets.size(), ms);
+            save_png(ovl, ov);
         }
+        if (!mask_.empty()) {
+            loc::RasterImage m;
+            m.width = img.width, m.height = img.height, m.channels = 1;
+            m.pixels.assign(static_cast<std::size_t>(m.width) * m.height, 0);
+            const std::uint8_t white[1] = {255};
+            for (const auto& d : dets) paint(m, static_cast<int>(std::lround(d.u)), static_cast<int>(std::lround(d.v)), 0, white);
+            save_png(msk, m);
+        }
+        summary.push_back({{"image", path}, {"points", dets.size()}, {"ms", ms}, {"device", detector.device_name()},
+                           {"horizon_row", detector.has_camera() ? nlohmann::ordered_json() : nlohmann::ordered_json(detector.last_horizon())}});
+        if (!quiet_ && !json_) std::fprintf(stderr, "lanemap: %s: %zu points (%.1f ms)\n", path.c_str(), dets.size(), ms);
     }
 
     std::vector<std::string> images_, inputs_;

@@ -107,7 +107,7 @@ struct Grid {
         for_each_cell_along(a.lon, a.lat, b.lon, b.lat, cell, 0.0, [&](std::int64_t cx, std::int64_t cy) { fn(key(cx, cy)); });
     }
     void insert(LonLat a, LonLat b, std::uint32_t id) {
-        for_each_cell_along(a.lon, a.lat, b.lon, b.lat, cell, 0.0, [&](std::int64_t cx, std::int64_t cy) { cells[key(cx, cy)].push_back(id); });
+        cover(a, b, [&](std::int64_t k) { cells[k].push_back(id); });
     }
 };
 

@@ -1,5 +1,7 @@
 #include "lanemap/localizer/drive_log.hpp"
 
+#include "log_files.hpp"
+
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
@@ -36,12 +38,21 @@ double parse_kitti_timestamp(const std::string& text) {
     return days * 86400.0 + h * 3600.0 + mi * 60.0 + sec;
 }
 
-namespace {
+namespace detail {
 
-/// The lines of a timestamps file, unparsed (each frame's is checked with the frame).
-std::vector<std::string> read_timestamp_lines(const fs::path& p) {
-    std::ifstream f(p);
-    if (!f) throw InputError("log: cannot read '" + p.string() + "'");
+std::vector<fs::path> stream_files(const fs::path& dir, const std::string& ext, const std::string& who, const std::string& why) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw InputError(who + ": '" + dir.string() + "' is missing" + (why.empty() ? "" : " (" + why + ")"));
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::vector<std::string> nonempty_lines(const fs::path& path, const std::string& who) {
+    std::ifstream f(path);
+    if (!f) throw InputError(who + ": cannot read '" + path.string() + "'");
     std::vector<std::string> out;
     std::string line;
     while (std::getline(f, line))
@@ -49,16 +60,7 @@ std::vector<std::string> read_timestamp_lines(const fs::path& p) {
     return out;
 }
 
-std::vector<fs::path> files_in(const fs::path& dir, const std::string& ext) {
-    if (!fs::is_directory(dir)) throw InputError("log: '" + dir.string() + "' is missing");
-    std::vector<fs::path> out;
-    for (const auto& e : fs::directory_iterator(dir))
-        if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-} // namespace
+} // namespace detail
 
 Oxts read_oxts_record(const std::string& path) {
     std::ifstream f(path);
@@ -108,9 +110,10 @@ DriveLog read_log(const std::string& dir) {
     const fs::path root(dir);
     log.camera = CameraModel::load((root / "camera.yaml").string());
     const std::string cam = log_camera_dir(dir);
-    const auto images = files_in(root / cam / "data", ".png");
-    const auto oxts = files_in(root / "oxts" / "data", ".txt");
-    const auto times = read_timestamp_lines(root / cam / "timestamps.txt");
+    const auto images = detail::stream_files(root / cam / "data", ".png", "log");
+    const auto oxts = detail::stream_files(root / "oxts" / "data", ".txt", "log");
+    // Unparsed: each frame's timestamp is checked with the frame.
+    const auto times = detail::nonempty_lines(root / cam / "timestamps.txt", "log");
     if (images.empty()) throw InputError("log '" + dir + "' has no frames in " + cam + "/data");
     if (images.size() != oxts.size() || images.size() != times.size())
         throw InputError("log '" + dir + "': " + std::to_string(images.size()) + " images, " + std::to_string(oxts.size()) + " oxts records and " +

@@ -59,7 +59,7 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
         std::stringstream ss(line);
         std::string c;
         while (std::getline(ss, c, ',')) v.push_back(c);
-        if (!line.empty() && line.back() == ',') v.emplace_back();
+        if (line.back() == ',') v.emplace_back(); // an empty last column (fallback)
         if (v.size() < cols.size()) throw InputError("'" + path + "' line " + std::to_string(n) + " is short");
         // Only the columns used are numbers to check; each must be finite, within its range.
         auto num = [&](std::size_t k, double limit) {
@@ -149,11 +149,13 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
     out.within_m = within_m;
     std::vector<double> offsets, dists;
     long points = 0, within = 0;
+    std::map<int, const LogFrame*> by_index; // the log's frames by number (bad ones may be left out)
+    for (const auto& f : log.frames) by_index[f.index] = &f;
     for (const auto& t : truth) {
         if (t.frame % std::max(every, 1) != 0) continue;
-        const auto fit = std::find_if(log.frames.begin(), log.frames.end(), [&](const LogFrame& f) { return f.index == t.frame; });
-        if (fit == log.frames.end()) continue;
-        const auto& fr = *fit;
+        const auto fit = by_index.find(t.frame);
+        if (fit == by_index.end()) continue;
+        const auto& fr = *fit->second;
         const Point2 p = proj.forward({t.lon, t.lat});
         const auto& segs = local.around(p);
         const auto img = load_bgr(fr.image);

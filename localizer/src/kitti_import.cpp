@@ -8,6 +8,8 @@
 #include "lanemap/map/output_guard.hpp"
 #include "lanemap/map/projection.hpp"
 
+#include "log_files.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -106,26 +108,6 @@ std::pair<int, double> lane_at(const std::vector<MapSegment>& segs, const LocalP
     return {right_count - 1, w};
 }
 
-std::vector<std::string> numbered_files(const fs::path& dir, const std::string& ext, const std::string& what) {
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError("drive: no folder '" + dir.string() + "' (" + what + ")");
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-        if (e.path().extension() == ext) out.push_back(e.path().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-std::vector<std::string> lines_of(const fs::path& p) {
-    std::ifstream f(p);
-    if (!f) throw InputError("drive: cannot read '" + p.string() + "'");
-    std::vector<std::string> out;
-    std::string line;
-    while (std::getline(f, line))
-        if (!line.empty()) out.push_back(line);
-    return out;
-}
-
 } // namespace
 
 CameraModel kitti_camera(const std::string& calib_dir, int camera, double imu_height) {
@@ -177,18 +159,18 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
     res.camera = kitti_camera(calib, o.camera);
     char cam_dir[16];
     std::snprintf(cam_dir, sizeof cam_dir, "image_%02d", o.camera);
-    const auto images = numbered_files(drive_name / cam_dir / "data", ".png", "the frames of camera " + std::to_string(o.camera));
+    const auto images = detail::stream_files(drive_name / cam_dir / "data", ".png", "drive", "the frames of camera " + std::to_string(o.camera));
     if (images.empty()) throw InputError("drive '" + drive_dir + "' has no frames in " + std::string(cam_dir) + "/data");
-    const auto image_times = lines_of(drive_name / cam_dir / "timestamps.txt");
-    const auto oxts_files = numbered_files(drive_name / "oxts" / "data", ".txt", "the OXTS records");
-    const auto oxts_times = lines_of(drive_name / "oxts" / "timestamps.txt");
+    const auto image_times = detail::nonempty_lines(drive_name / cam_dir / "timestamps.txt", "drive");
+    const auto oxts_files = detail::stream_files(drive_name / "oxts" / "data", ".txt", "drive", "the OXTS records");
+    const auto oxts_times = detail::nonempty_lines(drive_name / "oxts" / "timestamps.txt", "drive");
     if (images.size() != image_times.size() || images.size() != oxts_files.size() || oxts_files.size() != oxts_times.size())
         throw InputError("drive '" + drive_dir + "': " + std::to_string(images.size()) + " frames, " + std::to_string(image_times.size()) +
                          " frame timestamps, " + std::to_string(oxts_files.size()) + " OXTS records and " + std::to_string(oxts_times.size()) +
                          " OXTS timestamps do not pair up");
     for (std::size_t i = 0; i < images.size(); ++i)
-        if (fs::path(images[i]).stem() != fs::path(oxts_files[i]).stem())
-            throw InputError("drive '" + drive_dir + "': frame '" + fs::path(images[i]).filename().string() + "' has no OXTS record of its number");
+        if (images[i].stem() != oxts_files[i].stem())
+            throw InputError("drive '" + drive_dir + "': frame '" + images[i].filename().string() + "' has no OXTS record of its number");
     std::vector<double> t(images.size());
     std::vector<Oxts> truth(images.size());
     for (std::size_t i = 0; i < images.size(); ++i) {
@@ -199,7 +181,7 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
         const double to = parse_kitti_timestamp(oxts_times[i]);
         if (std::fabs(to - t[i]) > 0.05)
             throw InputError("drive '" + drive_dir + "': OXTS record " + std::to_string(i) + " is " + std::to_string(to - t[i]) + " s from its frame");
-        truth[i] = read_oxts_record(oxts_files[i]);
+        truth[i] = read_oxts_record(oxts_files[i].string());
     }
 
     // The true lane, from the map when one is given.
@@ -220,9 +202,9 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
     // model (a wheel-speed scale and a gyro bias for the drive, and noise per record).
     GnssError gnss(o.gnss, o.seed * 31 + 7);
     const OdometryModel odo = default_odometry_model();
-    std::mt19937_64 rng(o.seed * 7919 + 13), rng_odo(o.seed * 104729 + 7);
+    std::mt19937_64 rng(o.seed * 7919 + 13);
     std::normal_distribution<double> n01(0, 1);
-    const double speed_scale = 1 + odo.speed_scale_error * n01(rng_odo), gyro_bias = odo.gyro_bias * n01(rng_odo);
+    const auto [speed_scale, gyro_bias] = draw_drive_errors(odo, o.seed);
     std::vector<TruthRow> rows;
     double s = 0, gss = 0;
     Point2 prev{};
@@ -231,7 +213,7 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
         const Point2 p = proj.forward({tr.lon(), tr.lat()});
         if (i > 0) s += std::hypot(p.x - prev.x, p.y - prev.y);
         prev = p;
-        const std::string name = fs::path(images[i]).filename().string();
+        const std::string name = images[i].filename().string();
         const fs::path dst = tmp / cam_dir / "data" / name;
         if (o.copy_frames) fs::copy_file(images[i], dst);
         else fs::create_symlink(fs::absolute(images[i]), dst);
@@ -244,9 +226,9 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
         ox.f[5] = wrap_pi(tr.yaw() + 0.003 * n01(rng)); // a fused heading of about 0.2 deg, as simulated
         ox.f[8] = tr.vf() * speed_scale + odo.speed_noise * n01(rng);
         ox.f[22] = tr.wu() + gyro_bias + odo.gyro_noise * n01(rng);
-        ox.f[23] = std::hypot(o.gnss.sigma_slow + o.gnss.sigma_bias, o.gnss.sigma_white);
+        ox.f[23] = o.gnss.stated_accuracy();
         {
-            std::ofstream f(tmp / "oxts" / "data" / (fs::path(images[i]).stem().string() + ".txt"));
+            std::ofstream f(tmp / "oxts" / "data" / (images[i].stem().string() + ".txt"));
             f.precision(14);
             for (int k = 0; k < 30; ++k) f << (k ? " " : "") << ox.f[static_cast<std::size_t>(k)];
             f << "\n";

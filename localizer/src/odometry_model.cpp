@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <vector>
 
 namespace lanemap::loc {
@@ -14,6 +15,15 @@ namespace lanemap::loc {
 OdometryModel default_odometry_model() {
     // fit_odometry_model("../shared/data/gnss/comma2k19-example1"), 2026-12-14; test_gnss checks it.
     return {0.0081, 0.051, 0.00057, 0.0113, "comma2k19 Example_1 CAN speed and gyro against the fused pose (fitted)"};
+}
+
+DriveOdometryErrors draw_drive_errors(const OdometryModel& model, std::uint64_t seed) {
+    std::mt19937_64 rng(seed * 104729 + 7);
+    std::normal_distribution<double> n01(0, 1);
+    DriveOdometryErrors e;
+    e.speed_scale = 1 + model.speed_scale_error * n01(rng);
+    e.gyro_bias = model.gyro_bias * n01(rng);
+    return e;
 }
 
 OdometryFit fit_odometry_model(const std::string& dir) {

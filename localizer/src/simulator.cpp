@@ -145,8 +145,7 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     // Odometry errors as the real drive's (odometry_model.hpp): a wheel-speed scale and a gyro bias
     // for the whole drive (drawn apart, so the rest of the log does not change with them), and noise.
     const OdometryModel odo = default_odometry_model();
-    std::mt19937_64 rng_odo(o.seed * 104729 + 7);
-    const double speed_scale = 1 + odo.speed_scale_error * n01(rng_odo), gyro_bias = odo.gyro_bias * n01(rng_odo);
+    const auto [speed_scale, gyro_bias] = draw_drive_errors(odo, o.seed);
     std::vector<Shadow> shadows;
     if (o.distractors)
         for (double s = 20; s < route.back().s; s += 25 + 20 * std::fabs(n01(rng))) {
@@ -264,7 +263,7 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
         ox.f[8] = speed * speed_scale + odo.speed_noise * n01(rng), ox.f[9] = 0, ox.f[10] = 0;
         ox.f[14] = accel, ox.f[15] = speed * yaw_rate;
         ox.f[22] = yaw_rate + gyro_bias + odo.gyro_noise * n01(rng);
-        ox.f[23] = std::hypot(o.gnss.sigma_slow + o.gnss.sigma_bias, o.gnss.sigma_white);
+        ox.f[23] = o.gnss.stated_accuracy();
         ox.f[24] = 0.05, ox.f[25] = 4, ox.f[26] = 10, ox.f[27] = 5, ox.f[28] = 5, ox.f[29] = 6;
         {
             std::ofstream f(tmp / "oxts" / "data" / (std::string(name) + ".txt"));

@@ -79,21 +79,21 @@ public:
     /// The geometry column read raw and checked here (wkb.hpp), never through SpatiaLite's AsBinary():
     /// a damaged blob is an error naming the table and row, not a crash inside SpatiaLite.
     std::vector<LonLat> col_linestring(int i, const char* table, std::int64_t id) const {
-        try {
-            return detail::parse_spatialite_linestring(sqlite3_column_blob(s_, i), static_cast<std::size_t>(sqlite3_column_bytes(s_, i)));
-        } catch (const DatabaseError& e) {
-            throw DatabaseError(std::string(table) + " row " + std::to_string(id) + ": " + e.what());
-        }
+        return col_geometry(i, table, id, detail::parse_spatialite_linestring);
     }
     std::vector<LonLat> col_polygon(int i, const char* table, std::int64_t id) const {
-        try {
-            return detail::parse_spatialite_polygon(sqlite3_column_blob(s_, i), static_cast<std::size_t>(sqlite3_column_bytes(s_, i)));
-        } catch (const DatabaseError& e) {
-            throw DatabaseError(std::string(table) + " row " + std::to_string(id) + ": " + e.what());
-        }
+        return col_geometry(i, table, id, detail::parse_spatialite_polygon);
     }
 
 private:
+    template <typename Parse>
+    std::vector<LonLat> col_geometry(int i, const char* table, std::int64_t id, Parse parse) const {
+        try {
+            return parse(sqlite3_column_blob(s_, i), static_cast<std::size_t>(sqlite3_column_bytes(s_, i)));
+        } catch (const DatabaseError& e) {
+            throw DatabaseError(std::string(table) + " row " + std::to_string(id) + ": " + e.what());
+        }
+    }
     Stmt& check(int rc) {
         if (rc != SQLITE_OK) throw DatabaseError(std::string("bind failed: ") + sqlite3_errmsg(db_));
         return *this;

@@ -104,36 +104,6 @@ std::string polygon_wkb(const std::vector<LonLat>& ring) {
     return out;
 }
 
-std::vector<LonLat> parse_polygon_wkb(const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    if (size < 13 || p[0] != 1 || get<std::uint32_t>(p + 1) != 3 || get<std::uint32_t>(p + 5) < 1) {
-        throw DatabaseError("geometry is not a little-endian 2D POLYGON");
-    }
-    const auto n = get<std::uint32_t>(p + 9);
-    if (size < 13 + std::size_t{n} * 16) throw DatabaseError("truncated POLYGON geometry");
-    std::vector<LonLat> out(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-        out[i].lon = get<double>(p + 13 + i * 16);
-        out[i].lat = get<double>(p + 21 + i * 16);
-    }
-    return out;
-}
-
-std::vector<LonLat> parse_linestring_wkb(const void* data, std::size_t size) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    if (size < 9 || p[0] != 1 || get<std::uint32_t>(p + 1) != 2) {
-        throw DatabaseError("geometry is not a little-endian 2D LINESTRING");
-    }
-    const auto n = get<std::uint32_t>(p + 5);
-    if (size < 9 + std::size_t{n} * 16) throw DatabaseError("truncated LINESTRING geometry");
-    std::vector<LonLat> out(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-        out[i].lon = get<double>(p + 9 + i * 16);
-        out[i].lat = get<double>(p + 17 + i * 16);
-    }
-    return out;
-}
-
 namespace {
 
 /// A bounds-checked reader over a SpatiaLite BLOB body.

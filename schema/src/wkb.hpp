@@ -11,14 +11,9 @@ namespace lanemap::detail {
 std::string linestring_wkb(const std::vector<LonLat>& points);
 /// A POLYGON with one (outer) ring.
 std::string polygon_wkb(const std::vector<LonLat>& ring);
-/// The outer ring of a POLYGON; throws DatabaseError otherwise.
-std::vector<LonLat> parse_polygon_wkb(const void* data, std::size_t size);
 /// SpatiaLite's own BLOB geometry (what GeomFromWKB would store), built directly: saves the parse.
 std::string spatialite_linestring(const std::vector<LonLat>& points, int srid);
 std::string spatialite_polygon(const std::vector<LonLat>& ring, int srid);
-
-/// Throws DatabaseError on anything but a 2D LINESTRING.
-std::vector<LonLat> parse_linestring_wkb(const void* data, std::size_t size);
 
 /// SpatiaLite's BLOB geometry read here, every byte checked, so that no SpatiaLite code walks a damaged
 /// blob (a bad disk, a bad copy, a tool that wrote it wrongly): the start, end and MBR markers, either

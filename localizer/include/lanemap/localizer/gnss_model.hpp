@@ -3,6 +3,7 @@
 // axis): a fast one of seconds and a slow one longer than any short drive, and its fit from a real drive
 // (fix minus fused pose).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -16,6 +17,8 @@ struct GnssModel {
     double sigma_slow = 0.0;  ///< the slow bias, metres per axis
     double tau_slow = 300.0;  ///< its correlation time, seconds (> 0)
     std::string source;       ///< where the numbers come from
+    /// The position accuracy a receiver with these errors states (OXTS pos_accuracy), metres.
+    double stated_accuracy() const { return std::hypot(sigma_slow + sigma_bias, sigma_white); }
 };
 
 /// The model fitted from comma2k19 Example_1 (see fit_gnss_model; tests re-fit it from the data).

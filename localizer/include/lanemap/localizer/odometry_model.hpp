@@ -2,6 +2,7 @@
 // What wheel speed and a yaw-rate gyro get wrong, fitted from a real drive against its fused pose:
 // the simulator draws a drive's odometry errors from it, and the localizer's odometry noise is set
 // no lower than it.
+#include <cstdint>
 #include <string>
 
 namespace lanemap::loc {
@@ -31,5 +32,13 @@ struct OdometryFit {
 /// over 0.5 s), bias the mean residual, noise the spread of the residual averaged over 0.1 s. Throws
 /// InputError.
 OdometryFit fit_odometry_model(const std::string& dir);
+
+/// One drive's lasting odometry errors drawn from the model: the wheel-speed scale (1 + error) and the
+/// gyro bias (rad/s). Seeded apart from everything else a drive draws, so the rest of a log does not
+/// change with them; the simulator and import-kitti draw the same for the same seed.
+struct DriveOdometryErrors {
+    double speed_scale = 1.0, gyro_bias = 0.0;
+};
+DriveOdometryErrors draw_drive_errors(const OdometryModel& model, std::uint64_t seed);
 
 } // namespace lanemap::loc

@@ -25,10 +25,6 @@ public:
     using Error::Error;
 };
 
-} // namespace lanemap
-
-namespace lanemap {
-
 /// Text from an input file made safe for a one-line message: control bytes (terminal escape
 /// sequences, newlines) as \xNN, cut to `max` bytes with "..." after.
 inline std::string printable(std::string_view text, std::size_t max = 80) {
