@@ -1,5 +1,7 @@
 #include "lanemap/localizer/birdseye.hpp"
 
+#include "ridge/ridge_impl.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,7 +44,7 @@ void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, c
     for (int y = vmin; y <= vmax; ++y) {
         const std::uint8_t* p = bgr + static_cast<long>(y) * stride;
         std::uint8_t* o = out.source.data() + static_cast<std::size_t>(y) * width;
-        for (int x = 0; x < width; ++x) o[x] = std::max(p[3 * x + 1], p[3 * x + 2]);
+        for (int x = 0; x < width; ++x) o[x] = static_cast<std::uint8_t>(ridge::paint_grey(p + 3 * x));
     }
     const std::uint8_t* src = out.source.data();
     std::vector<float>& us = out.scratch_u;

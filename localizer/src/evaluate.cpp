@@ -70,7 +70,7 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
             return d;
         };
         const double frame = num(cf, 1e9);
-        TrajIn t{num(clat, 90), num(clon, 180), num(ch, 100), num(cw, 1e12), num(cgl, 90), num(cgo, 180)};
+        TrajIn t{num(clat, 90), num(clon, 180), num(ch, 100), num(cw, 1e12), num(cgl, 90), num(cgo, 180), false, {}};
         if (cu < cols.size()) t.icp_used = num(cu, 1) != 0;
         if (cfb < cols.size()) t.fallback = v[cfb];
         out[static_cast<int>(frame)] = t;

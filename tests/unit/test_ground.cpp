@@ -8,6 +8,8 @@
 #include "lanemap/localizer/image_io.hpp"
 #include "lanemap/localizer/lines.hpp"
 
+#include "ridge/ridge_impl.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,6 +1,8 @@
 // The ridge detector's steps on synthetic images with known answers.
 #include "lanemap/localizer/ridge.hpp"
 
+#include "ridge/ridge_impl.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,6 +50,26 @@ TEST(Ridge, RatioMapIsZeroOnAUniformGradient) {
     RidgeOptions o;
     o.levels = 3;
     EXPECT_TRUE(detect_ridges(img.view(), nullptr, o).empty());
+}
+
+// The CPU's row-buffered 5x5 pass and the per-pixel one the GPU runs (ridge_impl.hpp's ratio_at) give
+// the same floats everywhere, so the two engines start the cascade from the same ratio map.
+TEST(Ridge, RowBufferedRatioPassEqualsThePerPixelOne) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> noise(0, 255);
+    GreyImage img = bar(97, 61, 48, 30, 0.3, 3.0, 60, 200);
+    for (auto& v : img.pixels) v = static_cast<std::uint8_t>((v + noise(rng) / 4) & 255);
+    ridge::Params p;
+    p.min_laplacian = 1.0f, p.min_ratio = 0.1f;
+    const auto r = ratio_map(img.view(), p);
+    int positive = 0;
+    for (int y = 2; y < img.height - 2; ++y)
+        for (int x = 2; x < img.width - 2; ++x) {
+            const float at = ridge::ratio_at(img.pixels.data(), img.width, x, y, p.min_laplacian, p.min_ratio, p.gradient_floor);
+            ASSERT_EQ(r[static_cast<std::size_t>(y) * img.width + x], at) << x << "," << y;
+            positive += at > 0;
+        }
+    EXPECT_GT(positive, 100);
 }
 
 TEST(Ridge, NothingOnFlatImageOrStepEdge) {

@@ -2,7 +2,7 @@
 // The ground plane seen by the camera: the ground homography from the calibration plus the vehicle's
 // roll and pitch of the moment, and the bird's-eye grid that the detector searches.
 #include "lanemap/localizer/camera_model.hpp"
-#include "lanemap/localizer/ridge_impl.hpp"
+#include "lanemap/localizer/ridge_params.hpp"
 
 #include <array>
 #include <optional>

@@ -71,7 +71,6 @@ struct IcpResult {
 /// Registers `points` to `segments` starting from `initial`.
 /// @param prior pose the solution is pulled towards, with its information matrix (inverse covariance
 ///        of x, y, theta); with no matches the result is the prior.
-/// @param segment_grid_cell spatial hashing of the segments, metres
 IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<IcpSegment>& segments, const Pose2& initial,
                        const Pose2& prior, const Eigen::Matrix3d& prior_information, const IcpOptions& options = {});
 

@@ -3,8 +3,8 @@
 // (Laplacian from 5x5 Sobel second derivatives, Laplacian-to-gradient ratio, 9x9 Hessian eigen test,
 // one-pixel non-maximum suppression across the ridge), then points linked into chains so that what
 // cannot be paint (too short, too curved, a cloud of texture) is dropped. The per-pixel math is in
-// ridge_impl.hpp, shared with the CUDA path.
-#include "lanemap/localizer/ridge_impl.hpp"
+// the private localizer/src/ridge/ridge_impl.hpp, shared with the CUDA path (ridge_engine.hpp picks one).
+#include "lanemap/localizer/ridge_params.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,7 @@
 #pragma once
-// One interface, two implementations of the detector's pixel work: the CPU (ridge.cpp, birdseye.cpp)
-// and CUDA (cuda/). Both run the cascade of every pyramid level and return the raw level points in
+// One interface, two implementations of the detector's pixel work: the CPU (src/ridge/ridge_cpu.cpp,
+// src/birdseye.cpp) and CUDA (src/ridge/ridge_cuda.cu, built when nvcc is found); the dispatcher is
+// src/ridge/ridge_dispatch.cpp. Both run the cascade of every pyramid level and return the raw level points in
 // the same order (level, then row, then column); merging across levels and chains happen once, on the
 // host, for both.
 #include "lanemap/localizer/birdseye.hpp"

@@ -1,8 +1,11 @@
 #pragma once
-// The ridge detector's per-pixel math, written once for the CPU path (ridge.cpp) and the CUDA path
-// (cuda/ridge.cu): filter taps, the Laplacian/gradient ratio test, the Hessian eigen test, the
-// non-maximum test across the ridge and the ground-to-image mapping of the bird's-eye warp.
-// Everything here is a plain function of its arguments so both compilers see the same code.
+// The ridge detector's per-pixel math, written once for the CPU (ridge_cpu.cpp, birdseye.cpp) and
+// CUDA (ridge_cuda.cu): filter taps, the Laplacian/gradient ratio test, the Hessian eigen test, the
+// non-maximum test across the ridge, the whole candidate test at a pixel, the pyramid's 2x2 step and
+// the ground-to-image mapping of the bird's-eye warp. Everything here is a plain function of its
+// arguments so both compilers see the same code. Private to the localizer: users see ridge_params.hpp.
+#include "lanemap/localizer/ridge_params.hpp"
+
 #include <cmath>
 #include <cstdint>
 
@@ -60,27 +63,6 @@ LANEMAP_HD void hessian9(const std::uint8_t* p, int stride, float* hxx, float* h
     *gx = sym_s(d1) * (1.0f / (256.0f * 128.0f));
     *gy = anti_d1(s) * (1.0f / (128.0f * 256.0f));
 }
-
-/// Thresholds of the cascade. Units are grey levels (0..255) and pixels of the level being searched.
-struct Params {
-    /// Minimum of -(Lxx + Lyy), grey levels per px^2: how bright the line must be against its
-    /// surroundings. A 3 px wide bar 40 grey levels above the road gives about 11; paint is 20-60.
-    float min_laplacian = 6.0f;
-    /// Minimum of -L / (|grad| + gradient_floor), 1/px. For a ridge, |grad|/|L| estimates the distance to
-    /// its centre, so 0.5 keeps pixels within about 2 px of the centre line.
-    float min_ratio = 0.5f;
-    /// Gradient noise floor, grey levels per px, so flat bright spots do not divide by zero.
-    float gradient_floor = 1.0f;
-    /// Drop pixels whose Hessian eigenvalues are nearly equal: |lambda_minor| / |lambda_major| above
-    /// this (blobs, dash corners, texture). 0..1.
-    float max_eigen_ratio = 0.5f;
-    /// Minimum of -lambda_major of the 9x9 Hessian, grey levels per px^2 (> 0): faint ridges are
-    /// texture and worn paint.
-    float min_strength = 8.0f;
-    /// Steger's test: the centre of the line (where the derivative across it vanishes) must lie
-    /// within this of the pixel, px.
-    float max_offset = 0.7f;
-};
 
 /// The first two tests of the cascade on the 5x5 Sobel derivatives at one pixel.
 /// @return the ratio -L / (|grad| + floor) when the pixel passes both thresholds, else 0.
@@ -143,14 +125,68 @@ LANEMAP_HD void normal_step(float nx, float ny, int* dx, int* dy) {
 /// pixel on the minus side so a plateau of two keeps exactly one.
 LANEMAP_HD bool is_maximum_across(float r, float r_minus, float r_plus) { return r > r_minus && r >= r_plus; }
 
-/// The bird's-eye warp: camera coordinates linear in the output pixel, then the lens, then pixels.
-struct WarpParams {
-    // P_cam(c, r) = a * c + b * r + d, the camera-frame point of the ground under output pixel (c, r).
-    float ax, ay, az, bx, by, bz, dx, dy, dz;
-    float fx, fy, cx, cy;       ///< intrinsics, pixels
-    float k1, k2, p1, p2, k3;   ///< OpenCV plumb-bob distortion
-    int src_width, src_height;  ///< the camera image, pixels
+/// The 5x5 pass at one pixel at least 2 px inside: horizontal taps on rows y-2..y+2, then the vertical
+/// ones, in the order the CPU's row-buffered pass (ratio_map) computes them.
+/// @return ratio_response of the pixel
+LANEMAP_HD float ratio_at(const std::uint8_t* img, int stride, int x, int y, float min_laplacian, float min_ratio,
+                          float gradient_floor) {
+    float s[5], d1[5], d2[5];
+    for (int j = 0; j < 5; ++j) {
+        const std::uint8_t* q = img + static_cast<long>(y + j - 2) * stride + x;
+        const float a = q[-2], b = q[-1], c = q[0], d = q[1], e = q[2];
+        s[j] = smooth5(a, b, c, d, e);
+        d1[j] = deriv5(a, b, c, d, e);
+        d2[j] = second5(a, b, c, d, e);
+    }
+    const float lxx = smooth5(d2[0], d2[1], d2[2], d2[3], d2[4]);
+    const float lyy = second5(s[0], s[1], s[2], s[3], s[4]);
+    const float gx = smooth5(d1[0], d1[1], d1[2], d1[3], d1[4]);
+    const float gy = deriv5(s[0], s[1], s[2], s[3], s[4]);
+    return ratio_response(lxx, lyy, gx, gy, min_laplacian, min_ratio, gradient_floor);
+}
+
+/// What the cascade keeps of a pixel: its ridge normal, Steger offset, strength and ratio.
+struct Candidate {
+    float nx, ny, t, strength, ratio;
 };
+
+/// The whole candidate test at pixel (x, y), 5 px or more inside a w x h level: the ratio (already
+/// computed for every pixel, row stride w), the 9x9 window inside the mask (valid: optional, row stride
+/// w, convex, so its four corners decide), the eigen and Steger tests, and the maximum across the ridge.
+/// @param img the level's grey pixels, row stride `stride`
+LANEMAP_HD bool candidate_at(const std::uint8_t* img, int stride, const std::uint8_t* valid, const float* ratio, int w, int x, int y,
+                             const Params& p, Candidate* out) {
+    const float rc = ratio[static_cast<long>(y) * w + x];
+    if (rc <= 0.0f) return false;
+    if (valid) {
+        const std::uint8_t* a = valid + static_cast<long>(y - 4) * w + x;
+        const std::uint8_t* b = valid + static_cast<long>(y + 4) * w + x;
+        if (!(a[-4] && a[4] && b[-4] && b[4])) return false;
+    }
+    float hxx, hxy, hyy, gx, gy, nx, ny, strength, t;
+    hessian9(img + static_cast<long>(y) * stride + x, stride, &hxx, &hxy, &hyy, &gx, &gy);
+    if (!ridge_eigen(gx, gy, hxx, hxy, hyy, p, &nx, &ny, &strength, &t)) return false;
+    int dx, dy;
+    normal_step(nx, ny, &dx, &dy);
+    const float rm = ratio[static_cast<long>(y - dy) * w + (x - dx)];
+    const float rp = ratio[static_cast<long>(y + dy) * w + (x + dx)];
+    if (!is_maximum_across(rc, rm, rp)) return false;
+    *out = Candidate{nx, ny, t, strength, rc};
+    return true;
+}
+
+/// The pyramid's step at pixel (x, y) of the half-size level: the rounded mean of the 2x2 block.
+LANEMAP_HD std::uint8_t downsample_at(const std::uint8_t* in, int stride_in, int x, int y) {
+    const std::uint8_t* a = in + static_cast<long>(2 * y) * stride_in + 2 * x;
+    const std::uint8_t* b = a + stride_in;
+    return static_cast<std::uint8_t>((a[0] + a[1] + b[0] + b[1] + 2) / 4);
+}
+
+/// The mask's step: usable when all four pixels of the 2x2 block are.
+LANEMAP_HD std::uint8_t downsample_mask_at(const std::uint8_t* in, int stride_in, int x, int y) {
+    const std::uint8_t* a = in + static_cast<long>(2 * y) * stride_in + 2 * x;
+    return static_cast<std::uint8_t>(a[0] && a[1] && a[stride_in] && a[stride_in + 1]);
+}
 
 /// Where the ground under bird's-eye pixel (c, r) appears in the camera image, exactly.
 /// @return false when the point is behind the camera
@@ -201,11 +237,6 @@ LANEMAP_HD bool warp_coord(const WarpParams& w, int c, int r, float* u, float* v
     lerp_source(u0, v0, u1, v1, c - c0, u, v);
     return true;
 }
-
-/// The camera rows the warp converts to grey, [vmin, vmax] (see warp_band in birdseye.hpp).
-struct Band {
-    int vmin, vmax;
-};
 
 /// Whether a sample at (u, v) is taken: its 2x2 neighbourhood inside the image and the band.
 LANEMAP_HD bool sample_seen(float u, float v, int src_width, const Band& band) {

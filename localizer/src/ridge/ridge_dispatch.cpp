@@ -4,7 +4,7 @@
 #include "lanemap/map/error.hpp"
 
 #if defined(LANEMAP_HAVE_CUDA)
-#include "lanemap/cuda/ridge_cuda.hpp"
+#include "ridge_cuda.hpp"
 #endif
 
 namespace lanemap::loc {

@@ -1,7 +1,8 @@
-// CUDA kernels of the ridge detector. Every formula comes from ridge_impl.hpp; this file only maps
-// pixels to threads. Built with --fmad=false so that no multiply-add is fused differently from the
+// CUDA kernels of the ridge detector. Every formula comes from ridge_impl.hpp (the candidate test,
+// the 5x5 pass and the pyramid step are the CPU's own functions); this file only maps pixels to threads. Built with --fmad=false so that no multiply-add is fused differently from the
 // CPU: the two paths then compute bit-identical floats.
-#include "lanemap/cuda/ridge_cuda.hpp"
+#include "ridge_cuda.hpp"
+#include "ridge_impl.hpp"
 
 #include <cuda_runtime.h>
 
@@ -10,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace lanemap::cuda {
+namespace lanemap::loc::cuda {
 namespace {
 
 using namespace lanemap::loc::ridge;
@@ -38,65 +39,31 @@ __global__ void warp_kernel(const std::uint8_t* src, int width, WarpParams wp, B
     out[i] = seen ? sample_fixed(src, width, fixed_coord(u), fixed_coord(v)) : 0;
 }
 
-// The 5x5 pass at one pixel: horizontal taps on five rows, then the vertical ones, in the CPU's order.
 __global__ void ratio_kernel(const std::uint8_t* img, int w, int h, float min_lap, float min_ratio, float floor_, float* ratio) {
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x >= w || y >= h) return;
-    float r = 0.0f;
-    if (x >= 2 && x < w - 2 && y >= 2 && y < h - 2) {
-        float s[5], d1[5], d2[5];
-        for (int j = 0; j < 5; ++j) {
-            const std::uint8_t* q = img + static_cast<long>(y + j - 2) * w + x;
-            const float a = q[-2], b = q[-1], c = q[0], d = q[1], e = q[2];
-            s[j] = smooth5(a, b, c, d, e);
-            d1[j] = deriv5(a, b, c, d, e);
-            d2[j] = second5(a, b, c, d, e);
-        }
-        const float lxx = smooth5(d2[0], d2[1], d2[2], d2[3], d2[4]);
-        const float lyy = second5(s[0], s[1], s[2], s[3], s[4]);
-        const float gx = smooth5(d1[0], d1[1], d1[2], d1[3], d1[4]);
-        const float gy = deriv5(s[0], s[1], s[2], s[3], s[4]);
-        r = ratio_response(lxx, lyy, gx, gy, min_lap, min_ratio, floor_);
-    }
-    ratio[static_cast<long>(y) * w + x] = r;
+    const bool inside = x >= 2 && x < w - 2 && y >= 2 && y < h - 2;
+    ratio[static_cast<long>(y) * w + x] = inside ? ratio_at(img, w, x, y, min_lap, min_ratio, floor_) : 0.0f;
 }
 
 __global__ void candidate_kernel(const std::uint8_t* img, const std::uint8_t* valid, const float* ratio, int w, int h, Params p,
                                  int level, RawPoint* out, unsigned* count, unsigned capacity) {
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
     if (x < 5 || y < 5 || x >= w - 5 || y >= h - 5) return;
-    const float rc = ratio[static_cast<long>(y) * w + x];
-    if (rc <= 0.0f) return;
-    if (valid) {
-        const std::uint8_t* a = valid + static_cast<long>(y - 4) * w + x;
-        const std::uint8_t* b = valid + static_cast<long>(y + 4) * w + x;
-        if (!(a[-4] && a[4] && b[-4] && b[4])) return;
-    }
-    float hxx, hxy, hyy, gx, gy, nx, ny, strength, t;
-    hessian9(img + static_cast<long>(y) * w + x, w, &hxx, &hxy, &hyy, &gx, &gy);
-    if (!ridge_eigen(gx, gy, hxx, hxy, hyy, p, &nx, &ny, &strength, &t)) return;
-    int dx, dy;
-    normal_step(nx, ny, &dx, &dy);
-    const float rm = ratio[static_cast<long>(y - dy) * w + (x - dx)];
-    const float rp = ratio[static_cast<long>(y + dy) * w + (x + dx)];
-    if (!is_maximum_across(rc, rm, rp)) return;
+    Candidate c;
+    if (!candidate_at(img, w, valid, ratio, w, x, y, p, &c)) return;
     const unsigned i = atomicAdd(count, 1u);
-    if (i < capacity) out[i] = RawPoint{x, y, level, nx, ny, t, strength, rc};
+    if (i < capacity) out[i] = RawPoint{x, y, level, c.nx, c.ny, c.t, c.strength, c.ratio};
 }
 
 __global__ void downsample_kernel(const std::uint8_t* in, int w_in, int w, int h, std::uint8_t* out) {
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
-    if (x >= w || y >= h) return;
-    const std::uint8_t* a = in + static_cast<long>(2 * y) * w_in + 2 * x;
-    const std::uint8_t* b = a + w_in;
-    out[static_cast<long>(y) * w + x] = static_cast<std::uint8_t>((a[0] + a[1] + b[0] + b[1] + 2) / 4);
+    if (x < w && y < h) out[static_cast<long>(y) * w + x] = downsample_at(in, w_in, x, y);
 }
 
 __global__ void downsample_mask_kernel(const std::uint8_t* in, int w_in, int w, int h, std::uint8_t* out) {
     const int x = blockIdx.x * blockDim.x + threadIdx.x, y = blockIdx.y * blockDim.y + threadIdx.y;
-    if (x >= w || y >= h) return;
-    const std::uint8_t* a = in + static_cast<long>(2 * y) * w_in + 2 * x;
-    out[static_cast<long>(y) * w + x] = a[0] && a[1] && a[w_in] && a[w_in + 1];
+    if (x < w && y < h) out[static_cast<long>(y) * w + x] = downsample_mask_at(in, w_in, x, y);
 }
 
 // A device buffer that only grows.
@@ -270,4 +237,4 @@ void RidgeGpu::warp_detect_levels(const std::uint8_t* bgr, int width, int height
     m.run_levels(grid_w, grid_h, true, params, levels, out);
 }
 
-} // namespace lanemap::cuda
+} // namespace lanemap::loc::cuda
