@@ -4,6 +4,7 @@ file(GLOB LANEMAP_SQL CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/sql/*.sql")
 lanemap_embed_sql("${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp" ${LANEMAP_SQL})
 
 add_library(lanemap_map
+  src/accuracy.cpp
   src/model.cpp
   src/projection.cpp
   src/geometry.cpp

@@ -1,6 +1,7 @@
 // lanemap simulate, localize and evaluate: the localizer's closed loop.
 #include "../cli.hpp"
 #include "common.hpp"
+#include "lanemap/localizer/angles.hpp"
 #include "lanemap/localizer/drive_log.hpp"
 #include "lanemap/localizer/evaluate.hpp"
 #include "lanemap/localizer/localizer.hpp"
@@ -138,6 +139,10 @@ public:
     }
     int run() override {
         const auto source = loc::open_map_source(map_);
+        // The map says how far its lines may lie from the paint; a map that does not is taken as OSM.
+        const LineAccuracy acc = source->accuracy().value_or(LineAccuracy::osm());
+        opt_.map_sigma_across = acc.across_m, opt_.map_sigma_along = acc.along_m;
+        opt_.map_sigma_heading = acc.heading_deg * loc::kPi / 180.0;
         const auto log = loc::read_log(log_dir_);
         if (!quiet_) {
             for (std::size_t k = 0; k < log.skipped.size() && k < 5; ++k)
@@ -243,7 +248,8 @@ public:
             if (!plot_.empty()) j["plot"] = plot_;
             if (dc)
                 j["detections"] = {{"frames", dc->frames}, {"points_per_frame", dc->points_per_frame}, {"share_within_m", dc->within_m},
-                                   {"share_within", dc->share_within}, {"frames_without_map", dc->frames_without_map},
+                                   {"share_within", dc->share_within}, {"share_within_map_offset", dc->share_within_map_offset},
+                                   {"frames_without_map", dc->frames_without_map},
                                    {"map_offset_m", {{"median", dc->offset_median}, {"p25", dc->offset_p25}, {"p75", dc->offset_p75},
                                                      {"abs_median", dc->offset_abs_median}, {"points", dc->offset_points}}}};
             std::cout << j.dump(2) << "\n";
@@ -271,6 +277,8 @@ public:
         if (dc) {
             std::printf("detections with the true pose: %.0f points per frame, %.1f %% within %.2f m of a map line (%d frame(s) without map)\n",
                         dc->points_per_frame, 100 * dc->share_within, dc->within_m, dc->frames_without_map);
+            std::printf("  %.1f %% with each frame's points moved onto the map by its median offset (the detector without the map's error)\n",
+                        100 * dc->share_within_map_offset);
             std::printf("map lines from the paint (map minus paint, left positive, %d points within 1.5 m): median %+.2f m, quartiles %+.2f / %+.2f m, "
                         "median distance %.2f m\n",
                         dc->offset_points, dc->offset_median, dc->offset_p25, dc->offset_p75, dc->offset_abs_median);

@@ -1,5 +1,6 @@
 #include "lanemap/generator/tiles_export.hpp"
 
+#include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geometry.hpp"
@@ -158,7 +159,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
           {"minzoom", opt.zoom},
           {"maxzoom", opt.zoom},
           {"fields", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}}}});
-    const std::map<std::string, std::string> meta{
+    std::map<std::string, std::string> meta{
         {"name", "lanemap markings"},
         {"format", "pbf"},
         {"type", "overlay"},
@@ -171,6 +172,8 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         {"maxzoom", std::to_string(opt.zoom)},
         {"json", layers.dump()},
         {"lanemap:extent", std::to_string(opt.extent)}};
+    // The lines' accuracy travels with them (the localizer reads it from either format).
+    if (const auto acc = read_accuracy(store.all_meta())) write_accuracy(*acc, meta);
     AtomicFile out(opt.output);
     write_mbtiles(out.temp_path(), meta, tiles);
     out.commit();

@@ -132,6 +132,46 @@ void drop_upright(std::vector<Detection>& dets, double fx, double fy, double nea
     if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
 }
 
+double median_of(std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+// Paint lies on the road surface: keep chains whose flanks are alike (symmetry) and smooth along the
+// chain (roughness); see DetectorOptions::min_flank_symmetry and max_flank_roughness.
+void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, double max_roughness) {
+    if (min_symmetry <= 0 && max_roughness >= 1e9) return;
+    std::map<int, std::vector<const RidgePoint*>> by_chain;
+    for (const auto& p : pts)
+        if (p.chain >= 0) by_chain[p.chain].push_back(&p);
+    std::set<int> drop;
+    std::vector<std::array<double, 2>> xy;
+    std::vector<double> sym, contrast, rough;
+    for (auto& [id, v] : by_chain) {
+        xy.clear();
+        for (const auto* p : v) xy.push_back({p->x, p->y});
+        const Axis axis = principal_axis(xy);
+        std::sort(v.begin(), v.end(), [&](const RidgePoint* a, const RidgePoint* b) {
+            return a->x * axis.ux + a->y * axis.uy < b->x * axis.ux + b->y * axis.uy;
+        });
+        sym.clear(), contrast.clear(), rough.clear();
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            const RidgePoint& p = *v[i];
+            const double lo = std::min(p.flank_minus, p.flank_plus), hi = std::max(p.flank_minus, p.flank_plus);
+            contrast.push_back(p.centre - hi);
+            sym.push_back((p.centre - hi) / std::max(1.0, p.centre - lo));
+            if (i == 0) continue;
+            const RidgePoint& q = *v[i - 1];
+            const double qlo = std::min(q.flank_minus, q.flank_plus), qhi = std::max(q.flank_minus, q.flank_plus);
+            rough.push_back(0.5 * (std::fabs(lo - qlo) + std::fabs(hi - qhi)));
+        }
+        const double s = median_of(sym), c = median_of(contrast), r = median_of(rough);
+        if (s < min_symmetry || r > max_roughness * std::max(1.0, c)) drop.insert(id);
+    }
+    if (!drop.empty()) std::erase_if(pts, [&](const RidgePoint& p) { return p.chain >= 0 && drop.count(p.chain); });
+}
+
 } // namespace
 
 std::optional<std::array<double, 2>> estimate_vanishing_point(const std::vector<RidgePoint>& points, int width, int height) {
@@ -199,6 +239,7 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     std::vector<RidgePoint> pts;
     engine_->warp_detect_levels(bgr, width, height, stride, ground.warp(spec), spec, ro.params, ro.levels, birdseye_, pts);
     finish_ridges(pts, ro);
+    filter_by_surroundings(pts, options_.min_flank_symmetry, options_.max_flank_roughness);
     std::vector<Detection> out;
     out.reserve(pts.size());
     for (const auto& p : pts) {

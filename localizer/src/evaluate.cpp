@@ -148,7 +148,7 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
     DetectionCheck out;
     out.within_m = within_m;
     std::vector<double> offsets, dists;
-    long points = 0, within = 0;
+    long points = 0, within = 0, points_with_map = 0, within_shifted = 0;
     std::map<int, const LogFrame*> by_index; // the log's frames by number (bad ones may be left out)
     for (const auto& f : log.frames) by_index[f.index] = &f;
     for (const auto& t : truth) {
@@ -166,12 +166,9 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
         for (const auto& seg : segs)
             if (std::hypot(0.5 * (seg.a.x() + seg.b.x()) - p.x, 0.5 * (seg.a.y() + seg.b.y()) - p.y) < 15 + 0.5 * (seg.b - seg.a).norm()) near_map = true;
         if (!near_map) ++out.frames_without_map;
-        for (const auto& d : dets) {
-            if (std::isnan(d.x)) continue;
-            ++points;
-            const Eigen::Vector2d q(p.x + c * d.x - s * d.y, p.y + s * d.x + c * d.y);
+        // The nearest map line to a ground point: distance and foot.
+        auto nearest = [&](const Eigen::Vector2d& q, Eigen::Vector2d* foot) {
             double best = 1e9;
-            Eigen::Vector2d foot;
             for (const auto& seg : segs) {
                 const Eigen::Vector2d ab = seg.b - seg.a;
                 const double l2 = ab.squaredNorm();
@@ -179,18 +176,43 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
                 const double u = std::clamp((q - seg.a).dot(ab) / l2, 0.0, 1.0);
                 const Eigen::Vector2d f = seg.a + u * ab;
                 const double dist = (q - f).norm();
-                if (dist < best) best = dist, foot = f;
+                if (dist < best) best = dist, *foot = f;
             }
+            return best;
+        };
+        const Eigen::Vector2d left(-s, c);
+        std::vector<Eigen::Vector2d> ground;
+        std::vector<double> frame_offsets;
+        for (const auto& d : dets) {
+            if (std::isnan(d.x)) continue;
+            ++points;
+            const Eigen::Vector2d q(p.x + c * d.x - s * d.y, p.y + s * d.x + c * d.y);
+            ground.push_back(q);
+            Eigen::Vector2d foot = Eigen::Vector2d::Zero();
+            const double best = nearest(q, &foot);
             within += best < within_m;
             if (best < 1.5) {
-                offsets.push_back(-s * (foot.x() - q.x()) + c * (foot.y() - q.y()));
+                offsets.push_back(left.dot(foot - q));
+                frame_offsets.push_back(offsets.back());
                 dists.push_back(best);
             }
+        }
+        // The same with the paint moved onto the map by this frame's median offset: what is left off
+        // the lines is the detector's, not the map's.
+        if (!frame_offsets.empty()) {
+            std::nth_element(frame_offsets.begin(), frame_offsets.begin() + static_cast<long>(frame_offsets.size() / 2), frame_offsets.end());
+            const double shift = frame_offsets[frame_offsets.size() / 2];
+            for (const auto& q : ground) {
+                Eigen::Vector2d foot = Eigen::Vector2d::Zero();
+                within_shifted += nearest(q + shift * left, &foot) < within_m;
+            }
+            points_with_map += static_cast<long>(ground.size());
         }
     }
     if (out.frames == 0) throw InputError("no frame of '" + log_dir + "' is in '" + truth_csv + "'");
     out.points_per_frame = static_cast<double>(points) / out.frames;
     out.share_within = points ? static_cast<double>(within) / static_cast<double>(points) : 0.0;
+    out.share_within_map_offset = points_with_map ? static_cast<double>(within_shifted) / static_cast<double>(points_with_map) : 0.0;
     out.offset_points = static_cast<int>(offsets.size());
     auto quantile = [](std::vector<double> v, double q) {
         if (v.empty()) return 0.0;

@@ -8,6 +8,38 @@
 
 namespace lanemap::loc {
 
+void fuse_with_map_error(IcpResult& r, const Pose2& prior, const Eigen::Matrix3d& prior_information, const Eigen::Matrix3d& map_covariance) {
+    // The registration holds the prior already: its information is the prior's plus the
+    // measurement's, I_m = C^-1 - P^-1 (clamped to what the matches say, never negative), and its
+    // offset from the prior gives the measurement's information vector b = C^-1 d. The measurement's
+    // covariance gains the map's, (I_m^-1 + M)^-1 = I_m - K I_m with K = I_m (I_m + M^-1)^-1 (no
+    // inverse of I_m, which is singular along a straight road), and is fused with the prior again.
+    const Eigen::Matrix3d c_inv = r.covariance.inverse();
+    Eigen::Matrix3d im = c_inv - prior_information;
+    im = 0.5 * (im + im.transpose()).eval();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(im);
+    im = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::Vector3d d(r.pose.x - prior.x, r.pose.y - prior.y, wrap_pi(r.pose.theta - prior.theta));
+    const Eigen::Vector3d b = c_inv * d;
+    const Eigen::Matrix3d k = im * (im + map_covariance.inverse()).inverse();
+    const Eigen::Matrix3d im_map = im - k * im;
+    const Eigen::Matrix3d post = prior_information + 0.5 * (im_map + im_map.transpose());
+    const Eigen::Vector3d delta = post.ldlt().solve(b - k * b);
+    r.pose = {prior.x + delta.x(), prior.y + delta.y(), wrap_pi(prior.theta + delta.z())};
+    r.covariance = post.inverse();
+}
+
+Eigen::Matrix3d map_covariance(const LocalizeOptions& o, double heading) {
+    const double c = std::cos(heading), s = std::sin(heading);
+    Eigen::Matrix2d rot;
+    rot << c, -s, s, c;
+    const Eigen::Vector2d var(o.map_sigma_along * o.map_sigma_along, o.map_sigma_across * o.map_sigma_across);
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    m.topLeftCorner<2, 2>() = rot * var.asDiagonal() * rot.transpose();
+    m(2, 2) = o.map_sigma_heading * o.map_sigma_heading;
+    return m;
+}
+
 Localizer::Localizer(MapSource& map, const CameraModel& camera, LocalizeOptions options)
     : map_(map), o_(std::move(options)), detector_(o_.detector, camera) {}
 
@@ -145,6 +177,9 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (!row.icp_used) {
         best.pose = prior;
         best.covariance = prior_cov;
+    } else {
+        if (o_.map_sigma_across > 0 && o_.map_sigma_along > 0 && o_.map_sigma_heading > 0)
+            fuse_with_map_error(best, prior, info, map_covariance(o_, prior.theta));
     }
     pose_ = best.pose;
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the

@@ -18,6 +18,7 @@ public:
     explicit StoreSource(const std::string& path) : store_(Store::open(path, Store::Mode::read_only)) {}
     std::vector<MapSegment> segments_near(LonLat p, double r) override { return store_.segments_near(p, r); }
     std::string kind() const override { return "spatialite"; }
+    std::optional<LineAccuracy> accuracy() const override { return read_accuracy(store_.all_meta()); }
 
 private:
     Store store_;
@@ -28,6 +29,7 @@ public:
     explicit TileSource(const std::string& path) : reader_(path, 64) {}
     std::vector<MapSegment> segments_near(LonLat p, double r) override { return reader_.segments_near(p, r); }
     std::string kind() const override { return "mbtiles"; }
+    std::optional<LineAccuracy> accuracy() const override { return read_accuracy(reader_.metadata()); }
 
 private:
     TileReader reader_;

@@ -9,6 +9,7 @@ info=$(ogrinfo -ro -so "$WORK/town.mbtiles" markings 2>&1)
 check "GDAL reads the markings layer" grep -q "Feature Count: " <<<"$info"
 check "attribution in the metadata" bash -c "sqlite3 '$WORK/town.mbtiles' \"SELECT value FROM metadata WHERE name = 'attribution'\" | grep -q 'OpenStreetMap contributors'"
 check "format pbf" test "$(sqlite3 "$WORK/town.mbtiles" "SELECT value FROM metadata WHERE name = 'format'")" = pbf
+check "the lines' accuracy travels from the map's meta into the tiles (OSM: 0.1 m across)" test "$(sqlite3 "$WORK/town.mbtiles" "SELECT value FROM metadata WHERE name = 'accuracy_across_m'")" = 0.1
 expect_error "refuses to overwrite" "$LANEMAP" tiles "$MAP" -o "$WORK/town.mbtiles"
 expect_error "bad zoom" "$LANEMAP" tiles "$MAP" -o "$WORK/z.mbtiles" --zoom 30
 expect_error "zoom not a number" "$LANEMAP" tiles "$MAP" -o "$WORK/z.mbtiles" --zoom x

@@ -1,5 +1,8 @@
 // The ICP on synthetic point sets with a known transform.
 #include "lanemap/localizer/icp.hpp"
+#include "lanemap/localizer/localizer.hpp"
+
+#include <Eigen/Dense>
 
 #include <gtest/gtest.h>
 
@@ -104,6 +107,38 @@ TEST(Icp, RobustToOutliers) {
     const auto r = icp_register(pts, segs, {12.4, 0.5, 0.0}, {12.4, 0.5, 0.0}, weak_prior());
     EXPECT_NEAR(r.pose.y, truth.y, 0.02);
     EXPECT_NEAR(r.pose.theta, truth.theta, 0.002);
+}
+
+// The registration re-fused with the map's own error: a map of no error leaves it as it is; a map
+// whose direction is unknown leaves the prior's heading; in between the pose lies between the two.
+TEST(Icp, MapErrorMovesTheFusedPoseTowardsThePrior) {
+    const Pose2 prior{10, 20, 0.3};
+    Eigen::Matrix3d prior_info = Eigen::Matrix3d::Zero();
+    prior_info.diagonal() << 1 / 0.25, 1 / 0.25, 1 / (0.003 * 0.003);
+    Eigen::Matrix3d meas_info = Eigen::Matrix3d::Zero();
+    meas_info.diagonal() << 400, 1 / 0.01, 1 / (0.001 * 0.001);
+    IcpResult r;
+    const Eigen::Matrix3d post = prior_info + meas_info;
+    r.covariance = post.inverse();
+    r.pose = {10.4, 19.8, 0.31};
+    auto fused = [&](double across, double heading) {
+        IcpResult q = r;
+        Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+        m.diagonal() << across * across, across * across, heading * heading;
+        fuse_with_map_error(q, prior, prior_info, m);
+        return q;
+    };
+    const IcpResult exact = fused(1e-6, 1e-9);
+    EXPECT_NEAR(exact.pose.x, r.pose.x, 1e-6);
+    EXPECT_NEAR(exact.pose.y, r.pose.y, 1e-6);
+    EXPECT_NEAR(exact.pose.theta, r.pose.theta, 1e-9);
+    const IcpResult unknown = fused(1e-6, 10.0);
+    EXPECT_NEAR(unknown.pose.theta, prior.theta, 1e-6);
+    EXPECT_NEAR(unknown.pose.x, r.pose.x, 1e-6); // the position still follows the lines
+    const IcpResult some = fused(0.1, 0.005);
+    EXPECT_GT(some.pose.x, prior.x);
+    EXPECT_LT(some.pose.x, r.pose.x);
+    EXPECT_GT(some.covariance(2, 2), r.covariance(2, 2));
 }
 
 } // namespace

@@ -100,8 +100,9 @@ void detect_level(const GreyView& img, const std::uint8_t* valid, const ridge::P
     for (int y = 5; y < h - 5; ++y)
         for (int x = 5; x < w - 5; ++x) {
             ridge::Candidate c;
-            if (ridge::candidate_at(img.data, img.stride, valid, ws.ratio.data(), w, x, y, params, &c))
-                out.push_back(make_point(x, y, c.nx, c.ny, c.t, c.strength, c.ratio));
+            if (!ridge::candidate_at(img.data, img.stride, valid, ws.ratio.data(), w, x, y, params, &c)) continue;
+            out.push_back(make_point(x, y, c.nx, c.ny, c.t, c.strength, c.ratio));
+            set_flanks(out.back(), c.centre, c.minus, c.plus);
         }
 }
 

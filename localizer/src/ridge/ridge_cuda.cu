@@ -53,7 +53,7 @@ __global__ void candidate_kernel(const std::uint8_t* img, const std::uint8_t* va
     Candidate c;
     if (!candidate_at(img, w, valid, ratio, w, x, y, p, &c)) return;
     const unsigned i = atomicAdd(count, 1u);
-    if (i < capacity) out[i] = RawPoint{x, y, level, c.nx, c.ny, c.t, c.strength, c.ratio};
+    if (i < capacity) out[i] = RawPoint{x, y, level, c.nx, c.ny, c.t, c.strength, c.ratio, c.centre, c.minus, c.plus};
 }
 
 __global__ void downsample_kernel(const std::uint8_t* in, int w_in, int w, int h, std::uint8_t* out) {

@@ -16,6 +16,7 @@ namespace lanemap::loc::cuda {
 struct RawPoint {
     int x, y, level;
     float nx, ny, t, strength, ratio;
+    float centre, minus, plus;
 };
 
 /// Whether a CUDA device can be used; when not, `why` says why.

@@ -61,6 +61,7 @@ private:
             for (; i < raw_.size() && raw_[i].level == level; ++i) {
                 const auto& r = raw_[i];
                 out.push_back(make_point(r.x, r.y, r.nx, r.ny, r.t, r.strength, r.ratio));
+                set_flanks(out.back(), r.centre, r.minus, r.plus);
             }
             to_input_pixels(out, first, level);
         }

@@ -145,10 +145,26 @@ LANEMAP_HD float ratio_at(const std::uint8_t* img, int stride, int x, int y, flo
     return ratio_response(lxx, lyy, gx, gy, min_laplacian, min_ratio, gradient_floor);
 }
 
-/// What the cascade keeps of a pixel: its ridge normal, Steger offset, strength and ratio.
+/// What the cascade keeps of a pixel: its ridge normal, Steger offset, strength and ratio, and the
+/// grey levels of the line and of the ground either side of it (see flanks_at).
 struct Candidate {
     float nx, ny, t, strength, ratio;
+    float centre, minus, plus;
 };
+
+/// The ground either side of a line at pixel (x, y) with unit normal (nx, ny): the mean grey of the
+/// pixels 3 and 4 px out along the normal (rounded to the pixel grid), on the minus and the plus side.
+/// Inside the 9x9 window the candidate test has already checked, so always inside the image and mask.
+LANEMAP_HD void flanks_at(const std::uint8_t* img, int stride, int x, int y, float nx, float ny, float* minus, float* plus) {
+    float m = 0.0f, q = 0.0f;
+    for (int d = 3; d <= 4; ++d) {
+        const int ox = static_cast<int>(floorf(nx * static_cast<float>(d) + 0.5f));
+        const int oy = static_cast<int>(floorf(ny * static_cast<float>(d) + 0.5f));
+        m += static_cast<float>(img[static_cast<long>(y - oy) * stride + (x - ox)]);
+        q += static_cast<float>(img[static_cast<long>(y + oy) * stride + (x + ox)]);
+    }
+    *minus = 0.5f * m, *plus = 0.5f * q;
+}
 
 /// The whole candidate test at pixel (x, y), 5 px or more inside a w x h level: the ratio (already
 /// computed for every pixel, row stride w), the 9x9 window inside the mask (valid: optional, row stride
@@ -171,7 +187,9 @@ LANEMAP_HD bool candidate_at(const std::uint8_t* img, int stride, const std::uin
     const float rm = ratio[static_cast<long>(y - dy) * w + (x - dx)];
     const float rp = ratio[static_cast<long>(y + dy) * w + (x + dx)];
     if (!is_maximum_across(rc, rm, rp)) return false;
-    *out = Candidate{nx, ny, t, strength, rc};
+    float minus, plus;
+    flanks_at(img, stride, x, y, nx, ny, &minus, &plus);
+    *out = Candidate{nx, ny, t, strength, rc, static_cast<float>(img[static_cast<long>(y) * stride + x]), minus, plus};
     return true;
 }
 

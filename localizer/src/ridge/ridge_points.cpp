@@ -181,6 +181,8 @@ void to_input_pixels(std::vector<RidgePoint>& points, std::size_t first, int lev
     }
 }
 
+void set_flanks(RidgePoint& p, float centre, float minus, float plus) { p.centre = centre, p.flank_minus = minus, p.flank_plus = plus; }
+
 RidgePoint make_point(int x, int y, float nx, float ny, float t, float strength, float ratio) {
     RidgePoint p;
     p.x = static_cast<float>(x) + t * nx;

@@ -61,6 +61,16 @@ struct DetectorOptions {
     /// lane line passing right under the camera (a lane change) is seen again once it reaches the
     /// near edge. 0 keeps them.
     double upright_tolerance_m = 0.15;
+    /// Bird's-eye only: paint lies on the road, the ground either side of it is alike and smooth (in
+    /// the image plane a level's 3-4 px are not a fixed distance on the ground). Per point the line's
+    /// grey c and its two flanks lo <= hi (RidgePoint::flank_*); a chain's median of
+    /// (c - hi) / (c - lo) must reach this (1: both flanks alike; a kerb, a shadow's edge, the bright
+    /// side of a rail has one bright flank). 0 turns the test off.
+    double min_flank_symmetry = 0.75;
+    /// And the flanks must not vary from point to point along the chain more than this share of the
+    /// line's contrast (median |change| over median (c - hi)): ballast, gravel, foliage, car bodies
+    /// vary; asphalt and concrete beside paint do not. Large turns it off.
+    double max_flank_roughness = 0.10;
     /// Marking widths searched, metres (bird's-eye) — they choose the pyramid levels.
     double min_width_m = 0.08, max_width_m = 0.40;
 };

@@ -41,6 +41,10 @@ struct DetectionCheck {
     double points_per_frame = 0;  ///< detections per frame (on the ground)
     double share_within = 0;      ///< of all points, the share within `within_m` of a map line
     double within_m = 0.25;
+    /// The same share with each frame's points moved across by that frame's median offset (map minus
+    /// paint), over the frames with a line within 1.5 m: the detector's precision without the map's
+    /// offset, which a simulated drive of the same map does not have.
+    double share_within_map_offset = 0;
     int offset_points = 0;        ///< points within 1.5 m of a line, where the offset is measured
     /// The map line minus the paint across the heading, metres, left positive: median and quartiles.
     double offset_median = 0, offset_p25 = 0, offset_p75 = 0;

@@ -37,6 +37,13 @@ struct LocalizeOptions {
     double course_offset = 0.007;
     /// Error the ICP's covariance does not see, shared by consecutive frames (metres, radians).
     double model_sigma = 0.02, model_heading_sigma = 0.001;
+    /// The map's own error, one draw shared by every point of a frame (and the next frames): a map
+    /// derived from OpenStreetMap lies decimetres off the paint and bends away from it by a degree over
+    /// tens of metres (KITTI 0001: 0.36 m, 0.5-0.7 m over 107 m). The registration is a measurement of
+    /// the pose with its own covariance plus this one before it is fused with the prior, so that the
+    /// IMU's heading is not traded for the map's. Across and along the road (metres) and heading
+    /// (radians); 0 everywhere takes the registration as it is.
+    double map_sigma_across = 0.10, map_sigma_along = 0.5, map_sigma_heading = 0.005;
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
     double min_matched_share = 0.25; ///< ... and at least this share of the points given to the ICP
@@ -66,6 +73,11 @@ enum class Fallback {
     lane_unconfirmed, ///< a neighbouring lane fitted, on fewer frames in a row than lane_change_frames
 };
 const char* to_string(Fallback f);
+
+/// A registration `r` made with the prior (prior, its information) in its cost, re-fused with the
+/// measurement's covariance grown by the map's own error (map_covariance, of x, y, theta in the local
+/// frame; invertible): r.pose and r.covariance are replaced.
+void fuse_with_map_error(IcpResult& r, const Pose2& prior, const Eigen::Matrix3d& prior_information, const Eigen::Matrix3d& map_covariance);
 
 struct TrajRow {
     int frame = 0;

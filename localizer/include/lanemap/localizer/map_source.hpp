@@ -2,10 +2,12 @@
 // Where the localizer gets its map: the SpatiaLite database or the MBTiles export, opened by content,
 // and a cache of the segments around the car in the localizer's metric frame.
 #include "lanemap/localizer/icp.hpp"
+#include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/model.hpp"
 #include "lanemap/map/projection.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,9 @@ public:
     /// corrupt tile).
     virtual std::vector<MapSegment> segments_near(LonLat p, double radius_m) = 0;
     virtual std::string kind() const = 0; ///< "spatialite" or "mbtiles"
+    /// How far the map's lines may lie from the paint, from its meta; nullopt for a map that does not
+    /// say (made before lanemap wrote it).
+    virtual std::optional<LineAccuracy> accuracy() const = 0;
 };
 
 /// Opens MAP.sqlite or MAP.mbtiles (told apart by their tables). Throws InputError.

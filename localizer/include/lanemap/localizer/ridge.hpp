@@ -50,6 +50,9 @@ struct RidgePoint {
     float angle = 0;        ///< direction of the line, radians in (-pi/2, pi/2], image axes (x right, y down)
     float strength = 0;     ///< -lambda_major of the Hessian at its level, grey levels per px^2
     float ratio = 0;        ///< the Laplacian-to-gradient ratio, 1/px
+    /// Grey levels at the point's pixel and of the ground either side of the line, 3-4 px of its level
+    /// out against and along the ridge normal (which side is which may flip between points), 0..255.
+    float centre = 0, flank_minus = 0, flank_plus = 0;
     int level = 0;          ///< pyramid level it was found at
     int chain = -1;         ///< index of its chain after linking, -1 when not linked
 };
@@ -88,6 +91,9 @@ void finish_ridges(std::vector<RidgePoint>& points, const RidgeOptions& options)
 void to_input_pixels(std::vector<RidgePoint>& points, std::size_t first, int level);
 /// A level point from the cascade's results at pixel (x, y): normal, Steger offset, strength, ratio.
 RidgePoint make_point(int x, int y, float nx, float ny, float t, float strength, float ratio);
+
+/// The point's grey levels from the cascade's: `minus` is the side against its normal.
+void set_flanks(RidgePoint& p, float centre, float minus, float plus);
 
 /// Of points found at several levels near each other, keep the strongest level's.
 void suppress_across_levels(std::vector<RidgePoint>& points);
