@@ -136,10 +136,13 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // Matches must also be a fair share of what the detector saw: a few dozen of a thousand points
     // lying on a line by chance (a rail, a kerb beside a map line) are no registration.
     const int min_matched = std::max(o_.min_matches, static_cast<int>(std::ceil(o_.min_matched_share * static_cast<double>(pts.size()))));
-    row.icp_used = best.matched >= min_matched && best.residual_rms <= o_.max_residual_rms;
+    // A good fit leaves residuals of the detections' own noise and of the map's lines among
+    // themselves (a lane width the tags do not give): the gate grows with the map's stated error.
+    const double residual_gate = std::max(o_.max_residual_rms, 2.0 * std::hypot(o_.icp.point_sigma, o_.map_sigma_across));
+    row.icp_used = best.matched >= min_matched && best.residual_rms <= residual_gate;
     if (segs.empty()) row.fallback = Fallback::no_map;
     else if (best.matched < min_matched) row.fallback = Fallback::few_matches;
-    else if (best.residual_rms > o_.max_residual_rms) row.fallback = Fallback::residual;
+    else if (best.residual_rms > residual_gate) row.fallback = Fallback::residual;
     // Along the road the map says little, and what it says can alias (two stop lines, a crossing's
     // stripes): a jump along the heading well beyond what the prior allows is such an alias, not a fix.
     const Eigen::Matrix3d prior_cov = info.inverse();

@@ -52,21 +52,21 @@ expect_error "import over the drive itself" "$LANEMAP" import-kitti "$DRIVE" -o 
 
 # The drive replayed against the OSM map. Measured 2026-12-16 (seed 1), with the detector's flank
 # test (paint lies on the road: both flanks alike and smooth; kerbs, rails and ballast are not) and the
-# map's own error in the fusion: lateral RMS 0.47 m (was 1.03 m) against the degraded GNSS's 0.38 m,
-# heading 0.21 deg (0.10 with the prior alone, 0.52 when the ICP took the map's bends for the car's),
-# the ICP used on 27 % of frames (none before). What limits it is the map: its lines lie a median
+# map's own error in the fusion and in the residual gate: lateral RMS 0.50 m (was 1.03 m) against the
+# degraded GNSS's 0.38 m, heading 0.30 deg (0.10 with the prior alone, 0.52 when the ICP took the map's
+# bends for the car's), the ICP used on 50 % of frames (none before). What limits it is the map: its lines lie a median
 # 0.33 m right of the paint and 25 frames have no line near. The floors hold the localizer to that and
 # to what it must do where the map does not fit: never snap to another line, stay in the right lane,
 # say why in TRAJ.csv.
 "$LANEMAP" localize ka.sqlite --log log -o traj.csv -q || fail "localize"
 "$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --map ka.sqlite --log log --every 5 --json >eval.json
-check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.7 m, no frame over 1.5 m, heading RMS <= 0.35 deg, ICP used on >= 15 % of frames; every fallback has its reason" python3 - eval.json traj.csv <<'PY'
+check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.7 m, no frame over 1.5 m, heading RMS <= 0.35 deg, ICP used on >= 35 % of frames; every fallback has its reason" python3 - eval.json traj.csv <<'PY'
 import csv, json, sys
 e = json.load(open(sys.argv[1])); rows = list(csv.DictReader(open(sys.argv[2])))
 print({k: e[k] for k in ("lateral_m", "heading_deg", "right_lane", "icp_used", "diverged_frames", "fallbacks", "detections")})
 reasons = all(r["fallback"] != "" for r in rows if r["icp_used"] == "0")
 ok = (e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 0.7 and e["lateral_m"]["max"] <= 1.5 and e["heading_deg"]["rms"] <= 0.35
-      and e["icp_used"] >= 0.15 and reasons)
+      and e["icp_used"] >= 0.35 and reasons)
 d = e["detections"]
 # The map measured from the paint: some hundreds of points per frame, the offset of the 2015 OSM lines
 # within a metre of the paint of 2011, and the share within 0.25 m reported (not judged here).

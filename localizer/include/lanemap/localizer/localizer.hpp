@@ -47,6 +47,7 @@ struct LocalizeOptions {
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
     double min_matched_share = 0.25; ///< ... and at least this share of the points given to the ICP
+    /// The residual gate is the larger of this and twice hypot(icp.point_sigma, map_sigma_across).
     double max_residual_rms = 0.15;
     /// ... and a move along the heading of at most this many prior sigmas (at least min_along_gate_m).
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
