@@ -5,7 +5,7 @@ set_target_properties(bench_tiles PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT
 lanemap_warnings(bench_tiles)
 
 add_executable(bench_detect detect_bench.cpp)
-target_link_libraries(bench_detect PRIVATE lanemap::localizer OpenCVParts::OpenCVParts)
+target_link_libraries(bench_detect PRIVATE lanemap::localizer_tools OpenCVParts::OpenCVParts)
 set_target_properties(bench_detect PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(bench_detect)
 

@@ -1,7 +1,11 @@
-# lanemap::localizer: camera model, calibration, ground geometry and the ridge detector.
+# Two libraries. lanemap::localizer is what runs in the car: the camera model, ground geometry and
+# bird's-eye view, the ridge detector (CPU, and CUDA when nvcc is found), the ICP, the localizer, its
+# log replay and the map source. lanemap::localizer_tools is the lab on top of it: chessboard and
+# ground calibration, the GNSS and odometry error models and their fits, routing, the simulator, the
+# KITTI import and the evaluation. Headers of both sit under lanemap/localizer/; each library exposes
+# only its own include folder.
 add_library(lanemap_localizer
   src/camera_model.cpp
-  src/calibration.cpp
   src/ground.cpp
   src/birdseye.cpp
   src/ridge/ridge_cpu.cpp
@@ -9,22 +13,13 @@ add_library(lanemap_localizer
   src/ridge/ridge_dispatch.cpp
   src/detector.cpp
   src/image_io.cpp
-  src/lines.cpp
-  src/ground_calibration.cpp
   src/icp.cpp
   src/map_source.cpp
-  src/drive_csv.cpp
-  src/gnss_model.cpp
-  src/odometry_model.cpp
-  src/route.cpp
   src/drive_log.cpp
-  src/simulator.cpp
-  src/kitti_import.cpp
-  src/localizer.cpp
-  src/evaluate.cpp)
+  src/localizer.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
-target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts PkgConfig::SQLITE3 ${GeographicLib_LIBRARIES})
+target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts)
 lanemap_warnings(lanemap_localizer)
 # sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
 target_compile_options(lanemap_localizer PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
@@ -39,3 +34,19 @@ if(LANEMAP_HAVE_CUDA)
   target_link_libraries(lanemap_localizer PRIVATE CUDA::cudart_static)
   target_compile_definitions(lanemap_localizer PRIVATE LANEMAP_HAVE_CUDA)
 endif()
+
+add_library(lanemap_localizer_tools
+  tools/src/calibration.cpp
+  tools/src/lines.cpp
+  tools/src/ground_calibration.cpp
+  tools/src/drive_csv.cpp
+  tools/src/gnss_model.cpp
+  tools/src/odometry_model.cpp
+  tools/src/route.cpp
+  tools/src/simulator.cpp
+  tools/src/kitti_import.cpp
+  tools/src/evaluate.cpp)
+add_library(lanemap::localizer_tools ALIAS lanemap_localizer_tools)
+target_include_directories(lanemap_localizer_tools PUBLIC tools/include)
+target_link_libraries(lanemap_localizer_tools PUBLIC lanemap::localizer PRIVATE OpenCVParts::OpenCVParts ${GeographicLib_LIBRARIES})
+lanemap_warnings(lanemap_localizer_tools)

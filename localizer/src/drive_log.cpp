@@ -1,6 +1,6 @@
 #include "lanemap/localizer/drive_log.hpp"
 
-#include "log_files.hpp"
+#include "lanemap/localizer/log_files.hpp"
 
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"

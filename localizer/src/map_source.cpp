@@ -4,8 +4,6 @@
 #include "lanemap/map/store.hpp"
 #include "lanemap/map/tiles.hpp"
 
-#include <sqlite3.h>
-
 #include <cmath>
 #include <stdexcept>
 #include <filesystem>
@@ -35,28 +33,13 @@ private:
     TileReader reader_;
 };
 
-bool has_tiles_table(const std::string& path) {
-    sqlite3* db = nullptr;
-    if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-        sqlite3_close(db);
-        return false;
-    }
-    sqlite3_stmt* st = nullptr;
-    bool found = false;
-    if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE name = 'tiles'", -1, &st, nullptr) == SQLITE_OK)
-        found = sqlite3_step(st) == SQLITE_ROW;
-    sqlite3_finalize(st);
-    sqlite3_close(db);
-    return found;
-}
-
 } // namespace
 
 std::unique_ptr<MapSource> open_map_source(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw InputError("map '" + path + "' is a directory, not a map");
     if (!std::filesystem::is_regular_file(path, ec)) throw InputError("map '" + path + "' does not exist");
-    if (has_tiles_table(path)) return std::make_unique<TileSource>(path);
+    if (is_mbtiles(path)) return std::make_unique<TileSource>(path);
     return std::make_unique<StoreSource>(path);
 }
 

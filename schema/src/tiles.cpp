@@ -278,6 +278,21 @@ TileReader::~TileReader() {
     if (db_) sqlite3_close(db_);
 }
 
+bool is_mbtiles(const std::string& path) {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+        sqlite3_close(db);
+        return false;
+    }
+    sqlite3_stmt* st = nullptr;
+    bool found = false;
+    if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE name = 'tiles'", -1, &st, nullptr) == SQLITE_OK)
+        found = sqlite3_step(st) == SQLITE_ROW;
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return found;
+}
+
 std::map<std::string, std::string> TileReader::metadata() const {
     std::map<std::string, std::string> out;
     sqlite3_stmt* s = nullptr;

@@ -8,5 +8,5 @@ target_link_libraries(fuzz_tags PRIVATE lanemap::generator)
 target_link_libraries(fuzz_blob PRIVATE lanemap::map)
 target_include_directories(fuzz_blob PRIVATE ${PROJECT_SOURCE_DIR}/schema/src) # the blob parser is the store's own
 target_link_libraries(fuzz_tile PRIVATE lanemap::map)
-target_link_libraries(fuzz_log PRIVATE lanemap::localizer)
+target_link_libraries(fuzz_log PRIVATE lanemap::localizer_tools)
 target_link_libraries(fuzz_osm PRIVATE lanemap::generator Osmium::Osmium)

@@ -68,6 +68,10 @@ std::string inflate_tile(const std::string& data, TileId id);
 void write_mbtiles(const std::string& path, const std::map<std::string, std::string>& metadata,
                    const std::map<TileId, std::string>& tiles);
 
+/// Whether the SQLite file at `path` is an MBTiles file (it has a `tiles` table); false when it cannot
+/// be opened or is some other database, such as a SpatiaLite map.
+bool is_mbtiles(const std::string& path);
+
 /// Reads an MBTiles file written by `lanemap tiles`, tiles decoded on demand and kept in an LRU cache.
 class TileReader {
 public:

@@ -1,5 +1,6 @@
 #pragma once
-// Reading the folders of a drive, shared by the log reader (drive_log.cpp) and the KITTI importer: a
+// Reading the folders of a drive, shared by the log reader (drive_log.cpp) and the KITTI importer (in
+// the tools library): a
 // stream's files in name order, and a timestamps file's lines.
 #include <filesystem>
 #include <string>

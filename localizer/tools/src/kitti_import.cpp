@@ -8,7 +8,7 @@
 #include "lanemap/map/output_guard.hpp"
 #include "lanemap/map/projection.hpp"
 
-#include "log_files.hpp"
+#include "lanemap/localizer/log_files.hpp"
 
 #include <Eigen/Dense>
 
