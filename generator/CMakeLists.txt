@@ -5,6 +5,11 @@ add_library(lanemap_generator
   src/lanes.cpp
   src/clip.cpp
   src/network.cpp
+  src/network_graph.cpp
+  src/network_splits.cpp
+  src/network_junctions.cpp
+  src/network_clusters.cpp
+  src/network_markings.cpp
   src/network_geometry.cpp
   src/through_lines.cpp
   src/polygon_union.cpp

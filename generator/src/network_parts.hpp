@@ -1,14 +1,22 @@
 #pragma once
-// The road network's parts shared by its steps (network.cpp builds the graph, junction areas and lines;
-// through_lines.cpp lets lines run on through T junctions, merges and diverges): the graph's edges and
-// junction nodes, and the geometry they are built with. Private to the generator.
+// The road network while it is built, and its steps (build_network in network.cpp runs them in
+// order): the graph (network_graph.cpp), way splits and tapers (network_splits.cpp), junction areas
+// (network_junctions.cpp), their clusters (network_clusters.cpp), the markings
+// (network_markings.cpp) and the lines through junctions (through_lines.cpp), with the geometry they
+// share (network_geometry.cpp). Private to the generator.
 #include "lanemap/generator/network.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <mutex>
+#include <numeric>
 #include <optional>
+#include <thread>
+#include <unordered_map>
 #include <vector>
 
 namespace lanemap::gen::net {
@@ -99,10 +107,87 @@ void sample_across(const Polyline& line, double from, double to, double step, do
     }
 }
 
-/// Step 8 of build_network: lines that run on through one-node T junctions, merges and diverges
-/// (far borders, a slip road's outer border, gore noses); counts them in `out`.
-void keep_lines_through(BuiltNetwork& out, const std::vector<std::vector<int>>& members, const std::vector<JNode>& jnodes,
-                        const std::vector<Edge>& edges, const std::vector<int>& built_of, const std::vector<WayInput>& ways,
-                        const std::vector<double>& way_length);
+/// A layout change at a way split, bridged by a taper: a arrives at the node, b leaves it, in
+/// traversal order a -> b.
+struct Taper {
+    End a, b;
+};
+
+/// Union-find over junction nodes joined by roads too short to keep markings.
+struct Clusters {
+    std::vector<int> parent;
+    explicit Clusters(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+    int find(int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
+    void join(int a, int b) { parent[find(a)] = find(b); }
+};
+
+/// The graph the steps work on: edges (ways cut at graph nodes), their ends at each node, the ways'
+/// lengths, and the junction nodes and tapers step 3 finds. The steps fill in trims and junctions.
+struct Graph {
+    Graph(const std::vector<WayInput>& w, const NetworkOptions& o) : ways(w), opt(o) {}
+    const std::vector<WayInput>& ways;
+    const NetworkOptions& opt;
+    std::vector<Edge> edges;
+    std::unordered_map<std::int64_t, std::vector<End>> at_node;
+    std::vector<double> way_length; ///< per way, metres
+    std::vector<JNode> jnodes;
+    std::unordered_map<std::int64_t, int> jnode_of; ///< OSM node -> index into jnodes
+    std::vector<Taper> tapers;
+    const LaneLayout& layout_of(std::size_t edge) const { return ways[edges[edge].way].proto.layout; }
+};
+
+/// Junction nodes merged into areas (step 5).
+struct JunctionClusters {
+    std::unordered_map<int, int> cluster_index; ///< a cluster's root node -> index into BuiltNetwork::junctions
+    std::vector<std::vector<int>> members;      ///< per junction area, its junction nodes
+    std::vector<int> root;                      ///< per junction node, its cluster's root node
+};
+
+/// Steps 1-2: graph nodes (way ends, shared nodes, sharp bends) and the edges between them.
+Graph build_graph(const std::vector<WayInput>& ways, const NetworkOptions& opt);
+/// Step 3: way splits joined smoothly where the lines run on, tapers where the layout changes; finds
+/// the junction nodes.
+void join_way_splits(Graph& g, BuiltNetwork& out);
+/// Step 4: each junction node's area and the trims of its road ends.
+void build_junction_areas(Graph& g);
+/// Step 5: roads too short to keep markings lie inside the junction; the junctions they join become
+/// one area; roads leave the area where their last line does.
+JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out);
+/// Step 6: the roads and their markings, trimmed and joined through way splits. Returns, per edge, its
+/// index into out.roads (-1 when it has none).
+std::vector<int> build_markings(Graph& g, const JunctionClusters& c, BuiltNetwork& out, Warnings& warnings);
+/// Step 7: at each taper the lines of one road run on to the nearest of the other's.
+void join_tapers(const Graph& g, const std::vector<int>& built_of, BuiltNetwork& out);
+/// Step 8: lines that run on through one-node T junctions, merges and diverges (far borders, a slip
+/// road's outer border, gore noses); counts them in `out`.
+void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionClusters& c, const std::vector<int>& built_of);
+
+/// The length of an edge's line, metres.
+double edge_length(const Edge& e);
+
+/// Runs fn(i, thread) for i in [0, n) on the machine's cores (at most 4 threads), in interleaved chunks.
+template <typename Fn>
+void parallel_for(std::size_t n, Fn&& fn) {
+    const std::size_t threads = std::min<std::size_t>(4, std::max(1u, std::thread::hardware_concurrency()));
+    if (threads == 1 || n < 64) {
+        for (std::size_t i = 0; i < n; ++i) fn(i, 0);
+        return;
+    }
+    std::vector<std::thread> pool;
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    for (std::size_t t = 0; t < threads; ++t) {
+        pool.emplace_back([&, t] {
+            try {
+                for (std::size_t i = t; i < n; i += threads) fn(i, t);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (!error) error = std::current_exception();
+            }
+        });
+    }
+    for (auto& th : pool) th.join();
+    if (error) std::rethrow_exception(error);
+}
 
 } // namespace lanemap::gen::net

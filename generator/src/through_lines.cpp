@@ -6,10 +6,13 @@
 
 namespace lanemap::gen::net {
 
-void keep_lines_through(BuiltNetwork& out, const std::vector<std::vector<int>>& members, const std::vector<JNode>& jnodes,
-                        const std::vector<Edge>& edges, const std::vector<int>& built_of, const std::vector<WayInput>& ways,
-                        const std::vector<double>& way_length) {
-    auto layout_of = [&](std::size_t edge) -> const LaneLayout& { return ways[edges[edge].way].proto.layout; };
+void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionClusters& clusters, const std::vector<int>& built_of) {
+    const auto& members = clusters.members;
+    const auto& jnodes = g.jnodes;
+    const auto& edges = g.edges;
+    const auto& ways = g.ways;
+    const auto& way_length = g.way_length;
+    auto layout_of = [&](std::size_t edge) -> const LaneLayout& { return g.layout_of(edge); };
     // Where two ends leave in line (within 30 degrees) with the same lines and the third joins from one
     // side, the border opposite it is not interrupted: it runs along the area's far edge, so it stays
     // out of the area. Where the third joins at a fine angle (a slip road merging or diverging), its
