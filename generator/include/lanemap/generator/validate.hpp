@@ -1,5 +1,7 @@
 #pragma once
 // `lanemap validate`: checks a map for what a generator bug or a bad edit leaves behind.
+#include "lanemap/map/model.hpp"
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -37,6 +39,18 @@ struct ValidateOptions {
 };
 
 ValidationReport validate(const Store& store, const ValidateOptions& options = {});
+
+/// What validate() reads of a map, in memory (a test builds one by hand).
+struct MapContent {
+    std::vector<Road> roads;
+    std::vector<Marking> markings;
+    std::vector<Junction> junctions;
+};
+
+/// The checks, one function each, in this order, each with its own finding kind: invalid_geometry,
+/// self_intersection and crossing (one pass over crossing segments), inside_junction, gap_at_split.
+/// @param bounds the map's extent (sets the metric plane's scale); an invalid box uses the equator's
+ValidationReport validate(const MapContent& map, const ValidateOptions& options, const Box& bounds);
 
 /// The report as JSON: {"counts":{"errors":{...},"warnings":{...}}, "findings":[...]}.
 std::string report_json(const ValidationReport& report, int indent = 2);
