@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <numbers>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,7 +23,7 @@ double now_ms() { return std::chrono::duration<double, std::milli>(std::chrono::
 /// weight and the same prior, re-matching every iteration, until the step is below 0.1 mm.
 Pose2 textbook_icp(const std::vector<IcpPoint>& pts, const std::vector<IcpSegment>& segs, Pose2 x, const Pose2& prior,
                    const Eigen::Matrix3d& info, int* iterations) {
-    const double max_sin = std::sin(15.0 * 3.14159265358979 / 180.0), range = 1.75, huber = 0.1, k = 0.05 * 0.05;
+    const double max_sin = std::sin(15.0 * std::numbers::pi / 180.0), range = 1.75, huber = 0.1, k = 0.05 * 0.05;
     const double wscale = 50.0 / static_cast<double>(pts.size());
     for (*iterations = 1; *iterations <= 15; ++*iterations) {
         Eigen::Matrix3d H = k * info;
@@ -108,7 +109,7 @@ int main() {
     // Error across and along the road (x is along it): the slight curve constrains "along" weakly.
     std::printf("ICP, %zu points, %zu segments: %.3f ms median (p90 %.3f), %d iterations, %d matched; error across %.1f mm, along %.0f mm, heading %.3f deg\n",
                 pts.size(), segs.size(), t[t.size() / 2], t[t.size() * 9 / 10], r.iterations, r.matched, 1000 * std::fabs(r.pose.y - truth.y - 0.004 * truth.x * (r.pose.x - truth.x)),
-                1000 * std::fabs(r.pose.x - truth.x), (r.pose.theta - truth.theta) * 180 / 3.14159265358979);
+                1000 * std::fabs(r.pose.x - truth.x), (r.pose.theta - truth.theta) * 180 / std::numbers::pi);
     std::printf("baseline (textbook ICP: every point against every segment, Gauss-Newton, re-match each iteration): %.3f ms median, %d iterations; error across %.1f mm, along %.0f mm\n",
                 tb[tb.size() / 2], it_b, 1000 * std::fabs(rb.y - truth.y - 0.004 * truth.x * (rb.x - truth.x)), 1000 * std::fabs(rb.x - truth.x));
     std::printf("lanemap ICP %.1fx faster than the baseline; goal: <= 0.3 ms\n", tb[tb.size() / 2] / t[t.size() / 2]);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <numbers>
 #include <iostream>
 
 namespace lanemap::cli {
@@ -98,7 +99,7 @@ private:
         const auto img = loc::load_bgr(ground_);
         const auto fit = loc::fit_ground_from_lanes(img.pixels.data(), img.width, img.height, img.stride(), intrinsics_, lane_width_);
         fit.camera.save(output_);
-        constexpr double deg = 180.0 / 3.14159265358979323846;
+        constexpr double deg = 180.0 / std::numbers::pi;
         if (json_) {
             nlohmann::ordered_json j{{"output", output_}, {"pitch_deg", fit.camera.pitch * deg}, {"yaw_deg", fit.camera.yaw * deg},
                                      {"camera_height_m", fit.camera.mount_height},

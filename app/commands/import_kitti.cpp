@@ -7,6 +7,7 @@
 #include <osmium/util/progress_bar.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <iostream>
 
@@ -63,7 +64,7 @@ public:
         osmium::ProgressBar bar(1000, progress_);
         const auto r = loc::import_kitti(drive_, out_, opt_, [&](int done, int total) { bar.update(static_cast<std::size_t>(1000.0 * done / total)); });
         bar.done();
-        const double deg = 180.0 / 3.14159265358979323846;
+        const double deg = 180.0 / std::numbers::pi;
         if (json_) {
             nlohmann::ordered_json j{{"log", out_}, {"frames", r.frames}, {"length_m", r.length_m}, {"duration_s", r.duration_s},
                                      {"gnss_rms_m", r.gnss_rms}, {"gnss_model", opt_.gnss.source}, {"lanes_found", r.lanes_found},

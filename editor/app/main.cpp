@@ -9,6 +9,7 @@
 #include <QMessageBox>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -91,7 +92,7 @@ int main(int argc, char** argv) {
             }
             if (zoom > 0) {
                 const double lat = doc->projection().reverse({v.centre.x(), v.centre.y()}).lat;
-                v.metres_per_px = 156543.03392 * std::cos(lat * M_PI / 180) / std::pow(2.0, zoom);
+                v.metres_per_px = 156543.03392 * std::cos(lat * std::numbers::pi / 180) / std::pow(2.0, zoom);
             }
             QImage out(v.size, QImage::Format_ARGB32);
             QPainter p(&out);

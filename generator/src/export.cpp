@@ -5,6 +5,8 @@
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/store.hpp"
 
+#include "xml_text.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -13,26 +15,6 @@
 
 namespace lanemap::gen {
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    out.reserve(s.size());
-    for (char c : s) {
-        switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        case '\'': out += "&apos;"; break;
-        default: out += c;
-        }
-    }
-    return out;
-}
 
 /// 7 decimals: 1.1 cm at the equator, the precision of OSM itself.
 std::string coord(double v) {

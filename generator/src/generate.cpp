@@ -73,9 +73,6 @@ public:
         in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
         in.proto.layout_json = layout_to_json(in.proto.layout);
         in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
-        if (auto layer = tags.get("layer")) in.layer = parse_count(*layer).value_or(0);
-        if (tags.is("bridge", "yes") && !tags.get("layer")) in.layer = 1;
-        if (tags.is("tunnel", "yes") && !tags.get("layer")) in.layer = -1;
         if (coords_.size() < 2) {
             sum_.warnings.add("way: degenerate geometry", "way " + std::to_string(way.id()) + " has fewer than 2 nodes");
             return;

@@ -28,14 +28,14 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
     auto length_of = [](const Edge& e) { return edge_length(e); };
     // 5. Roads too short to keep markings between their trims lie inside the junction; junctions
     //    they join become one area.
-    Clusters clusters(jnodes.size());
+    UnionFind clusters(jnodes.size());
     for (auto& e : edges) {
         const double len = length_of(e);
         const auto js = jnode_of.find(e.from), je = jnode_of.find(e.to);
         const bool at_s = js != jnode_of.end(), at_e = je != jnode_of.end();
         if ((at_s || at_e) && e.trim_start + e.trim_end >= len - 0.5) {
             e.junction = at_s ? js->second : je->second;
-            if (at_s && at_e) clusters.join(js->second, je->second);
+            if (at_s && at_e) clusters.unite(js->second, je->second);
         }
     }
     std::unordered_map<int, int> cluster_index;

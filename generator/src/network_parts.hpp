@@ -7,6 +7,7 @@
 #include "lanemap/generator/network.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
+#include "lanemap/map/union_find.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -111,14 +112,6 @@ void sample_across(const Polyline& line, double from, double to, double step, do
 /// traversal order a -> b.
 struct Taper {
     End a, b;
-};
-
-/// Union-find over junction nodes joined by roads too short to keep markings.
-struct Clusters {
-    std::vector<int> parent;
-    explicit Clusters(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int find(int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
-    void join(int a, int b) { parent[find(a)] = find(b); }
 };
 
 /// The graph the steps work on: edges (ways cut at graph nodes), their ends at each node, the ways'

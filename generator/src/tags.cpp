@@ -59,16 +59,41 @@ std::string_view trim(std::string_view v) {
     return v;
 }
 
-std::optional<int> parse_count(std::string_view v) {
-    v = trim(v);
+namespace {
+
+// One to three digits and nothing else: their number.
+std::optional<int> parse_digits(std::string_view v) {
     if (v.empty() || v.size() > 3) return std::nullopt;
     int n = 0;
     for (char c : v) {
         if (c < '0' || c > '9') return std::nullopt;
         n = n * 10 + (c - '0');
     }
-    if (n > 30) return std::nullopt;
     return n;
+}
+
+} // namespace
+
+std::optional<int> parse_count(std::string_view v) {
+    const auto n = parse_digits(trim(v));
+    if (!n || *n > 30) return std::nullopt;
+    return n;
+}
+
+std::optional<int> parse_layer(std::string_view v) {
+    v = trim(v);
+    bool negative = false;
+    if (!v.empty() && (v.front() == '-' || v.front() == '+')) negative = v.front() == '-', v.remove_prefix(1);
+    const auto n = parse_digits(v);
+    if (!n || *n > 100) return std::nullopt;
+    return negative ? -*n : *n;
+}
+
+int road_layer(std::string_view layer, std::string_view bridge, std::string_view tunnel) {
+    if (const auto l = parse_layer(layer)) return *l;
+    if (bridge == "yes" || bridge == "viaduct") return 1;
+    if (tunnel == "yes") return -1;
+    return 0;
 }
 
 namespace {

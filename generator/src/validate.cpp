@@ -1,4 +1,5 @@
 #include "lanemap/generator/validate.hpp"
+#include "lanemap/generator/tags.hpp"
 
 #include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/geometry.hpp"
@@ -116,12 +117,11 @@ struct Grid {
 int layer_of(const std::string& tags_json) {
     try {
         const auto j = nlohmann::json::parse(tags_json);
-        if (j.contains("layer")) return std::stoi(j["layer"].get<std::string>());
-        if (j.value("bridge", "") == "yes") return 1;
-        if (j.value("tunnel", "") == "yes") return -1;
-    } catch (...) {
+        auto tag = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : std::string(); };
+        return road_layer(tag("layer"), tag("bridge"), tag("tunnel"));
+    } catch (const nlohmann::json::exception&) {
+        return 0; // tags that are not a JSON object: no layer
     }
-    return 0;
 }
 
 } // namespace

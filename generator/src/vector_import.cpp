@@ -2,6 +2,8 @@
 
 #include "lanemap/map/error.hpp"
 
+#include "xml_text.hpp"
+
 #include <gdal.h>
 #include <ogr_api.h>
 #include <ogr_srs_api.h>
@@ -13,26 +15,6 @@
 #include <sstream>
 
 namespace lanemap::gen {
-namespace {
-
-std::string xml_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-        case '&': o += "&amp;"; break;
-        case '<': o += "&lt;"; break;
-        case '>': o += "&gt;"; break;
-        case '\'': o += "&apos;"; break;
-        case '"': o += "&quot;"; break;
-        default: o += c;
-        }
-    }
-    return o;
-}
-
-bool ends_with(const std::string& s, const std::string& e) { return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0; }
-
-} // namespace
 
 FieldMapping parse_field_mapping(const std::string& spec) {
     FieldMapping m;

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -80,7 +81,7 @@ Oxts read_oxts_record(const std::string& path) {
         std::snprintf(b, sizeof b, "%.6g", v);
         throw InputError("log: '" + path + "': " + what + " " + b + " is out of range");
     };
-    constexpr double pi = 3.14159265358979323846;
+    constexpr double pi = std::numbers::pi;
     if (!(std::fabs(o.lat()) < 90)) bad("latitude", o.lat());
     if (!(std::fabs(o.lon()) <= 180)) bad("longitude", o.lon());
     if (!(std::fabs(o.roll()) <= pi)) bad("roll", o.roll());

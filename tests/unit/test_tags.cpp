@@ -62,3 +62,20 @@ TEST(Warnings, CountsByKind) {
     EXPECT_EQ(w.total(), 3);
     EXPECT_TRUE(w.messages.empty());
 }
+
+// The one layer rule of generate and validate: negative layers are read, garbage is no layer, and
+// bridge/tunnel stand in only where `layer` does not parse.
+TEST(Tags, RoadLayer) {
+    EXPECT_EQ(lanemap::gen::parse_layer("-1"), -1);
+    EXPECT_EQ(lanemap::gen::parse_layer(" 2 "), 2);
+    EXPECT_EQ(lanemap::gen::parse_layer("+3"), 3);
+    EXPECT_FALSE(lanemap::gen::parse_layer("1;2"));
+    EXPECT_FALSE(lanemap::gen::parse_layer("1.5"));
+    EXPECT_FALSE(lanemap::gen::parse_layer("-"));
+    EXPECT_FALSE(lanemap::gen::parse_layer(""));
+    EXPECT_EQ(lanemap::gen::road_layer("-2", "yes", ""), -2);
+    EXPECT_EQ(lanemap::gen::road_layer("", "yes", ""), 1);
+    EXPECT_EQ(lanemap::gen::road_layer("", "viaduct", ""), 1);
+    EXPECT_EQ(lanemap::gen::road_layer("abc", "", "yes"), -1);
+    EXPECT_EQ(lanemap::gen::road_layer("", "no", "no"), 0);
+}

@@ -3,29 +3,13 @@
 #include "lanemap/localizer/ridge.hpp"
 
 #include "lanemap/localizer/angles.hpp"
+#include "lanemap/map/union_find.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 namespace lanemap::loc {
-namespace {
-
-struct UnionFind {
-    std::vector<int> parent;
-    explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    int find(int i) {
-        while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-        return i;
-    }
-    void unite(int a, int b) {
-        a = find(a), b = find(b);
-        if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    }
-};
-
-} // namespace
-
 void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& options) {
     const std::size_t n = points.size();
     if (n == 0) return;

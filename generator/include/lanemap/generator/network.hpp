@@ -21,7 +21,6 @@ struct WayInput {
     std::vector<LonLat> coords;
     Road proto;            ///< osm_way_id, highway, name, tags, layout
     bool roundabout = false;
-    int layer = 0;         ///< OSM layer (bridges +1, tunnels -1 when untagged)
 };
 
 struct NetworkOptions {

@@ -41,6 +41,14 @@ struct Warnings {
 /// A lane count: digits only, 0..30. "abc", "-1", "2;3", "1.5" give nullopt.
 std::optional<int> parse_count(std::string_view v);
 
+/// OSM `layer`: an integer, negative below ground (OSM uses -5..5; -100..100 is read), with an
+/// optional sign and spaces around. "abc", "1;2", "1.5", "" give nullopt.
+std::optional<int> parse_layer(std::string_view v);
+
+/// A road's layer from its tags (a missing tag is an empty view): `layer` where it parses, else 1 for
+/// bridge=yes|viaduct, -1 for tunnel=yes, else 0. The one rule generate and validate share.
+int road_layer(std::string_view layer, std::string_view bridge, std::string_view tunnel);
+
 /// A length in metres from OSM's forms: "3.5", "3,5", "3.5 m", "350 cm", "12'", "12 ft", "12'6\"",
 /// "12 ft 6 in", "14 in". Result in (0, 200]; anything else ("wide", "0", "-3") gives nullopt.
 std::optional<double> parse_width(std::string_view v);

@@ -3,11 +3,12 @@
 // with remainder() in one step, not by a loop of 2 pi steps that never ends (1e300, inf); a non-finite
 // angle stays NaN (callers validate their inputs and say where a bad one came from).
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 namespace lanemap::loc {
 
-inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kPi = std::numbers::pi;
 
 /// A heading or heading difference wrapped to (-pi, pi], radians; NaN for a non-finite angle.
 inline double wrap_pi(double t) {
