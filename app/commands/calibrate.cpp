@@ -37,8 +37,8 @@ public:
                 {"ground", 0, "IMAGE", "a straight-road frame: fit the extrinsics"},
                 {"lane-width", 0, "M", "with --ground: width of the lane, metres (e.g. 3.7)"},
                 {"calib", 0, "CAM.yaml", "with --ground: the intrinsics"},
-                {"output", 'o', "CAM.yaml", "the camera file to write"},
-                {"overwrite", 0, "", "replace CAM.yaml if it exists"},
+                output_option("CAM.yaml", "the camera file to write"),
+                overwrite_option("CAM.yaml"),
                 quiet_option(),
                 json_option("the result")};
     }

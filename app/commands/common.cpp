@@ -52,6 +52,16 @@ long parse_integer(const std::string& v, const std::string& what, long min, long
     throw UsageError(what + " '" + printable(v) + "' is not an integer from " + std::to_string(min) + " to " + std::to_string(max));
 }
 
+std::string required_output(const Args& args, const std::string& metavar) {
+    const auto out = args.get("output");
+    if (!out) throw UsageError("missing -o " + metavar);
+    return *out;
+}
+
+OptionSpec output_option(const std::string& metavar, const std::string& help) { return {"output", 'o', metavar, help}; }
+
+OptionSpec overwrite_option(const std::string& what) { return {"overwrite", 0, "", "replace " + what + " if it exists"}; }
+
 double parse_positive(const std::string& v, const std::string& what) {
     try {
         std::size_t used = 0;

@@ -21,10 +21,16 @@ double parse_positive(const std::string& v, const std::string& what);
 /// The single positional argument `what`; UsageError when missing or when there are more.
 std::string one_positional(const Args& args, const std::string& what);
 
+/// -o's value (osmium-tool's with_osm_output, lanemap's way): UsageError "missing -o METAVAR".
+std::string required_output(const Args& args, const std::string& metavar);
+
 /// InputError when `path` is one of `inputs` (or a file a log directory among them holds), whatever
 /// --overwrite says, or when it exists and --overwrite was not given.
 void check_output(const std::string& path, const Args& args, const std::vector<std::string>& inputs);
 
+/// -o METAVAR and --overwrite, with their help lines: every command that writes a file or folder.
+OptionSpec output_option(const std::string& metavar, const std::string& help);
+OptionSpec overwrite_option(const std::string& what);
 OptionSpec driving_side_option();
 OptionSpec quiet_option();
 OptionSpec json_option(const std::string& what);

@@ -63,7 +63,7 @@ public:
     }
     std::vector<OptionSpec> options() const override {
         return {{"calib", 0, "CAM.yaml", "camera model (OpenCV YAML, from `lanemap calibrate`)"},
-                {"output", 'o', "POINTS.csv", "the points (a directory for several images)"},
+                output_option("POINTS.csv", "the points (a directory for several images)"),
                 {"overlay", 0, "OUT.png", "the image with the points drawn on it"},
                 {"mask", 0, "OUT.png", "a binary mask of the detected pixels"},
                 {"horizon", 0, "ROW", "image plane: ignore rows above ROW (default: estimated from the lines)"},
@@ -80,9 +80,7 @@ public:
         if (images_.empty()) throw UsageError("no IMAGE given");
         for (const auto& i : images_)
             if (!fs::is_regular_file(i)) throw InputError("image '" + i + "' does not exist");
-        const auto out = args.get("output");
-        if (!out) throw UsageError("missing -o POINTS.csv");
-        output_ = *out;
+        output_ = required_output(args, "POINTS.csv");
         overlay_ = args.get("overlay").value_or("");
         mask_ = args.get("mask").value_or("");
         many_ = images_.size() > 1;

@@ -52,22 +52,20 @@ public:
                "LOGDIR gets image_02/, oxts/, camera.yaml and ground_truth.csv.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "LOGDIR", "the log directory to write"},
+        return {output_option("LOGDIR", "the log directory to write"),
                 {"route", 0, "LAT,LON;...", "drive through these points"},
                 {"frames", 0, "N", "frames at 10 Hz (default 300)"},
                 {"seed", 0, "S", "random seed (default 1)"},
                 {"gnss", 0, "MODEL", "GNSS error model (default real)"},
                 {"speed", 0, "M/S", "cruise speed (default 12)"},
-                {"overwrite", 0, "", "replace LOGDIR if it exists"},
+                overwrite_option("LOGDIR"),
                 quiet_option(),
                 json_option("the summary")};
     }
     void setup(const Args& args) override {
         map_ = one_positional(args, "MAP.sqlite");
         if (!fs::is_regular_file(map_)) throw InputError("map '" + map_ + "' does not exist");
-        const auto out = args.get("output");
-        if (!out) throw UsageError("missing -o LOGDIR");
-        out_ = *out;
+        out_ = required_output(args, "LOGDIR");
         check_output(out_, args, {map_});
         opt_.overwrite = args.has("overwrite");
         if (const auto r = args.get("route")) opt_.route = parse_route(*r);
@@ -115,10 +113,10 @@ public:
     }
     std::vector<OptionSpec> options() const override {
         return {{"log", 0, "LOGDIR", "the drive log (KITTI layout)"},
-                {"output", 'o', "TRAJ.csv", "the trajectory to write"},
+                output_option("TRAJ.csv", "the trajectory to write"),
                 {"device", 0, "cpu|cuda|auto", "where the detector runs (default auto)"},
                 {"no-hypotheses", 0, "", "do not try the neighbouring lanes"},
-                {"overwrite", 0, "", "replace TRAJ.csv if it exists"},
+                overwrite_option("TRAJ.csv"),
                 quiet_option(),
                 json_option("the summary")};
     }
@@ -127,9 +125,7 @@ public:
         const auto log = args.get("log");
         if (!log) throw UsageError("missing --log LOGDIR");
         log_dir_ = *log;
-        const auto out = args.get("output");
-        if (!out) throw UsageError("missing -o TRAJ.csv");
-        out_ = *out;
+        out_ = required_output(args, "TRAJ.csv");
         check_output(out_, args, {map_, log_dir_});
         opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
         opt_.hypotheses = !args.has("no-hypotheses");
@@ -216,7 +212,7 @@ public:
                 {"log", 0, "LOGDIR", "with --map: the log the trajectory came from"},
                 {"every", 0, "N", "with --map/--log: look at every N-th frame (default 1)"},
                 {"plot", 0, "OUT.png", "error over distance"},
-                {"overwrite", 0, "", "replace OUT.png if it exists"},
+                overwrite_option("OUT.png"),
                 json_option("the figures")};
     }
     void setup(const Args& args) override {

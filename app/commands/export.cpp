@@ -21,17 +21,15 @@ public:
                "way. GeoJSON features carry the same as properties.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "OUT", "the file to write (.osm, .lanelet2.osm, .geojson or .json)"},
+        return {output_option("OUT", "the file to write (.osm, .lanelet2.osm, .geojson or .json)"),
                 {"roads", 0, "", "also export the OSM road centrelines"},
                 {"junctions", 0, "", "also export the junction areas"},
-                {"overwrite", 0, "", "replace OUT if it exists"},
+                overwrite_option("OUT"),
                 quiet_option()};
     }
     void setup(const Args& args) override {
         map_ = one_positional(args, "MAP.sqlite");
-        auto out = args.get("output");
-        if (!out) throw UsageError("missing -o OUT.osm|OUT.geojson");
-        opt_.output = *out;
+        opt_.output = required_output(args, "OUT.osm|OUT.geojson");
         opt_.format = gen::export_format_for(opt_.output);
         opt_.roads = args.has("roads");
         opt_.junctions = args.has("junctions");

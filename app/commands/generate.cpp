@@ -35,7 +35,7 @@ public:
                "could not be placed.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "MAP.sqlite", "the map to write (required)"},
+        return {output_option("MAP.sqlite", "the map to write (required)"),
                 driving_side_option(),
                 {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
@@ -44,15 +44,13 @@ public:
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag (repeatable)", true},
                 {"tag", 0, "K=V", "GDAL vector input: a tag on every road unless a field sets it (repeatable)", true},
-                {"overwrite", 0, "", "replace MAP.sqlite if it exists"},
+                overwrite_option("MAP.sqlite"),
                 quiet_option(),
                 json_option("the summary")};
     }
     void setup(const Args& args) override {
         opt_.input = one_positional(args, "INPUT");
-        auto out = args.get("output");
-        if (!out) throw UsageError("missing -o MAP.sqlite");
-        opt_.output = *out;
+        opt_.output = required_output(args, "MAP.sqlite");
         if (auto s = args.get("driving-side")) opt_.driving_side = parse_driving_side(*s);
         if (auto b = args.get("bbox")) opt_.bbox = parse_bbox(*b);
         if (args.has("no-clip") && opt_.bbox) throw UsageError("--bbox and --no-clip exclude each other");

@@ -32,7 +32,7 @@ public:
                "drive, as `lanemap simulate` uses), speed and yaw rate with the fitted odometry errors. Seeded.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "LOGDIR", "the log directory to write"},
+        return {output_option("LOGDIR", "the log directory to write"),
                 {"camera", 0, "N", "which camera: 0, 1 (grey), 2, 3 (colour); default 0"},
                 {"calib", 0, "DIR", "folder of the calibration files (default: the drive's parent)"},
                 {"map", 0, "MAP", "a lane map to find the true lane on (SpatiaLite or MBTiles)"},
@@ -45,9 +45,7 @@ public:
     }
     void setup(const Args& args) override {
         drive_ = one_positional(args, "DRIVE_DIR");
-        const auto out = args.get("output");
-        if (!out) throw UsageError("missing -o LOGDIR");
-        out_ = *out;
+        out_ = required_output(args, "LOGDIR");
         if (const auto c = args.get("camera")) opt_.camera = static_cast<int>(parse_integer(*c, "--camera", 0, 3));
         opt_.calib_dir = args.get("calib").value_or("");
         opt_.map = args.get("map").value_or("");

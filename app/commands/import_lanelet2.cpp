@@ -21,13 +21,11 @@ public:
                "lanelets and border otherwise, so a surveyed HD map can serve as the truth world or as the map.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "HD.sqlite", "the map to write"}, {"overwrite", 0, "", "replace it if it exists"}, quiet_option(), json_option("the summary")};
+        return {output_option("HD.sqlite", "the map to write"), overwrite_option("it"), quiet_option(), json_option("the summary")};
     }
     void setup(const Args& args) override {
         input_ = one_positional(args, "MAP.osm");
-        const auto out = args.get("output");
-        if (!out) throw UsageError("missing -o HD.sqlite");
-        output_ = *out;
+        output_ = required_output(args, "HD.sqlite");
         overwrite_ = args.has("overwrite");
         check_output(output_, args, {input_});
         quiet_ = args.has("quiet");

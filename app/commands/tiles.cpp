@@ -24,26 +24,16 @@ public:
                "GDAL reads the file (ogrinfo MAP.mbtiles).";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"output", 'o', "MAP.mbtiles", "the file to write"},
+        return {output_option("MAP.mbtiles", "the file to write"),
                 {"zoom", 'z', "Z", "tile zoom level, 10..20 (default 15)"},
-                {"overwrite", 0, "", "replace MAP.mbtiles if it exists"},
+                overwrite_option("MAP.mbtiles"),
                 quiet_option(),
                 json_option("the summary")};
     }
     void setup(const Args& args) override {
         map_ = one_positional(args, "MAP.sqlite");
-        auto out = args.get("output");
-        if (!out) throw UsageError("missing -o MAP.mbtiles");
-        opt_.output = *out;
-        if (auto z = args.get("zoom")) {
-            try {
-                std::size_t used = 0;
-                opt_.zoom = std::stoi(*z, &used);
-                if (used != z->size()) throw std::invalid_argument(*z);
-            } catch (const std::exception&) {
-                throw UsageError("--zoom '" + *z + "' is not a number");
-            }
-        }
+        opt_.output = required_output(args, "MAP.mbtiles");
+        if (auto z = args.get("zoom")) opt_.zoom = static_cast<int>(parse_integer(*z, "--zoom", 10, 20));
         check_output(opt_.output, args, {map_});
         quiet_ = args.has("quiet");
         json_ = args.has("json");

@@ -138,6 +138,10 @@ GenerateSummary generate(const GenerateOptions& opt) {
 
     GenerateSummary sum;
     AtomicFile out(opt.output);
+    // Faults while the extract is read (libosmium's and protozero's decoding errors, an id out of
+    // range, a file that cannot be read) are the input's: exit 1. Afterwards only lanemap's own errors
+    // are; anything else is an internal fault (exit 2), not a bad input.
+    bool reading = true;
     try {
         osmium::io::File file(opt.input);
         // No metadata (version, timestamp, user): lanemap never uses it, and skipping it halves decoding.
@@ -188,6 +192,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
             progress.done();
             reader.close();
         }
+        reading = false;
 
         const auto t_read = std::chrono::steady_clock::now();
         NetworkOptions nopt;
@@ -259,7 +264,10 @@ GenerateSummary generate(const GenerateOptions& opt) {
         }
     } catch (const lanemap::Error&) {
         throw;
+    } catch (const std::bad_alloc&) {
+        throw;
     } catch (const std::exception& e) {
+        if (!reading) throw;
         throw InputError("cannot read '" + opt.input + "': " + e.what());
     }
     out.commit();

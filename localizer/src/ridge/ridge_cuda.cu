@@ -4,6 +4,8 @@
 #include "ridge_cuda.hpp"
 #include "ridge_impl.hpp"
 
+#include "lanemap/map/error.hpp"
+
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -17,7 +19,7 @@ namespace {
 using namespace lanemap::loc::ridge;
 
 void check(cudaError_t e, const char* what) {
-    if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(e));
+    if (e != cudaSuccess) throw DeviceError(std::string("CUDA: ") + what + ": " + cudaGetErrorString(e));
 }
 
 constexpr int kMaxLevels = 5;
@@ -182,7 +184,7 @@ struct RidgeGpu::Impl {
 
 RidgeGpu::RidgeGpu() : impl_(std::make_unique<Impl>()) {
     std::string why;
-    if (!device_available(&why)) throw std::runtime_error(why);
+    if (!device_available(&why)) throw DeviceError(why);
     check(cudaSetDevice(impl_->device), "cudaSetDevice");
     cudaDeviceProp prop{};
     check(cudaGetDeviceProperties(&prop, impl_->device), "cudaGetDeviceProperties");

@@ -25,6 +25,12 @@ public:
     using Error::Error;
 };
 
+/// An accelerator that failed or is missing (a CUDA call's error, with the call named).
+class DeviceError : public Error {
+public:
+    using Error::Error;
+};
+
 /// Text from an input file made safe for a one-line message: control bytes (terminal escape
 /// sequences, newlines) as \xNN, cut to `max` bytes with "..." after.
 inline std::string printable(std::string_view text, std::size_t max = 80) {
