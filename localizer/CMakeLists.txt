@@ -39,6 +39,7 @@ add_library(lanemap_localizer_tools
   tools/src/calibration.cpp
   tools/src/lines.cpp
   tools/src/ground_calibration.cpp
+  tools/src/csv_table.cpp
   tools/src/drive_csv.cpp
   tools/src/gnss_model.cpp
   tools/src/odometry_model.cpp

@@ -21,30 +21,23 @@ struct Seg {
 // Segments on a hash grid; distance queries up to a bound.
 class Index {
 public:
-    explicit Index(double cell) : cell_(cell) {}
+    explicit Index(double cell) : cells_(cell) {}
     void add(Point2 a, Point2 b) {
-        const auto i = static_cast<int>(segs_.size());
+        cells_.insert(a.x, a.y, b.x, b.y, static_cast<int>(segs_.size()));
         segs_.push_back({a, b});
-        for_each_cell_along(a.x, a.y, b.x, b.y, cell_, 0.0, [&](std::int64_t x, std::int64_t y) { cells_[pack(x, y)].push_back(i); });
     }
     double distance(Point2 p, double bound) const {
         double best = bound;
-        for (auto y = key(p.y - bound); y <= key(p.y + bound); ++y)
-            for (auto x = key(p.x - bound); x <= key(p.x + bound); ++x) {
-                const auto it = cells_.find(pack(x, y));
-                if (it == cells_.end()) continue;
-                for (int i : it->second) best = std::min(best, distance_to_segment(p, segs_[static_cast<std::size_t>(i)].a, segs_[static_cast<std::size_t>(i)].b));
-            }
+        cells_.for_each_near(p.x, p.y, bound, [&](const std::vector<int>& ids) {
+            for (int i : ids) best = std::min(best, distance_to_segment(p, segs_[static_cast<std::size_t>(i)].a, segs_[static_cast<std::size_t>(i)].b));
+        });
         return best;
     }
     bool empty() const { return segs_.empty(); }
 
 private:
-    std::int64_t key(double v) const { return grid_key(v, cell_); }
-    static long long pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ static_cast<std::uint32_t>(y); }
-    double cell_;
+    SegmentCells cells_;
     std::vector<Seg> segs_;
-    std::unordered_map<long long, std::vector<int>> cells_;
 };
 
 struct Side {

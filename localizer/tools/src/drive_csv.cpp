@@ -1,4 +1,5 @@
 #include "drive_csv.hpp"
+#include "csv_table.hpp"
 
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/projection.hpp"
@@ -14,26 +15,13 @@
 namespace lanemap::loc::drive_csv {
 
 std::vector<std::vector<double>> read(const std::string& path, std::size_t min_cols) {
-    std::ifstream f(path);
-    if (!f) throw InputError("cannot read '" + path + "'");
-    std::string line;
-    std::getline(f, line); // header
+    const csv::Table t = csv::read(path);
     std::vector<std::vector<double>> rows;
-    int n = 1;
-    while (std::getline(f, line)) {
-        ++n;
-        if (line.empty()) continue;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        if (t.rows[r].size() < min_cols)
+            throw InputError("'" + path + "' line " + std::to_string(t.lines[r]) + " has " + std::to_string(t.rows[r].size()) + " columns");
         std::vector<double> row;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) {
-            try {
-                row.push_back(std::stod(cell));
-            } catch (const std::exception&) {
-                throw InputError("'" + path + "' line " + std::to_string(n) + ": '" + cell + "' is not a number");
-            }
-        }
-        if (row.size() < min_cols) throw InputError("'" + path + "' line " + std::to_string(n) + " has " + std::to_string(row.size()) + " columns");
+        for (std::size_t c = 0; c < t.rows[r].size(); ++c) row.push_back(t.number(r, c, 1e300));
         rows.push_back(std::move(row));
     }
     if (rows.size() < 20) throw InputError("'" + path + "' has too few rows to fit a model");

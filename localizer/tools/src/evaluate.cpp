@@ -1,4 +1,6 @@
 #include "lanemap/localizer/evaluate.hpp"
+
+#include "csv_table.hpp"
 #include "lanemap/localizer/angles.hpp"
 
 #include "lanemap/localizer/detector.hpp"
@@ -28,52 +30,25 @@ struct TrajIn {
 };
 
 std::map<int, TrajIn> read_traj(const std::string& path) {
-    std::ifstream f(path);
-    if (!f) throw InputError("cannot read trajectory '" + path + "'");
-    std::string line;
-    std::getline(f, line);
-    std::vector<std::string> cols;
-    {
-        std::stringstream ss(line);
-        std::string c;
-        while (std::getline(ss, c, ',')) cols.push_back(c);
-    }
+    const csv::Table t = csv::read(path, "trajectory ");
     auto col = [&](const std::string& name) {
-        const auto it = std::find(cols.begin(), cols.end(), name);
-        if (it == cols.end()) throw InputError("'" + path + "' has no column '" + name + "' (not a lanemap trajectory)");
-        return static_cast<std::size_t>(it - cols.begin());
+        const auto c = t.column(name);
+        if (!c) throw InputError("'" + path + "' has no column '" + name + "' (not a lanemap trajectory)");
+        return *c;
     };
     const std::size_t cf = col("frame"), clat = col("lat"), clon = col("lon"), ch = col("heading"), cw = col("weak_ratio"), cgl = col("gnss_lat"),
                       cgo = col("gnss_lon");
-    const auto optional_col = [&](const std::string& name) {
-        const auto it = std::find(cols.begin(), cols.end(), name);
-        return it == cols.end() ? cols.size() : static_cast<std::size_t>(it - cols.begin());
-    };
-    const std::size_t cu = optional_col("icp_used"), cfb = optional_col("fallback");
+    const auto cu = t.column("icp_used"), cfb = t.column("fallback");
     std::map<int, TrajIn> out;
-    int n = 1;
-    while (std::getline(f, line)) {
-        ++n;
-        if (line.empty()) continue;
-        std::vector<std::string> v;
-        std::stringstream ss(line);
-        std::string c;
-        while (std::getline(ss, c, ',')) v.push_back(c);
-        if (line.back() == ',') v.emplace_back(); // an empty last column (fallback)
-        if (v.size() < cols.size()) throw InputError("'" + path + "' line " + std::to_string(n) + " is short");
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        if (t.rows[r].size() < t.header.size()) throw InputError("'" + path + "' line " + std::to_string(t.lines[r]) + " is short");
         // Only the columns used are numbers to check; each must be finite, within its range.
-        auto num = [&](std::size_t k, double limit) {
-            char* end = nullptr;
-            const double d = std::strtod(v[k].c_str(), &end);
-            if (v[k].empty() || *end != '\0' || !std::isfinite(d) || std::fabs(d) > limit)
-                throw InputError("'" + path + "' line " + std::to_string(n) + ": " + cols[k] + " '" + printable(v[k], 40) + "' is not a number in range");
-            return d;
-        };
-        const double frame = num(cf, 1e9);
-        TrajIn t{num(clat, 90), num(clon, 180), num(ch, 100), num(cw, 1e12), num(cgl, 90), num(cgo, 180), false, {}};
-        if (cu < cols.size()) t.icp_used = num(cu, 1) != 0;
-        if (cfb < cols.size()) t.fallback = v[cfb];
-        out[static_cast<int>(frame)] = t;
+        const double frame = t.number(r, cf, 1e9);
+        TrajIn in{t.number(r, clat, 90), t.number(r, clon, 180), t.number(r, ch, 100), t.number(r, cw, 1e12), t.number(r, cgl, 90),
+                  t.number(r, cgo, 180), false, {}};
+        if (cu) in.icp_used = t.number(r, *cu, 1) != 0;
+        if (cfb) in.fallback = t.rows[r][*cfb];
+        out[static_cast<int>(frame)] = in;
     }
     return out;
 }

@@ -43,15 +43,15 @@ public:
     explicit PaintIndex(std::vector<PaintSeg> segs) : segs_(std::move(segs)) {
         for (std::size_t i = 0; i < segs_.size(); ++i) {
             const auto& s = segs_[i];
-            for_each_cell_along(s.a.x, s.a.y, s.b.x, s.b.y, 2.0, 0.5, [&](std::int64_t x, std::int64_t y) { cells_[pack(x, y)].push_back(static_cast<int>(i)); });
+            cells_.insert(s.a.x, s.a.y, s.b.x, s.b.y, static_cast<int>(i));
         }
     }
     /// Paint cover in [0, 1] at world point p for a pixel footprint fp (metres).
     double cover(double px, double py, double fp) const {
-        const auto it = cells_.find(pack(key(px), key(py)));
-        if (it == cells_.end()) return 0;
+        const std::vector<int>* ids = cells_.at(px, py);
+        if (!ids) return 0;
         double best = 0;
-        for (int i : it->second) {
+        for (int i : *ids) {
             const auto& s = segs_[static_cast<std::size_t>(i)];
             const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y, len2 = dx * dx + dy * dy;
             if (len2 <= 0) continue;
@@ -72,10 +72,8 @@ public:
     }
 
 private:
-    static std::int64_t key(double v) { return grid_key(v, 2.0); }
-    static long long pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ static_cast<std::uint32_t>(y); }
     std::vector<PaintSeg> segs_;
-    std::unordered_map<long long, std::vector<int>> cells_;
+    SegmentCells cells_{2.0, 0.5}; ///< 2 m cells, paint up to 0.5 m beside its segment
 };
 
 PaintIndex paint_from(const Store& store, const LocalProjection& proj) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <unordered_map>
+#include <vector>
 
 namespace lanemap {
 
@@ -39,5 +41,34 @@ void for_each_cell_along(double ax, double ay, double bx, double by, double cell
             steep ? fn(cv, cu) : fn(cu, cv);
     }
 }
+
+/// Segment ids bucketed by the cells (side `cell`) they pass within `margin` of: the hash grid of the
+/// simulator's paint and of compare. Sparse, so a map of any extent costs only its segments' cells.
+class SegmentCells {
+public:
+    explicit SegmentCells(double cell, double margin = 0.0) : cell_(cell), margin_(margin) {}
+    void insert(double ax, double ay, double bx, double by, int id) {
+        for_each_cell_along(ax, ay, bx, by, cell_, margin_, [&](std::int64_t x, std::int64_t y) { cells_[pack(x, y)].push_back(id); });
+    }
+    /// The ids in the cell holding (x, y); nullptr when none.
+    const std::vector<int>* at(double x, double y) const {
+        const auto it = cells_.find(pack(grid_key(x, cell_), grid_key(y, cell_)));
+        return it == cells_.end() ? nullptr : &it->second;
+    }
+    /// fn(ids) for every non-empty cell overlapping the square of half side `bound` around (x, y).
+    template <typename Fn>
+    void for_each_near(double x, double y, double bound, Fn&& fn) const {
+        for (auto cy = grid_key(y - bound, cell_); cy <= grid_key(y + bound, cell_); ++cy)
+            for (auto cx = grid_key(x - bound, cell_); cx <= grid_key(x + bound, cell_); ++cx) {
+                const auto it = cells_.find(pack(cx, cy));
+                if (it != cells_.end()) fn(it->second);
+            }
+    }
+
+private:
+    static long long pack(std::int64_t x, std::int64_t y) { return (x << 32) ^ static_cast<std::uint32_t>(y); }
+    double cell_, margin_;
+    std::unordered_map<long long, std::vector<int>> cells_;
+};
 
 } // namespace lanemap
