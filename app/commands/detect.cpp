@@ -115,10 +115,7 @@ public:
         if (camera_ && options_.birdseye.width() * static_cast<double>(options_.birdseye.height()) > 4e7)
             throw UsageError("the bird's-eye grid is too large; raise --resolution or shrink --range/--half-width");
         options_.device = loc::parse_device(args.get("device").value_or("auto"));
-        if (options_.device == loc::Device::cuda) {
-            std::string why;
-            if (!loc::cuda_available(&why)) throw InputError("--device cuda: " + why);
-        }
+        loc::require_device(options_.device);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
     }

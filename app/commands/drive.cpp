@@ -128,6 +128,7 @@ public:
         out_ = required_output(args, "TRAJ.csv");
         check_output(out_, args, {map_, log_dir_});
         opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
+        loc::require_device(opt_.detector.device);
         opt_.hypotheses = !args.has("no-hypotheses");
         progress_ = show_progress(args);
         quiet_ = args.has("quiet");

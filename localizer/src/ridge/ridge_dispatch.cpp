@@ -90,13 +90,15 @@ bool cuda_available(std::string* why) {
 #endif
 }
 
+void require_device(Device device) {
+    std::string why;
+    if (device == Device::cuda && !cuda_available(&why)) throw InputError("--device cuda: " + why);
+}
+
 std::unique_ptr<RidgeEngine> make_engine(Device device) {
     if (device == Device::cpu) return std::make_unique<CpuEngine>();
-    std::string why;
-    if (!cuda_available(&why)) {
-        if (device == Device::automatic) return std::make_unique<CpuEngine>();
-        throw InputError("--device cuda: " + why);
-    }
+    require_device(device);
+    if (device == Device::automatic && !cuda_available()) return std::make_unique<CpuEngine>();
 #if defined(LANEMAP_HAVE_CUDA)
     try {
         return std::make_unique<CudaEngine>();

@@ -39,6 +39,10 @@ public:
 /// present; `automatic` takes the GPU when there is one.
 std::unique_ptr<RidgeEngine> make_engine(Device device);
 
+/// The one check of a requested device, for a command's setup (before it touches any output) and
+/// make_engine alike: InputError "--device cuda: WHY" when cuda is asked for and cannot be had.
+void require_device(Device device);
+
 /// Whether a CUDA engine can be made; when not, `why` says why.
 bool cuda_available(std::string* why = nullptr);
 
