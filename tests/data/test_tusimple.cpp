@@ -73,18 +73,35 @@ FrameScore score(const std::vector<Detection>& dets, const RasterImage& binary, 
     return s;
 }
 
-TEST(TuSimple, PrecisionAndRecall) {
-    if (!fs::exists(kDir)) GTEST_SKIP() << "no TuSimple frames at " << kDir << " (shared data missing)";
+struct Totals {
+    double precision = 0, recall = 0, min_precision = 1, min_recall = 1;
+};
+
+// The six frames, scaled by `scale` (image by area averaging, masks by nearest neighbour), scored.
+Totals run_frames(double scale, const char* label) {
     Detector det(DetectorOptions{});
-    double psum = 0, rsum = 0, pmin = 1, rmin = 1;
+    Totals t;
     int frames = 0;
-    std::printf("frame  points  precision  lanes  found  recall  horizon\n");
+    std::printf("%s\nframe  points  precision  lanes  found  recall  horizon\n", label);
     for (int i = 0; i < 6; ++i) {
         char name[16];
         std::snprintf(name, sizeof name, "%04d", i);
-        const auto img = load_bgr((kDir / (std::string(name) + "_image.png")).string());
-        const auto binary = load_grey((kDir / (std::string(name) + "_gt_binary.png")).string());
-        const auto instance = load_grey((kDir / (std::string(name) + "_gt_instance.png")).string());
+        auto img = load_bgr((kDir / (std::string(name) + "_image.png")).string());
+        auto binary = load_grey((kDir / (std::string(name) + "_gt_binary.png")).string());
+        auto instance = load_grey((kDir / (std::string(name) + "_gt_instance.png")).string());
+        if (scale != 1.0) {
+            auto resize = [&](RasterImage& m, int type, int interp) {
+                cv::Mat src(m.height, m.width, type, m.pixels.data()), dst;
+                cv::resize(src, dst, cv::Size(), scale, scale, interp);
+                RasterImage out;
+                out.width = dst.cols, out.height = dst.rows, out.channels = m.channels;
+                out.pixels.assign(dst.data, dst.data + dst.total() * dst.elemSize());
+                m = std::move(out);
+            };
+            resize(img, CV_8UC3, cv::INTER_AREA);
+            resize(binary, CV_8UC1, cv::INTER_NEAREST);
+            resize(instance, CV_8UC1, cv::INTER_NEAREST);
+        }
         const auto dets = det.detect(img.pixels.data(), img.width, img.height, img.stride());
         const auto s = score(dets, binary, instance);
         // LANEMAP_DEBUG_DIR=DIR writes each frame with the truth (green) and the detections (red).
@@ -98,19 +115,37 @@ TEST(TuSimple, PrecisionAndRecall) {
                 std::uint8_t* p = ov.row(v) + 3 * u;
                 p[0] = 0, p[1] = 0, p[2] = 255;
             }
-            save_png(std::string(dbg) + "/" + name + ".png", ov);
+            save_png(std::string(dbg) + "/" + name + (scale != 1.0 ? "-scaled" : "") + ".png", ov);
         }
         std::printf("%s  %6zu  %9.3f  %5d  %5d  %6.3f  %7d\n", name, s.detections, s.precision(), s.lanes, s.found, s.recall(), det.last_horizon());
-        psum += s.precision(), rsum += s.recall(), ++frames;
-        pmin = std::min(pmin, s.precision()), rmin = std::min(rmin, s.recall());
+        t.precision += s.precision(), t.recall += s.recall(), ++frames;
+        t.min_precision = std::min(t.min_precision, s.precision()), t.min_recall = std::min(t.min_recall, s.recall());
     }
-    std::printf("mean   precision %.3f (min %.3f)  recall %.3f (min %.3f)\n", psum / frames, pmin, rsum / frames, rmin);
+    t.precision /= frames, t.recall /= frames;
+    std::printf("mean   precision %.3f (min %.3f)  recall %.3f (min %.3f)\n", t.precision, t.min_precision, t.recall, t.min_recall);
+    return t;
+}
+
+TEST(TuSimple, PrecisionAndRecall) {
+    if (!fs::exists(kDir)) GTEST_SKIP() << "no TuSimple frames at " << kDir << " (shared data missing)";
+    const Totals t = run_frames(1.0, "1280x720");
     // Measured 2026-12-14: precision 0.80, recall 0.72 (see localizer/README.md for why not 0.9: the
     // annotated lanes follow slab seams where the paint is off them, and dashed lanes show paint on
     // few rows). The floors sit a little below so float differences between machines do not fail.
-    EXPECT_GE(psum / frames, 0.72);
-    EXPECT_GE(rsum / frames, 0.65);
-    EXPECT_GE(pmin, 0.50);
+    EXPECT_GE(t.precision, 0.72);
+    EXPECT_GE(t.recall, 0.65);
+    EXPECT_GE(t.min_precision, 0.50);
+}
+
+// The same frames at half size (640x360), as a cheaper camera or a downscaled stream gives them: the
+// issue asks for the same figures at both sizes. Measured 2026-12-16: precision 0.865 (min 0.66),
+// recall 0.72 (min 0.50); the floors sit a little below.
+TEST(TuSimple, PrecisionAndRecallAtHalfSize) {
+    if (!fs::exists(kDir)) GTEST_SKIP() << "no TuSimple frames at " << kDir << " (shared data missing)";
+    const Totals t = run_frames(0.5, "640x360");
+    EXPECT_GE(t.precision, 0.78);
+    EXPECT_GE(t.recall, 0.65);
+    EXPECT_GE(t.min_precision, 0.55);
 }
 
 } // namespace
