@@ -1,7 +1,6 @@
 // lanemap simulate, localize and evaluate: the localizer's closed loop.
 #include "../cli.hpp"
 #include "common.hpp"
-#include "lanemap/localizer/angles.hpp"
 #include "lanemap/localizer/drive_log.hpp"
 #include "lanemap/localizer/evaluate.hpp"
 #include "lanemap/localizer/localizer.hpp"
@@ -137,9 +136,7 @@ public:
     int run() override {
         const auto source = loc::open_map_source(map_);
         // The map says how far its lines may lie from the paint; a map that does not is taken as OSM.
-        const LineAccuracy acc = source->accuracy().value_or(LineAccuracy::osm());
-        opt_.map_sigma_across = acc.across_m, opt_.map_sigma_along = acc.along_m;
-        opt_.map_sigma_heading = acc.heading_deg * loc::kPi / 180.0;
+        opt_.map_accuracy = source->accuracy().value_or(LineAccuracy::osm());
         const auto log = loc::read_log(log_dir_);
         if (!quiet_) {
             for (std::size_t k = 0; k < log.skipped.size() && k < 5; ++k)

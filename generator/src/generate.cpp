@@ -240,9 +240,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store->set_meta("generator_version", library_version());
         store->set_meta("created_at", iso_time(std::time(nullptr)));
         store->set_meta("attribution", "© OpenStreetMap contributors");
-        std::map<std::string, std::string> accuracy;
-        write_accuracy(LineAccuracy::osm(), accuracy);
-        for (const auto& [k, v] : accuracy) store->set_meta(k, v);
+        write_accuracy(LineAccuracy::osm(), *store);
         store->set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
         store->set_meta("include_service", opt.include_service ? "yes" : "no");
         store->set_meta("junction_areas", opt.junctions ? "yes" : "no");

@@ -123,9 +123,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
         store.set_meta("generator", "lanemap import-lanelet2");
         store.set_meta("source", std::filesystem::path(input).filename().string());
         store.set_meta("source_format", "lanelet2");
-        std::map<std::string, std::string> accuracy;
-        write_accuracy(LineAccuracy::surveyed(), accuracy);
-        for (const auto& [k, v] : accuracy) store.set_meta(k, v);
+        write_accuracy(LineAccuracy::surveyed(), store);
         for (auto& [id, l] : c.ways) {
             const auto style = style_of(l);
             if (!style || l.geometry.size() < 2) {

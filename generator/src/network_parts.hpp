@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <exception>
 #include <mutex>
-#include <numeric>
 #include <optional>
 #include <thread>
 #include <unordered_map>

@@ -19,6 +19,13 @@ int levels_for(double max_width_px) {
     return levels;
 }
 
+/// The upper median (element size / 2 in order); 0 for none. Reorders v.
+double median_of(std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
 /// A point set's principal axis: centroid, unit direction and extent along it.
 struct Axis {
     double mx = 0, my = 0, ux = 1, uy = 0, length = 0;
@@ -69,8 +76,7 @@ std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const 
                 const double tx = (*vp)[0] - p->x, ty = (*vp)[1] - p->y, tn = std::hypot(tx, ty);
                 sines.push_back(tn > 0 ? std::fabs(std::cos(p->angle) * ty - std::sin(p->angle) * tx) / tn : 0.0);
             }
-            std::nth_element(sines.begin(), sines.begin() + static_cast<long>(sines.size() / 2), sines.end());
-            vp_sine = sines[sines.size() / 2];
+            vp_sine = median_of(sines);
         }
         lines.push_back({id, axis.mx, axis.my, axis.ux, axis.uy, axis.length, st[st.size() / 2], vp_sine});
     }
@@ -132,12 +138,6 @@ void drop_upright(std::vector<Detection>& dets, double fx, double fy, double nea
     if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
 }
 
-double median_of(std::vector<double>& v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-}
-
 // Paint lies on the road surface: keep chains whose flanks are alike (symmetry) and smooth along the
 // chain (roughness); see DetectorOptions::min_flank_symmetry and max_flank_roughness.
 void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, double max_roughness) {
@@ -156,15 +156,14 @@ void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, d
             return a->x * axis.ux + a->y * axis.uy < b->x * axis.ux + b->y * axis.uy;
         });
         sym.clear(), contrast.clear(), rough.clear();
+        double prev_lo = 0, prev_hi = 0;
         for (std::size_t i = 0; i < v.size(); ++i) {
             const RidgePoint& p = *v[i];
             const double lo = std::min(p.flank_minus, p.flank_plus), hi = std::max(p.flank_minus, p.flank_plus);
             contrast.push_back(p.centre - hi);
             sym.push_back((p.centre - hi) / std::max(1.0, p.centre - lo));
-            if (i == 0) continue;
-            const RidgePoint& q = *v[i - 1];
-            const double qlo = std::min(q.flank_minus, q.flank_plus), qhi = std::max(q.flank_minus, q.flank_plus);
-            rough.push_back(0.5 * (std::fabs(lo - qlo) + std::fabs(hi - qhi)));
+            if (i > 0) rough.push_back(0.5 * (std::fabs(lo - prev_lo) + std::fabs(hi - prev_hi)));
+            prev_lo = lo, prev_hi = hi;
         }
         const double s = median_of(sym), c = median_of(contrast), r = median_of(rough);
         if (s < min_symmetry || r > max_roughness * std::max(1.0, c)) drop.insert(id);

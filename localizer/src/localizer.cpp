@@ -29,16 +29,22 @@ void fuse_with_map_error(IcpResult& r, const Pose2& prior, const Eigen::Matrix3d
     r.covariance = post.inverse();
 }
 
-Eigen::Matrix3d map_covariance(const LocalizeOptions& o, double heading) {
+namespace {
+
+// The map's error as a covariance of (x, y, theta) in the local frame, for a car heading `heading`.
+Eigen::Matrix3d map_covariance(const LineAccuracy& a, double heading) {
     const double c = std::cos(heading), s = std::sin(heading);
     Eigen::Matrix2d rot;
     rot << c, -s, s, c;
-    const Eigen::Vector2d var(o.map_sigma_along * o.map_sigma_along, o.map_sigma_across * o.map_sigma_across);
+    const Eigen::Vector2d var(a.along_m * a.along_m, a.across_m * a.across_m);
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
     m.topLeftCorner<2, 2>() = rot * var.asDiagonal() * rot.transpose();
-    m(2, 2) = o.map_sigma_heading * o.map_sigma_heading;
+    const double heading_rad = a.heading_deg * kPi / 180.0;
+    m(2, 2) = heading_rad * heading_rad;
     return m;
 }
+
+} // namespace
 
 Localizer::Localizer(MapSource& map, const CameraModel& camera, LocalizeOptions options)
     : map_(map), o_(std::move(options)), detector_(o_.detector, camera) {}
@@ -138,7 +144,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     const int min_matched = std::max(o_.min_matches, static_cast<int>(std::ceil(o_.min_matched_share * static_cast<double>(pts.size()))));
     // A good fit leaves residuals of the detections' own noise and of the map's lines among
     // themselves (a lane width the tags do not give): the gate grows with the map's stated error.
-    const double residual_gate = std::max(o_.max_residual_rms, 2.0 * std::hypot(o_.icp.point_sigma, o_.map_sigma_across));
+    const double residual_gate = std::max(o_.max_residual_rms, 2.0 * std::hypot(o_.icp.point_sigma, o_.map_accuracy.across_m));
     row.icp_used = best.matched >= min_matched && best.residual_rms <= residual_gate;
     if (segs.empty()) row.fallback = Fallback::no_map;
     else if (best.matched < min_matched) row.fallback = Fallback::few_matches;
@@ -181,8 +187,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         best.pose = prior;
         best.covariance = prior_cov;
     } else {
-        if (o_.map_sigma_across > 0 && o_.map_sigma_along > 0 && o_.map_sigma_heading > 0)
-            fuse_with_map_error(best, prior, info, map_covariance(o_, prior.theta));
+        const LineAccuracy& a = o_.map_accuracy;
+        if (a.across_m > 0 && a.along_m > 0 && a.heading_deg > 0) fuse_with_map_error(best, prior, info, map_covariance(a, prior.theta));
     }
     pose_ = best.pose;
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the

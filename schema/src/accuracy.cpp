@@ -1,5 +1,7 @@
 #include "lanemap/map/accuracy.hpp"
 
+#include "lanemap/map/store.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +34,12 @@ void write_accuracy(const LineAccuracy& a, std::map<std::string, std::string>& m
     meta[kAcross] = number(a.across_m);
     meta[kAlong] = number(a.along_m);
     meta[kHeading] = number(a.heading_deg);
+}
+
+void write_accuracy(const LineAccuracy& a, Store& store) {
+    std::map<std::string, std::string> meta;
+    write_accuracy(a, meta);
+    for (const auto& [k, v] : meta) store.set_meta(k, v);
 }
 
 std::optional<LineAccuracy> read_accuracy(const std::map<std::string, std::string>& meta) {

@@ -15,9 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 namespace lanemap::loc {
 namespace {

@@ -41,13 +41,13 @@ struct LocalizeOptions {
     /// derived from OpenStreetMap lies decimetres off the paint and bends away from it by a degree over
     /// tens of metres (KITTI 0001: 0.36 m, 0.5-0.7 m over 107 m). The registration is a measurement of
     /// the pose with its own covariance plus this one before it is fused with the prior, so that the
-    /// IMU's heading is not traded for the map's. Across and along the road (metres) and heading
-    /// (radians); 0 everywhere takes the registration as it is.
-    double map_sigma_across = 0.10, map_sigma_along = 0.5, map_sigma_heading = 0.005;
+    /// IMU's heading is not traded for the map's. `lanemap localize` takes it from the map's meta
+    /// (MapSource::accuracy); a value not above 0 takes the registration as it is.
+    LineAccuracy map_accuracy = LineAccuracy::osm();
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
     double min_matched_share = 0.25; ///< ... and at least this share of the points given to the ICP
-    /// The residual gate is the larger of this and twice hypot(icp.point_sigma, map_sigma_across).
+    /// The residual gate is the larger of this and twice hypot(icp.point_sigma, map_accuracy.across_m).
     double max_residual_rms = 0.15;
     /// ... and a move along the heading of at most this many prior sigmas (at least min_along_gate_m).
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;

@@ -8,6 +8,8 @@
 
 namespace lanemap {
 
+class Store;
+
 struct LineAccuracy {
     double across_m = 0.10;   ///< 1-sigma across the road, metres, > 0
     double along_m = 0.5;     ///< 1-sigma along the road (stop lines, dash ends), metres, > 0
@@ -22,6 +24,8 @@ struct LineAccuracy {
 
 /// The meta (or MBTiles metadata) keys: accuracy_across_m, accuracy_along_m, accuracy_heading_deg.
 void write_accuracy(const LineAccuracy& a, std::map<std::string, std::string>& meta);
+/// The same into a map's meta table.
+void write_accuracy(const LineAccuracy& a, Store& store);
 /// From meta; nullopt when a key is missing or not a positive number (an older map).
 std::optional<LineAccuracy> read_accuracy(const std::map<std::string, std::string>& meta);
 
