@@ -4,6 +4,7 @@ add_library(lanemap_generator
   src/highway_defaults.cpp
   src/lanes.cpp
   src/clip.cpp
+  src/way_repeats.cpp
   src/network.cpp
   src/network_graph.cpp
   src/network_splits.cpp
@@ -19,6 +20,7 @@ add_library(lanemap_generator
   src/compare.cpp
   src/keep_edits.cpp
   src/vector_import.cpp
+  src/road_handler.cpp
   src/generate.cpp
   src/export.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)

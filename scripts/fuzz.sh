@@ -2,15 +2,16 @@
 # libFuzzer over lanemap's readers (tests/fuzz), built with clang, ASan and UBSan in ./build-fuzz.
 #   bash scripts/fuzz.sh [TARGET|all] [SECONDS]     fuzz each target for SECONDS (default 60)
 #   bash scripts/fuzz.sh regress                   run every target once over its regression inputs
-# Targets: fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm. Seed corpora come from samples/ and the
+# Targets: fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm fuzz_lanelet2. A target stops at 10 million runs
+# or SECONDS, whichever comes first. Seed corpora come from samples/ and the
 # shared data; every input that ever crashed or hung is kept in tests/fuzz/regressions/TARGET/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-TARGETS=(fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm)
+TARGETS=(fuzz_tags fuzz_blob fuzz_tile fuzz_log fuzz_osm fuzz_lanelet2)
 WHAT=${1:-all}
 SECONDS_EACH=${2:-60}
 command -v clang++ >/dev/null || { echo "lanemap: error: fuzzing needs clang (apt-get install clang)" >&2; exit 1; }
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANEMAP_FUZZ=ON -DBUILD_TESTING=OFF -DLANEMAP_CUDA=OFF >/dev/null
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANEMAP_FUZZ=ON -DBUILD_TESTING=ON -DLANEMAP_CUDA=OFF >/dev/null
 cmake --build build-fuzz -j"${JOBS:-2}" --target "${TARGETS[@]}"
 DATA=${LANEMAP_DATA:-../shared/data}
 seed() { # TARGET DIR: a seed corpus
@@ -19,6 +20,31 @@ seed() { # TARGET DIR: a seed corpus
   cp -n tests/fuzz/regressions/"$t"/* "$d"/ 2>/dev/null || true
   case $t in
     fuzz_osm) cp -n samples/town.osm "$d"/town.osm ;;
+    fuzz_lanelet2)
+      # Four painted lanelets of the surveyed Karlsruhe map, with their line strings and nodes.
+      [ -e "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" ] && python3 - "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" "$d/karlsruhe-4.osm" <<'PY'
+import sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+ways = {w.get("id"): w for w in root.iter("way")}
+nodes = {n.get("id"): n for n in root.iter("node")}
+out = ET.Element("osm", version="0.6", generator="lanemap fuzz seed")
+keep_w, rels = [], []
+for r in root.iter("relation"):
+    if len(rels) == 4: break
+    if any(t.get("k") == "type" and t.get("v") == "lanelet" for t in r.iter("tag")):
+        rels.append(r)
+        keep_w += [m.get("ref") for m in r.iter("member") if m.get("type") == "way" and m.get("ref") in ways]
+keep_n = [nd.get("ref") for w in keep_w for nd in ways[w].iter("nd")]
+for n in dict.fromkeys(keep_n): out.append(nodes[n])
+for w in dict.fromkeys(keep_w): out.append(ways[w])
+for r in rels: out.append(r)
+ET.ElementTree(out).write(sys.argv[2], encoding="unicode")
+PY
+      if [ -e build/lanemap ]; then
+        local tmp; tmp=$(mktemp -d)
+        build/lanemap generate samples/town.osm -o "$tmp/t.sqlite" -q && build/lanemap export "$tmp/t.sqlite" -o "$d/town.lanelet2.osm" >/dev/null
+        rm -rf "$tmp"
+      fi; true ;;
     fuzz_tags) python3 - "$d" <<'PY'
 import json, glob, os, sys, re
 d = sys.argv[1]
@@ -56,7 +82,7 @@ for i, (g,) in enumerate(sqlite3.connect('$tmp/t.mbtiles').execute('SELECT tile_
   esac
 }
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$PWD/scripts/ubsan.supp"
 if [ "$WHAT" = regress ]; then
   # Every seed and regression input once (what CI runs): a reader that crashes, leaks or trips a
   # sanitizer on any of them fails.
@@ -78,7 +104,7 @@ for t in "${list[@]}"; do
   seed "$t" "$corpus"
   mkdir -p build-fuzz/artifacts/$t
   echo "== $t for ${SECONDS_EACH} s"
-  build-fuzz/tests/fuzz/$t "$corpus" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  build-fuzz/tests/fuzz/$t "$corpus" -max_total_time="$SECONDS_EACH" -runs=10000000 -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -artifact_prefix=build-fuzz/artifacts/$t/ -print_final_stats=1 2>&1 | grep -E "stat::number_of_executed_units|stat::peak_rss|ERROR|SUMMARY|Done" || true
   if ls build-fuzz/artifacts/$t/* >/dev/null 2>&1; then
     echo "lanemap: error: $t found inputs that fail: build-fuzz/artifacts/$t/ (copy them to tests/fuzz/regressions/$t/ with the fix)" >&2

@@ -6,6 +6,7 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/output_guard.hpp"
 
+#include <cerrno>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -24,7 +25,7 @@ void write_csv(const std::string& path, const std::vector<loc::Detection>& dets)
     AtomicFile out(path);
     {
         std::FILE* f = std::fopen(out.temp_path().c_str(), "w");
-        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        if (!f) out.fail_write(errno);
         std::fprintf(f, "u,v,x,y,angle,strength\n");
         for (const auto& d : dets) {
             if (std::isnan(d.x))
@@ -32,9 +33,10 @@ void write_csv(const std::string& path, const std::vector<loc::Detection>& dets)
             else
                 std::fprintf(f, "%.2f,%.2f,%.3f,%.3f,%.4f,%.2f\n", d.u, d.v, d.x, d.y, d.angle, d.strength);
         }
-        const bool ok = std::fflush(f) == 0;
-        std::fclose(f);
-        if (!ok) throw Error("cannot write '" + out.temp_path() + "'");
+        const bool ok = std::fflush(f) == 0 && !std::ferror(f);
+        const int err = errno;
+        const bool closed = std::fclose(f) == 0;
+        if (!ok || !closed) out.fail_write(ok ? errno : err);
     }
     out.commit();
 }

@@ -7,6 +7,7 @@
 #include "lanemap/localizer/simulator.hpp"
 #include "lanemap/map/atomic_file.hpp"
 
+#include <cerrno>
 #include <nlohmann/json.hpp>
 #include <osmium/util/progress_bar.hpp>
 
@@ -172,7 +173,7 @@ public:
         if (bad_images == static_cast<int>(log.frames.size())) throw InputError("log '" + log_dir_ + "': no frame image could be read");
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         f.close();
-        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        if (!f) out.fail_write(errno);
         out.commit();
         const double fps = static_cast<double>(log.frames.size()) / std::max(s, 1e-9);
         if (json_) {

@@ -7,6 +7,7 @@
 
 #include "xml_text.hpp"
 
+#include <cerrno>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -193,10 +194,10 @@ ExportSummary export_map(const Store& store, const ExportOptions& opt) {
     ExportSummary sum;
     {
         std::ofstream os(out.temp_path(), std::ios::binary);
-        if (!os) throw InputError("cannot write '" + out.temp_path() + "'");
+        if (!os) out.fail_write(errno);
         sum = opt.format == ExportFormat::osm_xml ? write_osm_xml(store, opt, os) : write_geojson(store, opt, os);
-        os.flush();
-        if (!os) throw Error("write to '" + out.temp_path() + "' failed");
+        os.close();
+        if (!os) out.fail_write(errno);
     }
     out.commit();
     return sum;

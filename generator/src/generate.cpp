@@ -4,7 +4,7 @@
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/network.hpp"
-#include "lanemap/generator/clip.hpp"
+#include "road_handler.hpp"
 #include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/output_guard.hpp"
@@ -12,9 +12,6 @@
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
 
-#include <osmium/handler.hpp>
-#include <osmium/handler/node_locations_for_ways.hpp>
-#include <osmium/index/map/flex_mem.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/util/progress_bar.hpp>
 #include <osmium/visitor.hpp>
@@ -30,84 +27,6 @@
 
 namespace lanemap::gen {
 namespace {
-
-// flex_mem keeps a sparse index for extracts and switches to a dense array once the node ids are
-// dense enough (country and planet files): the right choice for any size that fits in memory.
-using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
-using LocationHandler = osmium::handler::NodeLocationsForWays<LocationIndex>;
-
-/// Collects the drivable ways with their node locations, cut to the bounds.
-class RoadHandler : public osmium::handler::Handler {
-public:
-    RoadHandler(const GenerateOptions& opt, const std::optional<Box>& clip, GenerateSummary& sum,
-                std::vector<WayInput>& ways)
-        : opt_(opt), clip_(clip), sum_(sum), ways_(ways) {}
-
-    void way(const osmium::Way& way) {
-        ++sum_.ways_read;
-        const char* highway = way.tags()["highway"];
-        if (!highway || !is_drivable(highway, opt_.include_service)) return;
-        // Areas drawn as highways are squares, not roads.
-        const char* area = way.tags()["area"];
-        if (area && std::string_view(area) == "yes") return;
-        ++sum_.highways;
-
-        ids_.clear();
-        coords_.clear();
-        for (const auto& n : way.nodes()) {
-            if (!n.location().valid()) {
-                sum_.warnings.add("way: missing nodes",
-                                  "way " + std::to_string(way.id()) + " refers to node " + std::to_string(n.ref()));
-                return;
-            }
-            ids_.push_back(n.ref());
-            coords_.push_back({n.location().lon(), n.location().lat()});
-        }
-        Tags tags;
-        for (const auto& t : way.tags()) tags.set(t.key(), t.value());
-        WayInput in;
-        in.proto.osm_way_id = way.id();
-        in.proto.highway = highway;
-        if (const char* name = way.tags()["name"]) in.proto.name = name;
-        in.proto.tags_json = tags.to_json();
-        in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
-        in.proto.layout_json = layout_to_json(in.proto.layout);
-        in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
-        if (coords_.size() < 2) {
-            sum_.warnings.add("way: degenerate geometry", "way " + std::to_string(way.id()) + " has fewer than 2 nodes");
-            return;
-        }
-
-        if (!clip_) {
-            in.nodes = ids_;
-            in.coords = coords_;
-            ways_.push_back(std::move(in));
-            return;
-        }
-        // Miter joins reach at most miter_limit times the offset from the centreline.
-        const double margin = 2.0 * in.proto.layout.max_abs_offset() + 0.5;
-        auto pieces = clip_way(ids_, coords_, *clip_, margin, next_cut_id_);
-        if (pieces.empty()) {
-            ++sum_.outside_bounds;
-            return;
-        }
-        for (auto& piece : pieces) {
-            WayInput w = in;
-            w.nodes = std::move(piece.nodes);
-            w.coords = std::move(piece.coords);
-            ways_.push_back(std::move(w));
-        }
-    }
-
-private:
-    const GenerateOptions& opt_;
-    const std::optional<Box>& clip_;
-    GenerateSummary& sum_;
-    std::vector<WayInput>& ways_;
-    std::vector<std::int64_t> ids_;
-    std::vector<LonLat> coords_;
-    std::int64_t next_cut_id_ = -1;
-};
 
 std::string iso_time(std::time_t t) {
     char buf[32];

@@ -6,7 +6,9 @@
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
 #include "lanemap/map/store.hpp"
+#include "lanelet2_read.hpp"
 
+#include <cerrno>
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
@@ -25,52 +27,123 @@
 #include <set>
 
 namespace lanemap::gen {
+namespace lanelet2 {
+
+void Collect::way(const osmium::Way& w) {
+    LineString l;
+    l.type = w.tags().get_value_by_key("type", "");
+    l.subtype = w.tags().get_value_by_key("subtype", "");
+    for (const auto& n : w.nodes()) {
+        if (!n.location().valid()) throw InputError("Lanelet2 way " + std::to_string(w.id()) + " refers to a missing node " + std::to_string(n.ref()));
+        l.geometry.push_back({n.location().lon(), n.location().lat()});
+    }
+    if (!w.nodes().empty()) l.first = w.nodes().front().ref(), l.last = w.nodes().back().ref();
+    ways[w.id()] = std::move(l);
+}
+void Collect::relation(const osmium::Relation& r) {
+    if (std::string(r.tags().get_value_by_key("type", "")) != "lanelet") return;
+    ++lanelets;
+    Lanelet ll;
+    ll.id = r.id();
+    ll.subtype = r.tags().get_value_by_key("subtype", "");
+    for (const auto& m : r.members()) {
+        if (m.type() != osmium::item_type::way) continue;
+        const std::string role = m.role();
+        if (role == "left") ll.left = m.ref(), ++bounds[m.ref()];
+        if (role == "right") ll.right = m.ref(), ++bounds[m.ref()];
+    }
+    if (ll.left && ll.right) lanelet_list.push_back(ll);
+}
+
+Collect read(const osmium::io::File& file, const std::string& name) {
+    Collect c;
+    try {
+        osmium::io::Reader reader(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way | osmium::osm_entity_bits::relation);
+        // Lanelet2 files from editors (and our own export) use negative ids: a second index for those.
+        osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location> index, negative;
+        osmium::handler::NodeLocationsForWays<decltype(index), decltype(negative)> locations(index, negative);
+        osmium::apply(reader, locations, c);
+        reader.close();
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw InputError("cannot read Lanelet2 map '" + name + "': " + e.what());
+    }
+    return c;
+}
+
+std::vector<Road> lane_roads(const Collect& c) {
+    std::vector<Road> out;
+    // The origin: the first line string with a place (a way without nodes has none).
+    const auto with_nodes = std::find_if(c.ways.begin(), c.ways.end(), [](const auto& w) { return w.second.geometry.size() >= 2; });
+    if (with_nodes == c.ways.end()) return out;
+    const LocalProjection proj(with_nodes->second.geometry.front());
+    auto pair_node = [](std::int64_t a, std::int64_t b) { return -static_cast<std::int64_t>((static_cast<std::uint64_t>(a) * 1000003u) ^ static_cast<std::uint64_t>(b)) - 1; };
+    for (const auto& ll : c.lanelet_list) {
+        if (ll.subtype != "road" && ll.subtype != "highway" && !ll.subtype.empty()) continue;
+        const auto li = c.ways.find(ll.left), ri = c.ways.find(ll.right);
+        if (li == c.ways.end() || ri == c.ways.end() || li->second.geometry.size() < 2 || ri->second.geometry.size() < 2) continue;
+        auto to_local = [&](const std::vector<LonLat>& g) {
+            Polyline line;
+            for (const auto& p : g) {
+                const auto q = proj.forward(p);
+                line.push_back({q.x, q.y});
+            }
+            return line;
+        };
+        Polyline left = to_local(li->second.geometry), right = to_local(ri->second.geometry);
+        std::int64_t rf = ri->second.first, rl = ri->second.last;
+        // Bounds may be stored against the driving direction (Lanelet2 inverts them): align the
+        // right bound with the left one.
+        auto d2 = [](const Point2& a, const Point2& b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); };
+        std::int64_t lf = li->second.first, lt = li->second.last;
+        if (d2(left.front(), right.back()) < d2(left.front(), right.front())) std::reverse(right.begin(), right.end()), std::swap(rf, rl);
+        // The driving direction is the one with the left bound on the left: flip both otherwise.
+        {
+            const Point2 a = point_at(left, 0.5 * length(left)), b = point_at(right, 0.5 * length(right));
+            const Point2 p0 = point_at(left, 0.4 * length(left)), p1 = point_at(left, 0.6 * length(left));
+            const double cross = (p1.x - p0.x) * (a.y - b.y) - (p1.y - p0.y) * (a.x - b.x);
+            if (cross < 0) {
+                std::reverse(left.begin(), left.end()), std::reverse(right.begin(), right.end());
+                std::swap(lf, lt), std::swap(rf, rl);
+            }
+        }
+        const int n = 20;
+        Polyline centre;
+        double width = 0;
+        for (int k = 0; k <= n; ++k) {
+            const double t = static_cast<double>(k) / n;
+            const Point2 a = point_at(left, t * length(left)), b = point_at(right, t * length(right));
+            centre.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
+            width += std::sqrt(d2(a, b)) / (n + 1);
+        }
+        Road road;
+        road.osm_way_id = ll.id;
+        road.highway = "lanelet2_lane";
+        road.tags_json = nlohmann::json{{"type", "lanelet"}, {"subtype", ll.subtype}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+        for (const auto& p : centre) road.geometry.push_back(proj.reverse(p));
+        road.from_node = pair_node(lf, rf);
+        road.to_node = pair_node(lt, rl);
+        Lane lane;
+        lane.width = width;
+        road.layout.lanes = {lane};
+        road.layout.markings = {MarkingLine{MarkingKind::border, MarkingStyle::none, -0.5 * width}, MarkingLine{MarkingKind::border, MarkingStyle::none, 0.5 * width}};
+        road.layout.forward = 1, road.layout.oneway = 1, road.layout.width = width, road.layout.centre_offset = 0.5 * width;
+        road.layout.centre_offset_start = road.layout.centre_offset_end = road.layout.centre_offset;
+        out.push_back(std::move(road));
+    }
+    return out;
+}
+
+} // namespace lanelet2
+
 namespace {
+using lanelet2::LineString;
 
-struct LineString {
-    std::string type, subtype;
-    std::vector<LonLat> geometry;
-    std::int64_t first = 0, last = 0; ///< end node ids
-};
-
-struct Lanelet {
-    std::int64_t id = 0, left = 0, right = 0;
-    std::string subtype;
-};
-
-class Collect : public osmium::handler::Handler {
-public:
-    std::map<std::int64_t, LineString> ways;
-    std::map<std::int64_t, int> bounds; ///< way id -> lanelets it bounds
-    std::vector<Lanelet> lanelet_list;
-    std::int64_t lanelets = 0;
-
-    void way(const osmium::Way& w) {
-        LineString l;
-        l.type = w.tags().get_value_by_key("type", "");
-        l.subtype = w.tags().get_value_by_key("subtype", "");
-        for (const auto& n : w.nodes()) {
-            if (!n.location().valid()) throw InputError("Lanelet2 way " + std::to_string(w.id()) + " refers to a missing node " + std::to_string(n.ref()));
-            l.geometry.push_back({n.location().lon(), n.location().lat()});
-        }
-        if (!w.nodes().empty()) l.first = w.nodes().front().ref(), l.last = w.nodes().back().ref();
-        ways[w.id()] = std::move(l);
-    }
-    void relation(const osmium::Relation& r) {
-        if (std::string(r.tags().get_value_by_key("type", "")) != "lanelet") return;
-        ++lanelets;
-        Lanelet ll;
-        ll.id = r.id();
-        ll.subtype = r.tags().get_value_by_key("subtype", "");
-        for (const auto& m : r.members()) {
-            if (m.type() != osmium::item_type::way) continue;
-            const std::string role = m.role();
-            if (role == "left") ll.left = m.ref(), ++bounds[m.ref()];
-            if (role == "right") ll.right = m.ref(), ++bounds[m.ref()];
-        }
-        if (ll.left && ll.right) lanelet_list.push_back(ll);
-    }
-};
+int bounds_of(const lanelet2::Collect& c, std::int64_t way) {
+    const auto it = c.bounds.find(way);
+    return it == c.bounds.end() ? 0 : it->second;
+}
 
 std::optional<MarkingStyle> style_of(const LineString& l) {
     if (l.type == "stop_line") return MarkingStyle::solid;
@@ -100,19 +173,7 @@ std::string_view lanelet_subtype(MarkingStyle s) {
 Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::string& output, bool overwrite) {
     if (!std::filesystem::is_regular_file(input)) throw InputError("input '" + input + "' does not exist");
     if (!overwrite && std::filesystem::exists(output)) throw InputError("output '" + output + "' exists (use --overwrite to replace it)");
-    Collect c;
-    try {
-        osmium::io::Reader reader(input, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way | osmium::osm_entity_bits::relation);
-        // Lanelet2 files from editors (and our own export) use negative ids: a second index for those.
-        osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location> index, negative;
-        osmium::handler::NodeLocationsForWays<decltype(index), decltype(negative)> locations(index, negative);
-        osmium::apply(reader, locations, c);
-        reader.close();
-    } catch (const InputError&) {
-        throw;
-    } catch (const std::exception& e) {
-        throw InputError("cannot read Lanelet2 map '" + input + "': " + e.what());
-    }
+    const lanelet2::Collect c = lanelet2::read(osmium::io::File(input), input);
     Lanelet2ImportSummary sum;
     sum.line_strings = static_cast<std::int64_t>(c.ways.size());
     sum.lanelets = c.lanelets;
@@ -140,7 +201,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             Marking m;
             m.road_id = road.id;
             m.osm_way_id = id;
-            m.kind = c.bounds[id] >= 2 ? MarkingKind::middle : MarkingKind::border;
+            m.kind = bounds_of(c, id) >= 2 ? MarkingKind::middle : MarkingKind::border;
             m.style = *style;
             m.geometry = l.geometry;
             store.insert_marking(m);
@@ -149,61 +210,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
         if (sum.markings == 0) throw InputError("'" + input + "' has no painted line strings (line_thin, line_thick, stop_line)");
         // Drivable lanelets as one-lane roads along their centrelines (no markings of their own), so
         // that the simulator can drive the HD map: successors share their bounds' end nodes.
-        // The origin: the first line string with a place (a way without nodes has none).
-        const auto with_nodes = std::find_if(c.ways.begin(), c.ways.end(), [](const auto& w) { return w.second.geometry.size() >= 2; });
-        const LocalProjection proj(with_nodes->second.geometry.front());
-        auto pair_node = [](std::int64_t a, std::int64_t b) { return -static_cast<std::int64_t>((static_cast<std::uint64_t>(a) * 1000003u) ^ static_cast<std::uint64_t>(b)) - 1; };
-        for (const auto& ll : c.lanelet_list) {
-            if (ll.subtype != "road" && ll.subtype != "highway" && !ll.subtype.empty()) continue;
-            const auto li = c.ways.find(ll.left), ri = c.ways.find(ll.right);
-            if (li == c.ways.end() || ri == c.ways.end() || li->second.geometry.size() < 2 || ri->second.geometry.size() < 2) continue;
-            auto to_local = [&](const std::vector<LonLat>& g) {
-                Polyline line;
-                for (const auto& p : g) {
-                    const auto q = proj.forward(p);
-                    line.push_back({q.x, q.y});
-                }
-                return line;
-            };
-            Polyline left = to_local(li->second.geometry), right = to_local(ri->second.geometry);
-            std::int64_t rf = ri->second.first, rl = ri->second.last;
-            // Bounds may be stored against the driving direction (Lanelet2 inverts them): align the
-            // right bound with the left one.
-            auto d2 = [](const Point2& a, const Point2& b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); };
-            std::int64_t lf = li->second.first, lt = li->second.last;
-            if (d2(left.front(), right.back()) < d2(left.front(), right.front())) std::reverse(right.begin(), right.end()), std::swap(rf, rl);
-            // The driving direction is the one with the left bound on the left: flip both otherwise.
-            {
-                const Point2 a = point_at(left, 0.5 * length(left)), b = point_at(right, 0.5 * length(right));
-                const Point2 p0 = point_at(left, 0.4 * length(left)), p1 = point_at(left, 0.6 * length(left));
-                const double cross = (p1.x - p0.x) * (a.y - b.y) - (p1.y - p0.y) * (a.x - b.x);
-                if (cross < 0) {
-                    std::reverse(left.begin(), left.end()), std::reverse(right.begin(), right.end());
-                    std::swap(lf, lt), std::swap(rf, rl);
-                }
-            }
-            const int n = 20;
-            Polyline centre;
-            double width = 0;
-            for (int k = 0; k <= n; ++k) {
-                const double t = static_cast<double>(k) / n;
-                const Point2 a = point_at(left, t * length(left)), b = point_at(right, t * length(right));
-                centre.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
-                width += std::sqrt(d2(a, b)) / (n + 1);
-            }
-            Road road;
-            road.osm_way_id = ll.id;
-            road.highway = "lanelet2_lane";
-            road.tags_json = nlohmann::json{{"type", "lanelet"}, {"subtype", ll.subtype}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-            for (const auto& p : centre) road.geometry.push_back(proj.reverse(p));
-            road.from_node = pair_node(lf, rf);
-            road.to_node = pair_node(lt, rl);
-            Lane lane;
-            lane.width = width;
-            road.layout.lanes = {lane};
-            road.layout.markings = {MarkingLine{MarkingKind::border, MarkingStyle::none, -0.5 * width}, MarkingLine{MarkingKind::border, MarkingStyle::none, 0.5 * width}};
-            road.layout.forward = 1, road.layout.oneway = 1, road.layout.width = width, road.layout.centre_offset = 0.5 * width;
-            road.layout.centre_offset_start = road.layout.centre_offset_end = road.layout.centre_offset;
+        for (auto& road : lanelet2::lane_roads(c)) {
             store.insert_road(road);
             ++sum.lanes;
         }
@@ -223,7 +230,7 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
     Lanelet2ExportSummary sum;
     {
         std::ofstream os(out.temp_path(), std::ios::binary);
-        if (!os) throw InputError("cannot write '" + out.temp_path() + "'");
+        if (!os) out.fail_write(errno);
         os << "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' upload='never' generator='lanemap export'>\n";
         os << "  <!-- Map data (c) OpenStreetMap contributors, ODbL -->\n";
         std::int64_t next = -1;
@@ -265,8 +272,8 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 ++sum.lanelets;
             }
         os << ways << rels << "</osm>\n";
-        os.flush();
-        if (!os) throw Error("write to '" + out.temp_path() + "' failed");
+        os.close();
+        if (!os) out.fail_write(errno);
     }
     out.commit();
     return sum;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 namespace lanemap::gen {
 using namespace net;
@@ -23,6 +24,11 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
     join_way_splits(g, out);
     const auto tp1 = std::chrono::steady_clock::now();
     build_junction_areas(g);
+    for (const auto& j : g.jnodes) {
+        if (!j.crowded) continue;
+        warnings.add("junction: crowded node", "node " + std::to_string(j.node) + " joins " + std::to_string(j.ends.size()) +
+                                                   " road ends; its area is a plain polygon, flagged for review");
+    }
     const auto tp2 = std::chrono::steady_clock::now();
     const JunctionClusters clusters = merge_junctions(g, out);
     const auto tp3 = std::chrono::steady_clock::now();

@@ -64,7 +64,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
         const auto& m = members[mi];
         Junction jn;
         int capped = 0, missing = 0;
-        bool fallback = false, roundabout = false;
+        bool fallback = false, roundabout = false, crowded = false;
         double min_angle = 360.0, lanes = 0.0;
         int in = 0, outgoing = 0, oneways = 0;
         for (int idx : m) {
@@ -72,6 +72,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
             if (node.node > 0) jn.osm_node_ids.push_back(node.node);
             capped += node.capped + node.long_merge, missing += node.missing_corners;
             fallback = fallback || node.fallback;
+            crowded = crowded || node.crowded;
             min_angle = std::min(min_angle, node.min_angle);
             for (const End& end : node.ends) {
                 const Edge& e = edges[end.edge];
@@ -203,7 +204,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
             jn.polygon.clear();
             for (const auto& p : deg) jn.polygon.push_back({p.x, p.y});
         }
-        jn.review_status = jn.complexity >= opt.needs_fix_score ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
+        jn.review_status = jn.complexity >= opt.needs_fix_score || crowded ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
         out.junctions[mi] = std::move(jn);
     });
     for (const auto& list : consumed) {

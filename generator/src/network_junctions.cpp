@@ -23,6 +23,26 @@ struct Arm {
     double width() const { return right - left; }
 };
 
+/// A node of more than kMaxJunctionArms road ends: a regular 32-gon around it, wide enough for the
+/// ends' carriageways to lie side by side on its rim (capped at `cap` metres), each end trimmed there.
+void crowded_area(JNode& j, const std::vector<Arm>& arms, std::vector<Edge>& edges, const LocalProjection& proj,
+                  double cap) {
+    double widest = 0.0;
+    for (const auto& a : arms) widest = std::max(widest, a.width());
+    const double radius = std::clamp(widest * static_cast<double>(arms.size()) / (2.0 * std::numbers::pi), 1.0, cap);
+    for (const auto& a : arms) {
+        Edge& e = edges[a.end.edge];
+        (a.end.at_start ? e.trim_start : e.trim_end) = std::min(radius, length(a.out));
+    }
+    constexpr int kSides = 32;
+    for (int k = 0; k <= kSides; ++k) {
+        const double t = 2.0 * std::numbers::pi * (k % kSides) / kSides;
+        j.polygon.push_back(proj.reverse({radius * std::cos(t), radius * std::sin(t)}));
+    }
+    j.crowded = true;
+    j.fallback = true;
+}
+
 } // namespace
 
 void build_junction_areas(Graph& g) {
@@ -53,6 +73,7 @@ void build_junction_areas(Graph& g) {
             arms.push_back(std::move(arm));
         }
         if (arms.size() < 2) return;
+        if (arms.size() > kMaxJunctionArms) return crowded_area(j, arms, edges, proj, opt.max_trim);
         std::sort(arms.begin(), arms.end(), [](const Arm& x, const Arm& y) { return x.angle < y.angle; });
         double widest = 0.0;
         for (const auto& a : arms) widest = std::max(widest, a.width());

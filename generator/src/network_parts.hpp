@@ -52,7 +52,13 @@ struct JNode {
     int capped = 0, missing_corners = 0, long_merge = 0;
     bool fallback = false;
     double min_angle = 360.0;
+    bool crowded = false; ///< more road ends than kMaxJunctionArms: a plain area, flagged for review
 };
+
+/// More road ends at one node than any real junction has (a mapping fault, or a hub drawn as a star
+/// of ways): the corner search is quadratic in them and its polygon has no meaning, so the node gets a
+/// regular polygon for a person to look at instead.
+constexpr std::size_t kMaxJunctionArms = 64;
 
 /// Metres between two nearby points (equirectangular).
 double metres_between(LonLat a, LonLat b);

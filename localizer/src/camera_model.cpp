@@ -3,6 +3,8 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
+#include <cerrno>
+#include <fstream>
 #include <opencv2/core.hpp>
 
 #include <filesystem>
@@ -54,20 +56,25 @@ CameraModel CameraModel::load(const std::string& path) {
 }
 
 void CameraModel::save(const std::string& path) const {
+    // FileStorage writes to memory here: writing a file through it reports no failed write (a full
+    // disk would leave a short file to be renamed over the output), so the text is written and
+    // checked as any other output.
+    cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    fs << "image_width" << image_width << "image_height" << image_height;
+    cv::Mat k = (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
+    cv::Mat d(1, 5, CV_64F);
+    for (int i = 0; i < 5; ++i) d.at<double>(i) = distortion[i];
+    fs << "camera_matrix" << k << "distortion_coefficients" << d;
+    fs << "camera_height" << mount_height << "pitch" << pitch << "roll" << roll << "yaw" << yaw;
+    fs << "x_offset" << x_offset << "y_offset" << y_offset;
+    const std::string text = fs.releaseAndGetString();
     AtomicFile out(path);
     {
-        // The temporary name must keep the extension: FileStorage picks the format from it.
-        cv::FileStorage fs(out.temp_path() + ".yaml", cv::FileStorage::WRITE);
-        if (!fs.isOpened()) throw Error("cannot write '" + out.temp_path() + "'");
-        fs << "image_width" << image_width << "image_height" << image_height;
-        cv::Mat k = (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
-        cv::Mat d(1, 5, CV_64F);
-        for (int i = 0; i < 5; ++i) d.at<double>(i) = distortion[i];
-        fs << "camera_matrix" << k << "distortion_coefficients" << d;
-        fs << "camera_height" << mount_height << "pitch" << pitch << "roll" << roll << "yaw" << yaw;
-        fs << "x_offset" << x_offset << "y_offset" << y_offset;
+        std::ofstream f(out.temp_path(), std::ios::binary);
+        f << text;
+        f.close();
+        if (!f) out.fail_write(errno);
     }
-    std::filesystem::rename(out.temp_path() + ".yaml", out.temp_path());
     out.commit();
 }
 

@@ -5,6 +5,7 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
+#include <cerrno>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -192,7 +193,8 @@ void write_truth(const std::string& path, const std::vector<TruthRow>& rows) {
             std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%d,%.2f\n", r.frame, r.time, r.lat, r.lon, r.heading, r.s, r.lane, r.lane_width);
             f << buf;
         }
-        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        f.close();
+        if (!f) out.fail_write(errno);
     }
     out.commit();
 }
@@ -205,7 +207,8 @@ void write_log_marker(const std::string& dir, const std::string& what, const nlo
         std::ofstream f(out.temp_path());
         // Paths and names from the user may hold any bytes: replace what is not UTF-8 instead of failing.
         f << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        f.close();
+        if (!f) out.fail_write(errno);
     }
     out.commit();
 }

@@ -3,6 +3,7 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
+#include <cerrno>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -95,7 +96,8 @@ void save_png(const std::string& path, const RasterImage& image) {
     {
         std::ofstream f(out.temp_path(), std::ios::binary);
         f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-        if (!f) throw Error("cannot write '" + out.temp_path() + "'");
+        f.close();
+        if (!f) out.fail_write(errno);
     }
     out.commit();
 }

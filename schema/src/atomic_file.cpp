@@ -29,8 +29,7 @@ void AtomicFile::check_target(const std::string& path) {
     fs::path dir = target.parent_path();
     if (dir.empty()) dir = ".";
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError("output directory '" + dir.string() + "' does not exist");
-    if (::access(dir.c_str(), W_OK) != 0) throw InputError("output directory '" + dir.string() + "' is not writable");
+    require_writable_directory(dir.string());
     if (fs::is_directory(target, ec)) throw InputError("output '" + path + "' is a directory");
 }
 
@@ -51,6 +50,11 @@ AtomicFile::~AtomicFile() {
         std::filesystem::remove(temp_ + "-journal", ec);
     }
     detail::unregister_temp_file(temp_);
+}
+
+void AtomicFile::fail_write(int err) const {
+    if (err != ENOSPC && disk_full(std::filesystem::path(path_).parent_path().string())) err = ENOSPC;
+    throw Error("cannot write '" + path_ + "': " + (err ? std::strerror(err) : "write failed"));
 }
 
 void AtomicFile::commit() {

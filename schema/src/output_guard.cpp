@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstring>
 #include <filesystem>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 namespace lanemap {
@@ -103,6 +104,32 @@ void check_interrupted() {
     if (interrupted()) throw Interrupted("interrupted; the partial output was removed");
 }
 
+void require_writable_directory(const std::string& dir) {
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw InputError("output directory '" + dir + "' does not exist");
+    if (::access(dir.c_str(), W_OK) != 0) {
+        struct statvfs vfs {};
+        if (errno == EROFS || (::statvfs(dir.c_str(), &vfs) == 0 && (vfs.f_flag & ST_RDONLY)))
+            throw InputError("output directory '" + dir + "' is on a read-only file system");
+        throw InputError("output directory '" + dir + "' is not writable");
+    }
+}
+
+bool disk_full(const std::string& dir) {
+    struct statvfs vfs {};
+    return ::statvfs(dir.empty() ? "." : dir.c_str(), &vfs) == 0 && vfs.f_bavail == 0;
+}
+
+void AtomicDir::fail_write(int err) const {
+    if (err != ENOSPC && disk_full(fs::path(path_).parent_path().string())) err = ENOSPC;
+    throw Error("cannot write '" + path_ + "': " + (err ? std::strerror(err) : "write failed"));
+}
+
+void AtomicDir::rethrow_write_failure() const {
+    if (disk_full(fs::path(path_).parent_path().string())) fail_write(ENOSPC);
+    throw;
+}
+
 AtomicDir::AtomicDir(std::string path, bool overwrite, Owned owned) : overwrite_(overwrite), owned_(std::move(owned)) {
     std::error_code ec;
     // "." or "logs/" name a directory by its parent's entry: work with that entry.
@@ -114,8 +141,7 @@ AtomicDir::AtomicDir(std::string path, bool overwrite, Owned owned) : overwrite_
         throw InputError("output '" + path + "' is the current directory or holds it; not replaced");
     path_ = p.string();
     const fs::path parent = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-    if (!fs::is_directory(parent, ec)) throw InputError("output directory '" + parent.string() + "' does not exist");
-    if (::access(parent.c_str(), W_OK) != 0) throw InputError("output directory '" + parent.string() + "' is not writable");
+    require_writable_directory(parent.string());
     if (fs::exists(fs::symlink_status(p, ec))) {
         if (!overwrite_) throw InputError("output '" + path + "' exists (use --overwrite to replace it)");
         std::string why;

@@ -3,6 +3,7 @@
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "migrations.hpp"
+#include "sqlite_failure.hpp"
 #include "wkb.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
@@ -14,8 +15,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <map>
+#include <mutex>
+#include <sys/statvfs.h>
+#include <unistd.h>
 #include <utility>
 
 namespace lanemap {
@@ -27,7 +33,7 @@ public:
     Stmt() = default;
     Stmt(sqlite3* db, const std::string& sql) : db_(db) {
         if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) {
-            throw DatabaseError("cannot prepare '" + sql + "': " + sqlite3_errmsg(db));
+            throw DatabaseError(detail::sqlite_failure(db, "cannot prepare a query"));
         }
     }
     Stmt(const Stmt&) = delete;
@@ -57,7 +63,7 @@ public:
         const int rc = sqlite3_step(s_);
         if (rc == SQLITE_ROW) return true;
         if (rc == SQLITE_DONE) return false;
-        throw DatabaseError(std::string("query failed: ") + sqlite3_errmsg(db_));
+        throw DatabaseError(detail::sqlite_failure(db_, "query failed"));
     }
     void run() {
         while (step()) {
@@ -95,7 +101,7 @@ private:
         }
     }
     Stmt& check(int rc) {
-        if (rc != SQLITE_OK) throw DatabaseError(std::string("bind failed: ") + sqlite3_errmsg(db_));
+        if (rc != SQLITE_OK) throw DatabaseError(detail::sqlite_failure(db_, "bind failed"));
         return *this;
     }
     sqlite3* db_ = nullptr;
@@ -105,9 +111,8 @@ private:
 void exec(sqlite3* db, const std::string& sql, const std::string& what) {
     char* err = nullptr;
     if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-        std::string msg = err ? err : sqlite3_errmsg(db);
         sqlite3_free(err);
-        throw DatabaseError(what + ": " + msg);
+        throw DatabaseError(detail::sqlite_failure(db, what));
     }
 }
 
@@ -163,6 +168,40 @@ struct Store::Impl {
         exec(db, "PRAGMA foreign_keys = ON", "pragma");
     }
 
+    /// SpatiaLite's metadata with only the WGS84 reference systems. SpatiaLite prints its own
+    /// failures to stderr (several lines on a full disk) whatever the verbosity, so stderr is held
+    /// back for the call and the failure becomes one error here.
+    void init_spatial_metadata() {
+        static std::mutex stderr_mutex;
+        std::int64_t ok = 0;
+        {
+            const std::lock_guard<std::mutex> lock(stderr_mutex);
+            std::fflush(stderr);
+            const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
+            if (saved >= 0 && null >= 0) ::dup2(null, 2);
+            try {
+                Stmt init(db, "SELECT InitSpatialMetadata(1, 'WGS84')");
+                init.step();
+                ok = init.col_int(0);
+            } catch (...) {
+                ok = 0;
+            }
+            std::fflush(stderr);
+            if (saved >= 0 && null >= 0) ::dup2(saved, 2);
+            if (saved >= 0) ::close(saved);
+            if (null >= 0) ::close(null);
+        }
+        if (ok) return;
+        struct statvfs fs {};
+        const std::string dir = std::filesystem::path(path).parent_path().string();
+        if ((sqlite3_errcode(db) & 0xff) == SQLITE_FULL ||
+            (::statvfs(dir.empty() ? "." : dir.c_str(), &fs) == 0 && fs.f_bavail == 0)) {
+            throw DatabaseError("no space left on the disk of '" + (dir.empty() ? std::string(".") : dir) +
+                                "' (No space left on device)");
+        }
+        throw DatabaseError(detail::sqlite_failure(db, "cannot create the SpatiaLite metadata"));
+    }
+
     int user_version() const {
         Stmt s(db, "PRAGMA user_version");
         s.step();
@@ -176,10 +215,7 @@ struct Store::Impl {
             // EPSG table adds seconds and megabytes we do not use).
             Stmt check(db, "SELECT CheckSpatialMetaData()");
             check.step();
-            if (check.col_int(0) == 0) {
-                Stmt init(db, "SELECT InitSpatialMetadata(1, 'WGS84')");
-                init.step();
-            }
+            if (check.col_int(0) == 0) init_spatial_metadata();
         }
         for (const auto& m : detail::kMigrations) {
             if (m.version <= version) continue;
@@ -220,10 +256,30 @@ Store Store::create(const std::string& path) {
     return Store(std::move(impl));
 }
 
+namespace {
+/// A write that was killed (the editor's save, a generate into its own map) leaves a hot rollback
+/// journal beside the map. A read-only connection cannot roll it back and SQLite then refuses the map
+/// ("not a database", SQLITE_READONLY_ROLLBACK) until something opens it for writing: do that first,
+/// briefly, where the folder can be written. Reading takes a shared lock, which rolls a hot journal back;
+/// a journal that belongs to a write still in progress is not hot and is left alone.
+void roll_back_hot_journal(const std::string& path) {
+    std::error_code ec;
+    const std::string journal = path + "-journal";
+    if (!std::filesystem::exists(journal, ec) || std::filesystem::file_size(journal, ec) == 0) return;
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) == SQLITE_OK) {
+        sqlite3_busy_timeout(db, 2000);
+        sqlite3_exec(db, "PRAGMA user_version", nullptr, nullptr, nullptr);
+    }
+    sqlite3_close_v2(db); // the read-only open below reports whatever is still wrong
+}
+} // namespace
+
 Store Store::open(const std::string& path, Mode mode) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError("'" + path + "' does not exist");
     if (std::filesystem::is_directory(path, ec)) throw InputError("'" + path + "' is a directory, not a map");
+    if (mode == Mode::read_only) roll_back_hot_journal(path);
     auto impl = std::make_unique<Impl>();
     impl->open(path, (mode == Mode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_NOMUTEX);
     int version = 0;
@@ -233,6 +289,9 @@ Store Store::open(const std::string& path, Mode mode) {
         const int code = sqlite3_errcode(impl->db);
         if (code == SQLITE_BUSY || code == SQLITE_LOCKED || std::string(e.what()).find("locked") != std::string::npos)
             throw InputError("'" + path + "' is locked by another program (a write in progress); try again when it is done");
+        if (sqlite3_extended_errcode(impl->db) == SQLITE_READONLY_ROLLBACK)
+            throw InputError("'" + path + "' has an unfinished write (a program was stopped while saving it) that "
+                             "only a writable open can undo, and its folder cannot be written");
         throw InputError("'" + path + "' is not an SQLite database");
     }
     if (version > latest_schema_version()) {

@@ -1,4 +1,5 @@
 #include "lanemap/map/tiles.hpp"
+#include "sqlite_failure.hpp"
 
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geometry.hpp"
@@ -212,10 +213,10 @@ void write_mbtiles(const std::string& path, const std::map<std::string, std::str
     auto exec = [&](const char* sql) {
         char* err = nullptr;
         if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-            std::string msg = err ? err : "?";
             sqlite3_free(err);
+            const std::string msg = detail::sqlite_failure(db, "MBTiles");
             sqlite3_close(db);
-            throw DatabaseError(std::string("MBTiles: ") + msg);
+            throw DatabaseError(msg);
         }
     };
     exec("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; BEGIN;"
@@ -228,7 +229,12 @@ void write_mbtiles(const std::string& path, const std::map<std::string, std::str
     for (const auto& [k, v] : metadata) {
         sqlite3_bind_text(m, 1, k.c_str(), -1, SQLITE_TRANSIENT);
         sqlite3_bind_text(m, 2, v.c_str(), -1, SQLITE_TRANSIENT);
-        sqlite3_step(m);
+        if (sqlite3_step(m) != SQLITE_DONE) {
+            const std::string msg = detail::sqlite_failure(db, "MBTiles: cannot write metadata '" + k + "'");
+            sqlite3_finalize(m);
+            sqlite3_close(db);
+            throw DatabaseError(msg);
+        }
         sqlite3_reset(m);
     }
     sqlite3_finalize(m);
@@ -240,9 +246,10 @@ void write_mbtiles(const std::string& path, const std::map<std::string, std::str
         sqlite3_bind_int(t, 3, (1 << id.z) - 1 - id.y);
         sqlite3_bind_blob(t, 4, data.data(), static_cast<int>(data.size()), SQLITE_TRANSIENT);
         if (sqlite3_step(t) != SQLITE_DONE) {
+            const std::string msg = detail::sqlite_failure(db, "MBTiles: cannot insert tile " + name(id));
             sqlite3_finalize(t);
             sqlite3_close(db);
-            throw DatabaseError("MBTiles: cannot insert tile " + name(id));
+            throw DatabaseError(msg);
         }
         sqlite3_reset(t);
     }

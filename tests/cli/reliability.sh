@@ -101,6 +101,39 @@ printf '%%YAML:1.0\n---\ncamera_matrix: 5\n' >shape.yaml
 expect_error "a camera file of the wrong shape" T "$LANEMAP" detect log/image_02/data/0000000000.png --calib shape.yaml -o s.csv
 check "  ... says what a camera file needs" grep -q "3x3" err.txt
 
+# OSM that took time out of all proportion: a way that goes back and forth over ten nodes 8,000 times
+# (46 s and 760 MB before: every node a junction of 1,600 arms) and 1,600 ways drawn to one node (33 s,
+# and validate of that map never ended). Now the passes again are left out with a warning naming the
+# segment, and the crowded node gets a plain area flagged for review; each well within 20 s.
+python3 - <<'PY'
+import math
+with open("zigzag.osm", "w") as f:
+    f.write('<?xml version="1.0"?>\n<osm version="0.6">\n')
+    for i in range(10): f.write(f'<node id="{i + 1}" lat="47.14" lon="{9.52 + i * 0.0002:.7f}"/>\n')
+    f.write('<way id="1">')
+    k, d = 0, 1
+    for _ in range(8000):
+        f.write(f'<nd ref="{k + 1}"/>')
+        if not 0 <= k + d <= 9: d = -d
+        k += d
+    f.write('<tag k="highway" v="residential"/></way>\n</osm>\n')
+with open("star.osm", "w") as f:
+    f.write('<?xml version="1.0"?>\n<osm version="0.6">\n<node id="1" lat="47.14" lon="9.52"/>\n')
+    for i in range(1600):
+        a = 2 * math.pi * i / 1600
+        f.write(f'<node id="{i + 2}" lat="{47.14 + 0.002 * math.sin(a):.7f}" lon="{9.52 + 0.003 * math.cos(a):.7f}"/>\n')
+    for i in range(1600): f.write(f'<way id="{i + 1}"><nd ref="1"/><nd ref="{i + 2}"/><tag k="highway" v="residential"/></way>\n')
+    f.write('</osm>\n')
+PY
+timeout 20 "$LANEMAP" generate zigzag.osm -o zigzag.sqlite --json >zigzag.json 2>zigzag.err
+check "a way over its own segments 8,000 times: a map within 20 s (rc $?)" test -s zigzag.sqlite
+check "  ... one road of 3 lines, the passes again named in a warning" bash -c "grep -q '\"way: segment twice\": 1' zigzag.json && test \$(sqlite3 zigzag.sqlite 'SELECT count(*) FROM markings') -eq 3"
+timeout 20 "$LANEMAP" generate star.osm -o star.sqlite --json >star.json 2>star.err
+check "1,600 ways drawn to one node: a map within 20 s (rc $?)" test -s star.sqlite
+check "  ... the crowded node is a warning and a junction that needs fixing" bash -c "grep -q '\"junction: crowded node\": 1' star.json && test \"\$(sqlite3 star.sqlite 'SELECT review_status FROM junctions')\" = needs_fix"
+timeout 20 "$LANEMAP" validate star.sqlite >star.val 2>&1
+check "  ... validate of that map ends within 20 s (rc $?)" test $? -le 1
+
 # Two runs writing the same map at once: each writes its own temporary and renames it, so the map is
 # one of them, whole; no temporary is left.
 "$LANEMAP" generate "$SRC/samples/town.osm" -o same.sqlite -q &

@@ -10,6 +10,7 @@
 
 #include "lanemap/localizer/log_files.hpp"
 
+#include <cerrno>
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -193,81 +194,86 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
     if (!o.map.empty()) inputs.push_back(o.map);
     refuse_output_over_input(out_dir, inputs, log_input_names());
     AtomicDir out(out_dir, o.overwrite, is_lanemap_log);
-    const fs::path tmp(out.temp_path());
-    fs::create_directories(tmp / cam_dir / "data");
-    fs::create_directories(tmp / "oxts" / "data");
-    res.camera.save((tmp / "camera.yaml").string());
-    std::ofstream img_ts(tmp / cam_dir / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
-    // The same draws as the simulator's: GNSS from the fitted model, odometry errors from the fitted
-    // model (a wheel-speed scale and a gyro bias for the drive, and noise per record).
-    GnssError gnss(o.gnss, o.seed * 31 + 7);
-    const OdometryModel odo = default_odometry_model();
-    std::mt19937_64 rng(o.seed * 7919 + 13);
-    std::normal_distribution<double> n01(0, 1);
-    const auto [speed_scale, gyro_bias] = draw_drive_errors(odo, o.seed);
-    std::vector<TruthRow> rows;
-    double s = 0, gss = 0;
-    Point2 prev{};
-    for (std::size_t i = 0; i < images.size(); ++i) {
-        const Oxts& tr = truth[i];
-        const Point2 p = proj.forward({tr.lon(), tr.lat()});
-        if (i > 0) s += std::hypot(p.x - prev.x, p.y - prev.y);
-        prev = p;
-        const std::string name = images[i].filename().string();
-        const fs::path dst = tmp / cam_dir / "data" / name;
-        if (o.copy_frames) fs::copy_file(images[i], dst);
-        else fs::create_symlink(fs::absolute(images[i]), dst);
-        const auto e = gnss.next(i == 0 ? 0.1 : t[i] - t[i - 1]);
-        gss += e[0] * e[0] + e[1] * e[1];
-        const LonLat fix = proj.reverse({p.x + e[0], p.y + e[1]});
-        Oxts ox = tr;
-        ox.f[0] = fix.lat, ox.f[1] = fix.lon;
-        ox.f[3] = tr.roll() + 0.0005 * n01(rng), ox.f[4] = tr.pitch() + 0.0005 * n01(rng);
-        ox.f[5] = wrap_pi(tr.yaw() + 0.003 * n01(rng)); // a fused heading of about 0.2 deg, as simulated
-        ox.f[8] = tr.vf() * speed_scale + odo.speed_noise * n01(rng);
-        ox.f[22] = tr.wu() + gyro_bias + odo.gyro_noise * n01(rng);
-        ox.f[23] = o.gnss.stated_accuracy();
-        {
-            std::ofstream f(tmp / "oxts" / "data" / (images[i].stem().string() + ".txt"));
-            f.precision(14);
-            for (int k = 0; k < 30; ++k) f << (k ? " " : "") << ox.f[static_cast<std::size_t>(k)];
-            f << "\n";
-            if (!f) throw Error("cannot write the OXTS records under '" + tmp.string() + "'");
-        }
-        img_ts << image_times[i] << "\n";
-        oxts_ts << oxts_times[i] << "\n";
-        TruthRow row{static_cast<int>(i), t[i] - t[0], tr.lat(), tr.lon(), tr.yaw(), s, 0, 3.5};
-        if (map) {
-            const auto [lane, width] = lane_at(map->segments_near({tr.lon(), tr.lat()}, 15.0), proj, p, tr.yaw());
-            if (lane >= 0) {
-                row.lane = lane, row.lane_width = width;
-                ++res.lanes_found;
+    try {
+        const fs::path tmp(out.temp_path());
+        fs::create_directories(tmp / cam_dir / "data");
+        fs::create_directories(tmp / "oxts" / "data");
+        res.camera.save((tmp / "camera.yaml").string());
+        std::ofstream img_ts(tmp / cam_dir / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
+        // The same draws as the simulator's: GNSS from the fitted model, odometry errors from the fitted
+        // model (a wheel-speed scale and a gyro bias for the drive, and noise per record).
+        GnssError gnss(o.gnss, o.seed * 31 + 7);
+        const OdometryModel odo = default_odometry_model();
+        std::mt19937_64 rng(o.seed * 7919 + 13);
+        std::normal_distribution<double> n01(0, 1);
+        const auto [speed_scale, gyro_bias] = draw_drive_errors(odo, o.seed);
+        std::vector<TruthRow> rows;
+        double s = 0, gss = 0;
+        Point2 prev{};
+        for (std::size_t i = 0; i < images.size(); ++i) {
+            const Oxts& tr = truth[i];
+            const Point2 p = proj.forward({tr.lon(), tr.lat()});
+            if (i > 0) s += std::hypot(p.x - prev.x, p.y - prev.y);
+            prev = p;
+            const std::string name = images[i].filename().string();
+            const fs::path dst = tmp / cam_dir / "data" / name;
+            if (o.copy_frames) fs::copy_file(images[i], dst);
+            else fs::create_symlink(fs::absolute(images[i]), dst);
+            const auto e = gnss.next(i == 0 ? 0.1 : t[i] - t[i - 1]);
+            gss += e[0] * e[0] + e[1] * e[1];
+            const LonLat fix = proj.reverse({p.x + e[0], p.y + e[1]});
+            Oxts ox = tr;
+            ox.f[0] = fix.lat, ox.f[1] = fix.lon;
+            ox.f[3] = tr.roll() + 0.0005 * n01(rng), ox.f[4] = tr.pitch() + 0.0005 * n01(rng);
+            ox.f[5] = wrap_pi(tr.yaw() + 0.003 * n01(rng)); // a fused heading of about 0.2 deg, as simulated
+            ox.f[8] = tr.vf() * speed_scale + odo.speed_noise * n01(rng);
+            ox.f[22] = tr.wu() + gyro_bias + odo.gyro_noise * n01(rng);
+            ox.f[23] = o.gnss.stated_accuracy();
+            {
+                std::ofstream f(tmp / "oxts" / "data" / (images[i].stem().string() + ".txt"));
+                f.precision(14);
+                for (int k = 0; k < 30; ++k) f << (k ? " " : "") << ox.f[static_cast<std::size_t>(k)];
+                f << "\n";
+                f.close();
+                if (!f) out.fail_write(errno);
             }
+            img_ts << image_times[i] << "\n";
+            oxts_ts << oxts_times[i] << "\n";
+            TruthRow row{static_cast<int>(i), t[i] - t[0], tr.lat(), tr.lon(), tr.yaw(), s, 0, 3.5};
+            if (map) {
+                const auto [lane, width] = lane_at(map->segments_near({tr.lon(), tr.lat()}, 15.0), proj, p, tr.yaw());
+                if (lane >= 0) {
+                    row.lane = lane, row.lane_width = width;
+                    ++res.lanes_found;
+                }
+            }
+            rows.push_back(row);
+            if (progress) progress(static_cast<int>(i + 1), static_cast<int>(images.size()));
+            check_interrupted();
         }
-        rows.push_back(row);
-        if (progress) progress(static_cast<int>(i + 1), static_cast<int>(images.size()));
-        check_interrupted();
+        img_ts.close(), oxts_ts.close();
+        if (!img_ts || !oxts_ts) out.fail_write(errno);
+        write_truth((tmp / "ground_truth.csv").string(), rows);
+        write_log_marker(tmp.string(), "import-kitti",
+                         {{"source", "KITTI raw drive (Geiger et al., IJRR 2013; CC BY-NC-SA 3.0)"},
+                          {"drive", drive.string()},
+                          {"calibration", calib},
+                          {"camera", o.camera},
+                          {"frames", o.copy_frames ? "copied" : "linked"},
+                          {"imu_height_m", kKittiImuHeight},
+                          {"imu_height_source", "KITTI set-up drawing, IJRR 2013 Fig. 3 (GPS/IMU 0.93 m above the road)"},
+                          {"truth", "OXTS RT3003 RTK GNSS/INS poses (about 3 cm)"},
+                          {"gnss", o.gnss.source},
+                          {"seed", o.seed}});
+        out.commit();
+        res.frames = static_cast<int>(images.size());
+        res.length_m = s;
+        res.duration_s = t.back() - t.front();
+        res.gnss_rms = std::sqrt(gss / static_cast<double>(images.size()));
+        return res;
+    } catch (const std::exception&) {
+        out.rethrow_write_failure(); // a full disk names the log, not a file inside its temporary
     }
-    img_ts.close(), oxts_ts.close();
-    if (!img_ts || !oxts_ts) throw Error("cannot write the timestamps under '" + tmp.string() + "'");
-    write_truth((tmp / "ground_truth.csv").string(), rows);
-    write_log_marker(tmp.string(), "import-kitti",
-                     {{"source", "KITTI raw drive (Geiger et al., IJRR 2013; CC BY-NC-SA 3.0)"},
-                      {"drive", drive.string()},
-                      {"calibration", calib},
-                      {"camera", o.camera},
-                      {"frames", o.copy_frames ? "copied" : "linked"},
-                      {"imu_height_m", kKittiImuHeight},
-                      {"imu_height_source", "KITTI set-up drawing, IJRR 2013 Fig. 3 (GPS/IMU 0.93 m above the road)"},
-                      {"truth", "OXTS RT3003 RTK GNSS/INS poses (about 3 cm)"},
-                      {"gnss", o.gnss.source},
-                      {"seed", o.seed}});
-    out.commit();
-    res.frames = static_cast<int>(images.size());
-    res.length_m = s;
-    res.duration_s = t.back() - t.front();
-    res.gnss_rms = std::sqrt(gss / static_cast<double>(images.size()));
-    return res;
 }
 
 } // namespace lanemap::loc

@@ -15,6 +15,7 @@
 #include "lanemap/map/projection.hpp"
 #include "lanemap/map/store.hpp"
 
+#include <cerrno>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -155,137 +156,143 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     // only when it is a log lanemap wrote, and never when it is (or holds) the map.
     refuse_output_over_input(out_dir, {world}, log_input_names());
     AtomicDir out(out_dir, o.overwrite, is_lanemap_log);
-    const fs::path tmp(out.temp_path());
-    fs::create_directories(tmp / "image_02" / "data");
-    fs::create_directories(tmp / "oxts" / "data");
-    cam.save((tmp / "camera.yaml").string());
-    std::ofstream img_ts(tmp / "image_02" / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
-    GnssError gnss(o.gnss, o.seed * 31 + 7);
-    std::vector<TruthRow> truth;
-    SimResult res;
-    double s = 0, prev_heading = route.front().heading, prev_speed = route.front().speed, gss = 0;
-    RasterImage img;
-    img.width = cam.image_width, img.height = cam.image_height, img.channels = 3;
-    img.pixels.resize(static_cast<std::size_t>(img.width) * img.height * 3);
-    for (int k = 0; k < o.frames; ++k) {
-        const double t = k * dt;
-        const RouteSample r = route_at(route, s);
-        // At the end of the route the car brakes to a stop and waits.
-        const double to_end = route.back().s - s;
-        const double speed = std::min(r.speed, std::sqrt(std::max(0.0, 2 * 1.5 * to_end)));
-        const double accel = k == 0 ? 0 : (speed - prev_speed) / dt;
-        const double dh = wrap_pi(r.heading - prev_heading);
-        const double yaw_rate = k == 0 ? r.curvature * speed : dh / dt;
-        // Suspension: braking dips the nose, curves lean the body out, the road shakes a little.
-        const double pitch = 0.006 * -accel + 0.0015 * std::sin(2 * kPi * t / 1.3) + 0.0007 * n01(rng);
-        const double roll = 0.005 * speed * yaw_rate + 0.001 * std::sin(2 * kPi * t / 2.1);
-        const double gain = 1.0 + 0.2 * std::sin(2 * kPi * t / 20.0); // clouds, tunnels, the sun
-        // Render: every pixel below the horizon sees the ground.
-        const GroundHomography g(cam, roll, pitch);
-        const auto& R = g.rotation();
-        const double c = std::cos(r.heading), sn = std::sin(r.heading);
-        const double horizon = g.horizon_row();
-        for (int v = 0; v < img.height; ++v) {
-            std::uint8_t* row = img.row(v);
-            for (int u = 0; u < img.width; ++u) {
-                double grey = 175 + 20 * (static_cast<double>(v) / img.height); // sky and scenery
-                // OpenCV's convention, as the camera file says: pixel (u, v) is centred on (u, v).
-                const double xn = (u - cam.cx) / cam.fx, yn = (v - cam.cy) / cam.fy;
-                const double ray[3] = {R[0] * xn + R[3] * yn + R[6], R[1] * xn + R[4] * yn + R[7], R[2] * xn + R[5] * yn + R[8]};
-                if (v > horizon + 1 && ray[2] < -1e-6) {
-                    const double sc = cam.mount_height / -ray[2];
-                    const double gx = cam.x_offset + sc * ray[0], gy = cam.y_offset + sc * ray[1];
-                    const double wx = r.p.x + c * gx - sn * gy, wy = r.p.y + sn * gx + c * gy;
-                    const double fp = std::max(0.01, sc / cam.fx * 1.2);
-                    grey = 92 + 7 * hash01(static_cast<long long>(std::floor(wx * 8)), static_cast<long long>(std::floor(wy * 8)), o.seed) +
-                           4 * hash01(static_cast<long long>(std::floor(wx)), static_cast<long long>(std::floor(wy)), o.seed + 1);
-                    const double p = paint.cover(wx, wy, fp);
-                    grey += p * (200 - grey);
-                    for (const auto& sh : shadows)
-                        if (std::hypot(wx - sh.c.x, wy - sh.c.y) < sh.r) grey *= 0.6;
-                }
-                grey = std::clamp(grey * gain + 2.5 * n01(rng), 0.0, 255.0);
-                std::uint8_t* q = row + 3 * u;
-                q[0] = static_cast<std::uint8_t>(grey * 0.95), q[1] = static_cast<std::uint8_t>(grey), q[2] = static_cast<std::uint8_t>(grey);
-            }
-        }
-        if (o.distractors) {
-            // Poles beside the road every 30 m (bright verticals), and a car 18-25 m ahead.
-            auto project = [&](double gx, double gy, double gz, double* pu, double* pv) {
-                const double d[3] = {gx - cam.x_offset, gy - cam.y_offset, gz - cam.mount_height};
-                const double pc[3] = {R[0] * d[0] + R[1] * d[1] + R[2] * d[2], R[3] * d[0] + R[4] * d[1] + R[5] * d[2], R[6] * d[0] + R[7] * d[1] + R[8] * d[2]};
-                if (pc[2] < 0.5) return false;
-                *pu = cam.fx * pc[0] / pc[2] + cam.cx, *pv = cam.fy * pc[1] / pc[2] + cam.cy;
-                return true;
-            };
-            auto fill = [&](double u0, double v0, double u1, double v1, int grey) {
-                for (int v = std::max(0, static_cast<int>(v0)); v < std::min(img.height, static_cast<int>(v1)); ++v)
-                    for (int u = std::max(0, static_cast<int>(u0)); u < std::min(img.width, static_cast<int>(u1)); ++u) {
-                        std::uint8_t* q = img.row(v) + 3 * u;
-                        q[0] = q[1] = q[2] = static_cast<std::uint8_t>(grey);
+    try {
+        const fs::path tmp(out.temp_path());
+        fs::create_directories(tmp / "image_02" / "data");
+        fs::create_directories(tmp / "oxts" / "data");
+        cam.save((tmp / "camera.yaml").string());
+        std::ofstream img_ts(tmp / "image_02" / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
+        GnssError gnss(o.gnss, o.seed * 31 + 7);
+        std::vector<TruthRow> truth;
+        SimResult res;
+        double s = 0, prev_heading = route.front().heading, prev_speed = route.front().speed, gss = 0;
+        RasterImage img;
+        img.width = cam.image_width, img.height = cam.image_height, img.channels = 3;
+        img.pixels.resize(static_cast<std::size_t>(img.width) * img.height * 3);
+        for (int k = 0; k < o.frames; ++k) {
+            const double t = k * dt;
+            const RouteSample r = route_at(route, s);
+            // At the end of the route the car brakes to a stop and waits.
+            const double to_end = route.back().s - s;
+            const double speed = std::min(r.speed, std::sqrt(std::max(0.0, 2 * 1.5 * to_end)));
+            const double accel = k == 0 ? 0 : (speed - prev_speed) / dt;
+            const double dh = wrap_pi(r.heading - prev_heading);
+            const double yaw_rate = k == 0 ? r.curvature * speed : dh / dt;
+            // Suspension: braking dips the nose, curves lean the body out, the road shakes a little.
+            const double pitch = 0.006 * -accel + 0.0015 * std::sin(2 * kPi * t / 1.3) + 0.0007 * n01(rng);
+            const double roll = 0.005 * speed * yaw_rate + 0.001 * std::sin(2 * kPi * t / 2.1);
+            const double gain = 1.0 + 0.2 * std::sin(2 * kPi * t / 20.0); // clouds, tunnels, the sun
+            // Render: every pixel below the horizon sees the ground.
+            const GroundHomography g(cam, roll, pitch);
+            const auto& R = g.rotation();
+            const double c = std::cos(r.heading), sn = std::sin(r.heading);
+            const double horizon = g.horizon_row();
+            for (int v = 0; v < img.height; ++v) {
+                std::uint8_t* row = img.row(v);
+                for (int u = 0; u < img.width; ++u) {
+                    double grey = 175 + 20 * (static_cast<double>(v) / img.height); // sky and scenery
+                    // OpenCV's convention, as the camera file says: pixel (u, v) is centred on (u, v).
+                    const double xn = (u - cam.cx) / cam.fx, yn = (v - cam.cy) / cam.fy;
+                    const double ray[3] = {R[0] * xn + R[3] * yn + R[6], R[1] * xn + R[4] * yn + R[7], R[2] * xn + R[5] * yn + R[8]};
+                    if (v > horizon + 1 && ray[2] < -1e-6) {
+                        const double sc = cam.mount_height / -ray[2];
+                        const double gx = cam.x_offset + sc * ray[0], gy = cam.y_offset + sc * ray[1];
+                        const double wx = r.p.x + c * gx - sn * gy, wy = r.p.y + sn * gx + c * gy;
+                        const double fp = std::max(0.01, sc / cam.fx * 1.2);
+                        grey = 92 + 7 * hash01(static_cast<long long>(std::floor(wx * 8)), static_cast<long long>(std::floor(wy * 8)), o.seed) +
+                               4 * hash01(static_cast<long long>(std::floor(wx)), static_cast<long long>(std::floor(wy)), o.seed + 1);
+                        const double p = paint.cover(wx, wy, fp);
+                        grey += p * (200 - grey);
+                        for (const auto& sh : shadows)
+                            if (std::hypot(wx - sh.c.x, wy - sh.c.y) < sh.r) grey *= 0.6;
                     }
-            };
-            const double first = std::ceil(s / 30.0) * 30.0;
-            for (double ps = first; ps < s + 60; ps += 30) {
-                const auto pr = route_at(route, ps);
-                const double wx = pr.p.x - std::sin(pr.heading) * 6.5, wy = pr.p.y + std::cos(pr.heading) * 6.5;
-                const double gx = c * (wx - r.p.x) + sn * (wy - r.p.y), gy = -sn * (wx - r.p.x) + c * (wy - r.p.y);
-                double u0, v0, u1, v1;
-                if (project(gx, gy, 0, &u0, &v0) && project(gx, gy, 5, &u1, &v1)) {
-                    const double w = std::max(2.0, 0.15 * cam.fx / std::max(gx, 1.0));
-                    fill(u0 - w / 2, v1, u0 + w / 2, v0, 215);
+                    grey = std::clamp(grey * gain + 2.5 * n01(rng), 0.0, 255.0);
+                    std::uint8_t* q = row + 3 * u;
+                    q[0] = static_cast<std::uint8_t>(grey * 0.95), q[1] = static_cast<std::uint8_t>(grey), q[2] = static_cast<std::uint8_t>(grey);
                 }
             }
-            const double ahead = 21 + 4 * std::sin(2 * kPi * t / 15);
-            const auto cr = route_at(route, s + ahead);
-            const double gx = c * (cr.p.x - r.p.x) + sn * (cr.p.y - r.p.y), gy = -sn * (cr.p.x - r.p.x) + c * (cr.p.y - r.p.y);
-            double ul, vb, ur, vt;
-            if (project(gx, gy + 0.9, 0, &ul, &vb) && project(gx, gy - 0.9, 1.5, &ur, &vt)) {
-                fill(ul, vt, ur, vb, 35);
-                fill(ul, vt, ur, vt + 2, 190); // a bright roof edge: a horizontal line, not paint
+            if (o.distractors) {
+                // Poles beside the road every 30 m (bright verticals), and a car 18-25 m ahead.
+                auto project = [&](double gx, double gy, double gz, double* pu, double* pv) {
+                    const double d[3] = {gx - cam.x_offset, gy - cam.y_offset, gz - cam.mount_height};
+                    const double pc[3] = {R[0] * d[0] + R[1] * d[1] + R[2] * d[2], R[3] * d[0] + R[4] * d[1] + R[5] * d[2], R[6] * d[0] + R[7] * d[1] + R[8] * d[2]};
+                    if (pc[2] < 0.5) return false;
+                    *pu = cam.fx * pc[0] / pc[2] + cam.cx, *pv = cam.fy * pc[1] / pc[2] + cam.cy;
+                    return true;
+                };
+                auto fill = [&](double u0, double v0, double u1, double v1, int grey) {
+                    for (int v = std::max(0, static_cast<int>(v0)); v < std::min(img.height, static_cast<int>(v1)); ++v)
+                        for (int u = std::max(0, static_cast<int>(u0)); u < std::min(img.width, static_cast<int>(u1)); ++u) {
+                            std::uint8_t* q = img.row(v) + 3 * u;
+                            q[0] = q[1] = q[2] = static_cast<std::uint8_t>(grey);
+                        }
+                };
+                const double first = std::ceil(s / 30.0) * 30.0;
+                for (double ps = first; ps < s + 60; ps += 30) {
+                    const auto pr = route_at(route, ps);
+                    const double wx = pr.p.x - std::sin(pr.heading) * 6.5, wy = pr.p.y + std::cos(pr.heading) * 6.5;
+                    const double gx = c * (wx - r.p.x) + sn * (wy - r.p.y), gy = -sn * (wx - r.p.x) + c * (wy - r.p.y);
+                    double u0, v0, u1, v1;
+                    if (project(gx, gy, 0, &u0, &v0) && project(gx, gy, 5, &u1, &v1)) {
+                        const double w = std::max(2.0, 0.15 * cam.fx / std::max(gx, 1.0));
+                        fill(u0 - w / 2, v1, u0 + w / 2, v0, 215);
+                    }
+                }
+                const double ahead = 21 + 4 * std::sin(2 * kPi * t / 15);
+                const auto cr = route_at(route, s + ahead);
+                const double gx = c * (cr.p.x - r.p.x) + sn * (cr.p.y - r.p.y), gy = -sn * (cr.p.x - r.p.x) + c * (cr.p.y - r.p.y);
+                double ul, vb, ur, vt;
+                if (project(gx, gy + 0.9, 0, &ul, &vb) && project(gx, gy - 0.9, 1.5, &ur, &vt)) {
+                    fill(ul, vt, ur, vb, 35);
+                    fill(ul, vt, ur, vt + 2, 190); // a bright roof edge: a horizontal line, not paint
+                }
             }
+            char name[32];
+            std::snprintf(name, sizeof name, "%010d", k);
+            save_png((tmp / "image_02" / "data" / (std::string(name) + ".png")).string(), img);
+            // The OXTS record: GNSS position with the model's error, IMU angles and rates with small noise.
+            const auto e = gnss.next(dt);
+            gss += e[0] * e[0] + e[1] * e[1];
+            const LonLat truth_ll = proj.reverse(r.p);
+            const LonLat fix = proj.reverse({r.p.x + e[0], r.p.y + e[1]});
+            Oxts ox;
+            ox.f[0] = fix.lat, ox.f[1] = fix.lon, ox.f[2] = 400;
+            ox.f[3] = roll + 0.0005 * n01(rng), ox.f[4] = pitch + 0.0005 * n01(rng);
+            ox.f[5] = r.heading + 0.003 * n01(rng); // a fused heading, about 0.2 deg of noise
+            ox.f[6] = speed * std::sin(r.heading), ox.f[7] = speed * std::cos(r.heading);
+            ox.f[8] = speed * speed_scale + odo.speed_noise * n01(rng), ox.f[9] = 0, ox.f[10] = 0;
+            ox.f[14] = accel, ox.f[15] = speed * yaw_rate;
+            ox.f[22] = yaw_rate + gyro_bias + odo.gyro_noise * n01(rng);
+            ox.f[23] = o.gnss.stated_accuracy();
+            ox.f[24] = 0.05, ox.f[25] = 4, ox.f[26] = 10, ox.f[27] = 5, ox.f[28] = 5, ox.f[29] = 6;
+            {
+                std::ofstream f(tmp / "oxts" / "data" / (std::string(name) + ".txt"));
+                f.precision(12);
+                for (int i = 0; i < 30; ++i) f << (i ? " " : "") << ox.f[static_cast<std::size_t>(i)];
+                f << "\n";
+                f.close();
+                if (!f) out.fail_write(errno);
+            }
+            img_ts << kitti_timestamp(t) << "\n";
+            oxts_ts << kitti_timestamp(t) << "\n";
+            truth.push_back({k, t, truth_ll.lat, truth_ll.lon, r.heading, r.s, r.lane, r.lane_width});
+            prev_heading = r.heading, prev_speed = speed;
+            s += speed * dt;
+            if (progress) progress(k + 1, o.frames);
+            check_interrupted();
         }
-        char name[32];
-        std::snprintf(name, sizeof name, "%010d", k);
-        save_png((tmp / "image_02" / "data" / (std::string(name) + ".png")).string(), img);
-        // The OXTS record: GNSS position with the model's error, IMU angles and rates with small noise.
-        const auto e = gnss.next(dt);
-        gss += e[0] * e[0] + e[1] * e[1];
-        const LonLat truth_ll = proj.reverse(r.p);
-        const LonLat fix = proj.reverse({r.p.x + e[0], r.p.y + e[1]});
-        Oxts ox;
-        ox.f[0] = fix.lat, ox.f[1] = fix.lon, ox.f[2] = 400;
-        ox.f[3] = roll + 0.0005 * n01(rng), ox.f[4] = pitch + 0.0005 * n01(rng);
-        ox.f[5] = r.heading + 0.003 * n01(rng); // a fused heading, about 0.2 deg of noise
-        ox.f[6] = speed * std::sin(r.heading), ox.f[7] = speed * std::cos(r.heading);
-        ox.f[8] = speed * speed_scale + odo.speed_noise * n01(rng), ox.f[9] = 0, ox.f[10] = 0;
-        ox.f[14] = accel, ox.f[15] = speed * yaw_rate;
-        ox.f[22] = yaw_rate + gyro_bias + odo.gyro_noise * n01(rng);
-        ox.f[23] = o.gnss.stated_accuracy();
-        ox.f[24] = 0.05, ox.f[25] = 4, ox.f[26] = 10, ox.f[27] = 5, ox.f[28] = 5, ox.f[29] = 6;
-        {
-            std::ofstream f(tmp / "oxts" / "data" / (std::string(name) + ".txt"));
-            f.precision(12);
-            for (int i = 0; i < 30; ++i) f << (i ? " " : "") << ox.f[static_cast<std::size_t>(i)];
-            f << "\n";
-        }
-        img_ts << kitti_timestamp(t) << "\n";
-        oxts_ts << kitti_timestamp(t) << "\n";
-        truth.push_back({k, t, truth_ll.lat, truth_ll.lon, r.heading, r.s, r.lane, r.lane_width});
-        prev_heading = r.heading, prev_speed = speed;
-        s += speed * dt;
-        if (progress) progress(k + 1, o.frames);
-        check_interrupted();
+        img_ts.close(), oxts_ts.close();
+        if (!img_ts || !oxts_ts) out.fail_write(errno);
+        write_truth((tmp / "ground_truth.csv").string(), truth);
+        write_log_marker(tmp.string(), "simulate", {{"source", "simulated"}, {"map", fs::path(world).filename().string()}, {"seed", o.seed}, {"frames", o.frames}});
+        out.commit();
+        res.frames = o.frames;
+        res.length_m = s;
+        res.gnss_rms = std::sqrt(gss / o.frames);
+        return res;
+    } catch (const std::exception&) {
+        out.rethrow_write_failure(); // a full disk names the log, not a file inside its temporary
     }
-    img_ts.close(), oxts_ts.close();
-    if (!img_ts || !oxts_ts) throw Error("cannot write the timestamps under '" + tmp.string() + "'");
-    write_truth((tmp / "ground_truth.csv").string(), truth);
-    write_log_marker(tmp.string(), "simulate", {{"source", "simulated"}, {"map", fs::path(world).filename().string()}, {"seed", o.seed}, {"frames", o.frames}});
-    out.commit();
-    res.frames = o.frames;
-    res.length_m = s;
-    res.gnss_rms = std::sqrt(gss / o.frames);
-    return res;
 }
 
 } // namespace lanemap::loc

@@ -25,6 +25,11 @@ public:
     /// fsyncs the temporary file and renames it over the target. Throws lanemap::Error on failure.
     void commit();
 
+    /// Throws lanemap::Error for a write to the temporary that failed: the output's own name and why,
+    /// as the system said it (`err`, an errno; 0 when a stream does not say), e.g. "cannot write
+    /// 'OUT.csv': No space left on device". A disk that is full says so whatever `err` is.
+    [[noreturn]] void fail_write(int err) const;
+
 private:
     std::string path_;
     std::string temp_;

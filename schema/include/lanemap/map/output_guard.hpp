@@ -38,6 +38,13 @@ void check_interrupted();
 /// An existing target is replaced only when `owned(target)` says lanemap wrote all of it (a log
 /// directory, say); anything else is refused, --overwrite or not. The old directory is moved aside
 /// before the new one moves in, and removed after, so a crash never leaves neither.
+/// Throws InputError unless `dir` is a directory that this process can write: "does not exist",
+/// "is on a read-only file system" or "is not writable", naming it.
+void require_writable_directory(const std::string& dir);
+
+/// Whether the file system holding `dir` has no space left for an unprivileged write.
+bool disk_full(const std::string& dir);
+
 class AtomicDir {
 public:
     using Owned = std::function<bool(const std::string& dir, std::string* why)>;
@@ -54,6 +61,14 @@ public:
     const std::string& path() const { return path_; }
     /// Moves the temporary directory into place (replacing the old one). Throws Error on failure.
     void commit();
+
+    /// Throws lanemap::Error for a write under the temporary directory that failed, naming the
+    /// output folder (not the temporary) and why: `err` (an errno; 0 when a stream does not say), or
+    /// "No space left on device" whenever the disk is full.
+    [[noreturn]] void fail_write(int err) const;
+    /// Inside a catch block around the writes: a full disk becomes fail_write(ENOSPC), anything else
+    /// is rethrown as it was.
+    [[noreturn]] void rethrow_write_failure() const;
 
 private:
     std::string path_, temp_;

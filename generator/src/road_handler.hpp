@@ -1,0 +1,48 @@
+#pragma once
+// What `lanemap generate` takes from an extract: the drivable ways with their node locations, their
+// lanes interpreted, passes over their own segments left out, cut to the bounds. A libosmium handler
+// of its own so that the fuzz target drives exactly what generate reads. Private to the generator.
+#include "lanemap/generator/generate.hpp"
+#include "lanemap/generator/network.hpp"
+
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/osm/way.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace lanemap::gen {
+
+// flex_mem keeps a sparse index for extracts and switches to a dense array once the node ids are
+// dense enough (country and planet files): the right choice for any size that fits in memory.
+using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+using LocationHandler = osmium::handler::NodeLocationsForWays<LocationIndex>;
+
+/// Collects the drivable ways with their node locations, cut to the bounds.
+class RoadHandler : public osmium::handler::Handler {
+public:
+    /// `clip`: the bounds to cut to, or none; `sum` counts ways and collects warnings; `ways` receives
+    /// the roads. All three must outlive the handler.
+    RoadHandler(const GenerateOptions& opt, const std::optional<Box>& clip, GenerateSummary& sum,
+                std::vector<WayInput>& ways)
+        : opt_(opt), clip_(clip), sum_(sum), ways_(ways) {}
+
+    void way(const osmium::Way& way);
+
+private:
+    /// The piece cut to the bounds and kept; false when nothing of it is inside.
+    bool add_piece(WayInput piece);
+
+    const GenerateOptions& opt_;
+    const std::optional<Box>& clip_;
+    GenerateSummary& sum_;
+    std::vector<WayInput>& ways_;
+    std::vector<std::int64_t> ids_;
+    std::vector<LonLat> coords_;
+    std::int64_t next_cut_id_ = -1;
+};
+
+} // namespace lanemap::gen
