@@ -134,6 +134,30 @@ check "  ... the crowded node is a warning and a junction that needs fixing" bas
 timeout 20 "$LANEMAP" validate star.sqlite >star.val 2>&1
 check "  ... validate of that map ends within 20 s (rc $?)" test $? -le 1
 
+# Resource limits, under `ulimit -v 8 GB` (left out under ASan, which reserves terabytes of address
+# space): absurd lane counts and widths are warnings, a PNG header of 100,000 x 100,000 px is one
+# error line, a way of 200,000 nodes is a map (2 million: 10.8 s and 392 MB, measured by hand).
+python3 - <<'PY'
+import struct, zlib
+with open("limits.osm", "w") as f:
+    f.write('<?xml version="1.0"?>\n<osm version="0.6">\n')
+    n = 200000
+    for i in range(n): f.write(f'<node id="{i + 1}" lat="{47.0 + (i // 1000) * 1e-4:.7f}" lon="{9.5 + (i % 1000 if (i // 1000) % 2 == 0 else 999 - i % 1000) * 1e-4:.7f}"/>\n')
+    f.write('<node id="300001" lat="46.99" lon="9.5"/><node id="300002" lat="46.99" lon="9.51"/>\n')
+    f.write('<way id="1">' + "".join(f'<nd ref="{i + 1}"/>' for i in range(n)) + '<tag k="highway" v="residential"/></way>\n')
+    f.write('<way id="2"><nd ref="300001"/><nd ref="300002"/><tag k="highway" v="primary"/>'
+            '<tag k="lanes" v="2147483647"/><tag k="width" v="1e308"/></way>\n</osm>\n')
+def chunk(t, d): return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+open("giant.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 2, 0, 0, 0))
+                              + chunk(b"IDAT", zlib.compress(b"\0" * 1000)) + chunk(b"IEND", b""))
+PY
+limit() { if [ -n "${LANEMAP_SANITIZED:-}" ]; then "$@"; else (ulimit -v 8000000 && "$@"); fi; }
+limit T "$LANEMAP" generate limits.osm -o limits.sqlite --json >limits.json 2>limits.err
+rc=$?
+check "a way of 200,000 nodes and lanes=2147483647, width=1e308: a map (rc $rc)" test "$rc" -eq 0 -a -s limits.sqlite
+check "  ... the absurd values are warnings" grep -q "malformed" limits.json
+expect_error "detect: a PNG header of 100,000 x 100,000 px, under 8 GB" limit T "$LANEMAP" detect giant.png -o g.csv
+
 # Two runs writing the same map at once: each writes its own temporary and renames it, so the map is
 # one of them, whole; no temporary is left.
 "$LANEMAP" generate "$SRC/samples/town.osm" -o same.sqlite -q &
