@@ -20,7 +20,10 @@ if(LANEMAP_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LANEMAP_FUZZ needs clang (CXX=clang++)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # Two UBSan checks stay recoverable so that scripts/ubsan.supp can silence their reports inside
+  # libosmium's headers alone; with halt_on_error=1 every other report of them still halts.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fsanitize-recover=signed-integer-overflow,nonnull-attribute -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -19,7 +19,10 @@ seed() { # TARGET DIR: a seed corpus
   mkdir -p "$d"
   cp -n tests/fuzz/regressions/"$t"/* "$d"/ 2>/dev/null || true
   case $t in
-    fuzz_osm) cp -n samples/town.osm "$d"/town.osm ;;
+    fuzz_osm)
+      cp -n samples/town.osm "$d"/town.osm
+      # the same as PBF, so that the PBF decoder is fuzzed from a real file too
+      [ -e "$d/town.osm.pbf" ] || osmium cat samples/town.osm -o "$d/town.osm.pbf" 2>/dev/null || true ;;
     fuzz_lanelet2)
       # Four painted lanelets of the surveyed Karlsruhe map, with their line strings and nodes.
       [ -e "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" ] && python3 - "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" "$d/karlsruhe-4.osm" <<'PY'
@@ -40,9 +43,10 @@ for w in dict.fromkeys(keep_w): out.append(ways[w])
 for r in rels: out.append(r)
 ET.ElementTree(out).write(sys.argv[2], encoding="unicode")
 PY
-      if [ -e build/lanemap ]; then
+      if [ -e build/lanemap ] && [ ! -e "$d/town.lanelet2.osm" ]; then
         local tmp; tmp=$(mktemp -d)
-        build/lanemap generate samples/town.osm -o "$tmp/t.sqlite" -q && build/lanemap export "$tmp/t.sqlite" -o "$d/town.lanelet2.osm" >/dev/null
+        { build/lanemap generate samples/town.osm -o "$tmp/t.sqlite" -q &&
+          build/lanemap export "$tmp/t.sqlite" -o "$d/town.lanelet2.osm" >/dev/null 2>&1; } || true
         rm -rf "$tmp"
       fi; true ;;
     fuzz_tags) python3 - "$d" <<'PY'
