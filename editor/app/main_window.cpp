@@ -192,9 +192,9 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
     review->addAction("Next junction", QKeySequence(Qt::Key_N), this, [this] { next_junction(1); });
     review->addAction("Previous junction", QKeySequence(Qt::SHIFT | Qt::Key_N), this, [this] { next_junction(-1); });
     for (auto [name, st] : {std::pair{"Mark reviewed", ReviewStatus::reviewed}, std::pair{"Mark needs fix", ReviewStatus::needs_fix}}) {
+        // The mark is for the junction on screen, wherever the queue's order puts it afterwards.
         review->addAction(name, this, [this, st = st] {
-            const auto q = doc_->review_queue();
-            if (queue_pos_ >= 0 && queue_pos_ < static_cast<int>(q.size())) doc_->set_review(q[static_cast<std::size_t>(queue_pos_)]->id, st);
+            if (shown_junction_ != 0) doc_->set_review(shown_junction_, st);
         });
     }
     // Layers: visibility and opacity.
@@ -221,7 +221,7 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
     connect(queue_, &QListWidget::currentRowChanged, this, [this](int row) {
         const auto q = doc_->review_queue();
         if (row < 0 || row >= static_cast<int>(q.size())) return;
-        queue_pos_ = row;
+        shown_junction_ = q[static_cast<std::size_t>(row)]->id;
         map_->zoom_to(q[static_cast<std::size_t>(row)]->centre, 0.08);
     });
     auto* qd = new QDockWidget("Junction review", this);
@@ -263,7 +263,8 @@ void MainWindow::refresh_panels() {
                             .arg(QString::fromStdString(std::string(to_string(j->kind))))
                             .arg(j->complexity, 0, 'f', 1)
                             .arg(QString::fromStdString(std::string(to_string(j->status)))));
-    if (queue_pos_ >= 0) queue_->setCurrentRow(queue_pos_);
+    // The highlight stays on the junction on screen (a mark re-sorts the queue; the view stays).
+    if (const int row = row_of_shown(); row >= 0) queue_->setCurrentRow(row);
     if (doc_->selection.size() == 1)
         if (const Line* l = doc_->line(*doc_->selection.begin())) {
             kind_->setCurrentText(QString::fromStdString(std::string(to_string(l->kind))));
@@ -272,10 +273,19 @@ void MainWindow::refresh_panels() {
     setWindowModified(doc_->dirty());
 }
 
+int MainWindow::row_of_shown() const {
+    const auto q = doc_->review_queue();
+    for (std::size_t i = 0; i < q.size(); ++i)
+        if (q[i]->id == shown_junction_) return static_cast<int>(i);
+    return -1;
+}
+
 void MainWindow::next_junction(int step) {
     const int n = queue_->count();
     if (n == 0) return;
-    queue_->setCurrentRow(((queue_pos_ + step) % n + n) % n);
+    const int row = row_of_shown();
+    // Before the first junction is shown, N shows the head of the queue (Shift+N its tail).
+    queue_->setCurrentRow(row < 0 ? (step > 0 ? 0 : n - 1) : ((row + step) % n + n) % n);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

@@ -57,6 +57,7 @@ class MainWindow : public QMainWindow {
 public:
     MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery);
     void next_junction(int step);
+    std::int64_t shown_junction() const { return shown_junction_; }
 
 protected:
     void closeEvent(QCloseEvent*) override;
@@ -68,7 +69,10 @@ private:
     MapWidget* map_ = nullptr;
     QListWidget* queue_ = nullptr;
     QComboBox *kind_ = nullptr, *style_ = nullptr;
-    int queue_pos_ = -1;
+    /// The junction on screen (its id; 0 before the first): marks act on it, and the list's highlight
+    /// follows it when marking re-sorts the queue.
+    std::int64_t shown_junction_ = 0;
+    int row_of_shown() const;
 };
 
 } // namespace lanemap::editor

@@ -3,7 +3,9 @@
 #include "lanemap/generator/generate.hpp"
 #include "main_window.hpp"
 
+#include <QAction>
 #include <QApplication>
+#include <QListWidget>
 #include <QTest>
 #include <gtest/gtest.h>
 
@@ -66,6 +68,39 @@ TEST(EditorWindow, MouseAndKeys) {
     if (!d->junctions().empty()) {
         QTest::keyClick(&win, Qt::Key_N);
         EXPECT_NEAR(map->view.metres_per_px, 0.08, 1e-9);
+    }
+    // "Mark reviewed" acts on the junction on screen, twice over: the mark re-sorts the queue (reviewed
+    // ones go last), and the list's highlight must stay on what the view shows, or the second mark
+    // lands on a junction never shown.
+    if (d->junctions().size() >= 3) {
+        QAction* mark = nullptr;
+        for (auto* a : win.findChildren<QAction*>())
+            if (a->text() == "Mark reviewed") mark = a;
+        ASSERT_TRUE(mark);
+        auto* list = win.findChild<QListWidget*>();
+        ASSERT_TRUE(list);
+        auto status_of = [&](std::int64_t j) {
+            for (const auto& item : d->junctions())
+                if (item.id == j) return item.status;
+            return ReviewStatus::unreviewed;
+        };
+        auto highlighted = [&] { return list->currentItem() ? list->currentItem()->text().section(' ', 0, 0).toLongLong() : 0; };
+        const std::int64_t first = win.shown_junction();
+        ASSERT_NE(first, 0);
+        const QPointF view_before = map->view.centre;
+        mark->trigger();
+        EXPECT_EQ(status_of(first), ReviewStatus::reviewed);
+        EXPECT_EQ(highlighted(), first) << "the list moved away from the junction on screen";
+        EXPECT_EQ(map->view.centre, view_before);
+        QTest::keyClick(&win, Qt::Key_N);
+        const std::int64_t second = win.shown_junction();
+        EXPECT_NE(second, first);
+        EXPECT_EQ(highlighted(), second);
+        mark->trigger();
+        EXPECT_EQ(status_of(second), ReviewStatus::reviewed);
+        int reviewed = 0;
+        for (const auto& item : d->junctions()) reviewed += item.status == ReviewStatus::reviewed;
+        EXPECT_EQ(reviewed, 2) << "a mark landed on a junction that was never shown";
     }
     fs::remove_all(dir);
 }
