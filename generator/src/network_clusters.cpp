@@ -163,9 +163,11 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
                         // A line running along the boundary, just inside, may never cross it: walk it too.
                         if (std::isfinite(need)) {
                             // Cross-sections every 0.25 m; inside by more than 5 cm counts (a line ending on
-                            // the boundary is not inside).
+                            // the boundary is not inside). Only within reach: the outward line keeps its last
+                            // segment whole, and a node mapped thousands of km away (a typo in a coordinate)
+                            // would otherwise mean millions of cross-sections.
                             const double from = need;
-                            sample_across(out_line, from, 1e300, 0.25, off, [&](double u, Point2 p) {
+                            sample_across(out_line, from, reach, 0.25, off, [&](double u, Point2 p) {
                                 if (p.x >= bx0 && p.x <= bx1 && p.y >= by0 && p.y <= by1 && inside_ring(area, p) &&
                                     distance_to_ring(area, p) > 0.05) {
                                     need = std::max(need, u + 0.25);
