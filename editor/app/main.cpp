@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
             QImage out(v.size, QImage::Format_ARGB32);
             QPainter p(&out);
             render(p, *doc, img.get(), v, Layers{}, doc->roads());
+            draw_attribution(p, v.size, doc->attribution());
             p.end();
             // Atomic: a temporary beside the target, renamed when complete.
             const std::string tmp = (std::filesystem::path(shot).parent_path() / ("." + std::filesystem::path(shot).filename().string() + ".tmp.png")).string();

@@ -15,6 +15,7 @@
 #include <QVBoxLayout>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <cmath>
 
 namespace lanemap::editor {
@@ -51,6 +52,7 @@ void MapWidget::paintEvent(QPaintEvent*) {
     QPainter p(this);
     view.size = size();
     cache_.draw(p, doc_, imagery_, view, layers, doc_.roads());
+    draw_attribution(p, size(), doc_.attribution());
     if (drawing_ && !drawn_.isEmpty()) {
         p.setPen(QPen(QColor(0, 200, 255), 2, Qt::DashLine));
         for (int i = 1; i < drawn_.size(); ++i) p.drawLine(view.to_screen(drawn_[i - 1]), view.to_screen(drawn_[i]));
@@ -167,8 +169,24 @@ void MapWidget::keyPressEvent(QKeyEvent* e) {
     update();
 }
 
+namespace {
+/// Metres per pixel that fit the junction's area, with a margin, into a view of `size` (0.08 m per
+/// pixel at least, the scale at which a small junction's lines are clear).
+double fit_scale(const JunctionItem& j, QSize size) {
+    if (j.polygon.isEmpty() || size.width() <= 0 || size.height() <= 0) return 0.08;
+    double x0 = j.polygon[0].x(), x1 = x0, y0 = j.polygon[0].y(), y1 = y0;
+    for (const auto& p : j.polygon) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+    // Centred on the centroid: the farther side decides.
+    const double w = 2.0 * std::max(j.centre.x() - x0, x1 - j.centre.x()), h = 2.0 * std::max(j.centre.y() - y0, y1 - j.centre.y());
+    return std::max(0.08, 1.25 * std::max(w / size.width(), h / size.height()));
+}
+} // namespace
+
 MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery) : doc_(std::move(doc)), imagery_(std::move(imagery)) {
-    setWindowTitle("lanemap-editor — " + doc_->path());
+    // "[*]" is where Qt shows the unsaved-changes mark (setWindowModified).
+    setWindowTitle(doc_->path() + "[*] — lanemap-editor");
+    // The status bar from the start, so that the first message does not shrink the view.
+    statusBar()->showMessage("ready");
     map_ = new MapWidget(*doc_, imagery_.get(), this);
     setCentralWidget(map_);
     auto* file = menuBar()->addMenu("&File");
@@ -202,6 +220,7 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
     auto* lv = new QVBoxLayout(layers);
     for (auto [name, layer] : {std::pair{"Imagery", &map_->layers.imagery}, std::pair{"OSM roads", &map_->layers.roads},
                                std::pair{"Markings", &map_->layers.markings}, std::pair{"Junction areas", &map_->layers.junctions}}) {
+        if (layer == &map_->layers.imagery && !imagery_) continue; // no imagery opened: no such layer
         auto* box = new QCheckBox(name);
         box->setChecked(layer->visible);
         auto* op = new QSlider(Qt::Horizontal);
@@ -221,10 +240,12 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
     connect(queue_, &QListWidget::currentRowChanged, this, [this](int row) {
         const auto q = doc_->review_queue();
         if (row < 0 || row >= static_cast<int>(q.size())) return;
-        shown_junction_ = q[static_cast<std::size_t>(row)]->id;
-        map_->zoom_to(q[static_cast<std::size_t>(row)]->centre, 0.08);
+        const JunctionItem& j = *q[static_cast<std::size_t>(row)];
+        shown_junction_ = j.id;
+        map_->zoom_to(j.centre, fit_scale(j, map_->size()));
     });
     auto* qd = new QDockWidget("Junction review", this);
+    queue_->setMinimumWidth(300);
     qd->setWidget(queue_);
     addDockWidget(Qt::RightDockWidgetArea, qd);
     // Properties of the selected line.
@@ -257,19 +278,28 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
 void MainWindow::refresh_panels() {
     const QSignalBlocker b(queue_);
     queue_->clear();
-    for (const auto* j : doc_->review_queue())
-        queue_->addItem(QString("%1  %2  complexity %3  (%4)")
-                            .arg(j->id)
-                            .arg(QString::fromStdString(std::string(to_string(j->kind))))
-                            .arg(j->complexity, 0, 'f', 1)
-                            .arg(QString::fromStdString(std::string(to_string(j->status)))));
+    for (const auto* j : doc_->review_queue()) {
+        const QString text = QString("%1  %2  complexity %3  (%4)")
+                                 .arg(j->id)
+                                 .arg(QString::fromStdString(std::string(to_string(j->kind))))
+                                 .arg(j->complexity, 0, 'f', 1)
+                                 .arg(QString::fromStdString(std::string(to_string(j->status))));
+        queue_->addItem(text);
+        queue_->item(queue_->count() - 1)->setToolTip(text); // the whole entry where the dock is narrow
+    }
     // The highlight stays on the junction on screen (a mark re-sorts the queue; the view stays).
     if (const int row = row_of_shown(); row >= 0) queue_->setCurrentRow(row);
-    if (doc_->selection.size() == 1)
-        if (const Line* l = doc_->line(*doc_->selection.begin())) {
-            kind_->setCurrentText(QString::fromStdString(std::string(to_string(l->kind))));
-            style_->setCurrentText(QString::fromStdString(std::string(to_string(l->style))));
-        }
+    // The properties are those of the one selected line; with none (or several) there is nothing to show.
+    const Line* selected = doc_->selection.size() == 1 ? doc_->line(*doc_->selection.begin()) : nullptr;
+    kind_->setEnabled(selected != nullptr);
+    style_->setEnabled(selected != nullptr);
+    if (selected) {
+        kind_->setCurrentText(QString::fromStdString(std::string(to_string(selected->kind))));
+        style_->setCurrentText(QString::fromStdString(std::string(to_string(selected->style))));
+    } else {
+        kind_->setCurrentIndex(-1);
+        style_->setCurrentIndex(-1);
+    }
     setWindowModified(doc_->dirty());
 }
 

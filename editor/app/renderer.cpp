@@ -1,5 +1,6 @@
 #include "renderer.hpp"
 
+#include <QFontMetrics>
 #include <QPainterPath>
 
 namespace lanemap::editor {
@@ -123,13 +124,18 @@ void render(QPainter& p, const Document& doc, const Imagery* imagery, const View
         }
         p.setOpacity(1.0);
     }
-    // OpenStreetMap data needs its attribution wherever it is shown.
-    const QString attribution = QString::fromUtf8("© OpenStreetMap contributors");
+}
+
+void draw_attribution(QPainter& p, QSize size, const QString& attribution) {
+    // OpenStreetMap data (and any other source that asks for it) needs its credit wherever it is shown.
+    if (attribution.isEmpty()) return;
     QFont f = p.font();
     f.setPixelSize(12);
     p.setFont(f);
-    const QRect box(v.size.width() - 210, v.size.height() - 20, 205, 16);
-    p.fillRect(box, QColor(255, 255, 255, 180));
+    const int w = QFontMetrics(f).horizontalAdvance(attribution) + 12;
+    const QRect box(size.width() - w - 5, size.height() - 20, w, 16);
+    p.setOpacity(1.0);
+    p.fillRect(box, QColor(255, 255, 255, 200));
     p.setPen(Qt::black);
     p.drawText(box, Qt::AlignCenter, attribution);
 }

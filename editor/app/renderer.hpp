@@ -27,9 +27,13 @@ struct Layers {
 
 /// Paints the layers: imagery (reprojected), OSM roads, markings (border white, middle yellow;
 /// dashed, double and mixed styles drawn as such), junction areas coloured by review status, the
-/// selection, and the attribution.
+/// selection. The attribution is drawn over the finished picture (draw_attribution), not into it: the
+/// window shows a part of a larger cached picture, whose corner is off screen.
 void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
             const std::vector<QVector<QPointF>>& roads);
+
+/// The map source's credit (Document::attribution) in the bottom right corner of a picture of `size`.
+void draw_attribution(QPainter& p, QSize size, const QString& attribution);
 
 /// A picture of the scene twice the view's size each way, reused while the view pans and zooms within
 /// a factor of 1.5 of it (drawn shifted and scaled), re-rendered when it no longer covers the view,

@@ -4,11 +4,15 @@
 #include "main_window.hpp"
 
 #include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QStatusBar>
 #include <QApplication>
 #include <QListWidget>
 #include <QTest>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 namespace {
@@ -67,7 +71,16 @@ TEST(EditorWindow, MouseAndKeys) {
     // The review queue: N moves to a junction and zooms there.
     if (!d->junctions().empty()) {
         QTest::keyClick(&win, Qt::Key_N);
-        EXPECT_NEAR(map->view.metres_per_px, 0.08, 1e-9);
+        // Zoomed so that the whole junction area is in view (0.08 m per pixel at least).
+        EXPECT_GE(map->view.metres_per_px, 0.08 - 1e-9);
+        const JunctionItem* shown = nullptr;
+        for (const auto& j : d->junctions())
+            if (j.id == win.shown_junction()) shown = &j;
+        ASSERT_TRUE(shown);
+        for (const auto& q : shown->polygon) {
+            const QPointF s = map->view.to_screen(q);
+            EXPECT_TRUE(QRectF(QPointF(0, 0), QSizeF(map->size())).contains(s)) << "junction corner off screen";
+        }
     }
     // "Mark reviewed" acts on the junction on screen, twice over: the mark re-sorts the queue (reviewed
     // ones go last), and the list's highlight must stay on what the view shows, or the second mark
@@ -102,6 +115,27 @@ TEST(EditorWindow, MouseAndKeys) {
         for (const auto& item : d->junctions()) reviewed += item.status == ReviewStatus::reviewed;
         EXPECT_EQ(reviewed, 2) << "a mark landed on a junction that was never shown";
     }
+    // The window as a user sees it: the title carries Qt's unsaved-changes mark, the map source's
+    // credit is on screen (not only in --screenshot output), the status bar is there before any save,
+    // the properties are blank and disabled with nothing selected, and no imagery layer is listed
+    // without imagery.
+    EXPECT_TRUE(win.windowTitle().contains("[*]"));
+    EXPECT_TRUE(win.isWindowModified());
+    EXPECT_EQ(d->attribution(), QString::fromUtf8("© OpenStreetMap contributors"));
+    const QImage shot = map->grab().toImage();
+    const QColor corner = shot.pixelColor(shot.width() - 9, shot.height() - 12);
+    EXPECT_GT(corner.lightness(), 200) << "no attribution box in the window's corner";
+    EXPECT_TRUE(win.statusBar()->isVisible());
+    QTest::keyClick(map, Qt::Key_Escape);
+    d->selection.clear();
+    emit d->changed();
+    for (auto* box : win.findChildren<QComboBox*>()) {
+        EXPECT_FALSE(box->isEnabled());
+        EXPECT_EQ(box->currentIndex(), -1);
+    }
+    for (auto* box : win.findChildren<QCheckBox*>()) EXPECT_NE(box->text(), "Imagery");
+    // A picture of the whole window, to look at: LANEMAP_WINDOW_SHOT=OUT.png.
+    if (const char* out = std::getenv("LANEMAP_WINDOW_SHOT")) win.grab().save(QString::fromLocal8Bit(out));
     fs::remove_all(dir);
 }
 

@@ -105,6 +105,7 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
     const Store store = Store::open(path.toStdString(), Store::Mode::read_only);
     const Box b = store.bounds();
     if (!b.valid()) throw InputError("map '" + path.toStdString() + "' is empty");
+    if (const auto a = store.meta("attribution")) attribution_ = QString::fromStdString(*a);
     proj_ = std::make_unique<LocalProjection>(LonLat{0.5 * (b.min_lon + b.max_lon), 0.5 * (b.min_lat + b.max_lat)});
     store.for_each_marking([&](const Marking& m) {
         Line l;

@@ -60,6 +60,9 @@ public:
     /// their lines (highway=manual, lanelet2) are left out.
     const std::vector<QVector<QPointF>>& roads() const { return roads_; }
     QRectF bounds() const;
+    /// The credit the map's source asks for (its `attribution` meta: "© OpenStreetMap contributors"
+    /// for a map generated from OSM); empty when the map names none.
+    const QString& attribution() const { return attribution_; }
     QUndoStack& undo_stack() { return undo_; }
     bool dirty() const { return !undo_.isClean(); }
 
@@ -110,6 +113,7 @@ private:
     std::int64_t next_new_id() { return next_new_--; }
 
     QString path_;
+    QString attribution_;
     std::unique_ptr<LocalProjection> proj_;
     std::map<std::int64_t, Line> lines_;
     std::map<std::int64_t, Line> original_; ///< as loaded
