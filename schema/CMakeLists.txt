@@ -5,6 +5,7 @@ lanemap_embed_sql("${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp" ${LANEMAP_SQL
 
 add_library(lanemap_map
   src/accuracy.cpp
+  src/credit.cpp
   src/model.cpp
   src/projection.cpp
   src/geometry.cpp

@@ -30,7 +30,8 @@ public:
                "to the extract's bounds from the file header.\n\n"
                "INPUT may also be a GDAL vector source of road centrelines (GeoJSON, GeoPackage, Shapefile):\n"
                "--field maps attribute fields to OSM tags (e.g. --field lane_number=lanes --field\n"
-               "'road_type=highway:5=residential'), --tag sets defaults (e.g. --tag highway=residential).\n"
+               "'road_type=highway:5=residential'), --tag sets defaults (e.g. --tag highway=residential),\n"
+               "--attribution and --license the source's credit (the map is not OpenStreetMap's then).\n"
                "--keep-edits FROM.sqlite re-applies the hand edits recorded in FROM and reports those that\n"
                "could not be placed.";
     }
@@ -44,6 +45,8 @@ public:
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag (repeatable)", true},
                 {"tag", 0, "K=V", "GDAL vector input: a tag on every road unless a field sets it (repeatable)", true},
+                {"attribution", 0, "TEXT", "GDAL vector input: the source's credit line, shown with the map and its exports"},
+                {"license", 0, "TEXT", "GDAL vector input: the source's licence, kept in the map's meta"},
                 overwrite_option("MAP.sqlite"),
                 quiet_option(),
                 json_option("the summary")};
@@ -64,6 +67,8 @@ public:
             if (eq == std::string::npos || eq == 0) throw UsageError("--tag '" + t + "' is not K=V");
             tags_[t.substr(0, eq)] = t.substr(eq + 1);
         }
+        attribution_ = args.get("attribution").value_or("");
+        license_ = args.get("license").value_or("");
         opt_.overwrite = args.has("overwrite");
         opt_.progress = show_progress(args);
         quiet_ = args.has("quiet");
@@ -85,6 +90,13 @@ public:
             gen::vector_to_osm(opt_.input, fields_, tags_, temp_osm);
             run_opt.input = temp_osm;
             run_opt.clip = false;
+            // Not OpenStreetMap's data: the source's own credit and licence (what the user says of it).
+            const std::string name = std::filesystem::path(opt_.input).filename().string();
+            run_opt.source_name = name;
+            run_opt.credit = {attribution_.empty() ? "road centrelines from " + name : attribution_,
+                              license_.empty() ? "the source's own (not stated; give it with --license)" : license_};
+        } else if (!attribution_.empty() || !license_.empty()) {
+            throw UsageError("--attribution and --license are for GDAL vector input; an OSM extract is OpenStreetMap's (ODbL)");
         }
         const auto s = gen::generate(run_opt);
         if (json_) {
@@ -128,6 +140,7 @@ private:
     gen::GenerateOptions opt_;
     std::vector<gen::FieldMapping> fields_;
     std::map<std::string, std::string> tags_;
+    std::string attribution_, license_;
     bool quiet_ = false;
     bool json_ = false;
 };

@@ -1,3 +1,4 @@
+#include "lanemap/map/credit.hpp"
 #include "lanemap/generator/export.hpp"
 #include "lanemap/generator/lanelet2.hpp"
 
@@ -41,7 +42,8 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
         os << "\"bbox\":[" << coord(box.min_lon) << "," << coord(box.min_lat) << "," << coord(box.max_lon) << ","
            << coord(box.max_lat) << "],";
     }
-    os << "\"attribution\":\"© OpenStreetMap contributors\",\"features\":[\n";
+    os << "\"attribution\":" << nlohmann::json(read_credit(store).attribution).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+       << ",\"features\":[\n";
     bool first = true;
     auto feature = [&](const nlohmann::ordered_json& props, const std::vector<LonLat>& g) {
         nlohmann::ordered_json f;
@@ -108,8 +110,8 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
 ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::ostream& os) {
     ExportSummary sum;
     os << "<?xml version='1.0' encoding='UTF-8'?>\n"
-          "<!-- lanemap export. Data © OpenStreetMap contributors, ODbL. -->\n"
-          "<osm version='0.6' generator='lanemap export' upload='never'>\n";
+       << "<!-- lanemap export. Data " << credit_comment(read_credit(store)) << ". -->\n"
+       << "<osm version='0.6' generator='lanemap export' upload='never'>\n";
     const auto box = store.bounds();
     if (box.valid()) {
         os << "  <bounds minlat='" << coord(box.min_lat) << "' minlon='" << coord(box.min_lon) << "' maxlat='"

@@ -152,15 +152,14 @@ GenerateSummary generate(const GenerateOptions& opt) {
             const auto sys = std::chrono::file_clock::to_sys(mtime);
             stamp = iso_time(std::chrono::system_clock::to_time_t(sys));
         }
-        store->set_meta("source_file", fs::path(opt.input).filename().string());
+        store->set_meta("source_file", opt.source_name.empty() ? fs::path(opt.input).filename().string() : opt.source_name);
         store->set_meta("source_timestamp", stamp);
         store->set_meta("driving_side", std::string(to_string(opt.driving_side)));
         store->set_meta("generator", "lanemap generate");
         store->set_meta("generator_version", library_version());
         store->set_meta("created_at", iso_time(std::time(nullptr)));
-        store->set_meta("attribution", "© OpenStreetMap contributors");
+        write_credit(opt.credit, *store);
         write_accuracy(LineAccuracy::osm(), *store);
-        store->set_meta("license", "ODbL-1.0 (derived from OpenStreetMap data)");
         store->set_meta("include_service", opt.include_service ? "yes" : "no");
         store->set_meta("junction_areas", opt.junctions ? "yes" : "no");
         if (clip) store->set_meta("clip_bbox", box_string(*clip));

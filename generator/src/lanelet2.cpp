@@ -1,3 +1,5 @@
+#include "lanemap/map/credit.hpp"
+#include "xml_text.hpp"
 #include "lanemap/generator/lanelet2.hpp"
 
 #include "lanemap/map/accuracy.hpp"
@@ -184,6 +186,9 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
         store.set_meta("generator", "lanemap import-lanelet2");
         store.set_meta("source", std::filesystem::path(input).filename().string());
         store.set_meta("source_format", "lanelet2");
+        // Not OpenStreetMap's data: the survey's own credit, which the file does not state.
+        write_credit({"from the Lanelet2 map " + std::filesystem::path(input).filename().string(),
+                      "the source's own (not stated in the file)"}, store);
         write_accuracy(LineAccuracy::surveyed(), store);
         for (auto& [id, l] : c.ways) {
             const auto style = style_of(l);
@@ -232,7 +237,7 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
         std::ofstream os(out.temp_path(), std::ios::binary);
         if (!os) out.fail_write(errno);
         os << "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' upload='never' generator='lanemap export'>\n";
-        os << "  <!-- Map data (c) OpenStreetMap contributors, ODbL -->\n";
+        os << "  <!-- Map data " << credit_comment(read_credit(store)) << " -->\n";
         std::int64_t next = -1;
         std::map<std::int64_t, std::int64_t> way_of; // marking id -> way id
         std::string ways, rels;

@@ -1,5 +1,7 @@
 #pragma once
 // Text helpers of the generator's writers (the OSM XML export, the OSM XML a vector source becomes).
+#include "lanemap/map/credit.hpp"
+
 #include <string>
 
 namespace lanemap::gen {
@@ -19,6 +21,13 @@ inline std::string xml_escape(const std::string& s) {
         }
     }
     return out;
+}
+
+/// The map's credit as the text of an XML comment ("ATTRIBUTION, LICENSE"), which may not hold "--".
+inline std::string credit_comment(const SourceCredit& c) {
+    std::string t = c.license.empty() ? c.attribution : c.attribution + ", " + c.license;
+    for (std::size_t i; (i = t.find("--")) != std::string::npos;) t.replace(i, 2, "- -");
+    return t;
 }
 
 inline bool ends_with(const std::string& s, const std::string& suffix) {

@@ -1,5 +1,6 @@
 #pragma once
 // `lanemap generate`: an OSM extract in, a SpatiaLite lane-marking map out, atomically.
+#include "lanemap/map/credit.hpp"
 #include "lanemap/generator/tags.hpp"
 #include "lanemap/map/model.hpp"
 
@@ -20,6 +21,10 @@ struct GenerateOptions {
     bool junctions = true;     ///< false: each way on its own, no graph, no trims (the plain generator)
     bool progress = false;     ///< draw osmium's progress bar on stderr
     std::string keep_edits;    ///< a map whose recorded hand edits are re-applied (keep_edits.hpp)
+    /// Whose data the roads are: OpenStreetMap's unless they come from another source (a GDAL vector
+    /// source read through a temporary OSM file), written into the map's meta.
+    SourceCredit credit = SourceCredit::osm();
+    std::string source_name;   ///< the source's file name for the meta; empty: the input's
 };
 
 struct GenerateSummary {
