@@ -194,4 +194,60 @@ TEST_F(EditorModel, EditsSurviveRegeneration) {
     EXPECT_EQ(s.query_int("SELECT count(*) FROM edits"), 2); // carried forward again
 }
 
+// As in JOSM and QGIS, the undo history survives a save: undo past it (a move, a drawn line that the
+// save gave a row id) and save again, then redo and save once more; the map follows each time.
+TEST_F(EditorModel, UndoHistorySurvivesASave) {
+    auto first_point = [](const Document& d, std::int64_t id) {
+        const QPointF p = d.line(id)->points[0];
+        return d.projection().reverse({p.x(), p.y()});
+    };
+    auto dashed_middles = [](const Document& d) {
+        int n = 0;
+        for (const auto& [i, l] : d.lines()) n += l.kind == MarkingKind::middle && l.style == MarkingStyle::dashed && l.points.size() == 3;
+        return n;
+    };
+    std::int64_t id = 0;
+    LonLat was{}, moved{};
+    int drawn_before = 0;
+    {
+        Document d(QString::fromStdString(map_));
+        id = some_line(d);
+        was = first_point(d, id);
+        drawn_before = dashed_middles(d);
+        d.move_line(id, QPointF(2.0, 1.0));
+        moved = first_point(d, id);
+        const auto drawn = d.add_line({{1, 1}, {30, 2}, {60, 4}}, MarkingKind::middle, MarkingStyle::dashed);
+        d.selection = {drawn};
+        d.save();
+        EXPECT_FALSE(d.dirty());
+        ASSERT_EQ(d.undo_stack().count(), 2) << "the save cleared the history";
+        for (const auto s : d.selection) EXPECT_GT(s, 0) << "the selection keeps the drawn line's old id";
+        d.undo_stack().undo(); // the drawn line goes
+        d.undo_stack().undo(); // the move is undone
+        EXPECT_TRUE(d.dirty());
+        d.save();
+    }
+    {
+        Document d(QString::fromStdString(map_));
+        EXPECT_NEAR(first_point(d, id).lon, was.lon, 1e-8);
+        EXPECT_NEAR(first_point(d, id).lat, was.lat, 1e-8);
+        EXPECT_EQ(dashed_middles(d), drawn_before);
+    }
+    {
+        // Redo in a session that kept its history through two saves.
+        Document d(QString::fromStdString(map_));
+        d.move_line(id, QPointF(2.0, 1.0));
+        d.add_line({{1, 1}, {30, 2}, {60, 4}}, MarkingKind::middle, MarkingStyle::dashed);
+        d.save();
+        d.undo_stack().undo();
+        d.save();
+        d.undo_stack().redo();
+        d.save();
+    }
+    Document r(QString::fromStdString(map_));
+    EXPECT_NEAR(first_point(r, id).lon, moved.lon, 1e-8);
+    EXPECT_NEAR(first_point(r, id).lat, moved.lat, 1e-8);
+    EXPECT_EQ(dashed_middles(r), drawn_before + 1) << "a drawn line redone after a save that deleted it is lost";
+}
+
 } // namespace

@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <fstream>
 
 namespace lanemap::editor {
@@ -47,6 +49,22 @@ public:
         return true;
     }
     void set_merge(int id, std::pair<std::int64_t, int> key) { merge_id_ = id, merge_key_ = key; }
+    /// After a save gave lines new row ids (old id -> new id, road id): the history then still undoes
+    /// and redoes them, as in JOSM and QGIS.
+    void renumber(const std::map<std::int64_t, std::pair<std::int64_t, std::int64_t>>& rows) {
+        auto line = [&](Line& l) {
+            const auto it = rows.find(l.id);
+            if (it == rows.end()) return;
+            l.id = it->second.first;
+            if (l.road_id == 0) l.road_id = it->second.second;
+        };
+        for (auto& c : lines_) {
+            if (const auto it = rows.find(c.id); it != rows.end()) c.id = it->second.first;
+            if (c.before) line(*c.before);
+            if (c.after) line(*c.after);
+        }
+        if (const auto it = rows.find(merge_key_.first); it != rows.end()) merge_key_.first = it->second.first;
+    }
 
 private:
     struct LineChange {
@@ -339,7 +357,7 @@ std::vector<const JunctionItem*> Document::review_queue() const {
 void Document::save() {
     Store store = Store::open(path_.toStdString(), Store::Mode::read_write);
     const std::string now = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
-    std::map<std::int64_t, std::int64_t> new_ids;
+    std::map<std::int64_t, std::pair<std::int64_t, std::int64_t>> new_rows; ///< old id -> new id, road id
     {
         Transaction tx(store);
         auto to_marking = [&](const Line& l) {
@@ -366,7 +384,8 @@ void Document::save() {
             }
         }
         for (auto& [id, l] : lines_) {
-            if (id >= 0) continue;
+            // New: drawn in this session, or brought back by an undo past a save that deleted it.
+            if (id >= 0 && original_.count(id)) continue;
             // A drawn line gets a road row of its own (the schema links every marking to a road).
             Marking m = to_marking(l);
             Road road;
@@ -375,7 +394,7 @@ void Document::save() {
             road.geometry = m.geometry;
             if (l.road_id == 0) store.insert_road(road), m.road_id = road.id;
             store.insert_marking(m);
-            new_ids[id] = m.id;
+            new_rows[id] = {m.id, m.road_id};
             Line saved = l;
             saved.id = m.id, saved.road_id = m.road_id;
             record("create", saved, std::nullopt, saved, m.id);
@@ -393,18 +412,28 @@ void Document::save() {
         }
         tx.commit();
     }
-    // The saved state is the new original; new lines take their row ids (the undo history refers to
-    // the old ids, so it starts afresh).
+    // The saved state is the new original; new lines take their row ids, in the lines and in the undo
+    // history alike, which survives the save (undo past it and save again, as in JOSM and QGIS).
     std::map<std::int64_t, Line> renumbered;
     for (auto& [id, l] : lines_) {
         Line c = l;
-        if (id < 0) c.id = new_ids[id];
+        if (const auto it = new_rows.find(id); it != new_rows.end()) c.id = it->second.first, c.road_id = it->second.second;
         renumbered[c.id] = c;
     }
     lines_ = renumbered;
     original_ = lines_;
     for (const auto& j : junctions_) original_review_[j.id] = j.status;
-    undo_.clear();
+    if (!new_rows.empty()) {
+        std::function<void(const QUndoCommand*)> walk = [&](const QUndoCommand* c) {
+            // The stack hands out const commands; they are this document's own, renumbered in place.
+            if (auto* sc = dynamic_cast<StateCommand*>(const_cast<QUndoCommand*>(c))) sc->renumber(new_rows);
+            for (int k = 0; k < c->childCount(); ++k) walk(c->child(k));
+        };
+        for (int i = 0; i < undo_.count(); ++i) walk(undo_.command(i));
+        QSet<std::int64_t> sel;
+        for (const auto id : selection) sel.insert(new_rows.count(id) ? new_rows.at(id).first : id);
+        selection = sel;
+    }
     undo_.setClean();
     QFile::remove(journal_path());
     emit changed();
