@@ -284,8 +284,11 @@ void MainWindow::refresh_panels() {
                                  .arg(QString::fromStdString(std::string(to_string(j->kind))))
                                  .arg(j->complexity, 0, 'f', 1)
                                  .arg(QString::fromStdString(std::string(to_string(j->status))));
-        queue_->addItem(text);
-        queue_->item(queue_->count() - 1)->setToolTip(text); // the whole entry where the dock is narrow
+        // A junction flagged needs_fix says why, on a second line of its entry; the tooltip holds the
+        // whole entry where the dock is narrow.
+        const QString why = j->status == ReviewStatus::needs_fix && !j->reason.isEmpty() ? "\n    " + j->reason : QString();
+        queue_->addItem(text + why);
+        queue_->item(queue_->count() - 1)->setToolTip(text + (j->reason.isEmpty() ? QString() : "\n" + j->reason));
     }
     // The highlight stays on the junction on screen (a mark re-sorts the queue; the view stays).
     if (const int row = row_of_shown(); row >= 0) queue_->setCurrentRow(row);

@@ -7,6 +7,9 @@
 
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -207,6 +210,23 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
             for (const auto& p : deg) jn.polygon.push_back({p.x, p.y});
         }
         jn.review_status = jn.complexity >= opt.needs_fix_score || crowded ? ReviewStatus::needs_fix : ReviewStatus::unreviewed;
+        // What flagged it, for the review queue: the score's large parts (see generator/README.md).
+        if (crowded) {
+            jn.review_reason = "crowded node: " + std::to_string(jn.degree) + " road ends meet at one node";
+        } else if (jn.review_status == ReviewStatus::needs_fix) {
+            std::vector<std::string> why;
+            auto count = [](int n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
+            if (m.size() > 1) why.push_back(count(static_cast<int>(m.size()), "node", "nodes") + " merged into one area");
+            if (capped > 0) why.push_back(count(capped, "road end", "road ends") + " trimmed at the cap or far out (a fine merge)");
+            if (missing > 0) why.push_back(count(missing, "corner", "corners") + " where the edges do not meet");
+            if (fallback) why.push_back("no clean outline (a fallback shape)");
+            if (min_angle < 20.0) why.push_back("two ends " + count(static_cast<int>(std::round(min_angle)), "degree", "degrees") + " apart");
+            why.push_back(count(jn.degree, "road end", "road ends"));
+            char score[64];
+            std::snprintf(score, sizeof score, "complexity %.1f >= %.0f: ", jn.complexity, opt.needs_fix_score);
+            jn.review_reason = score;
+            for (std::size_t k = 0; k < why.size(); ++k) jn.review_reason += (k ? ", " : "") + why[k];
+        }
         out.junctions[mi] = std::move(jn);
     });
     for (const auto& list : consumed) {

@@ -454,14 +454,15 @@ std::int64_t Store::insert_junction(Junction& j) {
     auto& s = impl_->insert_junction;
     if (!s.prepared()) {
         s = Stmt(impl_->db,
-                 "INSERT INTO junctions (osm_node_ids, degree, kind, complexity, review_status, geom) "
-                 "VALUES (?,?,?,?,?,?)");
+                 "INSERT INTO junctions (osm_node_ids, degree, kind, complexity, review_status, geom, review_reason) "
+                 "VALUES (?,?,?,?,?,?,?)");
     }
     std::string ids = "[";
     for (std::size_t i = 0; i < j.osm_node_ids.size(); ++i) ids += (i ? "," : "") + std::to_string(j.osm_node_ids[i]);
     ids += "]";
     s.bind(1, ids).bind(2, j.degree).bind(3, std::string(to_string(j.kind))).bind(4, j.complexity);
     s.bind(5, std::string(to_string(j.review_status))).bind_blob(6, detail::spatialite_polygon(j.polygon, 4326));
+    s.bind(7, j.review_reason);
     s.run();
     j.id = sqlite3_last_insert_rowid(impl_->db);
     impl_->index_row("junctions", j.id, j.polygon);
@@ -474,8 +475,10 @@ void Store::set_road_junction(std::int64_t road_id, std::int64_t junction_id) {
 }
 
 void Store::for_each_junction(const std::function<void(const Junction&)>& fn) const {
-    Stmt s(impl_->db,
-           "SELECT id, osm_node_ids, degree, kind, complexity, review_status, geom FROM junctions ORDER BY id");
+    // A map of schema 3 opened read-only (not migrated) has no review_reason column.
+    const bool reasons = impl_->user_version() >= 4;
+    Stmt s(impl_->db, std::string("SELECT id, osm_node_ids, degree, kind, complexity, review_status, geom, ") +
+                          (reasons ? "review_reason" : "''") + " FROM junctions ORDER BY id");
     while (s.step()) {
         Junction j;
         j.id = s.col_int(0);
@@ -496,6 +499,7 @@ void Store::for_each_junction(const std::function<void(const Junction&)>& fn) co
         j.complexity = s.col_double(4);
         j.review_status = *r;
         j.polygon = s.col_polygon(6, "junctions", j.id);
+        j.review_reason = s.col_text(7);
         fn(j);
     }
 }

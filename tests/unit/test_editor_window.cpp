@@ -100,6 +100,9 @@ TEST(EditorWindow, MouseAndKeys) {
         auto highlighted = [&] { return list->currentItem() ? list->currentItem()->text().section(' ', 0, 0).toLongLong() : 0; };
         const std::int64_t first = win.shown_junction();
         ASSERT_NE(first, 0);
+        // A junction the generator flagged says why in its entry.
+        for (int r = 0; r < list->count(); ++r)
+            if (list->item(r)->text().contains("(needs_fix)")) EXPECT_TRUE(list->item(r)->text().contains("complexity") && list->item(r)->text().contains("\n    ")) << list->item(r)->text().toStdString();
         const QPointF view_before = map->view.centre;
         mark->trigger();
         EXPECT_EQ(status_of(first), ReviewStatus::reviewed);

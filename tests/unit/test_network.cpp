@@ -306,3 +306,37 @@ TEST(Network, TaperAfterASharpBendDoesNotCrossItself) {
                     }
                 }
 }
+
+// A node where more road ends meet than any real junction has gets a plain area, flagged needs_fix
+// with the reason, and a warning; an ordinary crossroads is not flagged.
+TEST(Network, ACrowdedNodeIsAPlainAreaFlaggedForReview) {
+    std::vector<WayInput> ways;
+    Tags t;
+    t.set("highway", "residential");
+    const int n = 80;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * std::acos(-1.0) * i / n;
+        ways.push_back(way(i + 1, {1, i + 2}, {{0, 0}, {400 * std::cos(a), 400 * std::sin(a)}}, t));
+    }
+    Warnings warn;
+    const auto net = build_network(ways, NetworkOptions{}, warn);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    const Junction& j = net.junctions[0];
+    EXPECT_EQ(j.review_status, ReviewStatus::needs_fix);
+    EXPECT_NE(j.review_reason.find("crowded node: 80 road ends"), std::string::npos) << j.review_reason;
+    EXPECT_EQ(j.polygon.size(), 33u); // a 32-gon, closed
+    EXPECT_EQ(warn.by_kind["junction: crowded node"], 1);
+    // Every road still has its lines beyond the area.
+    for (int i = 1; i <= n; ++i) EXPECT_FALSE(road_of(net, i).markings.empty());
+
+    std::vector<WayInput> cross;
+    for (int i = 0; i < 4; ++i) {
+        const double a = std::acos(-1.0) / 2 * i;
+        cross.push_back(way(i + 1, {1, i + 2}, {{0, 0}, {100 * std::cos(a), 100 * std::sin(a)}}, t));
+    }
+    Warnings w2;
+    const auto plain = build_network(cross, NetworkOptions{}, w2);
+    ASSERT_EQ(plain.junctions.size(), 1u);
+    EXPECT_EQ(plain.junctions[0].review_status, ReviewStatus::unreviewed);
+    EXPECT_TRUE(plain.junctions[0].review_reason.empty());
+}

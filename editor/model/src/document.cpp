@@ -137,6 +137,7 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
     store.for_each_junction([&](const Junction& j) {
         JunctionItem it;
         it.id = j.id, it.kind = j.kind, it.complexity = j.complexity, it.status = j.review_status, it.osm_node_ids = j.osm_node_ids;
+        it.reason = QString::fromStdString(j.review_reason);
         QPointF c(0, 0);
         for (const auto& p : j.polygon) {
             const auto q = proj_->forward(p);

@@ -145,6 +145,7 @@ struct Junction {
     JunctionKind kind = JunctionKind::other;
     double complexity = 0.0; ///< higher: more likely to need a human (see generator/README.md)
     ReviewStatus review_status = ReviewStatus::unreviewed;
+    std::string review_reason;   ///< why it starts as needs_fix (what flagged it); empty otherwise
     std::vector<LonLat> polygon; ///< outer ring, closed (first == last)
 };
 

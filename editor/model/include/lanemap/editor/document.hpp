@@ -39,6 +39,7 @@ struct JunctionItem {
     JunctionKind kind = JunctionKind::other;
     double complexity = 0;
     ReviewStatus status = ReviewStatus::unreviewed;
+    QString reason; ///< why the generator flagged it needs_fix (empty for the others)
     std::vector<std::int64_t> osm_node_ids;
     QVector<QPointF> polygon; ///< local metres
     QPointF centre;
