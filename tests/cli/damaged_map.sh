@@ -8,6 +8,11 @@ source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 "$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q || { fail "generate"; finish; }
 SEEDS=${LANEMAP_DAMAGE_SEEDS:-25}
+# A hang is a run past the limit. Under the sanitizers (scripts/sanitize.sh sets LANEMAP_SANITIZED)
+# lanemap runs 4-5 times slower: a compare along a 5,000 km damaged segment takes 7 s in a release
+# build and 32 s under ASan, so the limit grows with it.
+LIMIT=30
+[ -n "${LANEMAP_SANITIZED:-}" ] && LIMIT=150
 bad=0 runs=0
 for seed in $(seq 1 "$SEEDS"); do
   python3 "$SRC/tests/cli/damage_map.py" town.sqlite m.sqlite "$seed" || { fail "damage seed $seed"; continue; }
@@ -15,7 +20,7 @@ for seed in $(seq 1 "$SEEDS"); do
              "compare m.sqlite town.sqlite" "simulate m.sqlite -o mlog --frames 3 --overwrite -q" "info m.sqlite"; do
     runs=$((runs + 1))
     # shellcheck disable=SC2086
-    timeout 30 "$LANEMAP" $cmd >/dev/null 2>err.txt
+    timeout "$LIMIT" "$LANEMAP" $cmd >/dev/null 2>err.txt
     rc=$?
     lines=$(wc -l <err.txt)
     if [ "$rc" -ge 124 ] || { [ "$rc" -ne 0 ] && [ "$lines" -gt 1 ]; } || { [ "$rc" -eq 1 ] && [ "$lines" -eq 1 ] && ! grep -q '^lanemap: error: ' err.txt; }; then
