@@ -52,10 +52,7 @@ AtomicFile::~AtomicFile() {
     detail::unregister_temp_file(temp_);
 }
 
-void AtomicFile::fail_write(int err) const {
-    if (err != ENOSPC && disk_full(std::filesystem::path(path_).parent_path().string())) err = ENOSPC;
-    throw Error("cannot write '" + path_ + "': " + (err ? std::strerror(err) : "write failed"));
-}
+void AtomicFile::fail_write(int err) const { throw_write_failure(path_, err); }
 
 void AtomicFile::commit() {
     // A replaced file keeps its permissions (a private map stays private); rename() replaces a

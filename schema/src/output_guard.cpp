@@ -120,10 +120,12 @@ bool disk_full(const std::string& dir) {
     return ::statvfs(dir.empty() ? "." : dir.c_str(), &vfs) == 0 && vfs.f_bavail == 0;
 }
 
-void AtomicDir::fail_write(int err) const {
-    if (err != ENOSPC && disk_full(fs::path(path_).parent_path().string())) err = ENOSPC;
-    throw Error("cannot write '" + path_ + "': " + (err ? std::strerror(err) : "write failed"));
+void throw_write_failure(const std::string& output, int err) {
+    if (err != ENOSPC && disk_full(fs::path(output).parent_path().string())) err = ENOSPC;
+    throw Error("cannot write '" + output + "': " + (err ? std::strerror(err) : "write failed"));
 }
+
+void AtomicDir::fail_write(int err) const { throw_write_failure(path_, err); }
 
 void AtomicDir::rethrow_write_failure() const {
     if (disk_full(fs::path(path_).parent_path().string())) fail_write(ENOSPC);

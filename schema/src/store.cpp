@@ -2,6 +2,7 @@
 
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/layout_json.hpp"
+#include "lanemap/map/output_guard.hpp"
 #include "migrations.hpp"
 #include "sqlite_failure.hpp"
 #include "wkb.hpp"
@@ -20,7 +21,6 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
-#include <sys/statvfs.h>
 #include <unistd.h>
 #include <utility>
 
@@ -192,10 +192,8 @@ struct Store::Impl {
             if (null >= 0) ::close(null);
         }
         if (ok) return;
-        struct statvfs fs {};
         const std::string dir = std::filesystem::path(path).parent_path().string();
-        if ((sqlite3_errcode(db) & 0xff) == SQLITE_FULL ||
-            (::statvfs(dir.empty() ? "." : dir.c_str(), &fs) == 0 && fs.f_bavail == 0)) {
+        if ((sqlite3_errcode(db) & 0xff) == SQLITE_FULL || disk_full(dir)) {
             throw DatabaseError("no space left on the disk of '" + (dir.empty() ? std::string(".") : dir) +
                                 "' (No space left on device)");
         }

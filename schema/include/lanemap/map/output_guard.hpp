@@ -45,6 +45,10 @@ void require_writable_directory(const std::string& dir);
 /// Whether the file system holding `dir` has no space left for an unprivileged write.
 bool disk_full(const std::string& dir);
 
+/// Throws lanemap::Error "cannot write 'OUTPUT': REASON" for a failed write of `output` (a file or a
+/// folder): `err` (an errno; 0 when a stream does not say), or ENOSPC whenever its disk is full.
+[[noreturn]] void throw_write_failure(const std::string& output, int err);
+
 class AtomicDir {
 public:
     using Owned = std::function<bool(const std::string& dir, std::string* why)>;
