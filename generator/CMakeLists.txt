@@ -8,6 +8,7 @@ add_library(lanemap_generator
   src/network.cpp
   src/network_graph.cpp
   src/network_splits.cpp
+  src/network_carriageways.cpp
   src/network_junctions.cpp
   src/network_clusters.cpp
   src/network_markings.cpp

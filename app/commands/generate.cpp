@@ -105,7 +105,7 @@ public:
                                      {"roads_written", s.roads_written}, {"markings_written", s.markings_written},
                                      {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
                                      {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins},
-                                     {"through_borders", s.through_borders}, {"gores", s.gores}, {"seconds", s.seconds}};
+                                     {"through_borders", s.through_borders}, {"gores", s.gores}, {"carriageway_splits", s.carriageway_splits}, {"seconds", s.seconds}};
             j["warnings"] = s.warnings.by_kind;
             if (!opt_.keep_edits.empty()) j["edits"] = {{"applied", s.edits_applied}, {"unplaced", s.edits_unplaced}};
             std::cout << j.dump(2) << "\n";
@@ -116,9 +116,10 @@ public:
                          opt_.output.c_str(), static_cast<long long>(s.ways_read), static_cast<long long>(s.highways),
                          static_cast<long long>(s.roads_used), static_cast<long long>(s.roads_written),
                          static_cast<long long>(s.markings_written), s.seconds);
-            std::fprintf(stderr, "lanemap: %lld junctions, %lld way splits joined, %lld tapers, %lld far borders kept, %lld gores\n",
+            std::fprintf(stderr, "lanemap: %lld junctions, %lld way splits joined, %lld tapers, %lld far borders kept, %lld gores, %lld carriageway splits\n",
                          static_cast<long long>(s.junctions), static_cast<long long>(s.smooth_joins),
-                         static_cast<long long>(s.tapers), static_cast<long long>(s.through_borders), static_cast<long long>(s.gores));
+                         static_cast<long long>(s.tapers), static_cast<long long>(s.through_borders), static_cast<long long>(s.gores),
+                         static_cast<long long>(s.carriageway_splits));
             if (s.outside_bounds) {
                 std::fprintf(stderr, "lanemap: %lld ways outside the bounds skipped\n",
                              static_cast<long long>(s.outside_bounds));

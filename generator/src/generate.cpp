@@ -121,6 +121,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.smooth_joins = net.smooth_joins;
         sum.through_borders = net.through_borders;
         sum.gores = net.gores;
+        sum.carriageway_splits = net.carriageway_splits;
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();

@@ -35,6 +35,7 @@ BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptio
     const std::vector<int> built_of = build_markings(g, clusters, out, warnings);
     const auto tp4 = std::chrono::steady_clock::now();
     join_tapers(g, built_of, out);
+    open_carriageway_splits(g, built_of, out);
     keep_lines_through(out, g, clusters, built_of);
     if (std::getenv("LANEMAP_TIMING")) {
         const auto tp5 = std::chrono::steady_clock::now();

@@ -119,6 +119,15 @@ struct Taper {
     End a, b;
 };
 
+/// A two-way road that splits into two one-way carriageways at a node (a dual carriageway begins):
+/// no junction, the lanes run on (network_carriageways.cpp).
+struct CarriagewaySplit {
+    std::int64_t node = 0;
+    End two_way;
+    End away;    ///< the carriageway whose traffic leaves the node (the two-way road's lanes towards it)
+    End towards; ///< the one whose traffic comes to the node
+};
+
 /// The graph the steps work on: edges (ways cut at graph nodes), their ends at each node, the ways'
 /// lengths, and the junction nodes and tapers step 3 finds. The steps fill in trims and junctions.
 struct Graph {
@@ -131,6 +140,7 @@ struct Graph {
     std::vector<JNode> jnodes;
     std::unordered_map<std::int64_t, int> jnode_of; ///< OSM node -> index into jnodes
     std::vector<Taper> tapers;
+    std::vector<CarriagewaySplit> splits;
     const LaneLayout& layout_of(std::size_t edge) const { return ways[edges[edge].way].proto.layout; }
 };
 
@@ -159,6 +169,15 @@ void join_tapers(const Graph& g, const std::vector<int>& built_of, BuiltNetwork&
 /// Step 8: lines that run on through one-node T junctions, merges and diverges (far borders, a slip
 /// road's outer border, gore noses); counts them in `out`.
 void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionClusters& c, const std::vector<int>& built_of);
+
+/// The node's three road ends as a carriageway split: one two-way road and two one-way carriageways,
+/// one leaving and one arriving, both carrying the road on (within 45 degrees of it, within 60 of each
+/// other), the leaving one on the side where the two-way road's lanes towards the node are.
+std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t node, const std::vector<End>& ends);
+/// Step 7b: at each carriageway split, each carriageway's lines move out by their inner line's
+/// distance from the way at the node, less as the ways part, until they lie that far apart: the
+/// inner lines start on the two-way road's centre line and run together until the ways have parted.
+void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, BuiltNetwork& out);
 
 /// The length of an edge's line, metres.
 double edge_length(const Edge& e);

@@ -27,6 +27,10 @@ void join_way_splits(Graph& g, BuiltNetwork& out) {
     for (auto& [node, ends] : at_node) {
         if (!opt.junctions) break;
         if (ends.size() >= 3) {
+            if (auto split = carriageway_split(g, node, ends)) {
+                g.splits.push_back(*split);
+                continue;
+            }
             jnode_of[node] = static_cast<int>(jnodes.size());
             const Edge& e0 = edges[ends[0].edge];
             jnodes.push_back({node, ends[0].at_start ? e0.coords.front() : e0.coords.back(), ends, {}, 0, 0, 0, false, 360.0});

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace lanemap;
 using namespace lanemap::gen;
@@ -339,4 +340,69 @@ TEST(Network, ACrowdedNodeIsAPlainAreaFlaggedForReview) {
     ASSERT_EQ(plain.junctions.size(), 1u);
     EXPECT_EQ(plain.junctions[0].review_status, ReviewStatus::unreviewed);
     EXPECT_TRUE(plain.junctions[0].review_reason.empty());
+}
+
+// A two-way road of four lanes going on as two one-way carriageways of two (a dual carriageway
+// begins): no junction at the node; each carriageway's lines start where the two-way road's end,
+// its inner line on the two-way road's centre line, and come back to their ways as the ways part.
+namespace {
+std::vector<WayInput> dual_carriageway_start(int lanes_each_way, int branch_lanes, double part_angle_deg) {
+    const Tags two_way{{"highway", "secondary"}, {"lanes", std::to_string(2 * lanes_each_way)}};
+    const Tags one_way{{"highway", "secondary"}, {"lanes", std::to_string(branch_lanes)}, {"oneway", "yes"}};
+    const double a = part_angle_deg * std::numbers::pi / 180;
+    // The two-way road comes from the west; the carriageway for traffic eastbound (the two-way road's
+    // right lanes, going on) leaves to the south-east, the westbound one arrives from the north-east.
+    return {way(1, {1, 2}, {{-100, 0}, {0, 0}}, two_way),
+            way(2, {2, 3}, {{0, 0}, {120 * std::cos(a), -120 * std::sin(a)}}, one_way),
+            way(3, {4, 2}, {{120 * std::cos(a), 120 * std::sin(a)}, {0, 0}}, one_way)};
+}
+} // namespace
+
+TEST(Network, DualCarriagewayStartIsNoJunction) {
+    Warnings w;
+    const auto net = build_network(dual_carriageway_start(2, 2, 5), {}, w);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.carriageway_splits, 1);
+    const auto& t = road_of(net, 1);
+    const auto& east = road_of(net, 2);
+    const auto& west = road_of(net, 3);
+    ASSERT_EQ(t.markings.size(), 5u);
+    ASSERT_EQ(east.markings.size(), 3u);
+    // Every line of the eastbound carriageway starts at the end of one of the two-way road's right
+    // half (its centre line, lane line and border), to the millimetre.
+    for (const auto& m : east.markings) {
+        const Point2 start = local(m.geometry.front());
+        double best = 1e9;
+        for (const auto& tm : t.markings) best = std::min(best, dist(start, local(tm.geometry.back())));
+        EXPECT_LT(best, 0.001) << "line at " << m.offset;
+    }
+    // The westbound carriageway's lines end at the two-way road's left half, but for its inner line,
+    // which would lie on the eastbound one's until the ways have parted: it starts there.
+    int meeting = 0;
+    for (const auto& m : west.markings) {
+        const Point2 end = local(m.geometry.back());
+        for (const auto& tm : t.markings) meeting += dist(end, local(tm.geometry.back())) < 0.001;
+    }
+    EXPECT_EQ(meeting, 2);
+    // Beyond the parting (the ways as far apart as the two inner lines from them: about 40 m out at 5
+    // degrees each) the lines lie where the layout puts them.
+    for (const auto& m : east.markings) {
+        const Point2 end = local(m.geometry.back());
+        const Point2 way_end{120 * std::cos(5 * std::numbers::pi / 180), -120 * std::sin(5 * std::numbers::pi / 180)};
+        EXPECT_NEAR(dist(end, way_end), std::fabs(m.offset), 0.01);
+    }
+}
+
+TEST(Network, ASplitThatChangesTheLaneCountStaysAJunction) {
+    Warnings w;
+    const auto net = build_network(dual_carriageway_start(2, 3, 5), {}, w);
+    EXPECT_EQ(net.carriageway_splits, 0);
+    EXPECT_EQ(net.junctions.size(), 1u);
+}
+
+TEST(Network, OneWaysLeavingAtAWideAngleAreAJunction) {
+    Warnings w;
+    const auto net = build_network(dual_carriageway_start(2, 2, 40), {}, w);
+    EXPECT_EQ(net.carriageway_splits, 0);
+    EXPECT_EQ(net.junctions.size(), 1u);
 }

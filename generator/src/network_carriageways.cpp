@@ -1,0 +1,294 @@
+// Where a two-way road splits into two one-way carriageways (a dual carriageway begins), the lanes run
+// on: the node is no junction, and the lines of each carriageway start where the two-way road's end.
+#include "network_parts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace lanemap::gen::net {
+namespace {
+
+// True where traffic on the edge leaves the node at this end.
+bool leaves(const Graph& g, const End& e) {
+    const int ow = g.layout_of(e.edge).oneway;
+    return ow != 0 && (ow == 1) == e.at_start;
+}
+
+Point2 direction(const Graph& g, const End& e, const LocalProjection& proj) {
+    const Polyline o = outward_line(g.edges[e.edge], e.at_start, proj, 10.0);
+    if (o.size() < 2) return {0, 0};
+    const double l = std::hypot(o.back().x, o.back().y);
+    return l > 0 ? Point2{o.back().x / l, o.back().y / l} : Point2{0, 0};
+}
+
+double degrees(Point2 a, Point2 b) { return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
+double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
+
+// Nearest point of a polyline to p: the foot and the index of its segment.
+Point2 foot_on(const Polyline& line, Point2 p, std::size_t* seg) {
+    double best = 1e300;
+    Point2 f = line.front();
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l2 = dx * dx + dy * dy;
+        if (l2 < 1e-12) continue; // a repeated point: no direction to give
+        const double t = std::clamp(((p.x - line[i].x) * dx + (p.y - line[i].y) * dy) / l2, 0.0, 1.0);
+        const Point2 q{line[i].x + t * dx, line[i].y + t * dy};
+        const double d = std::hypot(p.x - q.x, p.y - q.y);
+        if (d < best) best = d, f = q, *seg = i;
+    }
+    return f;
+}
+
+// The two carriageways seen from the split node: their centrelines outward (the node first), on
+// which side each has the other, how far each one's inner line lies from its way, and their sum.
+struct Parting {
+    Polyline line[2];
+    double other_left[2] = {1, 1}; ///< +1 when the other carriageway lies to its left, looking away
+    double inner[2] = {0, 0};
+    double apart = 0;
+    int inner_line[2] = {0, 0}; ///< index of the inner line in each layout's markings
+};
+
+Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& proj) {
+    Parting p;
+    for (int k = 0; k < 2; ++k) {
+        p.line[k] = outward_line(g.edges[ends[k].edge], ends[k].at_start, proj, 1e9);
+        if (p.line[k].empty() || std::hypot(p.line[k].front().x, p.line[k].front().y) > 1e-6) p.line[k].insert(p.line[k].begin(), Point2{0, 0});
+    }
+    const Point2 d0 = direction(g, ends[0], proj), d1 = direction(g, ends[1], proj);
+    p.other_left[0] = cross(d0, d1) > 0 ? 1.0 : -1.0, p.other_left[1] = cross(d1, d0) > 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 2; ++k) {
+        double most = -1e300;
+        const auto& marks = g.layout_of(ends[k].edge).markings;
+        for (std::size_t i = 0; i < marks.size(); ++i) {
+            const double outward = ends[k].at_start ? marks[i].offset : -marks[i].offset; // negative: left
+            if (-outward * p.other_left[k] > most) most = -outward * p.other_left[k], p.inner_line[k] = static_cast<int>(i);
+        }
+        p.inner[k] = std::max(0.0, most);
+    }
+    p.apart = p.inner[0] + p.inner[1];
+    return p;
+}
+
+// How far the carriageway's centreline at p lies from the other's.
+double separation(const Parting& pt, int k, Point2 p) {
+    std::size_t seg = 0;
+    const Point2 o = foot_on(pt.line[1 - k], p, &seg);
+    return std::hypot(p.x - o.x, p.y - o.y);
+}
+
+// Arclength of the foot of p on the line.
+double along(const Polyline& line, Point2 p) {
+    double best = 1e300, at = 0, acc = 0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l = std::hypot(dx, dy);
+        if (l < 1e-9) continue;
+        const double t = std::clamp(((p.x - line[i].x) * dx + (p.y - line[i].y) * dy) / (l * l), 0.0, 1.0);
+        const double d = std::hypot(p.x - line[i].x - t * dx, p.y - line[i].y - t * dy);
+        if (d < best) best = d, at = acc + t * l;
+        acc += l;
+    }
+    return at;
+}
+
+double length_of(const Polyline& line) {
+    double acc = 0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) acc += std::hypot(line[i + 1].x - line[i].x, line[i + 1].y - line[i].y);
+    return acc;
+}
+
+// The point at arclength u and the line's left normal there.
+Point2 point_at(const Polyline& line, double u, Point2* left) {
+    double acc = 0;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l = std::hypot(dx, dy);
+        if (l < 1e-9) continue;
+        if (acc + l >= u || i + 2 == line.size()) {
+            const double t = std::clamp((u - acc) / l, 0.0, 1.0);
+            *left = {-dy / l, dx / l};
+            return {line[i].x + t * dx, line[i].y + t * dy};
+        }
+        acc += l;
+    }
+    *left = {0, 1};
+    return line.empty() ? Point2{0, 0} : line.back();
+}
+
+// A line offset by samples folds over itself on the inside of a sharp bend of its centreline: each
+// small loop (two segments within a few of each other crossing) is cut out at the crossing.
+void remove_loops(std::vector<Point2>& l) {
+    for (std::size_t i = 0; i + 1 < l.size(); ++i)
+        for (std::size_t j = i + 2; j + 1 < l.size() && j < i + 24; ++j) {
+            const Point2 a0 = l[i], a1 = l[i + 1], b0 = l[j], b1 = l[j + 1];
+            const double den = cross({a1.x - a0.x, a1.y - a0.y}, {b1.x - b0.x, b1.y - b0.y});
+            if (std::fabs(den) < 1e-12) continue;
+            const double ta = cross({b0.x - a0.x, b0.y - a0.y}, {b1.x - b0.x, b1.y - b0.y}) / den;
+            const double tb = cross({b0.x - a0.x, b0.y - a0.y}, {a1.x - a0.x, a1.y - a0.y}) / den;
+            if (ta <= 0 || ta >= 1 || tb <= 0 || tb >= 1) continue;
+            const Point2 x{a0.x + ta * (a1.x - a0.x), a0.y + ta * (a1.y - a0.y)};
+            l.erase(l.begin() + static_cast<long>(i) + 1, l.begin() + static_cast<long>(j) + 1);
+            l.insert(l.begin() + static_cast<long>(i) + 1, x);
+            break;
+        }
+}
+
+} // namespace
+
+std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t node, const std::vector<End>& ends) {
+    if (ends.size() != 3) return std::nullopt;
+    int two_way = -1;
+    for (int k = 0; k < 3; ++k) {
+        const End& e = ends[static_cast<std::size_t>(k)];
+        if (g.ways[g.edges[e.edge].way].roundabout) return std::nullopt;
+        if (g.layout_of(e.edge).oneway == 0) {
+            if (two_way >= 0) return std::nullopt;
+            two_way = k;
+        }
+    }
+    if (two_way < 0) return std::nullopt;
+    const End& t = ends[static_cast<std::size_t>(two_way)];
+    const End& a = ends[static_cast<std::size_t>((two_way + 1) % 3)];
+    const End& b = ends[static_cast<std::size_t>((two_way + 2) % 3)];
+    const LaneLayout& tl = g.layout_of(t.edge);
+    if (tl.forward < 1 || tl.backward < 1 || leaves(g, a) == leaves(g, b)) return std::nullopt;
+    CarriagewaySplit s{node, t, leaves(g, a) ? a : b, leaves(g, a) ? b : a};
+    // The lanes run on: the two-way road's lanes towards the node are the leaving carriageway's, its
+    // lanes away from it the arriving one's (a split that adds or drops lanes stays a junction).
+    auto motor = [](const LaneLayout& l) { return l.forward + l.backward + l.both_ways; };
+    const int toward_node = t.at_start ? tl.backward : tl.forward, from_node = t.at_start ? tl.forward : tl.backward;
+    if (tl.both_ways != 0 || motor(g.layout_of(s.away.edge)) != toward_node || motor(g.layout_of(s.towards.edge)) != from_node) return std::nullopt;
+    const Edge& te = g.edges[t.edge];
+    const LocalProjection at(t.at_start ? te.coords.front() : te.coords.back());
+    const Point2 dt = direction(g, t, at), d_out = direction(g, s.away, at), d_in = direction(g, s.towards, at);
+    const Point2 travel{-dt.x, -dt.y}; // through the node, coming from the two-way road
+    // Both carriageways carry the road on (within 45 degrees) and part at a fine angle.
+    if (degrees(travel, d_out) > 45.0 || degrees(travel, d_in) > 45.0 || degrees(d_out, d_in) > 60.0) return std::nullopt;
+    // The carriageway going on lies on the side where the two-way road's lanes towards the node are
+    // (the right where traffic keeps right): otherwise this is no split but two roads crossing over.
+    double side = 0;
+    int n = 0;
+    const Direction toward = t.at_start ? Direction::backward : Direction::forward;
+    for (std::size_t i = 0; i < tl.lanes.size() && i + 1 < tl.markings.size(); ++i)
+        if (tl.lanes[i].direction == toward && tl.lanes[i].type != LaneType::parking)
+            side += 0.5 * (tl.markings[i].offset + tl.markings[i + 1].offset), ++n;
+    if (n == 0) return std::nullopt;
+    const double right_of_travel = (side / n) * (t.at_start ? -1.0 : 1.0); // > 0: on the right
+    const bool away_is_right = cross(travel, d_out) < cross(travel, d_in);
+    if ((right_of_travel > 0) != away_is_right) return std::nullopt;
+    // The lines move only along these two roads.
+    const End parts[2] = {s.away, s.towards};
+    const Parting pt = parting_of(g, parts, at);
+    if (pt.apart < 0.5) return std::nullopt;
+    for (int k = 0; k < 2; ++k) {
+        if (pt.line[k].size() < 2) return std::nullopt;
+        // Where a carriageway runs on into another way (a way split) its lines must be back in place
+        // there; at a junction or a dead end they stop anyway.
+        const Edge& e = g.edges[parts[k].edge];
+        const auto far = g.at_node.find(parts[k].at_start ? e.to : e.from);
+        const bool runs_on = far != g.at_node.end() && far->second.size() == 2;
+        if (runs_on && separation(pt, k, pt.line[k].back()) < pt.apart + 0.5) return std::nullopt;
+    }
+    return s;
+}
+
+void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, BuiltNetwork& out) {
+    for (const CarriagewaySplit& s : g.splits) {
+        const Edge& te = g.edges[s.two_way.edge];
+        const LocalProjection proj(s.two_way.at_start ? te.coords.front() : te.coords.back());
+        const End ends[2] = {s.away, s.towards};
+        if (built_of[ends[0].edge] < 0 || built_of[ends[1].edge] < 0) continue;
+        const Parting pt = parting_of(g, ends, proj);
+        for (int k = 0; k < 2; ++k) {
+            const Polyline& own = pt.line[k];
+            auto& marks = out.roads[static_cast<std::size_t>(built_of[ends[k].edge])].markings;
+            // Where the lines move: from the node to where the ways have parted.
+            double zone = 0;
+            for (double u = 0; u < length_of(own); u += 1.0) {
+                Point2 n;
+                if (separation(pt, k, point_at(own, u, &n)) >= pt.apart) break;
+                zone = u + 1.0;
+            }
+            for (Marking& m : marks) {
+                if (m.geometry.size() < 2) continue;
+                // Outward from the node; lateral position left positive, as the layout puts it.
+                std::vector<Point2> line;
+                for (const LonLat& ll : m.geometry) line.push_back(proj.forward(ll));
+                if (!ends[k].at_start) std::reverse(line.begin(), line.end());
+                const double lateral = ends[k].at_start ? -m.offset : m.offset;
+                const double from = along(own, line.front()), to = std::min(along(own, line.back()), zone);
+                // Both inner lines would run on one another until the ways part: the second
+                // carriageway's starts where they have.
+                const bool second_inner = k == 1 && m.position == pt.inner_line[1];
+                std::vector<Point2> out_line;
+                for (int step = 0; from + 2.0 * (step - 1) < to; ++step) {
+                    const double u = std::min(from + 2.0 * step, to); // the last at the zone's end, where the second inner line starts
+                    Point2 n;
+                    const Point2 c = point_at(own, u, &n);
+                    const double shift = pt.inner[k] * std::max(0.0, 1.0 - separation(pt, k, c) / pt.apart);
+                    if (second_inner && shift > 0) continue;
+                    const double l = lateral - shift * pt.other_left[k];
+                    out_line.push_back({c.x + n.x * l, c.y + n.y * l});
+                }
+                for (const Point2& q : line)
+                    if (along(own, q) > to + 0.01) out_line.push_back(q);
+                if (out_line.size() < 2) {
+                    m.geometry.clear();
+                    continue;
+                }
+                remove_loops(out_line);
+                if (!ends[k].at_start) std::reverse(out_line.begin(), out_line.end());
+                m.geometry.clear();
+                for (const Point2& q : out_line) m.geometry.push_back(proj.reverse(q));
+            }
+            marks.erase(std::remove_if(marks.begin(), marks.end(), [](const Marking& m) { return m.geometry.empty(); }), marks.end());
+            // A line that goes on from one of the two-way road's starts where that one ends: on the
+            // inside of a bend the two would overlap, so both end where they cross; outside it the
+            // line starts at the other's end.
+            auto& two_way_marks = out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings;
+            for (Marking& m : marks) {
+                if (m.geometry.size() < 2 || (k == 1 && m.position == pt.inner_line[1])) continue; // starts where the ways part
+                std::vector<Point2> bl;
+                for (const LonLat& ll : m.geometry) bl.push_back(proj.forward(ll));
+                if (!ends[k].at_start) std::reverse(bl.begin(), bl.end()); // outward from the node
+                // The two-way road's line that this one continues: the same place across the road at
+                // the node (left positive, looking along the traffic through the split), within a metre.
+                const double here = (ends[k].at_start ? -m.offset : m.offset) - pt.inner[k] * pt.other_left[k];
+                double best = 1.0;
+                Marking* match = nullptr;
+                for (Marking& t : two_way_marks) {
+                    if (t.geometry.size() < 2) continue;
+                    const double there = s.two_way.at_start ? t.offset : -t.offset;
+                    if (std::fabs(there - here) < best) best = std::fabs(there - here), match = &t;
+                }
+                if (!match) continue;
+                std::vector<Point2> tl;
+                for (const LonLat& ll : match->geometry) tl.push_back(proj.forward(ll));
+                if (s.two_way.at_start) std::reverse(tl.begin(), tl.end()); // towards the node
+                bool cut = false;
+                for (std::size_t i = tl.size() - 1; i-- > 0 && i + 4 > tl.size() && !cut;)
+                    for (std::size_t j = 0; j + 1 < bl.size() && j < 3 && !cut; ++j) {
+                        const Point2 a0 = tl[i], a1 = tl[i + 1], b0 = bl[j], b1 = bl[j + 1];
+                        const double den = cross({a1.x - a0.x, a1.y - a0.y}, {b1.x - b0.x, b1.y - b0.y});
+                        if (std::fabs(den) < 1e-12) continue;
+                        const double ta = cross({b0.x - a0.x, b0.y - a0.y}, {b1.x - b0.x, b1.y - b0.y}) / den;
+                        const double tb = cross({b0.x - a0.x, b0.y - a0.y}, {a1.x - a0.x, a1.y - a0.y}) / den;
+                        if (ta <= 1e-9 || ta >= 1 - 1e-9 || tb <= 1e-9 || tb >= 1 - 1e-9) continue;
+                        const Point2 x{a0.x + ta * (a1.x - a0.x), a0.y + ta * (a1.y - a0.y)};
+                        tl.resize(i + 1), tl.push_back(x);
+                        bl.erase(bl.begin(), bl.begin() + static_cast<long>(j) + 1), bl.insert(bl.begin(), x);
+                        cut = true;
+                    }
+                if (!cut) bl.front() = tl.back(); // outside a bend: a bevel from the one end to the other
+                if (s.two_way.at_start) std::reverse(tl.begin(), tl.end());
+                if (!ends[k].at_start) std::reverse(bl.begin(), bl.end());
+                match->geometry.clear(), m.geometry.clear();
+                for (const Point2& q : tl) match->geometry.push_back(proj.reverse(q));
+                for (const Point2& q : bl) m.geometry.push_back(proj.reverse(q));
+            }
+        }
+        ++out.carriageway_splits;
+    }
+}
+
+} // namespace lanemap::gen::net
