@@ -45,9 +45,13 @@ add_library(lanemap_localizer_tools
   tools/src/odometry_model.cpp
   tools/src/route.cpp
   tools/src/simulator.cpp
+  tools/src/sim_paint.cpp
+  tools/src/sim_scene.cpp
+  tools/src/sim_render.cpp
   tools/src/kitti_import.cpp
   tools/src/evaluate.cpp)
 add_library(lanemap::localizer_tools ALIAS lanemap_localizer_tools)
 target_include_directories(lanemap_localizer_tools PUBLIC tools/include)
-target_link_libraries(lanemap_localizer_tools PUBLIC lanemap::localizer PRIVATE OpenCVParts::OpenCVParts ${GeographicLib_LIBRARIES})
+find_package(Threads REQUIRED) # the simulator renders rows in parallel
+target_link_libraries(lanemap_localizer_tools PUBLIC lanemap::localizer PRIVATE OpenCVParts::OpenCVParts ${GeographicLib_LIBRARIES} Threads::Threads)
 lanemap_warnings(lanemap_localizer_tools)

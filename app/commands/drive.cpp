@@ -41,13 +41,17 @@ std::vector<LonLat> parse_route(const std::string& v) {
 class SimulateCommand : public Command {
 public:
     std::string name() const override { return "simulate"; }
-    std::string synopsis() const override { return "MAP.sqlite -o LOGDIR [--route LAT,LON;LAT,LON...] [--frames N] [--seed S] [--gnss MODEL]"; }
+    std::string synopsis() const override { return "MAP.sqlite -o LOGDIR [--route LAT,LON;LAT,LON...] [--frames N] [--seed S] [--gnss MODEL] [--camera CAM.yaml] [--scene real|clean] [--map-error M]"; }
     std::string description() const override {
         return "Simulate a drive with known truth on a lane map and write it as a KITTI-layout log.\n\n"
                "The car drives along lane centres (random turns, or the shortest lane path through --route),\n"
-               "changing lanes on multi-lane roads; camera frames are rendered from the map's marking lines over\n"
-               "textured asphalt with lighting changes, shadows, poles and a car ahead; pitch and roll follow the\n"
-               "suspension. GNSS: 'real' (default: white noise plus fast and slow biases fitted from the comma2k19\n"
+               "changing lanes on multi-lane roads; camera frames are ray-cast from the map's marking lines and what a\n"
+               "real street adds (--scene real, the default: worn paint with real dash lengths, textured asphalt,\n"
+               "repair patches, crack sealant, kerbs, pavements, a tram track, trees and their shadows, parked and\n"
+               "moving cars, clouds, auto-exposure, motion and lens blur, sensor noise; --scene clean: flat asphalt\n"
+               "and perfect paint, the first simulator's frames); pitch and roll follow the suspension. --map-error M\n"
+               "puts the world's paint M metres RMS off the map's lines, as a real map lies off the paint.\n"
+               "GNSS: 'real' (default: white noise plus fast and slow biases fitted from the comma2k19\n"
                "drive), 'none', SIGMA_W,SIGMA_B,TAU[,SIGMA_SLOW[,TAU_SLOW]] or a comma2k19 directory to fit.\n"
                "LOGDIR gets image_02/, oxts/, camera.yaml and ground_truth.csv.";
     }
@@ -58,6 +62,9 @@ public:
                 {"seed", 0, "S", "random seed (default 1)"},
                 {"gnss", 0, "MODEL", "GNSS error model (default real)"},
                 {"speed", 0, "M/S", "cruise speed (default 12)"},
+                {"camera", 0, "CAM.yaml", "camera model and mount (default: 640x360, f 520 px, 1.4 m up)"},
+                {"scene", 0, "real|clean", "how hard the frames are (default real)"},
+                {"map-error", 0, "M", "the world's paint lies this far off the map's lines, metres RMS (default 0)"},
                 overwrite_option("LOGDIR"),
                 quiet_option(),
                 json_option("the summary")};
@@ -76,6 +83,15 @@ public:
             if (!(opt_.cruise_speed > 1 && opt_.cruise_speed < 60)) throw UsageError("--speed '" + *s + "' is not 1..60 m/s");
         }
         opt_.gnss = loc::parse_gnss_model(args.get("gnss").value_or("real"));
+        if (const auto c = args.get("camera")) opt_.camera = loc::CameraModel::load(*c);
+        if (const auto sc = args.get("scene")) {
+            if (*sc != "real" && *sc != "clean") throw UsageError("--scene '" + printable(*sc) + "' is not real or clean");
+            opt_.realistic = *sc == "real";
+        }
+        if (const auto m = args.get("map-error")) {
+            opt_.map_error_m = *m == "0" ? 0.0 : parse_positive(*m, "--map-error");
+            if (opt_.map_error_m > 10) throw UsageError("--map-error '" + printable(*m) + "' is not 0..10 m");
+        }
         progress_ = show_progress(args);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
@@ -210,6 +226,7 @@ public:
                 {"map", 0, "MAP", "with --log: the detector and the map seen with the true pose"},
                 {"log", 0, "LOGDIR", "with --map: the log the trajectory came from"},
                 {"every", 0, "N", "with --map/--log: look at every N-th frame (default 1)"},
+                {"points", 0, "OUT.csv", "with --map/--log: every detection with its distance to the map (CSV)"},
                 {"plot", 0, "OUT.png", "error over distance"},
                 overwrite_option("OUT.png"),
                 json_option("the figures")};
@@ -225,13 +242,20 @@ public:
         if (map_.empty() != log_.empty()) throw UsageError("--map and --log go together (the detections of the log against the map)");
         if (const auto n = args.get("every")) every_ = static_cast<int>(parse_integer(*n, "--every", 1, 1000000));
         if (!plot_.empty()) check_output(plot_, args, {traj_, truth_, args.get("map").value_or(""), args.get("log").value_or("")});
+        points_ = args.get("points").value_or("");
+        if (!points_.empty()) {
+            if (map_.empty()) throw UsageError("--points needs --map and --log (the detections of the log against the map)");
+            check_output(points_, args, {traj_, truth_, map_, log_, plot_});
+        }
         json_ = args.has("json");
     }
     int run() override {
         const auto e = loc::evaluate_trajectory(traj_, truth_);
         if (!plot_.empty()) loc::plot_evaluation(e, plot_, "lanemap localize: " + fs::path(traj_).filename().string());
         std::optional<loc::DetectionCheck> dc;
-        if (!map_.empty()) dc = loc::check_detections(map_, log_, truth_, every_);
+        std::vector<loc::CheckedPoint> points;
+        if (!map_.empty()) dc = loc::check_detections(map_, log_, truth_, every_, 0.25, points_.empty() ? nullptr : &points);
+        if (!points_.empty()) write_points(points_, points);
         if (json_) {
             nlohmann::ordered_json j{{"frames", e.frames}, {"distance_m", e.distance_m},
                                      {"lateral_m", stats_json(e.lateral)}, {"longitudinal_m", stats_json(e.longitudinal)},
@@ -243,7 +267,8 @@ public:
             if (!plot_.empty()) j["plot"] = plot_;
             if (dc)
                 j["detections"] = {{"frames", dc->frames}, {"points_per_frame", dc->points_per_frame}, {"share_within_m", dc->within_m},
-                                   {"share_within", dc->share_within}, {"share_within_map_offset", dc->share_within_map_offset},
+                                   {"share_within", dc->share_within}, {"share_within_mapped", dc->share_within_mapped},
+                                   {"share_within_map_offset", dc->share_within_map_offset},
                                    {"frames_without_map", dc->frames_without_map},
                                    {"map_offset_m", {{"median", dc->offset_median}, {"p25", dc->offset_p25}, {"p75", dc->offset_p75},
                                                      {"abs_median", dc->offset_abs_median}, {"points", dc->offset_points}}}};
@@ -272,6 +297,7 @@ public:
         if (dc) {
             std::printf("detections with the true pose: %.0f points per frame, %.1f %% within %.2f m of a map line (%d frame(s) without map)\n",
                         dc->points_per_frame, 100 * dc->share_within, dc->within_m, dc->frames_without_map);
+            std::printf("  %.1f %% over the frames with a map line near\n", 100 * dc->share_within_mapped);
             std::printf("  %.1f %% with each frame's points moved onto the map by its median offset (the detector without the map's error)\n",
                         100 * dc->share_within_map_offset);
             std::printf("map lines from the paint (map minus paint, left positive, %d points within 1.5 m): median %+.2f m, quartiles %+.2f / %+.2f m, "
@@ -283,7 +309,23 @@ public:
     }
 
 private:
-    std::string traj_, truth_, plot_, map_, log_;
+    static void write_points(const std::string& path, const std::vector<loc::CheckedPoint>& points) {
+        AtomicFile out(path);
+        std::FILE* f = std::fopen(out.temp_path().c_str(), "w");
+        if (!f) out.fail_write(errno);
+        std::fprintf(f, "frame,u,v,x,y,strength,map_distance,map_offset\n");
+        for (const auto& p : points) {
+            std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.2f,", p.frame, p.u, p.v, p.x, p.y, p.strength);
+            if (p.distance >= 0) std::fprintf(f, "%.3f,%.3f\n", p.distance, p.offset);
+            else std::fprintf(f, ",\n");
+        }
+        const bool ok = std::fflush(f) == 0 && !std::ferror(f);
+        const int err = errno;
+        const bool closed = std::fclose(f) == 0;
+        if (!ok || !closed) out.fail_write(ok ? errno : err);
+        out.commit();
+    }
+    std::string traj_, truth_, plot_, map_, log_, points_;
     int every_ = 1;
     bool json_ = false;
 };

@@ -138,16 +138,17 @@ void drop_upright(std::vector<Detection>& dets, double fx, double fy, double nea
     if (!upright.empty()) std::erase_if(dets, [&](const Detection& d) { return d.chain >= 0 && upright.count(d.chain); });
 }
 
-// Paint lies on the road surface: keep chains whose flanks are alike (symmetry) and smooth along the
-// chain (roughness); see DetectorOptions::min_flank_symmetry and max_flank_roughness.
-void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, double max_roughness) {
+// Paint lies on the road surface: keep chains whose flanks are alike (symmetry), or which stand well
+// above even the brighter one (paint beside a shadow), and smooth along the chain (roughness); see
+// DetectorOptions::min_flank_symmetry, min_paint_contrast and max_flank_roughness.
+void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, double max_roughness, double min_contrast) {
     if (min_symmetry <= 0 && max_roughness >= 1e9) return;
     std::map<int, std::vector<const RidgePoint*>> by_chain;
     for (const auto& p : pts)
         if (p.chain >= 0) by_chain[p.chain].push_back(&p);
     std::set<int> drop;
     std::vector<std::array<double, 2>> xy;
-    std::vector<double> sym, contrast, rough;
+    std::vector<double> sym, contrast, rough, weber;
     for (auto& [id, v] : by_chain) {
         xy.clear();
         for (const auto* p : v) xy.push_back({p->x, p->y});
@@ -155,18 +156,19 @@ void filter_by_surroundings(std::vector<RidgePoint>& pts, double min_symmetry, d
         std::sort(v.begin(), v.end(), [&](const RidgePoint* a, const RidgePoint* b) {
             return a->x * axis.ux + a->y * axis.uy < b->x * axis.ux + b->y * axis.uy;
         });
-        sym.clear(), contrast.clear(), rough.clear();
+        sym.clear(), contrast.clear(), rough.clear(), weber.clear();
         double prev_lo = 0, prev_hi = 0;
         for (std::size_t i = 0; i < v.size(); ++i) {
             const RidgePoint& p = *v[i];
             const double lo = std::min(p.flank_minus, p.flank_plus), hi = std::max(p.flank_minus, p.flank_plus);
             contrast.push_back(p.centre - hi);
+            weber.push_back((p.centre - hi) / std::max(1.0, static_cast<double>(p.centre)));
             sym.push_back((p.centre - hi) / std::max(1.0, p.centre - lo));
             if (i > 0) rough.push_back(0.5 * (std::fabs(lo - prev_lo) + std::fabs(hi - prev_hi)));
             prev_lo = lo, prev_hi = hi;
         }
         const double s = median_of(sym), c = median_of(contrast), r = median_of(rough);
-        if (s < min_symmetry || r > max_roughness * std::max(1.0, c)) drop.insert(id);
+        if ((s < min_symmetry && median_of(weber) < min_contrast) || r > max_roughness * std::max(1.0, c)) drop.insert(id);
     }
     if (!drop.empty()) std::erase_if(pts, [&](const RidgePoint& p) { return p.chain >= 0 && drop.count(p.chain); });
 }
@@ -238,7 +240,7 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     std::vector<RidgePoint> pts;
     engine_->warp_detect_levels(bgr, width, height, stride, ground.warp(spec), spec, ro.params, ro.levels, birdseye_, pts);
     finish_ridges(pts, ro);
-    filter_by_surroundings(pts, options_.min_flank_symmetry, options_.max_flank_roughness);
+    filter_by_surroundings(pts, options_.min_flank_symmetry, options_.max_flank_roughness, options_.min_paint_contrast);
     std::vector<Detection> out;
     out.reserve(pts.size());
     for (const auto& p : pts) {

@@ -75,6 +75,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // time as much as the lasting error does, so the GNSS can still bound the drift along the
         // road where the map cannot.
         const double ds = std::fabs(v) * dt;
+        if (since_registration_m_ >= 0) since_registration_m_ += ds;
         const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
         const double s_along = o_.speed_error * ds * lasting + o_.speed_noise * dt + 0.002;
         const double s_across = o_.course_offset * ds * lasting + 0.002;
@@ -187,9 +188,22 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         best.pose = prior;
         best.covariance = prior_cov;
     } else {
+        // The map's error stays alike over map_correlation_m of road: a frame that moved ds metres
+        // adds ds / map_correlation_m of an independent look at it (standing still adds none).
         const LineAccuracy& a = o_.map_accuracy;
-        if (a.across_m > 0 && a.along_m > 0 && a.heading_deg > 0) fuse_with_map_error(best, prior, info, map_covariance(a, prior.theta));
+        if (a.across_m > 0 && a.along_m > 0 && a.heading_deg > 0) {
+            const double moved = since_registration_m_ < 0 ? o_.map_correlation_m : since_registration_m_; // the first look counts whole
+            const double looks = std::max(1.0, o_.map_correlation_m / std::max(moved, 1e-3));
+            // Where the lines hardly constrain a direction (along a road that bends a little), the
+            // slide along it that fits best answers to the lines' shape: the map's error across them,
+            // seen through a geometry of weak ratio r, moves the fit by about across / sqrt(r) there.
+            Eigen::Matrix3d m = map_covariance(a, prior.theta);
+            const Eigen::Vector3d w(best.weak_direction.x(), best.weak_direction.y(), 0.0);
+            m = m * looks + (a.across_m * a.across_m / std::max(best.weak_ratio, 1e-6)) * w * w.transpose();
+            fuse_with_map_error(best, prior, info, m);
+        }
     }
+    if (row.icp_used) since_registration_m_ = 0;
     pose_ = best.pose;
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the
     // calibration, the map's own error, paint the detector centres a little off) is added so that the

@@ -50,27 +50,49 @@ expect_error "a calibration value that is not a number" "$LANEMAP" import-kitti 
 check "no log and no temporary left by the bad runs" test -z "$(ls -d bad* .bad* 2>/dev/null)"
 expect_error "import over the drive itself" "$LANEMAP" import-kitti "$DRIVE" -o "$DRIVE" --overwrite -q
 
-# The drive replayed against the OSM map. Measured 2026-12-16 (seed 1), with the detector's flank
-# test (paint lies on the road: both flanks alike and smooth; kerbs, rails and ballast are not) and the
-# map's own error in the fusion and in the residual gate: lateral RMS 0.50 m (was 1.03 m) against the
-# degraded GNSS's 0.38 m, heading 0.30 deg (0.10 with the prior alone, 0.52 when the ICP took the map's
-# bends for the car's), the ICP used on 50 % of frames (none before). What limits it is the map: its lines lie a median
-# 0.33 m right of the paint and 25 frames have no line near. The floors hold the localizer to that and
-# to what it must do where the map does not fit: never snap to another line, stay in the right lane,
-# say why in TRAJ.csv.
+# The drive replayed against the OSM map. Measured 2026-12-17 (seed 1): lateral RMS 0.49 m against the
+# degraded GNSS's 0.38 m, heading 0.10 deg (0.30 before the map's error counted as lasting over 20 m
+# of road), the ICP used on 74 % of frames (50 % while the start of the dual carriageway was a
+# junction area that left 50 m of the drive without a line). What limits it is the map: its lines lie
+# 0.2-0.5 m off the paint. The floors hold the localizer to that and to what it must do where the map
+# does not fit: never snap to another line, stay in the right lane, say why in TRAJ.csv.
 "$LANEMAP" localize ka.sqlite --log log -o traj.csv -q || fail "localize"
 "$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --map ka.sqlite --log log --every 5 --json >eval.json
-check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.7 m, no frame over 1.5 m, heading RMS <= 0.35 deg, ICP used on >= 35 % of frames; every fallback has its reason" python3 - eval.json traj.csv <<'PY'
+check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.7 m, no frame over 1.5 m, heading RMS <= 0.2 deg, ICP used on >= 60 % of frames, along <= 2 x GNSS; every fallback has its reason" python3 - eval.json traj.csv <<'PY'
 import csv, json, sys
 e = json.load(open(sys.argv[1])); rows = list(csv.DictReader(open(sys.argv[2])))
 print({k: e[k] for k in ("lateral_m", "heading_deg", "right_lane", "icp_used", "diverged_frames", "fallbacks", "detections")})
 reasons = all(r["fallback"] != "" for r in rows if r["icp_used"] == "0")
-ok = (e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 0.7 and e["lateral_m"]["max"] <= 1.5 and e["heading_deg"]["rms"] <= 0.35
-      and e["icp_used"] >= 0.35 and reasons)
+# Along the road the map gives little; the pose must not drift along it (6.1 m RMS when the lines'
+# slight bend counted as a fix along the road on every frame): within twice the GNSS's error.
+ok = (e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 0.7 and e["lateral_m"]["max"] <= 1.5 and e["heading_deg"]["rms"] <= 0.2
+      and e["icp_used"] >= 0.6 and reasons and e["longitudinal_m"]["rms"] <= 2 * e["gnss"]["longitudinal_m"]["rms"])
 d = e["detections"]
 # The map measured from the paint: some hundreds of points per frame, the offset of the 2015 OSM lines
 # within a metre of the paint of 2011, and the share within 0.25 m reported (not judged here).
 ok = ok and d["frames"] >= 20 and d["points_per_frame"] > 100 and abs(d["map_offset_m"]["median"]) < 1.0 and 0 <= d["share_within"] <= 1
 sys.exit(0 if ok else 1)
+PY
+check "the map has a line within 15 m of the car on every frame (the dual carriageway's start is no junction)" python3 -c "
+import json, sys; d = json.load(open('eval.json'))['detections']; print(d['frames_without_map']); sys.exit(0 if d['frames_without_map'] == 0 else 1)"
+
+# Is the simulator as hard as reality? A simulated drive of the same map along the same streets with
+# the same camera, real-looking frames, the paint off the map by about what the real drive measures
+# (0.35 m RMS, half common to all lines, half each line's own): the detector's share of points within
+# 0.25 m of a map line is no better than the real drive's by more than 10 points (measured 2026-12-17,
+# every frame: 27.6 % simulated, 36.3 % real; on the seed's other realizations of the map's error
+# 26-69 %, so the check is one-sided; bench/sim_vs_real prints the figures).
+route=$(python3 -c "
+import csv; r = list(csv.DictReader(open('log/ground_truth.csv')))
+print(';'.join(f\"{float(x['lat']):.8f},{float(x['lon']):.8f}\" for x in (r[0], r[len(r) // 2], r[-1])))")
+"$LANEMAP" simulate ka.sqlite -o sim --route "$route" --frames 108 --speed 10 --camera log/camera.yaml --seed 1 --map-error 0.35 -q || fail "simulate"
+"$LANEMAP" localize ka.sqlite --log sim -o sim.csv -q || fail "localize the simulated drive"
+"$LANEMAP" evaluate sim.csv --truth sim/ground_truth.csv --map ka.sqlite --log sim --every 5 --json >sim.json
+check "simulated drive no easier than the real one: the detector's share within 0.25 m of a map line at most 10 points above the real drive's" python3 - eval.json sim.json <<'PY'
+import json, sys
+real = json.load(open(sys.argv[1]))["detections"]; sim = json.load(open(sys.argv[2]))["detections"]
+print(f"real {100 * real['share_within_mapped']:.1f} %, simulated {100 * sim['share_within_mapped']:.1f} %; "
+      f"points per frame {real['points_per_frame']:.0f} and {sim['points_per_frame']:.0f}")
+sys.exit(0 if sim["share_within_mapped"] <= real["share_within_mapped"] + 0.10 and sim["points_per_frame"] > 100 else 1)
 PY
 finish

@@ -5,7 +5,9 @@ source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 "$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
 "$LANEMAP" tiles town.sqlite -o town.mbtiles -q
-"$LANEMAP" simulate town.sqlite -o log --frames 300 --seed 3 -q
+# The clean frames (flat asphalt, perfect paint: --scene clean) check the loop's mechanics to the
+# centimetre; the real-looking frames (the default) are checked below against their own floors.
+"$LANEMAP" simulate town.sqlite -o log --frames 300 --seed 3 --scene clean -q
 check "simulate: 300 frames" test "$(ls log/image_02/data | wc -l)" -eq 300
 check "simulate: 300 OXTS records of 30 fields" bash -c "test \$(ls log/oxts/data | wc -l) -eq 300 && test \$(wc -w < log/oxts/data/0000000000.txt) -eq 30"
 check "simulate: truth" test "$(($(wc -l <log/ground_truth.csv) - 1))" -eq 300
@@ -31,16 +33,35 @@ PY
 "$LANEMAP" evaluate db.csv --truth log/ground_truth.csv --plot err.png --json >eval.json
 check "evaluate: exit 0" test $? -eq 0
 check "evaluate: plot is a PNG" test "$(head -c 4 err.png | tail -c 3)" = "PNG"
-# Floors (measured 2026-12-14 on this seed: lateral RMS 0.5 cm, heading 0.030 deg, right lane 100 %, along
-# the road 0.17 m against GNSS 0.25 m; seed 1: 0.9 cm, 0.032 deg, 0.26 m against 0.96 m).
-check "lateral RMS <= 5 cm, heading RMS <= 0.1 deg, right lane >= 99.9 %, along <= 0.75 x GNSS" python3 - eval.json <<'PY'
+# Floors (measured 2026-12-17 on this seed: lateral RMS 0.7 cm, heading 0.088 deg, right lane 100 %, along
+# the road 0.20 m against GNSS 0.25 m; seed 1: 1.2 cm, 0.100 deg, 0.55 m against 0.96 m). Since
+# 2026-12-17 a registration's heading and its fit along a weakly constrained direction count the map's
+# own error (an OSM map says 0.10 m, 0.3 deg) as lasting over 20 m of road, as it does on the real
+# KITTI drive: the simulated map is exact, so the figures are worse than they were (0.5 cm, 0.030 deg,
+# 0.17 m) and the real drive's heading better (0.10 deg, was 0.30).
+check "lateral RMS <= 5 cm, heading RMS <= 0.15 deg, right lane >= 99.9 %, along <= GNSS" python3 - eval.json <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
 print(f"lateral {e['lateral_m']['rms']:.3f} m, longitudinal {e['longitudinal_m']['rms']:.3f} m (GNSS {e['gnss']['longitudinal_m']['rms']:.3f}), "
       f"heading {e['heading_deg']['rms']:.3f} deg, right lane {100 * e['right_lane']:.1f} %, GNSS lateral {e['gnss']['lateral_m']['rms']:.3f} m")
-ok = (e["lateral_m"]["rms"] <= 0.05 and e["heading_deg"]["rms"] <= 0.1 and e["right_lane"] >= 0.999
-      and e["longitudinal_m"]["rms"] <= 0.75 * e["gnss"]["longitudinal_m"]["rms"])
+ok = (e["lateral_m"]["rms"] <= 0.05 and e["heading_deg"]["rms"] <= 0.15 and e["right_lane"] >= 0.999
+      and e["longitudinal_m"]["rms"] <= e["gnss"]["longitudinal_m"]["rms"])
 sys.exit(0 if ok else 1)
+PY
+
+# The same drive with real-looking frames (worn paint, patches and crack sealant, kerbs, a tram
+# track, trees and their shadows, parked cars, clouds, exposure, blur, noise). Measured 2026-12-17:
+# lateral RMS 6.6 cm (p95 3.1 cm: the first frames, before a registration passes, carry the GNSS's
+# 1.1 m), heading 0.087 deg, right lane 100 %, the ICP used on 86 % of frames.
+"$LANEMAP" simulate town.sqlite -o rlog --frames 300 --seed 3 -q
+"$LANEMAP" localize town.sqlite --log rlog -o real.csv -q
+"$LANEMAP" evaluate real.csv --truth rlog/ground_truth.csv --json >real.json
+check "real-looking frames: lateral RMS <= 0.12 m, heading RMS <= 0.15 deg, right lane >= 99 %, ICP used on >= 75 % of frames" python3 - real.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+print(f"lateral {e['lateral_m']['rms']:.3f} m (p95 {e['lateral_m']['p95']:.3f}), heading {e['heading_deg']['rms']:.3f} deg, "
+      f"right lane {100 * e['right_lane']:.1f} %, ICP {100 * e['icp_used']:.0f} %")
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.12 and e["heading_deg"]["rms"] <= 0.15 and e["right_lane"] >= 0.99 and e["icp_used"] >= 0.75 else 1)
 PY
 
 # Corrupt tiles: a warning naming the tile, every frame still written, no crash.

@@ -109,7 +109,8 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
     return e;
 }
 
-DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every, double within_m) {
+DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every, double within_m,
+                                std::vector<CheckedPoint>* checked) {
     const auto log = read_log(log_dir);
     const auto truth = read_truth(truth_csv);
     if (truth.empty()) throw InputError("'" + truth_csv + "' has no rows");
@@ -121,7 +122,7 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
     DetectionCheck out;
     out.within_m = within_m;
     std::vector<double> offsets, dists;
-    long points = 0, within = 0, points_with_map = 0, within_shifted = 0;
+    long points = 0, within = 0, points_with_map = 0, within_shifted = 0, points_mapped = 0, within_mapped = 0;
     std::map<int, const LogFrame*> by_index; // the log's frames by number (bad ones may be left out)
     for (const auto& f : log.frames) by_index[f.index] = &f;
     for (const auto& t : truth) {
@@ -164,6 +165,8 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
             Eigen::Vector2d foot = Eigen::Vector2d::Zero();
             const double best = nearest(q, &foot);
             within += best < within_m;
+            if (near_map) points_mapped++, within_mapped += best < within_m;
+            if (checked) checked->push_back({t.frame, d.u, d.v, d.x, d.y, d.strength, best < 15 ? best : -1.0, best < 15 ? left.dot(foot - q) : 0.0});
             if (best < 1.5) {
                 offsets.push_back(left.dot(foot - q));
                 frame_offsets.push_back(offsets.back());
@@ -185,6 +188,7 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
     if (out.frames == 0) throw InputError("no frame of '" + log_dir + "' is in '" + truth_csv + "'");
     out.points_per_frame = static_cast<double>(points) / out.frames;
     out.share_within = points ? static_cast<double>(within) / static_cast<double>(points) : 0.0;
+    out.share_within_mapped = points_mapped ? static_cast<double>(within_mapped) / static_cast<double>(points_mapped) : 0.0;
     out.share_within_map_offset = points_with_map ? static_cast<double>(within_shifted) / static_cast<double>(points_with_map) : 0.0;
     out.offset_points = static_cast<int>(offsets.size());
     auto quantile = [](std::vector<double> v, double q) {

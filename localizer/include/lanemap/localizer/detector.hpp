@@ -67,6 +67,11 @@ struct DetectorOptions {
     /// (c - hi) / (c - lo) must reach this (1: both flanks alike; a kerb, a shadow's edge, the bright
     /// side of a rail has one bright flank). 0 turns the test off.
     double min_flank_symmetry = 0.75;
+    /// ... unless the line stands out from even its brighter flank by this share of its own grey
+    /// (median (c - hi) / c): paint beside a shadow (a parked car's, a tree's along the line) has one
+    /// dark flank but is still far brighter than the lit asphalt on its other side; the top of a kerb
+    /// or a shadow's lit edge is not. Above 1 turns the exception off.
+    double min_paint_contrast = 0.35;
     /// And the flanks must not vary from point to point along the chain more than this share of the
     /// line's contrast (median |change| over median (c - hi)): ballast, gravel, foliage, car bodies
     /// vary; asphalt and concrete beside paint do not. Large turns it off.

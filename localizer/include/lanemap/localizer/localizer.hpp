@@ -44,6 +44,11 @@ struct LocalizeOptions {
     /// IMU's heading is not traded for the map's. `lanemap localize` takes it from the map's meta
     /// (MapSource::accuracy); a value not above 0 takes the registration as it is.
     LineAccuracy map_accuracy = LineAccuracy::osm();
+    /// Metres of road over which the map's error stays alike (a line drawn off the paint, a bend the
+    /// road does not have): consecutive registrations of it are not independent, so each counts as
+    /// distance moved / map_correlation_m of one (KITTI 0001: the OSM lines lie 0.2-0.5 m off the paint
+    /// for the whole 107 m).
+    double map_correlation_m = 20.0;
     /// The fit test a registration must pass to move the pose: matched points and residual RMS (m).
     int min_matches = 15;
     double min_matched_share = 0.25; ///< ... and at least this share of the points given to the ICP
@@ -111,6 +116,7 @@ private:
     Pose2 pose_;
     Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
     double last_time_ = 0;
+    double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
     int pending_lane_ = 0, pending_lane_count_ = 0; ///< the side (+1 left, -1 right) a lane over that fitted, on how many frames in a row
 };

@@ -40,6 +40,9 @@ struct DetectionCheck {
     int frames = 0;               ///< frames looked at
     double points_per_frame = 0;  ///< detections per frame (on the ground)
     double share_within = 0;      ///< of all points, the share within `within_m` of a map line
+    /// The same over the frames with a map line within 15 m only (a junction area without lines, or
+    /// a road the map lacks, is left out): the share that tells the detector's precision apart.
+    double share_within_mapped = 0;
     double within_m = 0.25;
     /// The same share with each frame's points moved across by that frame's median offset (map minus
     /// paint), over the frames with a line within 1.5 m: the detector's precision without the map's
@@ -52,10 +55,21 @@ struct DetectionCheck {
     int frames_without_map = 0;   ///< frames with no map line within 15 m
 };
 
+/// One detection of check_detections, for a closer look (evaluate --points).
+struct CheckedPoint {
+    int frame = 0;
+    double u = 0, v = 0;      ///< image pixel
+    double x = 0, y = 0;      ///< vehicle frame with the true pose, metres (forward, left)
+    double strength = 0;
+    double distance = -1;     ///< to the nearest map line, metres; -1 when none is near
+    double offset = 0;        ///< map line minus paint across the heading, metres, left positive
+};
+
 /// Runs the detector over every `every`-th frame of the log at `log_dir` with the poses of
 /// `truth_csv` against the map at `map_path`. Throws InputError.
+/// With `points`, every detection is added to it.
 DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every = 1,
-                                double within_m = 0.25);
+                                double within_m = 0.25, std::vector<CheckedPoint>* points = nullptr);
 
 /// Error over distance: lateral and longitudinal panels, localizer and GNSS. Writes a PNG atomically.
 void plot_evaluation(const Evaluation& e, const std::string& png, const std::string& title);

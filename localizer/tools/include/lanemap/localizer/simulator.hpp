@@ -1,8 +1,8 @@
 #pragma once
 // The simulator: a drive with known truth on a lane map, written as a KITTI-layout log (drive_log.hpp).
-// Camera frames are rendered from the map's marking lines (dashes by style, real widths) over textured
-// asphalt, with slow lighting changes, shadows and distractors (poles, a vehicle ahead); pitch and roll
-// follow the suspension; IMU, speed and GNSS carry noise, GNSS with the fitted error model.
+// Camera frames are ray-cast from a scene built around the route (sim_scene.hpp): the map's marking
+// lines painted on the road and what real streets add to them; pitch and roll follow the suspension;
+// IMU, speed and GNSS carry noise, GNSS with the fitted error model.
 #include "lanemap/localizer/camera_model.hpp"
 #include "lanemap/localizer/gnss_model.hpp"
 #include "lanemap/map/model.hpp"
@@ -22,7 +22,16 @@ struct SimOptions {
     GnssModel gnss = default_gnss_model();
     CameraModel camera;               ///< image size, intrinsics, mount; see default_sim_camera()
     double cruise_speed = 12.0;       ///< m/s
-    bool distractors = true;          ///< shadows, poles, a vehicle ahead
+    bool distractors = true;          ///< shadows, poles, trees, cars, crack sealant, a tram track
+    /// Frames as hard as a real camera's (sim_scene.hpp, sim_render.hpp): textured asphalt with repair
+    /// patches and crack sealant, worn paint with real dash lengths, kerbs, pavements, a tram track,
+    /// trees and their shadows, parked cars, clouds, auto-exposure, motion and lens blur, sensor noise.
+    /// false: the first simulator's clean frames (flat asphalt, perfect paint), for comparison.
+    bool realistic = true;
+    /// How far the world's paint lies off the map's lines, metres RMS: a smooth field over 60 m, so a
+    /// drive on an OSM-derived map meets the error a real one does (KITTI 0001: median 0.32 m). The
+    /// localizer, given the map, sees it as the map's error; 0 (the default): the map is the world.
+    double map_error_m = 0.0;
     bool overwrite = false;           ///< replace an existing log lanemap wrote (never anything else)
 };
 

@@ -1,0 +1,95 @@
+#include "sim_paint.hpp"
+
+#include "sim_noise.hpp"
+
+#include "lanemap/map/store.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lanemap::loc::sim {
+
+DashPattern dash_pattern_for(std::uint64_t seed) {
+    static constexpr DashPattern kPatterns[] = {{3.0, 6.0}, {6.0, 12.0}, {3.05, 9.15}};
+    return kPatterns[mix64(seed * 0x2545F4914F6CDD1Dull + 77) % 3];
+}
+
+PaintIndex::PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m)
+    : segs_(std::move(segs)), dashes_(dashes), worn_(worn), seed_(seed), line_error_(line_error_m), cells_(2.0, 0.5 + 3.0 * line_error_m) {
+    for (std::size_t i = 0; i < segs_.size(); ++i) {
+        const auto& s = segs_[i];
+        cells_.insert(s.a.x, s.a.y, s.b.x, s.b.y, static_cast<int>(i));
+    }
+}
+
+PaintIndex::Sample PaintIndex::at(double px, double py, double fp) const {
+    const std::vector<int>* ids = cells_.at(px, py);
+    Sample best;
+    if (!ids) return best;
+    const double period = dashes_.dash + dashes_.gap;
+    for (int i : *ids) {
+        const auto& s = segs_[static_cast<std::size_t>(i)];
+        const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y, len2 = dx * dx + dy * dy;
+        if (len2 <= 0) continue;
+        const double len = std::sqrt(len2);
+        const double t = ((px - s.a.x) * dx + (py - s.a.y) * dy) / len2;
+        if (t < 0 || t > 1) continue;
+        const double along = s.s0 + t * len;
+        double n = (-(px - s.a.x) * dy + (py - s.a.y) * dx) / len - s.offset;
+        // The line's own error: half of it fixed, half wandering over 80 m (value noise: RMS 0.4).
+        if (line_error_ > 0) n -= line_error_ * (0.7 * gauss(s.key, seed_ + 41) + 0.7 / 0.4 * value_noise(along / 80.0, 0.5, s.key + 42));
+        double c = std::clamp(0.5 + (0.5 * s.width - std::fabs(n)) / fp, 0.0, 1.0);
+        if (c <= 0) continue;
+        if (s.dashed) {
+            const double in = std::fmod(along, period);
+            c *= std::clamp(std::min(in, dashes_.dash - in) / fp + 0.5, 0.0, 1.0);
+            if (c <= 0) continue;
+        }
+        if (worn_ && s.look.wear > 0) {
+            // Worn paint goes in patches (tyres, snow ploughs, traffic along the wheel paths): a blotchy
+            // field of 0.3-1.5 m along the line; where it falls below the line's wear the paint is gone,
+            // elsewhere it is thinned by fine grain.
+            const double blot = 0.5 + 0.5 * (0.7 * value_noise(along / 1.2, n / 0.4, s.key) + 0.3 * value_noise(along / 0.3, n / 0.1, s.key + 1));
+            const double keep = std::clamp((blot - s.look.wear) / 0.15, 0.0, 1.0);
+            c *= keep * (0.85 + 0.15 * texture(along, n, 0.05, fp, s.key + 2));
+        }
+        if (c > best.cover) best = {c, s.look.tone};
+    }
+    return best;
+}
+
+PaintIndex paint_from(const Store& store, const LocalProjection& proj, bool worn, std::uint64_t seed, double line_error_m) {
+    std::vector<PaintSeg> segs;
+    store.for_each_marking([&](const Marking& m) {
+        if (m.style == MarkingStyle::none || m.geometry.size() < 2) return;
+        const double width = m.kind == MarkingKind::border ? 0.15 : 0.12;
+        std::vector<std::pair<double, bool>> parts; // offset, dashed
+        switch (m.style) {
+        case MarkingStyle::solid: parts = {{0, false}}; break;
+        case MarkingStyle::dashed: parts = {{0, true}}; break;
+        case MarkingStyle::double_solid: parts = {{-0.1, false}, {0.1, false}}; break;
+        case MarkingStyle::solid_dashed: parts = {{0.1, false}, {-0.1, true}}; break;
+        case MarkingStyle::dashed_solid: parts = {{0.1, true}, {-0.1, false}}; break;
+        case MarkingStyle::none: break;
+        }
+        PaintLook look;
+        const std::uint64_t key = mix64(static_cast<std::uint64_t>(m.id) ^ (seed * 0x9E3779B97F4A7C15ull));
+        if (worn) {
+            // Most lines fresh to somewhat worn, one in five faded, with 5-35 % of its paint gone.
+            const bool faded = unit(key, 1) < 0.2;
+            look.tone = faded ? 140 + 30 * unit(key, 2) : 180 + 45 * unit(key, 3);
+            look.wear = faded ? 0.25 + 0.15 * unit(key, 4) : 0.1 * unit(key, 5);
+        }
+        double s = 0;
+        Point2 prev = proj.forward(m.geometry[0]);
+        for (std::size_t i = 1; i < m.geometry.size(); ++i) {
+            const Point2 cur = proj.forward(m.geometry[i]);
+            for (const auto& [off, dashed] : parts) segs.push_back({prev, cur, s, width, dashed, off, look, key});
+            s += std::hypot(cur.x - prev.x, cur.y - prev.y);
+            prev = cur;
+        }
+    });
+    return PaintIndex(std::move(segs), worn ? dash_pattern_for(seed) : DashPattern{3.0, 9.0}, worn, seed, line_error_m);
+}
+
+} // namespace lanemap::loc::sim
