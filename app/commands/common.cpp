@@ -1,8 +1,10 @@
 #include "common.hpp"
 
 #include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/output_guard.hpp"
 
+#include <cerrno>
 #include <cmath>
 
 #include <charconv>
@@ -91,5 +93,19 @@ OptionSpec driving_side_option() {
 }
 OptionSpec quiet_option() { return {"quiet", 'q', "", "no progress bar and no summary"}; }
 OptionSpec json_option(const std::string& what) { return {"json", 0, "", "print " + what + " as JSON"}; }
+
+void write_text_file(const std::string& path, const std::function<void(std::FILE*)>& fill) {
+    AtomicFile out(path);
+    {
+        std::FILE* f = std::fopen(out.temp_path().c_str(), "w");
+        if (!f) out.fail_write(errno);
+        fill(f);
+        const bool ok = std::fflush(f) == 0 && !std::ferror(f);
+        const int err = errno;
+        const bool closed = std::fclose(f) == 0;
+        if (!ok || !closed) out.fail_write(ok ? errno : err);
+    }
+    out.commit();
+}
 
 } // namespace lanemap::cli

@@ -3,6 +3,8 @@
 #include "../cli.hpp"
 #include "lanemap/map/model.hpp"
 
+#include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -34,5 +36,10 @@ OptionSpec overwrite_option(const std::string& what);
 OptionSpec driving_side_option();
 OptionSpec quiet_option();
 OptionSpec json_option(const std::string& what);
+
+/// Writes a text file through an AtomicFile: fill(f) prints into the temporary, which replaces `path`
+/// when it is complete; a failed write (a full disk) is one error naming `path`, and `path` is left as
+/// it was.
+void write_text_file(const std::string& path, const std::function<void(std::FILE*)>& fill);
 
 } // namespace lanemap::cli

@@ -22,10 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 void write_csv(const std::string& path, const std::vector<loc::Detection>& dets) {
-    AtomicFile out(path);
-    {
-        std::FILE* f = std::fopen(out.temp_path().c_str(), "w");
-        if (!f) out.fail_write(errno);
+    write_text_file(path, [&](std::FILE* f) {
         std::fprintf(f, "u,v,x,y,angle,strength\n");
         for (const auto& d : dets) {
             if (std::isnan(d.x))
@@ -33,12 +30,7 @@ void write_csv(const std::string& path, const std::vector<loc::Detection>& dets)
             else
                 std::fprintf(f, "%.2f,%.2f,%.3f,%.3f,%.4f,%.2f\n", d.u, d.v, d.x, d.y, d.angle, d.strength);
         }
-        const bool ok = std::fflush(f) == 0 && !std::ferror(f);
-        const int err = errno;
-        const bool closed = std::fclose(f) == 0;
-        if (!ok || !closed) out.fail_write(ok ? errno : err);
-    }
-    out.commit();
+    });
 }
 
 void paint(loc::RasterImage& img, int u, int v, int radius, const std::uint8_t* colour) {

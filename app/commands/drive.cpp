@@ -214,7 +214,7 @@ nlohmann::ordered_json stats_json(const loc::ErrorStats& s) { return {{"rms", s.
 class EvaluateCommand : public Command {
 public:
     std::string name() const override { return "evaluate"; }
-    std::string synopsis() const override { return "TRAJ.csv --truth LOGDIR/ground_truth.csv [--plot OUT.png] [--map MAP --log LOGDIR] [--json]"; }
+    std::string synopsis() const override { return "TRAJ.csv --truth LOGDIR/ground_truth.csv [--plot OUT.png] [--map MAP --log LOGDIR [--points OUT.csv] [--map-report OUT.csv]] [--json]"; }
     std::string description() const override {
         return "Errors of a trajectory against the truth: lateral, longitudinal and heading (RMS, 95th percentile,\n"
                "max), the share of frames in the right lane (|lateral error| under half the lane width), and the\n"
@@ -227,6 +227,7 @@ public:
                 {"log", 0, "LOGDIR", "with --map: the log the trajectory came from"},
                 {"every", 0, "N", "with --map/--log: look at every N-th frame (default 1)"},
                 {"points", 0, "OUT.csv", "with --map/--log: every detection with its distance to the map (CSV)"},
+                {"map-report", 0, "OUT.csv", "with --map/--log: per frame, how far the map lies off the paint (CSV)"},
                 {"plot", 0, "OUT.png", "error over distance"},
                 overwrite_option("OUT.png"),
                 json_option("the figures")};
@@ -243,10 +244,13 @@ public:
         if (const auto n = args.get("every")) every_ = static_cast<int>(parse_integer(*n, "--every", 1, 1000000));
         if (!plot_.empty()) check_output(plot_, args, {traj_, truth_, args.get("map").value_or(""), args.get("log").value_or("")});
         points_ = args.get("points").value_or("");
-        if (!points_.empty()) {
-            if (map_.empty()) throw UsageError("--points needs --map and --log (the detections of the log against the map)");
-            check_output(points_, args, {traj_, truth_, map_, log_, plot_});
+        report_ = args.get("map-report").value_or("");
+        for (const auto& [out, name] : {std::pair{points_, "--points"}, std::pair{report_, "--map-report"}}) {
+            if (out.empty()) continue;
+            if (map_.empty()) throw UsageError(std::string(name) + " needs --map and --log (the detections of the log against the map)");
+            check_output(out, args, {traj_, truth_, map_, log_, plot_});
         }
+        if (!points_.empty() && points_ == report_) throw UsageError("--points and --map-report name the same file");
         json_ = args.has("json");
     }
     int run() override {
@@ -256,6 +260,7 @@ public:
         std::vector<loc::CheckedPoint> points;
         if (!map_.empty()) dc = loc::check_detections(map_, log_, truth_, every_, 0.25, points_.empty() ? nullptr : &points);
         if (!points_.empty()) write_points(points_, points);
+        if (!report_.empty()) write_report(report_, *dc);
         if (json_) {
             nlohmann::ordered_json j{{"frames", e.frames}, {"distance_m", e.distance_m},
                                      {"lateral_m", stats_json(e.lateral)}, {"longitudinal_m", stats_json(e.longitudinal)},
@@ -269,7 +274,7 @@ public:
                 j["detections"] = {{"frames", dc->frames}, {"points_per_frame", dc->points_per_frame}, {"share_within_m", dc->within_m},
                                    {"share_within", dc->share_within}, {"share_within_mapped", dc->share_within_mapped},
                                    {"share_within_map_offset", dc->share_within_map_offset},
-                                   {"frames_without_map", dc->frames_without_map},
+                                   {"frames_without_map", dc->frames_without_map}, {"frames_map_off_0_3_m", dc->frames_off(kMapOff)},
                                    {"map_offset_m", {{"median", dc->offset_median}, {"p25", dc->offset_p25}, {"p75", dc->offset_p75},
                                                      {"abs_median", dc->offset_abs_median}, {"points", dc->offset_points}}}};
             std::cout << j.dump(2) << "\n";
@@ -303,6 +308,8 @@ public:
             std::printf("map lines from the paint (map minus paint, left positive, %d points within 1.5 m): median %+.2f m, quartiles %+.2f / %+.2f m, "
                         "median distance %.2f m\n",
                         dc->offset_points, dc->offset_median, dc->offset_p25, dc->offset_p75, dc->offset_abs_median);
+            std::printf("  the map lies more than %.1f m off the paint on %d of %zu frames%s\n", kMapOff, dc->frames_off(kMapOff), dc->frame_offsets.size(),
+                        report_.empty() ? " (--map-report lists them)" : "");
         }
         if (!plot_.empty()) std::printf("plot: %s\n", plot_.c_str());
         return 0;
@@ -310,22 +317,28 @@ public:
 
 private:
     static void write_points(const std::string& path, const std::vector<loc::CheckedPoint>& points) {
-        AtomicFile out(path);
-        std::FILE* f = std::fopen(out.temp_path().c_str(), "w");
-        if (!f) out.fail_write(errno);
-        std::fprintf(f, "frame,u,v,x,y,strength,map_distance,map_offset\n");
-        for (const auto& p : points) {
-            std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.2f,", p.frame, p.u, p.v, p.x, p.y, p.strength);
-            if (p.distance >= 0) std::fprintf(f, "%.3f,%.3f\n", p.distance, p.offset);
-            else std::fprintf(f, ",\n");
-        }
-        const bool ok = std::fflush(f) == 0 && !std::ferror(f);
-        const int err = errno;
-        const bool closed = std::fclose(f) == 0;
-        if (!ok || !closed) out.fail_write(ok ? errno : err);
-        out.commit();
+        write_text_file(path, [&](std::FILE* f) {
+            std::fprintf(f, "frame,u,v,x,y,strength,map_distance,map_offset\n");
+            for (const auto& p : points) {
+                std::fprintf(f, "%d,%.2f,%.2f,%.3f,%.3f,%.2f,", p.frame, p.u, p.v, p.x, p.y, p.strength);
+                if (p.distance >= 0) std::fprintf(f, "%.3f,%.3f\n", p.distance, p.offset);
+                else std::fprintf(f, ",\n");
+            }
+        });
     }
-    std::string traj_, truth_, plot_, map_, log_, points_;
+    /// A map line more than this far from the paint is reported (three times the 0.10 m an OSM map states).
+    static constexpr double kMapOff = 0.3;
+    static void write_report(const std::string& path, const loc::DetectionCheck& dc) {
+        write_text_file(path, [&](std::FILE* f) {
+            std::fprintf(f, "frame,lat,lon,s_m,points,map_minus_paint_m,off\n");
+            for (const auto& r : dc.frame_offsets) {
+                std::fprintf(f, "%d,%.9f,%.9f,%.2f,%d,", r.frame, r.lat, r.lon, r.s, r.points);
+                if (std::isnan(r.offset)) std::fprintf(f, ",\n");
+                else std::fprintf(f, "%.3f,%d\n", r.offset, std::fabs(r.offset) > kMapOff ? 1 : 0);
+            }
+        });
+    }
+    std::string traj_, truth_, plot_, map_, log_, points_, report_;
     int every_ = 1;
     bool json_ = false;
 };

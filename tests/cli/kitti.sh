@@ -73,6 +73,16 @@ d = e["detections"]
 ok = ok and d["frames"] >= 20 and d["points_per_frame"] > 100 and abs(d["map_offset_m"]["median"]) < 1.0 and 0 <= d["share_within"] <= 1
 sys.exit(0 if ok else 1)
 PY
+"$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --map ka.sqlite --log log --every 5 --map-report report.csv >/dev/null
+check "map report: a row per frame looked at, the map's offset from the paint on most, the places more than 0.3 m off flagged" python3 - report.csv <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+with_offset = [r for r in rows if r["map_minus_paint_m"] != ""]
+off = [r for r in with_offset if r["off"] == "1"]
+print(f"{len(rows)} frames, {len(with_offset)} with an offset, {len(off)} more than 0.3 m off")
+ok = len(rows) == 22 and len(with_offset) >= 20 and all((abs(float(r["map_minus_paint_m"])) > 0.3) == (r["off"] == "1") for r in with_offset)
+sys.exit(0 if ok and 0 < len(off) < len(with_offset) else 1)
+PY
 check "the map has a line within 15 m of the car on every frame (the dual carriageway's start is no junction)" python3 -c "
 import json, sys; d = json.load(open('eval.json'))['detections']; print(d['frames_without_map']); sys.exit(0 if d['frames_without_map'] == 0 else 1)"
 

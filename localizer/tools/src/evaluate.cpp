@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace lanemap::loc {
@@ -109,6 +110,12 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
     return e;
 }
 
+int DetectionCheck::frames_off(double off_m) const {
+    int n = 0;
+    for (const auto& f : frame_offsets) n += std::fabs(f.offset) > off_m; // NaN compares false
+    return n;
+}
+
 DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every, double within_m,
                                 std::vector<CheckedPoint>* checked) {
     const auto log = read_log(log_dir);
@@ -175,9 +182,11 @@ DetectionCheck check_detections(const std::string& map_path, const std::string& 
         }
         // The same with the paint moved onto the map by this frame's median offset: what is left off
         // the lines is the detector's, not the map's.
+        out.frame_offsets.push_back({t.frame, t.lat, t.lon, t.s, static_cast<int>(frame_offsets.size()), std::numeric_limits<double>::quiet_NaN()});
         if (!frame_offsets.empty()) {
             std::nth_element(frame_offsets.begin(), frame_offsets.begin() + static_cast<long>(frame_offsets.size() / 2), frame_offsets.end());
             const double shift = frame_offsets[frame_offsets.size() / 2];
+            if (frame_offsets.size() >= 20) out.frame_offsets.back().offset = shift;
             for (const auto& q : ground) {
                 Eigen::Vector2d foot = Eigen::Vector2d::Zero();
                 within_shifted += nearest(q + shift * left, &foot) < within_m;

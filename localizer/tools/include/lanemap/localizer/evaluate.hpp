@@ -53,6 +53,18 @@ struct DetectionCheck {
     double offset_median = 0, offset_p25 = 0, offset_p75 = 0;
     double offset_abs_median = 0; ///< median distance of those points to their line
     int frames_without_map = 0;   ///< frames with no map line within 15 m
+    /// Per frame looked at: where the car truly was and how the map lies against the paint there
+    /// (median of map minus paint across the heading over the points within 1.5 m of a line, left
+    /// positive; NaN where fewer than 20 points are), for a report of the places the map is off.
+    struct FrameOffset {
+        int frame = 0;
+        double lat = 0, lon = 0, s = 0; ///< true position, degrees; metres along the drive
+        int points = 0;                 ///< points within 1.5 m of a line
+        double offset = 0;              ///< metres
+    };
+    std::vector<FrameOffset> frame_offsets;
+    /// Frames (with 20 points or more near a line) whose map lies more than `off_m` from the paint.
+    int frames_off(double off_m) const;
 };
 
 /// One detection of check_detections, for a closer look (evaluate --points).
