@@ -25,19 +25,22 @@ Point2 direction(const Graph& g, const End& e, const LocalProjection& proj) {
 double degrees(Point2 a, Point2 b) { return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
 double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
 
-// Nearest point of a polyline to p: the foot and the index of its segment.
-Point2 foot_on(const Polyline& line, Point2 p, std::size_t* seg) {
+// Distance from p to the nearest point of the line.
+double distance_to_line(const Polyline& line, Point2 p) {
     double best = 1e300;
-    Point2 f = line.front();
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l2 = dx * dx + dy * dy;
-        if (l2 < 1e-12) continue; // a repeated point: no direction to give
-        const double t = std::clamp(((p.x - line[i].x) * dx + (p.y - line[i].y) * dy) / l2, 0.0, 1.0);
-        const Point2 q{line[i].x + t * dx, line[i].y + t * dy};
-        const double d = std::hypot(p.x - q.x, p.y - q.y);
-        if (d < best) best = d, f = q, *seg = i;
-    }
-    return f;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) best = std::min(best, distance_to_segment(p, line[i], line[i + 1]));
+    return best;
+}
+
+// Where segments a0-a1 and b0-b1 cross strictly inside both (beyond `eps` of either's ends); touching
+// and parallel segments do not count.
+std::optional<Point2> proper_crossing(Point2 a0, Point2 a1, Point2 b0, Point2 b1, double eps) {
+    const double den = cross({a1.x - a0.x, a1.y - a0.y}, {b1.x - b0.x, b1.y - b0.y});
+    if (std::fabs(den) < 1e-12) return std::nullopt;
+    const double ta = cross({b0.x - a0.x, b0.y - a0.y}, {b1.x - b0.x, b1.y - b0.y}) / den;
+    const double tb = cross({b0.x - a0.x, b0.y - a0.y}, {a1.x - a0.x, a1.y - a0.y}) / den;
+    if (ta <= eps || ta >= 1 - eps || tb <= eps || tb >= 1 - eps) return std::nullopt;
+    return Point2{a0.x + ta * (a1.x - a0.x), a0.y + ta * (a1.y - a0.y)};
 }
 
 // The two carriageways seen from the split node: their centrelines outward (the node first), on
@@ -72,34 +75,10 @@ Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& pro
 }
 
 // How far the carriageway's centreline at p lies from the other's.
-double separation(const Parting& pt, int k, Point2 p) {
-    std::size_t seg = 0;
-    const Point2 o = foot_on(pt.line[1 - k], p, &seg);
-    return std::hypot(p.x - o.x, p.y - o.y);
-}
-
-// Arclength of the foot of p on the line.
-double along(const Polyline& line, Point2 p) {
-    double best = 1e300, at = 0, acc = 0;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-        const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l = std::hypot(dx, dy);
-        if (l < 1e-9) continue;
-        const double t = std::clamp(((p.x - line[i].x) * dx + (p.y - line[i].y) * dy) / (l * l), 0.0, 1.0);
-        const double d = std::hypot(p.x - line[i].x - t * dx, p.y - line[i].y - t * dy);
-        if (d < best) best = d, at = acc + t * l;
-        acc += l;
-    }
-    return at;
-}
-
-double length_of(const Polyline& line) {
-    double acc = 0;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) acc += std::hypot(line[i + 1].x - line[i].x, line[i + 1].y - line[i].y);
-    return acc;
-}
+double separation(const Parting& pt, int k, Point2 p) { return distance_to_line(pt.line[1 - k], p); }
 
 // The point at arclength u and the line's left normal there.
-Point2 point_at(const Polyline& line, double u, Point2* left) {
+Point2 point_and_left_at(const Polyline& line, double u, Point2* left) {
     double acc = 0;
     for (std::size_t i = 0; i + 1 < line.size(); ++i) {
         const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y, l = std::hypot(dx, dy);
@@ -120,15 +99,10 @@ Point2 point_at(const Polyline& line, double u, Point2* left) {
 void remove_loops(std::vector<Point2>& l) {
     for (std::size_t i = 0; i + 1 < l.size(); ++i)
         for (std::size_t j = i + 2; j + 1 < l.size() && j < i + 24; ++j) {
-            const Point2 a0 = l[i], a1 = l[i + 1], b0 = l[j], b1 = l[j + 1];
-            const double den = cross({a1.x - a0.x, a1.y - a0.y}, {b1.x - b0.x, b1.y - b0.y});
-            if (std::fabs(den) < 1e-12) continue;
-            const double ta = cross({b0.x - a0.x, b0.y - a0.y}, {b1.x - b0.x, b1.y - b0.y}) / den;
-            const double tb = cross({b0.x - a0.x, b0.y - a0.y}, {a1.x - a0.x, a1.y - a0.y}) / den;
-            if (ta <= 0 || ta >= 1 || tb <= 0 || tb >= 1) continue;
-            const Point2 x{a0.x + ta * (a1.x - a0.x), a0.y + ta * (a1.y - a0.y)};
+            const auto x = proper_crossing(l[i], l[i + 1], l[j], l[j + 1], 0.0);
+            if (!x) continue;
             l.erase(l.begin() + static_cast<long>(i) + 1, l.begin() + static_cast<long>(j) + 1);
-            l.insert(l.begin() + static_cast<long>(i) + 1, x);
+            l.insert(l.begin() + static_cast<long>(i) + 1, *x);
             break;
         }
 }
@@ -204,11 +178,14 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
             auto& marks = out.roads[static_cast<std::size_t>(built_of[ends[k].edge])].markings;
             // Where the lines move: from the node to where the ways have parted.
             double zone = 0;
-            for (double u = 0; u < length_of(own); u += 1.0) {
-                Point2 n;
-                if (separation(pt, k, point_at(own, u, &n)) >= pt.apart) break;
+            const double own_length = length(own);
+            for (double u = 0; u < own_length; u += 1.0) {
+                if (separation(pt, k, point_at(own, u)) >= pt.apart) break;
                 zone = u + 1.0;
             }
+            // Both inner lines would run on one another until the ways part: the second carriageway's
+            // starts where they have.
+            auto second_inner = [&](const Marking& m) { return k == 1 && m.position == pt.inner_line[1]; };
             for (Marking& m : marks) {
                 if (m.geometry.size() < 2) continue;
                 // Outward from the node; lateral position left positive, as the layout puts it.
@@ -216,22 +193,20 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                 for (const LonLat& ll : m.geometry) line.push_back(proj.forward(ll));
                 if (!ends[k].at_start) std::reverse(line.begin(), line.end());
                 const double lateral = ends[k].at_start ? -m.offset : m.offset;
-                const double from = along(own, line.front()), to = std::min(along(own, line.back()), zone);
-                // Both inner lines would run on one another until the ways part: the second
-                // carriageway's starts where they have.
-                const bool second_inner = k == 1 && m.position == pt.inner_line[1];
+                const double from = arclength_of(own, line.front()), to = std::min(arclength_of(own, line.back()), zone);
+                const bool starts_late = second_inner(m);
                 std::vector<Point2> out_line;
                 for (int step = 0; from + 2.0 * (step - 1) < to; ++step) {
                     const double u = std::min(from + 2.0 * step, to); // the last at the zone's end, where the second inner line starts
                     Point2 n;
-                    const Point2 c = point_at(own, u, &n);
+                    const Point2 c = point_and_left_at(own, u, &n);
                     const double shift = pt.inner[k] * std::max(0.0, 1.0 - separation(pt, k, c) / pt.apart);
-                    if (second_inner && shift > 0) continue;
+                    if (starts_late && shift > 0) continue;
                     const double l = lateral - shift * pt.other_left[k];
                     out_line.push_back({c.x + n.x * l, c.y + n.y * l});
                 }
                 for (const Point2& q : line)
-                    if (along(own, q) > to + 0.01) out_line.push_back(q);
+                    if (arclength_of(own, q) > to + 0.01) out_line.push_back(q);
                 if (out_line.size() < 2) {
                     m.geometry.clear();
                     continue;
@@ -247,7 +222,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
             // line starts at the other's end.
             auto& two_way_marks = out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings;
             for (Marking& m : marks) {
-                if (m.geometry.size() < 2 || (k == 1 && m.position == pt.inner_line[1])) continue; // starts where the ways part
+                if (m.geometry.size() < 2 || second_inner(m)) continue; // starts where the ways part
                 std::vector<Point2> bl;
                 for (const LonLat& ll : m.geometry) bl.push_back(proj.forward(ll));
                 if (!ends[k].at_start) std::reverse(bl.begin(), bl.end()); // outward from the node
@@ -268,15 +243,10 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                 bool cut = false;
                 for (std::size_t i = tl.size() - 1; i-- > 0 && i + 4 > tl.size() && !cut;)
                     for (std::size_t j = 0; j + 1 < bl.size() && j < 3 && !cut; ++j) {
-                        const Point2 a0 = tl[i], a1 = tl[i + 1], b0 = bl[j], b1 = bl[j + 1];
-                        const double den = cross({a1.x - a0.x, a1.y - a0.y}, {b1.x - b0.x, b1.y - b0.y});
-                        if (std::fabs(den) < 1e-12) continue;
-                        const double ta = cross({b0.x - a0.x, b0.y - a0.y}, {b1.x - b0.x, b1.y - b0.y}) / den;
-                        const double tb = cross({b0.x - a0.x, b0.y - a0.y}, {a1.x - a0.x, a1.y - a0.y}) / den;
-                        if (ta <= 1e-9 || ta >= 1 - 1e-9 || tb <= 1e-9 || tb >= 1 - 1e-9) continue;
-                        const Point2 x{a0.x + ta * (a1.x - a0.x), a0.y + ta * (a1.y - a0.y)};
-                        tl.resize(i + 1), tl.push_back(x);
-                        bl.erase(bl.begin(), bl.begin() + static_cast<long>(j) + 1), bl.insert(bl.begin(), x);
+                        const auto x = proper_crossing(tl[i], tl[i + 1], bl[j], bl[j + 1], 1e-9);
+                        if (!x) continue;
+                        tl.resize(i + 1), tl.push_back(*x);
+                        bl.erase(bl.begin(), bl.begin() + static_cast<long>(j) + 1), bl.insert(bl.begin(), *x);
                         cut = true;
                     }
                 if (!cut) bl.front() = tl.back(); // outside a bend: a bevel from the one end to the other

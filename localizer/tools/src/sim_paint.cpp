@@ -1,6 +1,7 @@
 #include "sim_paint.hpp"
 
 #include "sim_noise.hpp"
+#include "sim_segment.hpp"
 
 #include "lanemap/map/store.hpp"
 
@@ -29,13 +30,10 @@ PaintIndex::Sample PaintIndex::at(double px, double py, double fp) const {
     const double period = dashes_.dash + dashes_.gap;
     for (int i : *ids) {
         const auto& s = segs_[static_cast<std::size_t>(i)];
-        const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y, len2 = dx * dx + dy * dy;
-        if (len2 <= 0) continue;
-        const double len = std::sqrt(len2);
-        const double t = ((px - s.a.x) * dx + (py - s.a.y) * dy) / len2;
-        if (t < 0 || t > 1) continue;
-        const double along = s.s0 + t * len;
-        double n = (-(px - s.a.x) * dy + (py - s.a.y) * dx) / len - s.offset;
+        const auto o = on_segment(s.a, s.b, px, py);
+        if (!o || o->t < 0 || o->t > 1) continue;
+        const double along = s.s0 + o->t * o->length;
+        double n = o->left - s.offset;
         // The line's own error: half of it fixed, half wandering over 80 m (value noise: RMS 0.4).
         if (line_error_ > 0) n -= line_error_ * (0.7 * gauss(s.key, seed_ + 41) + 0.7 / 0.4 * value_noise(along / 80.0, 0.5, s.key + 42));
         double c = std::clamp(0.5 + (0.5 * s.width - std::fabs(n)) / fp, 0.0, 1.0);

@@ -214,7 +214,8 @@ void Camera::render(const FramePose& f, RasterImage& img) {
         gain = gain_;
         t_exp = std::clamp(0.004 * gain, 0.001, 0.015); // a darker scene is exposed longer
     }
-    work_.assign(radiance_.size(), 0.f);
+    work_.resize(radiance_.size()); // every pixel is written where it is used
+    const std::vector<float>* picture = &radiance_;
     if (real && f.speed > 0.5) {
         // Motion blur: a point moves away from the vanishing point during the exposure, by its
         // distance from it times speed x exposure / depth.
@@ -252,15 +253,14 @@ void Camera::render(const FramePose& f, RasterImage& img) {
                     }
                 work_[static_cast<std::size_t>(v) * W + u] = static_cast<float>(acc / 16);
             }
-    } else {
-        work_ = radiance_;
+        picture = &work_;
     }
     const double r2max = cam_.cx * cam_.cx + cam_.cy * cam_.cy;
     for (int v = 0; v < H; ++v) {
         std::uint8_t* row = img.row(v);
         for (int u = 0; u < W; ++u) {
             const std::size_t i = static_cast<std::size_t>(v) * W + u;
-            double val = work_[i] * gain;
+            double val = (*picture)[i] * gain;
             const std::uint64_t key = (static_cast<std::uint64_t>(f.index) << 40) ^ (static_cast<std::uint64_t>(v) << 20) ^ static_cast<std::uint64_t>(u);
             if (real) {
                 val *= 1 - 0.25 * ((u - cam_.cx) * (u - cam_.cx) + (v - cam_.cy) * (v - cam_.cy)) / r2max; // vignetting

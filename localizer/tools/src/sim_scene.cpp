@@ -1,6 +1,9 @@
 #include "sim_scene.hpp"
 
 #include "sim_noise.hpp"
+#include "sim_segment.hpp"
+
+#include "lanemap/map/geometry.hpp"
 
 #include "lanemap/map/store.hpp"
 
@@ -295,14 +298,11 @@ double Scene::ground(double x, double y, double fp) const {
     if (const std::vector<int>* ids = bands_.empty() ? nullptr : band_cells_.at(x, y))
         for (int id : *ids) {
             const Band& b = bands_[static_cast<std::size_t>(id)];
-            const double dx = b.b.x - b.a.x, dy = b.b.y - b.a.y, len2 = dx * dx + dy * dy;
-            if (len2 <= 0) continue;
-            const double t = ((x - b.a.x) * dx + (y - b.a.y) * dy) / len2;
-            if (t < -0.02 || t > 1.02) continue;
-            const double len = std::sqrt(len2);
-            const double uu = b.side * (-(x - b.a.x) * dy + (y - b.a.y) * dx) / len;
+            const auto o = on_segment(b.a, b.b, x, y);
+            if (!o || o->t < -0.02 || o->t > 1.02) continue;
+            const double uu = b.side * o->left;
             if (uu < 0 || uu > 15) continue;
-            band = &b, u = uu, along = b.s0 + t * len;
+            band = &b, u = uu, along = b.s0 + o->t * o->length;
             break;
         }
     if (band && u >= band->kerb) {
@@ -312,8 +312,9 @@ double Scene::ground(double x, double y, double fp) const {
         if (const std::vector<int>* ids = patches_.empty() ? nullptr : patch_cells_.at(x, y))
             for (int id : *ids) {
                 const Patch& p = patches_[static_cast<std::size_t>(id)];
-                const double dx = p.b.x - p.a.x, dy = p.b.y - p.a.y, len = std::hypot(dx, dy);
-                const double t = ((x - p.a.x) * dx + (y - p.a.y) * dy) / (len * len), n = std::fabs(-(x - p.a.x) * dy + (y - p.a.y) * dx) / len;
+                const auto o = on_segment(p.a, p.b, x, y);
+                if (!o) continue;
+                const double t = o->t, len = o->length, n = std::fabs(o->left);
                 if (t < 0 || t > 1 || n > p.half) continue;
                 g += p.delta;
                 // The patch's edge is sealed: a dark seam 5 cm wide.
@@ -325,9 +326,7 @@ double Scene::ground(double x, double y, double fp) const {
         if (const std::vector<int>* ids = strokes_.empty() ? nullptr : stroke_cells_.at(x, y))
             for (int id : *ids) {
                 const Stroke& s = strokes_[static_cast<std::size_t>(id)];
-                const double dx = s.b.x - s.a.x, dy = s.b.y - s.a.y, len2 = dx * dx + dy * dy;
-                const double t = std::clamp(((x - s.a.x) * dx + (y - s.a.y) * dy) / len2, 0.0, 1.0);
-                const double d = std::hypot(x - s.a.x - t * dx, y - s.a.y - t * dy);
+                const double d = distance_to_segment({x, y}, s.a, s.b);
                 const double c = std::clamp(0.5 + (0.5 * s.width - d) / fp, 0.0, 1.0);
                 g += c * (s.tone - g);
             }

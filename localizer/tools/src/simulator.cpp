@@ -1,6 +1,5 @@
 #include "lanemap/localizer/simulator.hpp"
 
-#include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/output_guard.hpp"
 
 #include "lanemap/localizer/odometry_model.hpp"
@@ -12,7 +11,6 @@
 #include "lanemap/localizer/angles.hpp"
 
 #include "lanemap/localizer/drive_log.hpp"
-#include "lanemap/localizer/ground.hpp"
 #include "lanemap/localizer/image_io.hpp"
 #include "lanemap/localizer/route.hpp"
 #include "lanemap/map/error.hpp"
@@ -27,7 +25,6 @@
 #include <fstream>
 #include <random>
 #include <unistd.h>
-#include <unordered_map>
 
 namespace lanemap::loc {
 
@@ -54,6 +51,8 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     ro.seed = o.seed, ro.waypoints = o.route, ro.cruise_speed = o.cruise_speed;
     ro.length_m = o.frames * dt * o.cruise_speed + 50;
     const auto route = plan_route(store, proj, ro);
+    // A log over the map is refused before the scene is built (that takes a while on a long route).
+    refuse_output_over_input(out_dir, {world}, log_input_names());
     std::mt19937_64 rng(o.seed * 7919 + 13);
     std::normal_distribution<double> n01(0, 1);
     // Odometry errors as the real drive's (odometry_model.hpp): a wheel-speed scale and a gyro bias
@@ -71,7 +70,6 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
     sim::Camera camera(scene, cam, o.seed);
     // Write under a temporary name; move into place when complete. An existing directory is replaced
     // only when it is a log lanemap wrote, and never when it is (or holds) the map.
-    refuse_output_over_input(out_dir, {world}, log_input_names());
     AtomicDir out(out_dir, o.overwrite, is_lanemap_log);
     try {
         const fs::path tmp(out.temp_path());
