@@ -16,7 +16,8 @@ add_library(lanemap_localizer
   src/icp.cpp
   src/map_source.cpp
   src/drive_log.cpp
-  src/localizer.cpp)
+  src/localizer.cpp
+  src/map_findings.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts)
@@ -48,6 +49,8 @@ add_library(lanemap_localizer_tools
   tools/src/sim_paint.cpp
   tools/src/sim_scene.cpp
   tools/src/sim_render.cpp
+  tools/src/sim_faults.cpp
+  tools/src/sim_given_map.cpp
   tools/src/kitti_import.cpp
   tools/src/evaluate.cpp)
 add_library(lanemap::localizer_tools ALIAS lanemap_localizer_tools)

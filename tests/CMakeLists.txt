@@ -43,6 +43,8 @@ lanemap_unit_test(test_sim unit/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lanemap::localizer_tools)
 # The simulator's scene is private to the tools library; its unit tests read it directly.
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/localizer/tools/src)
+lanemap_unit_test(test_faults unit/test_faults.cpp)
+target_link_libraries(test_faults PRIVATE lanemap::localizer_tools)
 lanemap_unit_test(test_osm2lanes unit/test_osm2lanes.cpp)
 target_link_libraries(test_osm2lanes PRIVATE yaml-cpp)
 lanemap_unit_test(test_osm2streets unit/test_osm2streets.cpp)

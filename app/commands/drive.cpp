@@ -41,7 +41,7 @@ std::vector<LonLat> parse_route(const std::string& v) {
 class SimulateCommand : public Command {
 public:
     std::string name() const override { return "simulate"; }
-    std::string synopsis() const override { return "MAP.sqlite -o LOGDIR [--route LAT,LON;LAT,LON...] [--frames N] [--seed S] [--gnss MODEL] [--camera CAM.yaml] [--scene real|clean] [--map-error M]"; }
+    std::string synopsis() const override { return "MAP.sqlite -o LOGDIR [--route LAT,LON;LAT,LON...] [--frames N] [--seed S] [--gnss MODEL] [--camera CAM.yaml] [--scene real|clean] [--map-error M] [--fault KIND=ARGS]... [--frames-from LOGDIR]"; }
     std::string description() const override {
         return "Simulate a drive with known truth on a lane map and write it as a KITTI-layout log.\n\n"
                "The car drives along lane centres (random turns, or the shortest lane path through --route),\n"
@@ -53,6 +53,18 @@ public:
                "puts the world's paint M metres RMS off the map's lines, as a real map lies off the paint.\n"
                "GNSS: 'real' (default: white noise plus fast and slow biases fitted from the comma2k19\n"
                "drive), 'none', SIGMA_W,SIGMA_B,TAU[,SIGMA_SLOW[,TAU_SLOW]] or a comma2k19 directory to fit.\n"
+               "--fault builds a fault into the drive (repeatable; each is in LOGDIR/lanemap-log.json with where it acts):\n"
+               "  gnss_outage=FROM:TO   no fixes from FROM to TO seconds (posmode 0 in the records)\n"
+               "  gnss_jump=AT:METRES   fixes METRES across the road for 5 s from AT seconds (multipath)\n"
+               "  gnss_bias=METRES      a slow bias of that size, turning once in 300 s\n"
+               "  paint=SHARE           only that share of the paint is there, in stretches\n"
+               "  occlusion=SHARE       vehicles ahead hide that share of the road within 40 m\n"
+               "  map_shift=METRES      the given map's lines shifted across the road (positive left) on 40-70 % of the drive\n"
+               "  map_missing=SHARE     the given map lacks its lines on 30 m stretches, that share of the drive\n"
+               "  frames_dropped=SHARE  that share of frames (image and record) missing\n"
+               "  frame_jitter=MS       frames taken up to MS ms off their timestamps\n"
+               "  imu_bias=RAD_S        a gyro bias added to the yaw rate\n"
+               "Map faults write the map to give the localizer as LOGDIR/given_map.sqlite; the world stays MAP.\n"
                "LOGDIR gets image_02/, oxts/, camera.yaml and ground_truth.csv.";
     }
     std::vector<OptionSpec> options() const override {
@@ -65,6 +77,8 @@ public:
                 {"camera", 0, "CAM.yaml", "camera model and mount (default: 640x360, f 520 px, 1.4 m up)"},
                 {"scene", 0, "real|clean", "how hard the frames are (default real)"},
                 {"map-error", 0, "M", "the world's paint lies this far off the map's lines, metres RMS (default 0)"},
+                {"fault", 0, "KIND=ARGS", "a fault in the drive (see above)", true},
+                {"frames-from", 0, "LOGDIR", "take the frames of this earlier log of the same drive instead of rendering them"},
                 overwrite_option("LOGDIR"),
                 quiet_option(),
                 json_option("the summary")};
@@ -92,6 +106,12 @@ public:
             opt_.map_error_m = *m == "0" ? 0.0 : parse_positive(*m, "--map-error");
             if (opt_.map_error_m > 10) throw UsageError("--map-error '" + printable(*m) + "' is not 0..10 m");
         }
+        for (const auto& f : args.all("fault")) loc::add_fault(opt_.faults, f);
+        if (const auto b = args.get("frames-from")) {
+            opt_.frames_from = *b;
+            if (!fs::is_directory(*b)) throw InputError("--frames-from '" + *b + "' is not a directory");
+            check_output(out_, args, {map_, *b});
+        }
         progress_ = show_progress(args);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
@@ -102,6 +122,7 @@ public:
         bar.done();
         if (json_) {
             nlohmann::ordered_json j{{"log", out_}, {"frames", r.frames}, {"length_m", r.length_m}, {"gnss_rms_m", r.gnss_rms}, {"gnss_model", opt_.gnss.source}};
+            if (opt_.faults.any()) j["faults"] = opt_.faults.specs, j["dropped"] = r.dropped, j["hidden"] = r.hidden;
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
             std::fprintf(stderr, "lanemap: %s: %d frames, %.0f m driven, GNSS error RMS %.2f m (%s)\n", out_.c_str(), r.frames, r.length_m, r.gnss_rms,
@@ -119,7 +140,7 @@ private:
 class LocalizeCommand : public Command {
 public:
     std::string name() const override { return "localize"; }
-    std::string synopsis() const override { return "MAP.sqlite|MAP.mbtiles --log LOGDIR -o TRAJ.csv [--device cpu|cuda|auto]"; }
+    std::string synopsis() const override { return "MAP.sqlite|MAP.mbtiles --log LOGDIR -o TRAJ.csv [--device cpu|cuda|auto] [--report REPORT.geojson]"; }
     std::string description() const override {
         return "Replay a drive log through the detector and the ICP against a lane map.\n\n"
                "MAP is the SpatiaLite map or its tiles (`lanemap tiles`). Per frame: odometry predicts, GNSS and\n"
@@ -132,6 +153,7 @@ public:
                 output_option("TRAJ.csv", "the trajectory to write"),
                 {"device", 0, "cpu|cuda|auto", "where the detector runs (default auto)"},
                 {"no-hypotheses", 0, "", "do not try the neighbouring lanes"},
+                {"report", 0, "REPORT.geojson", "where the map disagrees with the paint seen (GeoJSON, for the editor's review)"},
                 overwrite_option("TRAJ.csv"),
                 quiet_option(),
                 json_option("the summary")};
@@ -146,6 +168,11 @@ public:
         opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
         loc::require_device(opt_.detector.device);
         opt_.hypotheses = !args.has("no-hypotheses");
+        if (const auto r = args.get("report")) {
+            report_ = *r;
+            check_output(report_, args, {map_, log_dir_});
+            if (fs::weakly_canonical(report_) == fs::weakly_canonical(out_)) throw UsageError("--report and -o name the same file");
+        }
         progress_ = show_progress(args);
         quiet_ = args.has("quiet");
         json_ = args.has("json");
@@ -168,6 +195,8 @@ public:
         osmium::ProgressBar bar(log.frames.size(), progress_);
         const auto t0 = std::chrono::steady_clock::now();
         int map_errors = 0, bad_images = 0;
+        std::vector<loc::TrajRow> rows;
+        rows.reserve(log.frames.size());
         for (std::size_t i = 0; i < log.frames.size(); ++i) {
             const auto& fr = log.frames[i];
             loc::RasterImage img;
@@ -183,6 +212,7 @@ public:
             if (row.map_error && map_errors++ < 3 && !quiet_)
                 std::fprintf(stderr, "lanemap: warning: frame %zu: %s (going on with the GNSS prior)\n", i, localizer.local_map()->last_error().c_str());
             f << loc::traj_line(row) << "\n";
+            rows.push_back(row);
             bar.update(i + 1);
         }
         bar.done();
@@ -190,21 +220,39 @@ public:
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         f.close();
         if (!f) out.fail_write(errno);
+        // What the drive says of the map: stretches where its lines lie off the paint.
+        const auto findings = loc::map_findings(rows);
+        if (!report_.empty()) {
+            const std::string text = loc::findings_geojson(findings, source->attribution());
+            write_text_file(report_, [&](std::FILE* rf) { std::fputs(text.c_str(), rf); });
+        }
         out.commit();
+        int rejected = 0, no_fix = 0, disagree = 0;
+        for (const auto& r : rows) rejected += r.gnss_rejected, no_fix += !r.gnss_fix, disagree += r.fallback == loc::Fallback::map_disagrees;
         const double fps = static_cast<double>(log.frames.size()) / std::max(s, 1e-9);
         if (json_) {
             nlohmann::ordered_json j{{"trajectory", out_}, {"frames", log.frames.size()}, {"seconds", s}, {"fps", fps},
-                                     {"map", source->kind()}, {"device", localizer.detector().device_name()}, {"map_errors", map_errors}};
+                                     {"map", source->kind()}, {"device", localizer.detector().device_name()}, {"map_errors", map_errors},
+                                     {"gnss_without_fix", no_fix}, {"gnss_rejected", rejected}, {"map_disagrees", disagree}};
+            j["map_findings"] = nlohmann::ordered_json::array();
+            for (const auto& m : findings)
+                j["map_findings"].push_back({{"kind", m.kind}, {"from_frame", m.from_frame}, {"to_frame", m.to_frame}, {"frames", m.frames},
+                                             {"length_m", m.length_m}, {"offset_m", m.offset_m}});
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
             std::fprintf(stderr, "lanemap: %s: %zu frames in %.2f s, %.0f frames per second (%s map, detector on %s)\n", out_.c_str(), log.frames.size(), s,
                          fps, source->kind().c_str(), localizer.detector().device_name().c_str());
+            if (no_fix || rejected)
+                std::fprintf(stderr, "lanemap: GNSS: %d frame(s) without a fix, %d fix(es) off the prediction not used\n", no_fix, rejected);
+            for (const auto& m : findings)
+                std::fprintf(stderr, "lanemap: the map lies %.2f m %s of the paint over %.0f m (frames %d-%d)\n", std::fabs(m.offset_m),
+                             m.offset_m > 0 ? "left" : "right", m.length_m, m.from_frame, m.to_frame);
         }
         return 0;
     }
 
 private:
-    std::string map_, log_dir_, out_;
+    std::string map_, log_dir_, out_, report_;
     loc::LocalizeOptions opt_;
     bool progress_ = false, quiet_ = false, json_ = false;
 };
@@ -255,6 +303,13 @@ public:
     }
     int run() override {
         const auto e = loc::evaluate_trajectory(traj_, truth_);
+        // A simulated log with faults says which and where (lanemap-log.json beside the truth).
+        nlohmann::ordered_json faults;
+        if (const fs::path marker = fs::path(truth_).parent_path() / loc::kLogMarker; fs::is_regular_file(marker)) {
+            std::ifstream mf(marker);
+            const auto mj = nlohmann::ordered_json::parse(mf, nullptr, false);
+            if (mj.is_object() && mj.contains("faults") && mj["faults"].is_object()) faults = loc::fault_figures(e, mj["faults"]);
+        }
         if (!plot_.empty()) loc::plot_evaluation(e, plot_, "lanemap localize: " + fs::path(traj_).filename().string());
         std::optional<loc::DetectionCheck> dc;
         std::vector<loc::CheckedPoint> points;
@@ -269,6 +324,14 @@ public:
                                      {"longitudinal_unconstrained_m", stats_json(e.longitudinal_unconstrained)},
                                      {"icp_used", e.icp_used}, {"diverged_frames", e.diverged}, {"fallbacks", e.fallbacks},
                                      {"gnss", {{"lateral_m", stats_json(e.gnss_lateral)}, {"longitudinal_m", stats_json(e.gnss_longitudinal)}, {"right_lane", e.gnss_right_lane}}}};
+            j["gnss"]["frames_without_fix"] = e.gnss_without_fix;
+            j["gnss"]["rejected_frames"] = e.gnss_rejected_frames;
+            j["map_disagrees_frames"] = e.map_disagrees;
+            j["map_findings"] = nlohmann::ordered_json::array();
+            for (const auto& m : e.findings)
+                j["map_findings"].push_back({{"kind", m.kind}, {"from_frame", m.from_frame}, {"to_frame", m.to_frame}, {"frames", m.frames},
+                                             {"length_m", m.length_m}, {"offset_m", m.offset_m}});
+            if (!faults.empty()) j["faults"] = faults;
             if (!plot_.empty()) j["plot"] = plot_;
             if (dc)
                 j["detections"] = {{"frames", dc->frames}, {"points_per_frame", dc->points_per_frame}, {"share_within_m", dc->within_m},
@@ -299,6 +362,12 @@ public:
             for (const auto& [why, n] : e.fallbacks) std::printf(" %s %d", why.c_str(), n);
             std::printf("\n");
         }
+        if (e.gnss_without_fix || e.gnss_rejected_frames)
+            std::printf("GNSS: %d frame(s) without a fix, %d fix(es) refused as off the prediction\n", e.gnss_without_fix, e.gnss_rejected_frames);
+        for (const auto& m : e.findings)
+            std::printf("the map lies %.2f m %s of the paint over %.0f m (frames %d-%d)\n", std::fabs(m.offset_m), m.offset_m > 0 ? "left" : "right",
+                        m.length_m, m.from_frame, m.to_frame);
+        if (!faults.empty()) std::printf("faults: %s\n", faults.dump().c_str());
         if (dc) {
             std::printf("detections with the true pose: %.0f points per frame, %.1f %% within %.2f m of a map line (%d frame(s) without map)\n",
                         dc->points_per_frame, 100 * dc->share_within, dc->within_m, dc->frames_without_map);

@@ -150,7 +150,11 @@ DriveLog read_log(const std::string& dir) {
         }
         if (log.frames.empty()) first = t;
         last = t;
+        // The number in the file's name (a log with dropped frames has gaps), else its place.
         fr.index = static_cast<int>(i);
+        if (const std::string stem = images[i].stem().string(); !stem.empty() && stem.size() <= 10 &&
+            std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            if (const long long n = std::stoll(stem); n <= 2147483647LL) fr.index = static_cast<int>(n);
         fr.image = images[i].string();
         fr.time = t - first;
         log.frames.push_back(std::move(fr));
@@ -214,7 +218,8 @@ void write_log_marker(const std::string& dir, const std::string& what, const nlo
 }
 
 const std::vector<std::string>& log_input_names() {
-    static const std::vector<std::string> names{"camera.yaml", "ground_truth.csv", kLogMarker, "image_00", "image_01", "image_02", "image_03", "oxts"};
+    static const std::vector<std::string> names{"camera.yaml", "ground_truth.csv", kLogMarker, "image_00", "image_01", "image_02", "image_03", "oxts",
+                                                "given_map.sqlite"};
     return names;
 }
 
@@ -257,7 +262,7 @@ bool is_lanemap_log(const std::string& dir, std::string* why) {
         const std::string n = it->path().filename().string();
         if (n == kLogMarker) marker = true;
         else if (n == "camera.yaml") camera = true;
-        else if (n == "ground_truth.csv") continue;
+        else if (n == "ground_truth.csv" || n == "given_map.sqlite") continue;
         else if (it->is_directory() && (n == "oxts" || (n.size() == 8 && n.compare(0, 6, "image_") == 0 && n[6] == '0' && n[7] >= '0' && n[7] <= '3'))) {
             if (!stream_dir_ok(it->path(), n == "oxts" ? ".txt" : ".png", why)) return false;
         } else {

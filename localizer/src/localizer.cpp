@@ -50,6 +50,15 @@ Localizer::Localizer(MapSource& map, const CameraModel& camera, LocalizeOptions 
     : map_(map), o_(std::move(options)), detector_(o_.detector, camera) {}
 
 TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
+    if (!started_ && !ox.has_fix()) {
+        // Nothing to start from (the log begins in a tunnel): the row says so and holds the record.
+        TrajRow row;
+        row.time = time, row.lat = ox.lat(), row.lon = ox.lon(), row.heading = ox.yaw();
+        row.gnss_lat = ox.lat(), row.gnss_lon = ox.lon(), row.gnss_fix = false;
+        row.covariance = Eigen::Vector3d(1e4, 1e4, 1).asDiagonal();
+        row.fallback = Fallback::no_fix;
+        return row;
+    }
     if (!proj_) {
         proj_.emplace(LonLat{ox.lon(), ox.lat()});
         local_map_ = std::make_unique<LocalMap>(map_, *proj_);
@@ -59,6 +68,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // Prediction from odometry (speed and yaw rate), or the first fix.
     Pose2 pred;
     Eigen::Matrix3d P;
+    double step_m = 0; // distance driven since the last frame
     if (!started_) {
         pred = {g.x, g.y, ox.yaw()};
         P = Eigen::Vector3d(sg * sg, sg * sg, o_.heading_sigma * o_.heading_sigma).asDiagonal();
@@ -75,6 +85,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // time as much as the lasting error does, so the GNSS can still bound the drift along the
         // road where the map cannot.
         const double ds = std::fabs(v) * dt;
+        step_m = ds;
         if (since_registration_m_ >= 0) since_registration_m_ += ds;
         const double lasting = std::sqrt(std::max(1.0, o_.odometry_correlation_s / std::max(dt, 1e-3)));
         const double s_along = o_.speed_error * ds * lasting + o_.speed_noise * dt + 0.002;
@@ -92,13 +103,47 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // pull harder than one fix per correlation time can.
     const double dt_fix = started_ ? std::max(time - last_time_, 1e-3) : o_.gnss_correlation_s;
     const double sg_eff2 = sg * sg * std::max(1.0, o_.gnss_correlation_s / dt_fix);
-    // The OXTS heading is the INS's own fusion: taken as it is, frame by frame.
-    Eigen::Matrix3d info_gnss = Eigen::Vector3d(1 / sg_eff2, 1 / sg_eff2, 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
+    TrajRow row;
+    row.gnss_fix = ox.has_fix();
+    // A fix far off the prediction (its covariance and the fix's stated accuracy) is a multipath jump
+    // or a receiver's fault: the prediction and the map carry on without it.
+    bool use_fix = row.gnss_fix;
+    if (started_ && use_fix) {
+        const Eigen::Vector2d nu(g.x - pred.x, g.y - pred.y);
+        const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + sg * sg * Eigen::Matrix2d::Identity();
+        if (nu.dot(S.ldlt().solve(nu)) > o_.gnss_gate) use_fix = false, row.gnss_rejected = true;
+        // Refused for longer than a multipath jump lasts: it is the pose that is wrong (a lane or a
+        // junction taken for another), and the fixes come back in (at gnss_max_rate).
+        if (!row.gnss_rejected) rejected_since_ = -1;
+        else if (rejected_since_ < 0) rejected_since_ = time;
+        else if (time - rejected_since_ > o_.gnss_reject_max_s) use_fix = true, row.gnss_rejected = false;
+    }
+    // The OXTS heading is the INS's own fusion: taken as it is, frame by frame (also without a fix).
+    const double w_fix = use_fix ? 1 / sg_eff2 : 0.0;
+    const Eigen::Matrix3d info_fix = Eigen::Vector3d(w_fix, w_fix, 0).asDiagonal();
+    const Eigen::Matrix3d info_heading = Eigen::Vector3d(0, 0, 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
     const Eigen::Matrix3d info_pred = P.inverse();
-    const Eigen::Matrix3d info = info_pred + info_gnss;
     const Eigen::Vector3d xp(pred.x, pred.y, pred.theta);
     const Eigen::Vector3d z(g.x, g.y, pred.theta + wrap_pi(ox.yaw() - pred.theta));
-    const Eigen::Vector3d mu = info.ldlt().solve(info_pred * xp + info_gnss * z);
+    auto fuse = [&](double a, Eigen::Matrix3d& inf) {
+        inf = info_pred + a * info_fix + info_heading;
+        return Eigen::Vector3d(inf.ldlt().solve(info_pred * xp + (a * info_fix + info_heading) * z));
+    };
+    Eigen::Matrix3d info;
+    Eigen::Vector3d mu = fuse(1.0, info);
+    // GNSS moves the pose at most gnss_max_rate beyond the prediction: after an outage the drift the
+    // odometry gathered comes back over seconds, not in one jump. The fix then counts for less (its
+    // information scaled down until the move fits), so the covariance stays honest.
+    const double max_step = o_.gnss_max_rate * dt_fix;
+    if (started_ && use_fix && std::hypot(mu.x() - xp.x(), mu.y() - xp.y()) > max_step) {
+        double lo = 0, hi = 1;
+        for (int it = 0; it < 30; ++it) {
+            const double a = 0.5 * (lo + hi);
+            const Eigen::Vector3d m = fuse(a, info);
+            (std::hypot(m.x() - xp.x(), m.y() - xp.y()) > max_step ? hi : lo) = a;
+        }
+        mu = fuse(lo, info);
+    }
     const Pose2 prior{mu.x(), mu.y(), wrap_pi(mu.z())};
     // Detect and register.
     const auto dets = detector_.detect(frame.pixels.data(), frame.width, frame.height, frame.stride(), ox.roll(), ox.pitch());
@@ -116,12 +161,14 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // A pixel's footprint grows with the distance: a point r metres ahead is placed about r / r0
         // times worse than one at r0 = full_weight_range_m, so beyond r0 it weighs (r0 / r)^2.
         const double r = std::hypot(d.x, d.y), r0 = o_.full_weight_range_m;
-        const double range_w = r > r0 ? (r0 / r) * (r0 / r) : 1.0;
+        double range_w = r > r0 ? (r0 / r) * (r0 / r) : 1.0;
+        // ... and the map's error there is not the map's error here: beyond r0 a point tells of the
+        // lines over map_correlation_m farther on, which may lie off where the car is.
+        if (r > r0 && o_.map_correlation_m > 0) range_w *= std::exp(-((r - r0) / o_.map_correlation_m) * ((r - r0) / o_.map_correlation_m));
         pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0) * range_w));
     }
     const int errors_before = local_map_->errors();
     const auto& segs = local_map_->around({prior.x, prior.y});
-    TrajRow row;
     row.map_error = local_map_->errors() != errors_before;
     IcpResult best;
     best.cost = 1e300;
@@ -164,8 +211,62 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // from where GNSS and odometry put the car, beyond what their covariance allows, matched other
     // lines (a tram's rails, a kerb, a map drawn off the paint), and the pose would follow it for good.
     const Eigen::Vector2d across(-along.y(), along.x());
-    const double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
+    double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     const double s_across = std::sqrt(std::max(0.0, across.dot(prior_cov.topLeftCorner<2, 2>() * across)));
+    // Lines that fit well but lie off to one side, less than half a lane, further than odometry can
+    // have taken the car since the last registration, alike on a few frames in a row: the map is drawn
+    // off the paint here. From then on a registration that finds the lines as far off is used less
+    // that offset (the lines' shape still holds the car in its lane, the offset is the map's), one
+    // that does not is not used; the lines back where odometry has the car end the stretch.
+    const double disagree_sigma = std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_registration_m_, 0.0));
+    // The offset is the map's as a whole: a vector, so that on a road at an angle it holds the part
+    // across that road (and the part along, which the lines there cannot see). Through a turn no
+    // registration is used; after it, lines off by the vector's part across confirm it, lines where
+    // odometry has the car end it, and so do 100 m without a confirmation.
+    const bool steady = std::fabs(wrap_pi(prior.theta - last_prior_heading_)) < 0.01;
+    steady_frames_ = steady ? steady_frames_ + 1 : 0;
+    last_prior_heading_ = prior.theta;
+    if (map_disagrees_ && (unconfirmed_m_ += step_m) > o_.map_unconfirmed_m) map_disagrees_ = false;
+    const bool turning = map_disagrees_ && std::fabs(wrap_pi(prior.theta - disagree_heading_)) > o_.map_disagree_turn && steady_frames_ < 10;
+    if (map_disagrees_ && steady_frames_ >= 10) disagree_heading_ = prior.theta;
+    const double expect = across.dot(map_offset_);
+    auto relatch = [&](bool keep_along) {
+        // Seen on map_disagree_frames frames in a row, alike: the map's offset across the road here.
+        if (!disagree_moves_.empty() && std::fabs(move_across - disagree_moves_.back()) > o_.map_consistent_m) disagree_moves_.clear();
+        disagree_moves_.push_back(move_across);
+        if (static_cast<int>(disagree_moves_.size()) < o_.map_disagree_frames) return false;
+        double mean = 0;
+        for (double m : disagree_moves_) mean += m / static_cast<double>(disagree_moves_.size());
+        map_offset_ = mean * across + (keep_along ? along.dot(map_offset_) : 0.0) * along;
+        disagree_moves_.clear();
+        map_disagrees_ = true, disagree_heading_ = prior.theta, unconfirmed_m_ = 0;
+        return true;
+    };
+    if (turning) {
+        if (row.icp_used) row.icp_used = false, row.fallback = Fallback::map_disagrees;
+    } else if (row.icp_used && std::fabs(move_across) <= 0.5 * o_.lane_width) {
+        if (map_disagrees_ && std::fabs(move_across - expect) <= 2 * o_.map_consistent_m) {
+            // As far off as the map's offset says: used, less the offset.
+            row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
+            best.pose.x -= map_offset_.x(), best.pose.y -= map_offset_.y();
+            move_across -= expect;
+            if (std::fabs(expect) > o_.map_agree_m) unconfirmed_m_ = 0;
+            disagree_moves_.clear();
+        } else if (map_disagrees_ && std::fabs(move_across) <= o_.map_agree_m) {
+            map_disagrees_ = false; // the lines are back where odometry has the car
+        } else if (map_disagrees_) {
+            // Off by another offset: not used; seen anew when it repeats.
+            row.icp_used = false, row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
+            relatch(true);
+        } else if (best.matched >= o_.map_disagree_matches && since_registration_m_ >= 0 &&
+                   std::fabs(move_across) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * disagree_sigma)) {
+            // A candidate: held back while it repeats; taken as the map's fault when it has.
+            row.icp_used = false, row.fallback = Fallback::map_disagrees;
+            if (relatch(false)) row.map_offset = move_across;
+        } else {
+            disagree_moves_.clear();
+        }
+    }
     if (row.icp_used && std::fabs(move_across) > std::max(o_.min_across_gate_m, o_.across_gate_sigmas * s_across)) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
@@ -203,7 +304,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             fuse_with_map_error(best, prior, info, m);
         }
     }
-    if (row.icp_used) since_registration_m_ = 0;
+    if (row.icp_used) {
+        since_registration_m_ = 0;
+        const Eigen::Vector2d a2(-std::sin(best.pose.theta), std::cos(best.pose.theta));
+        sigma_across_at_registration_ = std::sqrt(std::max(0.0, a2.dot(best.covariance.topLeftCorner<2, 2>() * a2)));
+    }
     pose_ = best.pose;
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the
     // calibration, the map's own error, paint the detector centres a little off) is added so that the
@@ -234,22 +339,30 @@ const char* to_string(Fallback f) {
     case Fallback::jump_along: return "jump_along";
     case Fallback::jump_across: return "jump_across";
     case Fallback::lane_unconfirmed: return "lane_unconfirmed";
+    case Fallback::map_disagrees: return "map_disagrees";
+    case Fallback::no_fix: return "no_fix";
     }
     return "";
 }
 
 std::string traj_header() {
     return "frame,time,lat,lon,heading,x,y,cov_xx,cov_xy,cov_yy,cov_tt,points,matched,residual_rms,iterations,range,weak_dir_x,"
-           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used,fallback";
+           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used,fallback,gnss_fix,gnss_rejected,map_offset";
 }
 
 std::string traj_line(const TrajRow& r) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f,%d,%s", r.frame,
+    char buf[600];
+    std::snprintf(buf, sizeof buf, "%d,%.3f,%.9f,%.9f,%.6f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f,%d,%.2f,%.4f,%.4f,%.5f,%d,%d,%.9f,%.9f,%d,%s,%d,%d,", r.frame,
                   r.time, r.lat, r.lon, r.heading, r.x, r.y, r.covariance(0, 0), r.covariance(0, 1), r.covariance(1, 1), r.covariance(2, 2),
                   r.points, r.matched, r.residual_rms, r.iterations, r.range, r.weak_direction.x(), r.weak_direction.y(), r.weak_ratio,
-                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon, r.icp_used ? 1 : 0, to_string(r.fallback));
-    return buf;
+                  r.hypothesis, r.map_error ? 1 : 0, r.gnss_lat, r.gnss_lon, r.icp_used ? 1 : 0, to_string(r.fallback), r.gnss_fix ? 1 : 0,
+                  r.gnss_rejected ? 1 : 0);
+    std::string line = buf;
+    if (std::isfinite(r.map_offset)) {
+        std::snprintf(buf, sizeof buf, "%.3f", r.map_offset);
+        line += buf;
+    }
+    return line;
 }
 
 } // namespace lanemap::loc

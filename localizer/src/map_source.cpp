@@ -1,5 +1,6 @@
 #include "lanemap/localizer/map_source.hpp"
 
+#include "lanemap/map/credit.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/store.hpp"
 #include "lanemap/map/tiles.hpp"
@@ -17,6 +18,7 @@ public:
     std::vector<MapSegment> segments_near(LonLat p, double r) override { return store_.segments_near(p, r); }
     std::string kind() const override { return "spatialite"; }
     std::optional<LineAccuracy> accuracy() const override { return read_accuracy(store_.all_meta()); }
+    std::string attribution() const override { return read_credit(store_).attribution; }
 
 private:
     Store store_;
@@ -28,6 +30,11 @@ public:
     std::vector<MapSegment> segments_near(LonLat p, double r) override { return reader_.segments_near(p, r); }
     std::string kind() const override { return "mbtiles"; }
     std::optional<LineAccuracy> accuracy() const override { return read_accuracy(reader_.metadata()); }
+    std::string attribution() const override {
+        const auto meta = reader_.metadata();
+        const auto it = meta.find("attribution");
+        return it != meta.end() ? it->second : SourceCredit::osm().attribution;
+    }
 
 private:
     TileReader reader_;

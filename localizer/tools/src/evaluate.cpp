@@ -26,6 +26,9 @@ struct TrajIn {
     double lat, lon, heading, weak_ratio, gnss_lat, gnss_lon;
     bool icp_used = false;  ///< absent in old trajectories: false
     std::string fallback;   ///< why the prior stood (empty: the registration was used)
+    double time = 0, x = 0, y = 0;
+    bool gnss_fix = true, gnss_rejected = false; ///< absent in older trajectories: a fix, used
+    double map_offset = std::numeric_limits<double>::quiet_NaN();
 };
 
 std::map<int, TrajIn> read_traj(const std::string& path) {
@@ -37,7 +40,8 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
     };
     const std::size_t cf = col("frame"), clat = col("lat"), clon = col("lon"), ch = col("heading"), cw = col("weak_ratio"), cgl = col("gnss_lat"),
                       cgo = col("gnss_lon");
-    const auto cu = t.column("icp_used"), cfb = t.column("fallback");
+    const auto cu = t.column("icp_used"), cfb = t.column("fallback"), ct = t.column("time"), cx = t.column("x"), cy = t.column("y");
+    const auto cfix = t.column("gnss_fix"), crej = t.column("gnss_rejected"), coff = t.column("map_offset");
     std::map<int, TrajIn> out;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (t.rows[r].size() < t.header.size()) throw InputError("'" + path + "' line " + std::to_string(t.lines[r]) + " is short");
@@ -47,6 +51,11 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
                   t.number(r, cgo, 180), false, {}};
         if (cu) in.icp_used = t.number(r, *cu, 1) != 0;
         if (cfb) in.fallback = t.rows[r][*cfb];
+        if (ct) in.time = t.number(r, *ct, 1e9);
+        if (cx && cy) in.x = t.number(r, *cx, 1e8), in.y = t.number(r, *cy, 1e8);
+        if (cfix) in.gnss_fix = t.number(r, *cfix, 1) != 0;
+        if (crej) in.gnss_rejected = t.number(r, *crej, 1) != 0;
+        if (coff && !t.rows[r][*coff].empty()) in.map_offset = t.number(r, *coff, 1e3);
         out[static_cast<int>(frame)] = in;
     }
     return out;
@@ -74,6 +83,7 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
     const LocalProjection proj(LonLat{truth[0].lon, truth[0].lat});
     Evaluation e;
     std::vector<double> lat, lon, hd, lon_c, lon_u, glat, glon;
+    std::vector<TrajRow> rows;
     int in_lane = 0, gnss_in_lane = 0;
     for (const auto& t : truth) {
         const auto it = traj.find(t.frame);
@@ -88,26 +98,99 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
         double a, b, ga, gb;
         split(pe, &a, &b);
         split(pg, &ga, &gb);
-        lat.push_back(b), lon.push_back(a), glat.push_back(gb), glon.push_back(ga);
+        lat.push_back(b), lon.push_back(a);
+        if (r.gnss_fix) glat.push_back(gb), glon.push_back(ga);
         hd.push_back(wrap_pi(r.heading - t.heading) * 180 / kPi);
         (r.weak_ratio > 0.05 ? lon_c : lon_u).push_back(a);
         in_lane += std::fabs(b) < 0.5 * t.lane_width;
         e.diverged += std::fabs(b) > 1.0;
         e.icp_used += r.icp_used ? 1 : 0;
         if (!r.icp_used && !r.fallback.empty()) ++e.fallbacks[r.fallback];
-        gnss_in_lane += std::fabs(gb) < 0.5 * t.lane_width;
-        e.s.push_back(t.s), e.lat_err.push_back(b), e.lon_err.push_back(a), e.gnss_lat_err.push_back(gb), e.gnss_lon_err.push_back(ga);
+        gnss_in_lane += r.gnss_fix && std::fabs(gb) < 0.5 * t.lane_width;
+        // A frame without a fix holds the last one: no GNSS error to show.
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        e.s.push_back(t.s), e.lat_err.push_back(b), e.lon_err.push_back(a), e.gnss_lat_err.push_back(r.gnss_fix ? gb : nan),
+            e.gnss_lon_err.push_back(r.gnss_fix ? ga : nan);
         e.distance_m = t.s;
+        e.frame.push_back(t.frame), e.time.push_back(t.time), e.gnss_fix.push_back(r.gnss_fix), e.gnss_rejected.push_back(r.gnss_rejected);
+        e.fallback.push_back(r.fallback);
+        e.gnss_without_fix += !r.gnss_fix, e.gnss_rejected_frames += r.gnss_rejected, e.map_disagrees += r.fallback == "map_disagrees";
+        TrajRow row;
+        row.frame = t.frame, row.time = r.time, row.lat = r.lat, row.lon = r.lon, row.x = r.x, row.y = r.y, row.map_offset = r.map_offset;
+        row.fallback = r.fallback == "map_disagrees" ? Fallback::map_disagrees : Fallback::none;
+        rows.push_back(row);
     }
+    e.findings = map_findings(rows);
     if (lat.empty()) throw InputError("no frame of '" + traj_csv + "' is in '" + truth_csv + "'");
     e.frames = static_cast<int>(lat.size());
     e.lateral = error_stats(lat), e.longitudinal = error_stats(lon), e.heading_deg = error_stats(hd);
     e.longitudinal_constrained = error_stats(lon_c), e.longitudinal_unconstrained = error_stats(lon_u);
     e.gnss_lateral = error_stats(glat), e.gnss_longitudinal = error_stats(glon);
     e.right_lane = static_cast<double>(in_lane) / e.frames;
-    e.gnss_right_lane = static_cast<double>(gnss_in_lane) / e.frames;
+    e.gnss_right_lane = glat.empty() ? 0.0 : static_cast<double>(gnss_in_lane) / static_cast<double>(glat.size());
     e.icp_used /= e.frames;
     return e;
+}
+
+nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordered_json& faults) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    const std::size_t n = e.time.size();
+    auto lateral_in = [&](auto&& in) {
+        std::vector<double> v;
+        int lane = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (in(i)) v.push_back(e.lat_err[i]), lane += std::fabs(e.lat_err[i]) < 1.75;
+        const ErrorStats st = error_stats(v);
+        return nlohmann::ordered_json{{"frames", st.n}, {"lateral_rms_m", st.rms}, {"lateral_max_m", st.max},
+                                      {"right_lane", st.n ? static_cast<double>(lane) / st.n : 0.0}};
+    };
+    if (faults.contains("gnss_outage"))
+        for (const auto& w : faults["gnss_outage"]) {
+            const double from = w.value("from_s", 0.0), to = w.value("to_s", 0.0);
+            auto j = lateral_in([&](std::size_t i) { return e.time[i] >= from && e.time[i] < to; });
+            // How far the pose steps when fixes return: the largest change of the error from one
+            // frame to the next over the 10 s after.
+            double step = 0;
+            for (std::size_t i = 1; i < n; ++i)
+                if (e.time[i] >= to && e.time[i] < to + 10)
+                    step = std::max(step, std::hypot(e.lat_err[i] - e.lat_err[i - 1], e.lon_err[i] - e.lon_err[i - 1]));
+            j["from_s"] = from, j["to_s"] = to, j["return_step_max_m"] = step;
+            out["gnss_outage"].push_back(j);
+        }
+    if (faults.contains("gnss_jump"))
+        for (const auto& w : faults["gnss_jump"]) {
+            const double at = w.value("at_s", 0.0), to = w.value("to_s", at);
+            auto j = lateral_in([&](std::size_t i) { return e.time[i] >= at && e.time[i] < to + 5; });
+            double flagged = -1;
+            int refused = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (e.time[i] < at - 1e-6 || e.time[i] >= to) continue;
+                refused += e.gnss_rejected[i];
+                if (flagged < 0 && e.gnss_rejected[i]) flagged = e.time[i] - at;
+            }
+            j["at_s"] = at, j["metres"] = w.value("metres", 0.0), j["refused_frames"] = refused;
+            j["flagged_after_s"] = flagged >= 0 ? nlohmann::ordered_json(flagged) : nlohmann::ordered_json();
+            out["gnss_jump"].push_back(j);
+        }
+    if (faults.contains("map_shift")) {
+        const auto& m = faults["map_shift"];
+        const double from = m.value("from_m", 0.0), to = m.value("to_m", 0.0), shift = m.value("metres", 0.0);
+        auto j = lateral_in([&](std::size_t i) { return e.s[i] >= from && e.s[i] < to; });
+        // The finding that covers most of the stretch.
+        double best = 0;
+        const MapFinding* found = nullptr;
+        for (const auto& f : e.findings) {
+            double cover = 0;
+            for (std::size_t i = 0; i < n; ++i)
+                cover += e.frame[i] >= f.from_frame && e.frame[i] <= f.to_frame && e.s[i] >= from && e.s[i] < to;
+            if (cover > best) best = cover, found = &f;
+        }
+        j["metres"] = shift, j["from_m"] = from, j["to_m"] = to;
+        j["stretch_share_found"] = j["frames"].get<int>() ? best / j["frames"].get<int>() : 0.0;
+        if (found) j["offset_m"] = found->offset_m, j["offset_error_m"] = found->offset_m - shift;
+        out["map_shift"] = j;
+    }
+    return out;
 }
 
 int DetectionCheck::frames_off(double off_m) const {
@@ -219,7 +302,7 @@ void plot_evaluation(const Evaluation& e, const std::string& png, const std::str
     const double smax = e.s.empty() ? 1.0 : std::max(1.0, e.s.back());
     auto panel = [&](int y0, const std::vector<double>& loc, const std::vector<double>& gnss, const std::string& name) {
         double m = 0.1;
-        for (double v : gnss) m = std::max(m, std::fabs(v));
+        for (double v : gnss) m = std::isfinite(v) ? std::max(m, std::fabs(v)) : m;
         for (double v : loc) m = std::max(m, std::fabs(v));
         m *= 1.1;
         cv::rectangle(img, {left, y0}, {W - right, y0 + ph}, {0, 0, 0}, 1);
@@ -228,7 +311,8 @@ void plot_evaluation(const Evaluation& e, const std::string& png, const std::str
         cv::line(img, {left, Y(0)}, {W - right, Y(0)}, {200, 200, 200}, 1);
         for (const auto& [vals, colour] : {std::pair{&gnss, cv::Scalar(40, 120, 230)}, std::pair{&loc, cv::Scalar(160, 60, 0)}})
             for (std::size_t i = 1; i < vals->size(); ++i)
-                cv::line(img, {X(e.s[i - 1]), Y((*vals)[i - 1])}, {X(e.s[i]), Y((*vals)[i])}, colour, 1, cv::LINE_AA);
+                if (std::isfinite((*vals)[i - 1]) && std::isfinite((*vals)[i])) // no line through an outage
+                    cv::line(img, {X(e.s[i - 1]), Y((*vals)[i - 1])}, {X(e.s[i]), Y((*vals)[i])}, colour, 1, cv::LINE_AA);
         char buf[96];
         std::snprintf(buf, sizeof buf, "%s error, m (+-%.2f)", name.c_str(), m);
         cv::putText(img, buf, {left + 5, y0 + 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);

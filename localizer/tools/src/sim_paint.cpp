@@ -15,11 +15,30 @@ DashPattern dash_pattern_for(std::uint64_t seed) {
     return kPatterns[mix64(seed * 0x2545F4914F6CDD1Dull + 77) % 3];
 }
 
-PaintIndex::PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m)
+double paint_stretch_field(double x, double y, std::uint64_t seed) {
+    return 0.7 * value_noise(x / 40.0, y / 40.0, seed + 0x9A1) + 0.3 * value_noise(x / 15.0, y / 15.0, seed + 0x9A2);
+}
+
+PaintIndex::PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m, double present_share)
     : segs_(std::move(segs)), dashes_(dashes), worn_(worn), seed_(seed), line_error_(line_error_m), cells_(2.0, 0.5 + 3.0 * line_error_m) {
     for (std::size_t i = 0; i < segs_.size(); ++i) {
         const auto& s = segs_[i];
         cells_.insert(s.a.x, s.a.y, s.b.x, s.b.y, static_cast<int>(i));
+    }
+    if (present_share < 1) {
+        // The threshold that leaves `present_share` of the painted metres: the field's quantile over
+        // the lines, sampled every metre.
+        std::vector<double> f;
+        for (const auto& s : segs_) {
+            const double len = std::hypot(s.b.x - s.a.x, s.b.y - s.a.y);
+            for (double t = 0; t < len; t += 1.0)
+                f.push_back(paint_stretch_field(s.a.x + (s.b.x - s.a.x) * t / len, s.a.y + (s.b.y - s.a.y) * t / len, seed_));
+        }
+        if (!f.empty()) {
+            const auto k = std::min(f.size() - 1, static_cast<std::size_t>((1.0 - present_share) * static_cast<double>(f.size())));
+            std::nth_element(f.begin(), f.begin() + static_cast<long>(k), f.end());
+            gone_below_ = present_share <= 0 ? 1e300 : f[k];
+        }
     }
 }
 
@@ -27,6 +46,7 @@ PaintIndex::Sample PaintIndex::at(double px, double py, double fp) const {
     const std::vector<int>* ids = cells_.at(px, py);
     Sample best;
     if (!ids) return best;
+    if (gone_below_ > -1e300 && paint_stretch_field(px, py, seed_) < gone_below_) return best;
     const double period = dashes_.dash + dashes_.gap;
     for (int i : *ids) {
         const auto& s = segs_[static_cast<std::size_t>(i)];
@@ -56,7 +76,7 @@ PaintIndex::Sample PaintIndex::at(double px, double py, double fp) const {
     return best;
 }
 
-PaintIndex paint_from(const Store& store, const LocalProjection& proj, bool worn, std::uint64_t seed, double line_error_m) {
+PaintIndex paint_from(const Store& store, const LocalProjection& proj, bool worn, std::uint64_t seed, double line_error_m, double present_share) {
     std::vector<PaintSeg> segs;
     store.for_each_marking([&](const Marking& m) {
         if (m.style == MarkingStyle::none || m.geometry.size() < 2) return;
@@ -87,7 +107,7 @@ PaintIndex paint_from(const Store& store, const LocalProjection& proj, bool worn
             prev = cur;
         }
     });
-    return PaintIndex(std::move(segs), worn ? dash_pattern_for(seed) : DashPattern{3.0, 9.0}, worn, seed, line_error_m);
+    return PaintIndex(std::move(segs), worn ? dash_pattern_for(seed) : DashPattern{3.0, 9.0}, worn, seed, line_error_m, present_share);
 }
 
 } // namespace lanemap::loc::sim

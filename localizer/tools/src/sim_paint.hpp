@@ -43,7 +43,10 @@ class PaintIndex {
 public:
     /// line_error_m: each line lies off its map line by its own error, metres RMS (a part fixed for the
     /// line, a part that changes over 80 m along it): a real map's lanes are not the paint's.
-    PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m = 0.0);
+    /// present_share: the share of the paint that is there (the `paint` fault); the rest is gone in
+    /// stretches of tens of metres across the whole road (resurfaced, covered, worn away).
+    PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m = 0.0,
+               double present_share = 1.0);
     /// Paint at world point (px, py) seen through a pixel footprint fp (metres): cover in [0, 1]
     /// (1 = the pixel is all paint) and the paint's tone.
     struct Sample {
@@ -57,11 +60,16 @@ private:
     bool worn_ = false;
     std::uint64_t seed_ = 0;
     double line_error_ = 0;
+    double gone_below_ = -1e300; ///< paint is gone where the stretch field is below this
     SegmentCells cells_; ///< 2 m cells, paint up to 0.5 m (and three times the line error) beside its segment
 };
 
 /// The painted lines of every marking in `store` (style none is not painted), in the projection's frame.
 /// With `worn`, each line gets its own tone (fresh to faded) and wear (most lines a little, some much).
-PaintIndex paint_from(const Store& store, const LocalProjection& projection, bool worn, std::uint64_t seed, double line_error_m = 0.0);
+PaintIndex paint_from(const Store& store, const LocalProjection& projection, bool worn, std::uint64_t seed, double line_error_m = 0.0,
+                      double present_share = 1.0);
+
+/// The field that decides where paint is gone under the `paint` fault: smooth over about 40 m.
+double paint_stretch_field(double x, double y, std::uint64_t seed);
 
 } // namespace lanemap::loc::sim

@@ -142,7 +142,12 @@ void Camera::render(const FramePose& f, RasterImage& img) {
         illum = (1.0 + 0.1 * std::sin(2 * kPi * f.t / 17.0)) * (1 - 0.4 * cloud * (sun.shade < 0.8 ? 1 : 0));
     }
 
-    auto rows = [&](int va, int vb) {
+    const Solid* movers_begin = f.movers.data();
+    const Solid* movers_end = movers_begin + f.movers.size();
+    const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 8);
+    std::vector<std::array<long, 2>> seen(static_cast<std::size_t>(threads), {0, 0}); // ground pixels within range, of them hidden
+    auto rows = [&](int va, int vb, int band_index) {
+        auto& count = seen[static_cast<std::size_t>(band_index)];
         for (int v = va; v < vb; ++v)
             for (int u = 0; u < W; ++u) {
                 const std::size_t i = static_cast<std::size_t>(v) * W + u;
@@ -154,6 +159,10 @@ void Camera::render(const FramePose& f, RasterImage& img) {
                 const double t_ground = hit.t;
                 for (const Posed& P : posed)
                     if (u >= P.u0 && u <= P.u1 && v >= P.v0 && v <= P.v1) hit_solid(P, cam_w, d, hit);
+                if (std::isfinite(t_ground) && t_ground * std::hypot(d[0], d[1]) < kRoadRange) {
+                    ++count[0];
+                    if (hit.p && hit.p->s >= movers_begin && hit.p->s < movers_end) ++count[1];
+                }
                 double grey;
                 if (hit.p) {
                     grey = shade_solid(hit, sun, real);
@@ -192,14 +201,16 @@ void Camera::render(const FramePose& f, RasterImage& img) {
                 radiance_[i] = static_cast<float>(grey * illum);
             }
     };
-    const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 8);
     {
         std::vector<std::thread> pool;
         const int band = (H + threads - 1) / threads;
-        for (int k = 1; k < threads; ++k) pool.emplace_back(rows, std::min(H, k * band), std::min(H, (k + 1) * band));
-        rows(0, std::min(H, band));
+        for (int k = 1; k < threads; ++k) pool.emplace_back(rows, std::min(H, k * band), std::min(H, (k + 1) * band), k);
+        rows(0, std::min(H, band), 0);
         for (auto& t : pool) t.join();
     }
+    long ground = 0, hidden = 0;
+    for (const auto& n : seen) ground += n[0], hidden += n[1];
+    hidden_share_ = ground ? static_cast<double>(hidden) / static_cast<double>(ground) : 0.0;
 
     // Auto-exposure: aims the ground's mean at a mid grey, a third of the way per frame.
     double gain = 1.0, t_exp = 0.0;

@@ -26,12 +26,17 @@ public:
     Camera(const Scene& scene, const CameraModel& model, std::uint64_t seed);
     /// Renders one frame (BGR). Frames must come in order: the exposure follows the light with a lag.
     void render(const FramePose& pose, RasterImage& out);
+    /// Of the last frame's pixels that would see the ground within kRoadRange metres, the share a
+    /// mover (a vehicle of the traffic) hid: the `occlusion` fault steers its vehicles by it.
+    double hidden_share() const { return hidden_share_; }
+    static constexpr double kRoadRange = 40.0;
 
 private:
     const Scene& scene_;
     CameraModel cam_;
     std::uint64_t seed_;
     double gain_ = 1.0;      ///< auto-exposure gain, carried from frame to frame
+    double hidden_share_ = 0;
     std::vector<float> radiance_, depth_, work_;
 };
 

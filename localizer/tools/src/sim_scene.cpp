@@ -78,8 +78,8 @@ bool in_shadow(const Solid& s, const Sun& sun, Point2 p) {
 }
 
 Scene::Scene(const Store& store, const LocalProjection& proj, const std::vector<RouteSample>& route, std::uint64_t seed, bool real, bool distractors,
-             double line_error_m)
-    : paint_(paint_from(store, proj, real, seed, line_error_m)), seed_(seed), real_(real), distractors_(distractors) {
+             double line_error_m, double paint_share)
+    : paint_(paint_from(store, proj, real, seed, line_error_m, paint_share)), seed_(seed), real_(real), distractors_(distractors) {
     const std::uint64_t k = mix64(seed + 0x51ED);
     auto u01 = [&](std::uint64_t a, std::uint64_t b = 0) { return unit(mix64(a * 1315423911ull + b), k); };
     // The sun: most drives in sunshine (hard shadows, ambient 35-50 % of the light), some overcast.

@@ -47,8 +47,9 @@ public:
     /// `real`: the hard scene; otherwise the plain one of the first simulator (textured asphalt, paint,
     /// round shadows, poles). `distractors`: shadows, poles, trees, cars, sealant and the tram track.
     /// `line_error_m`: each painted line lies off its map line by its own error (sim_paint.hpp).
+    /// `paint_share`: the share of the paint that is there (the `paint` fault, sim_paint.hpp).
     Scene(const Store& store, const LocalProjection& projection, const std::vector<RouteSample>& route, std::uint64_t seed, bool real,
-          bool distractors, double line_error_m = 0.0);
+          bool distractors, double line_error_m = 0.0, double paint_share = 1.0);
 
     /// Grey of the ground at world point (x, y) in full light of the nominal exposure (0-255 scale,
     /// may exceed it), seen through a pixel footprint of fp metres; includes the shadows of trees.

@@ -31,6 +31,9 @@ struct Oxts {
     double vf() const { return f[8]; }   ///< forward speed, m/s
     double wu() const { return f[22]; }  ///< yaw rate about the up axis, rad/s
     double pos_accuracy() const { return f[23]; }
+    /// The receiver had a position solution: not (no satellites and posmode 0), as a logger writes
+    /// in a tunnel (KITTI's OXTS: posmode 0 is NONE).
+    bool has_fix() const { return !(f[26] == 0 && f[27] == 0); }
 };
 
 struct LogFrame {

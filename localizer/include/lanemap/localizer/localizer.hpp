@@ -12,6 +12,11 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <string>
+#include <vector>
+
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -58,6 +63,28 @@ struct LocalizeOptions {
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
     /// ... and across it at most this many prior sigmas (at least min_across_gate_m).
     double across_gate_sigmas = 3.0, min_across_gate_m = 1.0;
+    /// A fix whose innovation against the prediction is beyond this squared Mahalanobis distance
+    /// (chi-square, 2 degrees of freedom: 13.8 is 1 in 1000) is not used (a multipath jump): the
+    /// prediction's covariance plus the fix's stated accuracy.
+    double gnss_gate = 13.8;
+    /// The most GNSS may move the pose per second beyond what odometry says, metres: after an outage
+    /// the drift comes back smoothly instead of in one jump.
+    double gnss_max_rate = 0.5;
+    /// Fixes refused in a row for longer than this (seconds; a multipath jump lasts a few) are taken
+    /// again: then the pose is what is wrong.
+    double gnss_reject_max_s = 10.0;
+    /// The map disagrees with the paint when registrations that fit well, on many points, would move
+    /// the car across the road by more than the larger of these (metres, sigmas of where odometry can
+    /// have taken the car since the last registration) but less than
+    /// half a lane, alike on map_disagree_frames frames in a row (within map_consistent_m): the pose
+    /// keeps to the prior, and each frame says how far off the map lies (map_offset); registrations
+    /// that find the lines as far off (within twice map_consistent_m) are used less that offset, others
+    /// not. It agrees again when the move falls below map_agree_m. A few points, or moves that do not
+    /// repeat, are a registration gone wrong (worn paint, one line matched to another), not a map.
+    double map_disagree_m = 0.4, map_disagree_sigmas = 3.0, map_agree_m = 0.2, map_consistent_m = 0.2;
+    int map_disagree_matches = 150, map_disagree_frames = 3;
+    double map_disagree_turn = 0.17; ///< radians (10 deg) of turn from where the offset was seen: a turn, no registration used
+    double map_unconfirmed_m = 100.0; ///< the offset ends after this much road without lines that confirm it
     double lane_width = 3.5;      ///< hypothesis spacing, metres
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
@@ -77,6 +104,8 @@ enum class Fallback {
     jump_along,  ///< the registration moved the pose along the road beyond the prior's gate
     jump_across, ///< ... or across it: another line was taken for the one the car is beside
     lane_unconfirmed, ///< a neighbouring lane fitted, on fewer frames in a row than lane_change_frames
+    map_disagrees,    ///< the lines fit, but lie off where odometry and the prior put the car (map_offset)
+    no_fix,           ///< no GNSS fix yet to start from: the row holds the record's position
 };
 const char* to_string(Fallback f);
 
@@ -97,6 +126,11 @@ struct TrajRow {
     bool icp_used = false; ///< the registration passed the fit test (else the pose is the prior)
     Fallback fallback = Fallback::none;
     double gnss_lat = 0, gnss_lon = 0;
+    bool gnss_fix = true;       ///< the record had a position solution
+    bool gnss_rejected = false; ///< ... which disagreed with the prediction beyond gnss_gate and was not used
+    /// Where the map disagrees (Fallback::map_disagrees): how far the map's lines lie to the left of
+    /// the paint across the road, metres (the move the registration asked for); NaN elsewhere.
+    double map_offset = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Localizer {
@@ -119,7 +153,32 @@ private:
     double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
     int pending_lane_ = 0, pending_lane_count_ = 0; ///< the side (+1 left, -1 right) a lane over that fitted, on how many frames in a row
+    bool map_disagrees_ = false; ///< the last frames' lines lay off the prior: the map is wrong there
+    Eigen::Vector2d map_offset_ = Eigen::Vector2d::Zero(); ///< while the map disagrees: where its lines lie from the paint, metres
+    double unconfirmed_m_ = 0; ///< metres driven since lines confirmed the offset
+    double disagree_heading_ = 0; ///< ... and the heading where that was seen, radians
+    double last_prior_heading_ = 0;
+    int steady_frames_ = 0; ///< frames in a row the heading changed by under 0.01 rad
+    double rejected_since_ = -1; ///< time of the first of the fixes refused in a row; -1 when the last was used
+    double sigma_across_at_registration_ = 0; ///< the pose's sigma across the heading after the last registration, metres
+    std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
 };
+
+/// A place where the map and what the camera saw disagree, from consecutive frames of a trajectory:
+/// `map_offset` (the lines fit, but off to one side: offset_m, the median of the frames) or
+/// `no_lines` (the detector saw paint, the map had no line to match it).
+struct MapFinding {
+    std::string kind;
+    int from_frame = 0, to_frame = 0, frames = 0;
+    double from_time = 0, to_time = 0, length_m = 0;
+    double offset_m = std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::array<double, 2>> path; ///< lon, lat of the frames
+};
+/// Findings over frames in order; a stretch survives gaps of up to `gap` frames and needs `min_frames`.
+std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_frames = 5, int gap = 3);
+/// GeoJSON FeatureCollection of the findings (LineStrings along the drive), with `credit` as its
+/// attribution (the map's source).
+std::string findings_geojson(const std::vector<MapFinding>& findings, const std::string& credit);
 
 /// TRAJ.csv: the header and one row per frame.
 std::string traj_header();

@@ -23,6 +23,8 @@ public:
     /// How far the map's lines may lie from the paint, from its meta; nullopt for a map that does not
     /// say (made before lanemap wrote it).
     virtual std::optional<LineAccuracy> accuracy() const = 0;
+    /// The credit line of the map's source (its attribution meta), for what is derived from it.
+    virtual std::string attribution() const = 0;
 };
 
 /// Opens MAP.sqlite or MAP.mbtiles (told apart by their tables). Throws InputError.

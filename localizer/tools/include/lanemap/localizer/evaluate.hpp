@@ -1,6 +1,10 @@
 #pragma once
 // Trajectory against truth: lateral, longitudinal and heading error (in the frame of the true pose),
 // the share of frames in the right lane, the same for the raw GNSS fixes, and a plot.
+#include "lanemap/localizer/localizer.hpp"
+
+#include <nlohmann/json.hpp>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -26,7 +30,23 @@ struct Evaluation {
     int diverged = 0;        ///< frames with |lateral error| over 1 m
     std::map<std::string, int> fallbacks; ///< why the prior stood, frames by reason (TRAJ.csv `fallback`)
     std::vector<double> s, lat_err, lon_err, gnss_lat_err, gnss_lon_err; ///< per frame, for plots
+    /// Per frame (the same order): number, time (s), whether the record had a fix and it was used,
+    /// why the prior stood. GNSS figures count only frames with a fix.
+    std::vector<int> frame;
+    std::vector<double> time;
+    std::vector<char> gnss_fix, gnss_rejected;
+    std::vector<std::string> fallback;
+    int gnss_without_fix = 0, gnss_rejected_frames = 0, map_disagrees = 0;
+    /// Where the trajectory says the map disagrees with the paint (map_findings of its rows).
+    std::vector<MapFinding> findings;
 };
+
+/// How the trajectory held up under the faults of a simulated log (its lanemap-log.json "faults",
+/// sim_faults.hpp): per GNSS outage the lateral error through it and the largest step of the error
+/// in the 10 s after fixes return; per jump its lateral error and how soon a fix was refused; for a
+/// shifted map the finding over the stretch, its offset against the shift, and the lateral error
+/// there. Empty when `faults` holds none of these.
+nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordered_json& faults);
 
 /// Reads TRAJ.csv (traj_header columns) and ground_truth.csv; frames are matched by number.
 /// Throws InputError.

@@ -5,6 +5,7 @@
 // IMU, speed and GNSS carry noise, GNSS with the fitted error model.
 #include "lanemap/localizer/camera_model.hpp"
 #include "lanemap/localizer/gnss_model.hpp"
+#include "lanemap/localizer/sim_faults.hpp"
 #include "lanemap/map/model.hpp"
 
 #include <cstdint>
@@ -32,6 +33,11 @@ struct SimOptions {
     /// drive on an OSM-derived map meets the error a real one does (KITTI 0001: median 0.32 m). The
     /// localizer, given the map, sees it as the map's error; 0 (the default): the map is the world.
     double map_error_m = 0.0;
+    SimFaults faults;                 ///< faults built into the drive (sim_faults.hpp); none by default
+    /// A log simulated before of the same drive (map, seed, frames, scene, camera, map error): its
+    /// frames are taken instead of rendered again, for faults that leave the world as it was (GNSS,
+    /// IMU, dropped frames, the given map). InputError when it is not that drive or has not every frame.
+    std::string frames_from;
     bool overwrite = false;           ///< replace an existing log lanemap wrote (never anything else)
 };
 
@@ -42,6 +48,8 @@ struct SimResult {
     int frames = 0;
     double length_m = 0;
     double gnss_rms = 0; ///< horizontal RMS of the simulated fixes, metres
+    int dropped = 0;     ///< frames left out of the log (the frames_dropped fault)
+    double hidden = 0;   ///< mean share of the road hidden by vehicles (the occlusion fault)
 };
 
 /// Simulates on `world` (a lane map file) and writes the log to `out_dir` (created; written under a
