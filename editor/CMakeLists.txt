@@ -9,7 +9,9 @@ find_package(GDAL QUIET)
 set(CMAKE_AUTOMOC ON)
 add_library(lanemap_editor_model
   model/src/document.cpp
-  model/include/lanemap/editor/document.hpp)
+  model/src/findings.cpp
+  model/include/lanemap/editor/document.hpp
+  model/include/lanemap/editor/findings.hpp)
 add_library(lanemap::editor_model ALIAS lanemap_editor_model)
 target_include_directories(lanemap_editor_model PUBLIC model/include)
 target_link_libraries(lanemap_editor_model PUBLIC lanemap::map Qt6::Core Qt6::Gui)

@@ -103,6 +103,14 @@ function(lanemap_qt_test name source)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endfunction()
 
+# The localizer under faults (with the editor drawing a drive's findings where it is built): two drives
+# rendered (45 s each) and a dozen replays, about 5 minutes on two cores.
+if(TARGET lanemap_editor_view)
+  lanemap_cli_test(faults faults.sh $<TARGET_FILE:lanemap-editor>)
+else()
+  lanemap_cli_test(faults faults.sh)
+endif()
+set_tests_properties(cli.faults PROPERTIES TIMEOUT 1200)
 if(TARGET lanemap_editor_view)
   lanemap_qt_test(test_editor_render unit/test_editor_render.cpp lanemap_editor_view)
   lanemap_cli_test(editor editor.sh $<TARGET_FILE:lanemap-editor>)

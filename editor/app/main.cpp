@@ -1,4 +1,4 @@
-// lanemap-editor MAP.sqlite [--imagery FILE] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]
+// lanemap-editor MAP.sqlite [--imagery FILE] [--report REPORT.geojson] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]
 #include "main_window.hpp"
 
 #include "lanemap/map/error.hpp"
@@ -26,15 +26,16 @@ namespace {
 }
 
 const char* kUsage =
-    "Usage: lanemap-editor MAP.sqlite [--imagery FILE] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]\n\n"
+    "Usage: lanemap-editor MAP.sqlite [--imagery FILE] [--report REPORT.geojson] [--screenshot OUT.png [--center LAT,LON] [--zoom Z] [--size WxH]]\n\n"
     "Hand-correct a lane map over aerial imagery (any raster GDAL reads). With --screenshot the view is\n"
     "rendered to a PNG without a window: --center and --zoom (web map zoom level, 20 is about 0.1 m per\n"
-    "pixel) choose it, default the whole map.\n";
+    "pixel) choose it, default the whole map. --report draws a drive's findings (lanemap localize --report:\n"
+    "where the map's lines lie off the paint the camera saw) as a layer of places to check.\n";
 
 } // namespace
 
 int main(int argc, char** argv) {
-    std::string map, imagery, shot, center;
+    std::string map, imagery, shot, center, report;
     double zoom = -1;
     int w = 1280, h = 800;
     for (int i = 1; i < argc; ++i) {
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
             std::fputs(kUsage, stdout);
             return 0;
         } else if (a == "--imagery") imagery = value("--imagery");
+        else if (a == "--report") report = value("--report");
         else if (a == "--screenshot") shot = value("--screenshot");
         else if (a == "--center") center = value("--center");
         else if (a == "--zoom") {
@@ -77,6 +79,9 @@ int main(int argc, char** argv) {
         auto doc = std::make_unique<Document>(QString::fromStdString(map));
         std::unique_ptr<Imagery> img;
         if (!imagery.empty()) img = std::make_unique<Imagery>(QString::fromStdString(imagery), doc->projection());
+        // A drive's report of places where the map lies off the paint (lanemap localize --report).
+        std::vector<Finding> findings;
+        if (!report.empty()) findings = read_findings(QString::fromStdString(report), doc->projection());
         if (!shot.empty()) {
             ViewState v;
             v.size = QSize(w, h);
@@ -96,7 +101,7 @@ int main(int argc, char** argv) {
             }
             QImage out(v.size, QImage::Format_ARGB32);
             QPainter p(&out);
-            render(p, *doc, img.get(), v, Layers{}, doc->roads());
+            render(p, *doc, img.get(), v, Layers{}, doc->roads(), findings);
             draw_attribution(p, v.size, doc->attribution());
             p.end();
             // Atomic: a temporary beside the target, renamed when complete.
@@ -109,7 +114,7 @@ int main(int argc, char** argv) {
         if (doc->recovery_available() &&
             QMessageBox::question(nullptr, "lanemap-editor", "The last session ended without saving. Recover its changes?") == QMessageBox::Yes)
             doc->recover();
-        MainWindow win(std::move(doc), std::move(img));
+        MainWindow win(std::move(doc), std::move(img), std::move(findings));
         win.show();
         return app.exec();
     } catch (const lanemap::Error& e) {

@@ -51,7 +51,7 @@ void MapWidget::resizeEvent(QResizeEvent*) { view.size = size(); }
 void MapWidget::paintEvent(QPaintEvent*) {
     QPainter p(this);
     view.size = size();
-    cache_.draw(p, doc_, imagery_, view, layers, doc_.roads());
+    cache_.draw(p, doc_, imagery_, view, layers, doc_.roads(), findings);
     draw_attribution(p, size(), doc_.attribution());
     if (drawing_ && !drawn_.isEmpty()) {
         p.setPen(QPen(QColor(0, 200, 255), 2, Qt::DashLine));
@@ -182,12 +182,14 @@ double fit_scale(const JunctionItem& j, QSize size) {
 }
 } // namespace
 
-MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery) : doc_(std::move(doc)), imagery_(std::move(imagery)) {
+MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery, std::vector<Finding> findings)
+    : doc_(std::move(doc)), imagery_(std::move(imagery)) {
     // "[*]" is where Qt shows the unsaved-changes mark (setWindowModified).
     setWindowTitle(doc_->path() + "[*] — lanemap-editor");
     // The status bar from the start, so that the first message does not shrink the view.
     statusBar()->showMessage("ready");
     map_ = new MapWidget(*doc_, imagery_.get(), this);
+    map_->findings = std::move(findings);
     setCentralWidget(map_);
     auto* file = menuBar()->addMenu("&File");
     auto* save = file->addAction("&Save", this, [this] {
@@ -219,8 +221,10 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> i
     auto* layers = new QWidget;
     auto* lv = new QVBoxLayout(layers);
     for (auto [name, layer] : {std::pair{"Imagery", &map_->layers.imagery}, std::pair{"OSM roads", &map_->layers.roads},
-                               std::pair{"Markings", &map_->layers.markings}, std::pair{"Junction areas", &map_->layers.junctions}}) {
+                               std::pair{"Markings", &map_->layers.markings}, std::pair{"Junction areas", &map_->layers.junctions},
+                               std::pair{"Drive findings", &map_->layers.findings}}) {
         if (layer == &map_->layers.imagery && !imagery_) continue; // no imagery opened: no such layer
+        if (layer == &map_->layers.findings && map_->findings.empty()) continue; // no report opened
         auto* box = new QCheckBox(name);
         box->setChecked(layer->visible);
         auto* op = new QSlider(Qt::Horizontal);

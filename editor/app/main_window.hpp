@@ -23,6 +23,7 @@ public:
     MapWidget(Document& doc, Imagery* imagery, QWidget* parent = nullptr);
     ViewState view;
     Layers layers;
+    std::vector<Finding> findings; ///< a drive's report (lanemap localize --report), drawn as a layer
     void zoom_to(QPointF centre, double metres_per_px);
     /// Layers or data changed: render afresh.
     void refresh() {
@@ -55,7 +56,7 @@ private:
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
-    MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery);
+    MainWindow(std::unique_ptr<Document> doc, std::unique_ptr<Imagery> imagery, std::vector<Finding> findings = {});
     void next_junction(int step);
     std::int64_t shown_junction() const { return shown_junction_; }
 

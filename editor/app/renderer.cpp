@@ -1,5 +1,7 @@
 #include "renderer.hpp"
 
+#include <algorithm>
+
 #include <QFontMetrics>
 #include <QPainterPath>
 
@@ -14,7 +16,7 @@ QPointF ViewState::to_local(QPointF s) const {
 }
 
 void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& v, const Layers& layers,
-            const std::vector<QVector<QPointF>>& roads) {
+            const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings) {
     p.setRenderHint(QPainter::Antialiasing);
     p.fillRect(QRect(QPoint(0, 0), v.size), QColor(40, 44, 52));
     const QRectF area(v.to_local(QPointF(0, v.size.height())), v.to_local(QPointF(v.size.width(), 0)));
@@ -124,6 +126,28 @@ void render(QPainter& p, const Document& doc, const Imagery* imagery, const View
         }
         p.setOpacity(1.0);
     }
+    if (layers.findings.visible && !findings.empty()) {
+        // Under the lines it is about would hide them; over them, a band wide enough to see at any zoom.
+        p.setOpacity(layers.findings.opacity);
+        const double width = std::max(6.0, 3.0 / v.metres_per_px);
+        QFont f = p.font();
+        f.setPixelSize(13);
+        p.setFont(f);
+        std::vector<QRectF> labels; // a label that would cover another is left out (a road driven twice)
+        for (const auto& fd : findings) {
+            p.setPen(QPen(QColor(220, 40, 200, 110), width, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+            p.drawPath(path_of(fd.path));
+            const QPointF at = v.to_screen(fd.path[fd.path.size() / 2]) + QPointF(width, -width);
+            const QString label = fd.note.isEmpty() ? fd.kind : fd.note;
+            const QRectF box(at, QSizeF(QFontMetrics(f).horizontalAdvance(label) + 10, 18));
+            if (std::any_of(labels.begin(), labels.end(), [&](const QRectF& o) { return o.intersects(box); })) continue;
+            labels.push_back(box);
+            p.fillRect(box, QColor(255, 255, 255, 220));
+            p.setPen(QColor(150, 0, 130));
+            p.drawText(box, Qt::AlignCenter, label);
+        }
+        p.setOpacity(1.0);
+    }
 }
 
 void draw_attribution(QPainter& p, QSize size, const QString& attribution) {
@@ -141,7 +165,7 @@ void draw_attribution(QPainter& p, QSize size, const QString& attribution) {
 }
 
 bool SceneCache::draw(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
-                      const std::vector<QVector<QPointF>>& roads) {
+                      const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings) {
     const double scale = valid_ ? cached_.metres_per_px / view.metres_per_px : 0;
     // Where the view's corners fall in the cached picture.
     const QPointF a = cached_.to_screen(view.to_local(QPointF(0, 0)));
@@ -154,7 +178,7 @@ bool SceneCache::draw(QPainter& p, const Document& doc, const Imagery* imagery, 
         cached_.size = view.size * 2;
         image_ = QImage(cached_.size, QImage::Format_ARGB32_Premultiplied);
         QPainter cp(&image_);
-        render(cp, doc, imagery, cached_, layers, roads);
+        render(cp, doc, imagery, cached_, layers, roads, findings);
         valid_ = true;
         rendered = true;
     }

@@ -2,6 +2,7 @@
 // Draws a Document (and an imagery layer) into any QPainter: the editor's view and its --screenshot.
 #include "imagery.hpp"
 #include "lanemap/editor/document.hpp"
+#include "lanemap/editor/findings.hpp"
 
 #include <QImage>
 #include <QPainter>
@@ -22,15 +23,17 @@ struct ViewState {
 };
 
 struct Layers {
-    Layer imagery, roads, markings, junctions{true, 0.35};
+    Layer imagery, roads, markings, junctions{true, 0.35}, findings{true, 0.8};
 };
 
 /// Paints the layers: imagery (reprojected), OSM roads, markings (border white, middle yellow;
 /// dashed, double and mixed styles drawn as such), junction areas coloured by review status, the
-/// selection. The attribution is drawn over the finished picture (draw_attribution), not into it: the
-/// window shows a part of a larger cached picture, whose corner is off screen.
+/// selection, and a drive's findings (places where the map lies off the paint: a wide magenta band
+/// along the drive with its note). The attribution is drawn over the finished picture
+/// (draw_attribution), not into it: the window shows a part of a larger cached picture, whose corner
+/// is off screen.
 void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
-            const std::vector<QVector<QPointF>>& roads);
+            const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings = {});
 
 /// The map source's credit (Document::attribution) in the bottom right corner of a picture of `size`.
 void draw_attribution(QPainter& p, QSize size, const QString& attribution);
@@ -43,7 +46,7 @@ class SceneCache {
 public:
     /// Draws the scene for `view`. Returns true when it had to render anew.
     bool draw(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
-              const std::vector<QVector<QPointF>>& roads);
+              const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings = {});
     void invalidate() { valid_ = false; }
 
 private:

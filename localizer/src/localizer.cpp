@@ -105,18 +105,26 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     const double sg_eff2 = sg * sg * std::max(1.0, o_.gnss_correlation_s / dt_fix);
     TrajRow row;
     row.gnss_fix = ox.has_fix();
-    // A fix far off the prediction (its covariance and the fix's stated accuracy) is a multipath jump
-    // or a receiver's fault: the prediction and the map carry on without it.
+    // A multipath jump: the fix leaps away from where odometry takes the car, by more than any fix
+    // moves from the one before (gnss_jump_m), and stays there a while. Such fixes are not used until
+    // they come back to where the fixes lay before the leap (within half of it), or for longer than a
+    // jump lasts (then it was the pose that was off). A pose that drifts away from the fixes (an
+    // outage, a junction taken wrong) is no leap: those fixes are used, and pull it back.
     bool use_fix = row.gnss_fix;
-    if (started_ && use_fix) {
-        const Eigen::Vector2d nu(g.x - pred.x, g.y - pred.y);
-        const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + sg * sg * Eigen::Matrix2d::Identity();
-        if (nu.dot(S.ldlt().solve(nu)) > o_.gnss_gate) use_fix = false, row.gnss_rejected = true;
-        // Refused for longer than a multipath jump lasts: it is the pose that is wrong (a lane or a
-        // junction taken for another), and the fixes come back in (at gnss_max_rate).
-        if (!row.gnss_rejected) rejected_since_ = -1;
-        else if (rejected_since_ < 0) rejected_since_ = time;
-        else if (time - rejected_since_ > o_.gnss_reject_max_s) use_fix = true, row.gnss_rejected = false;
+    if (!row.gnss_fix) {
+        has_fix_offset_ = false, in_jump_ = false;
+    } else if (started_) {
+        const Eigen::Vector2d off(g.x - pred.x, g.y - pred.y);
+        if (in_jump_) {
+            if ((off - jump_base_).norm() < 0.5 * jump_size_ || time - jump_since_ > o_.gnss_reject_max_s) in_jump_ = false;
+        } else if (has_fix_offset_ && (off - fix_offset_).norm() > o_.gnss_jump_m) {
+            in_jump_ = true, jump_base_ = fix_offset_, jump_size_ = (off - fix_offset_).norm(), jump_since_ = time;
+        }
+        if (in_jump_) {
+            use_fix = false, row.gnss_rejected = true;
+        } else {
+            fix_offset_ = off, has_fix_offset_ = true;
+        }
     }
     // The OXTS heading is the INS's own fusion: taken as it is, frame by frame (also without a fix).
     const double w_fix = use_fix ? 1 / sg_eff2 : 0.0;

@@ -2,6 +2,8 @@
 // reload through the map library, the edits table, recovery after a crash, regeneration with
 // --keep-edits.
 #include "lanemap/editor/document.hpp"
+#include "lanemap/editor/findings.hpp"
+#include "lanemap/map/error.hpp"
 #include "lanemap/generator/generate.hpp"
 #include "lanemap/map/store.hpp"
 
@@ -251,3 +253,34 @@ TEST_F(EditorModel, UndoHistorySurvivesASave) {
 }
 
 } // namespace
+
+TEST(EditorFindings, ADrivesReportReadsAsStretchesInTheMapsFrame) {
+    // What lanemap localize --report writes: one stretch of two points 100 m apart, east-west.
+    const auto path = fs::temp_directory_path() / ("lanemap-findings-" + std::to_string(::getpid()) + ".geojson");
+    {
+        QFile f(QString::fromStdString(path.string()));
+        ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+        f.write(R"({"type": "FeatureCollection", "attribution": "x", "features": [
+            {"type": "Feature", "properties": {"kind": "map_offset", "from_frame": 3, "to_frame": 40, "offset_m": 0.97,
+             "note": "the map's lines lie 97 cm left of the paint seen"},
+             "geometry": {"type": "LineString", "coordinates": [[8.5, 47.0], [8.50131, 47.0]]}},
+            {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [8.5, 47.0]}}]})");
+    }
+    const LocalProjection proj(LonLat{8.5, 47.0});
+    const auto found = read_findings(QString::fromStdString(path.string()), proj);
+    ASSERT_EQ(found.size(), 1u); // the point is no stretch
+    EXPECT_EQ(found[0].kind, "map_offset");
+    EXPECT_EQ(found[0].from_frame, 3);
+    EXPECT_DOUBLE_EQ(found[0].offset_m, 0.97);
+    ASSERT_EQ(found[0].path.size(), 2);
+    EXPECT_NEAR(found[0].path[1].x() - found[0].path[0].x(), 99.6, 0.5);
+    EXPECT_NEAR(found[0].path[1].y(), 0.0, 0.01);
+    {
+        QFile f(QString::fromStdString(path.string()));
+        ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+        f.write(R"({"type": "Feature"})");
+    }
+    EXPECT_THROW(read_findings(QString::fromStdString(path.string()), proj), InputError);
+    fs::remove(path);
+    EXPECT_THROW(read_findings(QString::fromStdString(path.string()), proj), InputError);
+}

@@ -70,7 +70,7 @@ TEST(Faults, SpecsParseAndBadOnesAreRefused) {
     EXPECT_DOUBLE_EQ(f.gnss_jumps.at(0).metres, 15.0);
     EXPECT_DOUBLE_EQ(f.map_shift_m, -1.0);
     EXPECT_TRUE(f.map_faults());
-    for (const char* bad : {"gnss_outage=40:10", "gnss_outage=10", "paint=1.5", "paint=x", "tunnel=1", "imu_bias=1", "occlusion=0.9", "map_shift"}) {
+    for (const char* bad : {"gnss_outage=40:10", "gnss_outage=10", "paint=1.5", "paint=x", "tunnel=1", "imu_bias=1", "occlusion=0.9", "map_shift", "restriped"}) {
         SimFaults g;
         EXPECT_THROW(add_fault(g, bad), InputError) << bad;
     }

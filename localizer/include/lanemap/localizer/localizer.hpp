@@ -63,15 +63,15 @@ struct LocalizeOptions {
     double along_gate_sigmas = 4.0, min_along_gate_m = 1.0;
     /// ... and across it at most this many prior sigmas (at least min_across_gate_m).
     double across_gate_sigmas = 3.0, min_across_gate_m = 1.0;
-    /// A fix whose innovation against the prediction is beyond this squared Mahalanobis distance
-    /// (chi-square, 2 degrees of freedom: 13.8 is 1 in 1000) is not used (a multipath jump): the
-    /// prediction's covariance plus the fix's stated accuracy.
-    double gnss_gate = 13.8;
+    /// A fix that leaps this far (metres) from where the last fix lay against the prediction is a
+    /// multipath jump: not used until the fixes come back (gnss_rejected in TRAJ.csv). Consecutive
+    /// fixes of the fitted model differ by a few decimetres.
+    double gnss_jump_m = 2.0;
     /// The most GNSS may move the pose per second beyond what odometry says, metres: after an outage
     /// the drift comes back smoothly instead of in one jump.
     double gnss_max_rate = 0.5;
-    /// Fixes refused in a row for longer than this (seconds; a multipath jump lasts a few) are taken
-    /// again: then the pose is what is wrong.
+    /// A jump's fixes are refused for at most this long (seconds; a multipath jump lasts a few): then
+    /// the pose is what is wrong.
     double gnss_reject_max_s = 10.0;
     /// The map disagrees with the paint when registrations that fit well, on many points, would move
     /// the car across the road by more than the larger of these (metres, sigmas of where odometry can
@@ -127,7 +127,7 @@ struct TrajRow {
     Fallback fallback = Fallback::none;
     double gnss_lat = 0, gnss_lon = 0;
     bool gnss_fix = true;       ///< the record had a position solution
-    bool gnss_rejected = false; ///< ... which disagreed with the prediction beyond gnss_gate and was not used
+    bool gnss_rejected = false; ///< ... which leapt away from the fixes before (a multipath jump) and was not used
     /// Where the map disagrees (Fallback::map_disagrees): how far the map's lines lie to the left of
     /// the paint across the road, metres (the move the registration asked for); NaN elsewhere.
     double map_offset = std::numeric_limits<double>::quiet_NaN();
@@ -159,7 +159,11 @@ private:
     double disagree_heading_ = 0; ///< ... and the heading where that was seen, radians
     double last_prior_heading_ = 0;
     int steady_frames_ = 0; ///< frames in a row the heading changed by under 0.01 rad
-    double rejected_since_ = -1; ///< time of the first of the fixes refused in a row; -1 when the last was used
+    Eigen::Vector2d fix_offset_ = Eigen::Vector2d::Zero(); ///< the last used fix minus the prediction, metres
+    bool has_fix_offset_ = false;
+    bool in_jump_ = false; ///< fixes leapt away: refused until they come back
+    Eigen::Vector2d jump_base_ = Eigen::Vector2d::Zero();
+    double jump_size_ = 0, jump_since_ = 0;
     double sigma_across_at_registration_ = 0; ///< the pose's sigma across the heading after the last registration, metres
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
 };

@@ -8,7 +8,7 @@
 //   occlusion=SHARE       vehicles ahead hide that share of the road the camera would see
 //   map_shift=METRES      the given map's lines shifted across the road on a stretch of the drive
 //   map_missing=SHARE     stretches of the given map's lines missing, that share of the drive
-//   restriped             the world has one lane line fewer than the map on a stretch
+// (`restriped`, a world with a lane more or fewer than the map, is refused: not simulated yet.)
 //   frames_dropped=SHARE  that share of frames (image and record) missing from the log
 //   frame_jitter=MS       frames taken up to MS milliseconds off their timestamps
 //   imu_bias=RAD_S        a gyro bias added to the yaw rate
@@ -38,7 +38,6 @@ struct SimFaults {
     double occlusion_share = 0.0;   ///< 0..0.8
     double map_shift_m = 0.0;       ///< -5..5, positive to the left of the drive
     double map_missing_share = 0.0; ///< 0..0.8
-    bool restriped = false;
     double frames_dropped = 0.0;    ///< 0..0.9
     double frame_jitter_ms = 0.0;   ///< 0..200
     double imu_bias = 0.0;          ///< rad/s, |b| <= 0.1
@@ -49,7 +48,7 @@ struct SimFaults {
     bool no_fix_at(double t) const;
 };
 
-/// Adds one `KIND=ARGS` (or `restriped`) to `faults`; UsageError naming the spec when the kind is
+/// Adds one `KIND=ARGS` to `faults`; InputError naming the spec when the kind is
 /// unknown or an argument is not a number in its range.
 void add_fault(SimFaults& faults, const std::string& spec);
 
