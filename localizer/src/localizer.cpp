@@ -226,7 +226,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // off the paint here. From then on a registration that finds the lines as far off is used less
     // that offset (the lines' shape still holds the car in its lane, the offset is the map's), one
     // that does not is not used; the lines back where odometry has the car end the stretch.
-    const double disagree_sigma = std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_registration_m_, 0.0));
+    // Only a registration on many points vouches for the pose: what weak ones (a remnant of worn
+    // paint, a line matched to another) moved it since counts as doubt too.
+    if (since_strong_m_ >= 0) since_strong_m_ += step_m;
+    const double disagree_sigma =
+        std::hypot(std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_strong_m_, 0.0)), weak_moves_m_);
     // The offset is the map's as a whole: a vector, so that on a road at an angle it holds the part
     // across that road (and the part along, which the lines there cannot see). Through a turn no
     // registration is used; after it, lines off by the vector's part across confirm it, lines where
@@ -266,7 +270,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             // Off by another offset: not used; seen anew when it repeats.
             row.icp_used = false, row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
             relatch(true);
-        } else if (best.matched >= o_.map_disagree_matches && since_registration_m_ >= 0 &&
+        } else if (best.matched >= o_.map_disagree_matches && since_strong_m_ >= 0 &&
                    std::fabs(move_across) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * disagree_sigma)) {
             // A candidate: held back while it repeats; taken as the map's fault when it has.
             row.icp_used = false, row.fallback = Fallback::map_disagrees;
@@ -314,10 +318,38 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     }
     if (row.icp_used) {
         since_registration_m_ = 0;
-        const Eigen::Vector2d a2(-std::sin(best.pose.theta), std::cos(best.pose.theta));
-        sigma_across_at_registration_ = std::sqrt(std::max(0.0, a2.dot(best.covariance.topLeftCorner<2, 2>() * a2)));
+        if (best.matched >= o_.map_disagree_matches) {
+            const Eigen::Vector2d a2(-std::sin(best.pose.theta), std::cos(best.pose.theta));
+            sigma_across_at_registration_ = std::sqrt(std::max(0.0, a2.dot(best.covariance.topLeftCorner<2, 2>() * a2)));
+            since_strong_m_ = 0, weak_moves_m_ = 0;
+        } else {
+            weak_moves_m_ += std::fabs(across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y)));
+        }
     }
     pose_ = best.pose;
+    // The lane the pose is in against where the fixes have put the car for a while: a start on a fix
+    // half a lane off, or paint lost and found again a lane over, locks onto the neighbouring lane's
+    // lines, which fit as well as its own, and the gates then keep it there. Fixes lying on one side by
+    // more than half a lane on average over lane_watch_s (their own error is a few decimetres to a
+    // metre) move the pose a lane towards them.
+    if (use_fix && started_) {
+        const Eigen::Vector2d across_now(-std::sin(pose_.theta), std::cos(pose_.theta));
+        lane_watch_.push_back({time, across_now.dot(Eigen::Vector2d(g.x - pose_.x, g.y - pose_.y))});
+        while (!lane_watch_.empty() && time - lane_watch_.front()[0] > o_.lane_watch_s) lane_watch_.pop_front();
+        if (lane_watch_.size() >= 2 && time - lane_watch_.front()[0] >= 0.9 * o_.lane_watch_s) {
+            double mean = 0;
+            for (const auto& w : lane_watch_) mean += w[1] / static_cast<double>(lane_watch_.size());
+            if (std::fabs(mean) > 0.5 * o_.lane_width) {
+                const double shift = mean > 0 ? o_.lane_width : -o_.lane_width;
+                pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
+                row.fallback = Fallback::lane_from_gnss;
+                lane_watch_.clear();
+                map_disagrees_ = false, disagree_moves_.clear();
+            }
+        }
+    } else if (!row.gnss_fix) {
+        lane_watch_.clear();
+    }
     // The ICP's covariance counts detection noise only; what it shares from frame to frame (the
     // calibration, the map's own error, paint the detector centres a little off) is added so that the
     // next prediction does not hold a biased pose against new evidence.
@@ -349,6 +381,7 @@ const char* to_string(Fallback f) {
     case Fallback::lane_unconfirmed: return "lane_unconfirmed";
     case Fallback::map_disagrees: return "map_disagrees";
     case Fallback::no_fix: return "no_fix";
+    case Fallback::lane_from_gnss: return "lane_from_gnss";
     }
     return "";
 }

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,8 @@ struct LocalizeOptions {
     double map_disagree_turn = 0.17; ///< radians (10 deg) of turn from where the offset was seen: a turn, no registration used
     double map_unconfirmed_m = 100.0; ///< the offset ends after this much road without lines that confirm it
     double lane_width = 3.5;      ///< hypothesis spacing, metres
+    /// Seconds over which the fixes' mean offset across the road, beyond half a lane, moves the pose a lane.
+    double lane_watch_s = 10.0;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
@@ -106,6 +109,7 @@ enum class Fallback {
     lane_unconfirmed, ///< a neighbouring lane fitted, on fewer frames in a row than lane_change_frames
     map_disagrees,    ///< the lines fit, but lie off where odometry and the prior put the car (map_offset)
     no_fix,           ///< no GNSS fix yet to start from: the row holds the record's position
+    lane_from_gnss,   ///< the fixes lay more than half a lane to one side for lane_watch_s: the pose moved a lane over
 };
 const char* to_string(Fallback f);
 
@@ -153,6 +157,7 @@ private:
     double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
     int pending_lane_ = 0, pending_lane_count_ = 0; ///< the side (+1 left, -1 right) a lane over that fitted, on how many frames in a row
+    std::deque<std::array<double, 2>> lane_watch_; ///< time, fix minus pose across the heading (metres)
     bool map_disagrees_ = false; ///< the last frames' lines lay off the prior: the map is wrong there
     Eigen::Vector2d map_offset_ = Eigen::Vector2d::Zero(); ///< while the map disagrees: where its lines lie from the paint, metres
     double unconfirmed_m_ = 0; ///< metres driven since lines confirmed the offset
@@ -164,7 +169,9 @@ private:
     bool in_jump_ = false; ///< fixes leapt away: refused until they come back
     Eigen::Vector2d jump_base_ = Eigen::Vector2d::Zero();
     double jump_size_ = 0, jump_since_ = 0;
-    double sigma_across_at_registration_ = 0; ///< the pose's sigma across the heading after the last registration, metres
+    double sigma_across_at_registration_ = 0; ///< the pose's sigma across the heading after the last strong registration, metres
+    double since_strong_m_ = -1; ///< metres driven since a registration on map_disagree_matches points or more; -1 before one
+    double weak_moves_m_ = 0;    ///< how far registrations on fewer points moved the pose across since, metres
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
 };
 
