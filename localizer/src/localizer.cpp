@@ -339,7 +339,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         if (lane_watch_.size() >= 2 && time - lane_watch_.front()[0] >= 0.9 * o_.lane_watch_s) {
             double mean = 0;
             for (const auto& w : lane_watch_) mean += w[1] / static_cast<double>(lane_watch_.size());
-            if (std::fabs(mean) > 0.5 * o_.lane_width) {
+            if (std::fabs(mean) > o_.lane_watch_share * o_.lane_width) {
                 const double shift = mean > 0 ? o_.lane_width : -o_.lane_width;
                 pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
                 row.fallback = Fallback::lane_from_gnss;

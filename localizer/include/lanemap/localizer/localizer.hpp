@@ -87,8 +87,10 @@ struct LocalizeOptions {
     double map_disagree_turn = 0.17; ///< radians (10 deg) of turn from where the offset was seen: a turn, no registration used
     double map_unconfirmed_m = 100.0; ///< the offset ends after this much road without lines that confirm it
     double lane_width = 3.5;      ///< hypothesis spacing, metres
-    /// Seconds over which the fixes' mean offset across the road, beyond half a lane, moves the pose a lane.
-    double lane_watch_s = 10.0;
+    /// Seconds over which the fixes' mean offset across the road, beyond lane_watch_share of a lane,
+    /// moves the pose a lane: above half, so that a GNSS bias of a little more than half a lane (2 m
+    /// in a street canyon) does not move a right pose.
+    double lane_watch_s = 10.0, lane_watch_share = 0.7;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
