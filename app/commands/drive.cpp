@@ -12,6 +12,7 @@
 #include <osmium/util/progress_bar.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,22 @@ std::vector<LonLat> parse_route(const std::string& v) {
     }
     if (out.size() < 2) throw UsageError("--route needs at least two LAT,LON points separated by ';'");
     return out;
+}
+
+// A drive's map findings (localizer.hpp), as localize and evaluate print them: JSON and a line each.
+nlohmann::ordered_json findings_json(const std::vector<loc::MapFinding>& findings) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const auto& m : findings)
+        a.push_back({{"kind", m.kind}, {"from_frame", m.from_frame}, {"to_frame", m.to_frame}, {"frames", m.frames}, {"length_m", m.length_m},
+                     {"offset_m", m.offset_m}});
+    return a;
+}
+
+std::string finding_line(const loc::MapFinding& m) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the map lies %.2f m %s of the paint over %.0f m (frames %d-%d)", std::fabs(m.offset_m), m.offset_m > 0 ? "left" : "right",
+                  m.length_m, m.from_frame, m.to_frame);
+    return buf;
 }
 
 class SimulateCommand : public Command {
@@ -234,19 +251,14 @@ public:
             nlohmann::ordered_json j{{"trajectory", out_}, {"frames", log.frames.size()}, {"seconds", s}, {"fps", fps},
                                      {"map", source->kind()}, {"device", localizer.detector().device_name()}, {"map_errors", map_errors},
                                      {"gnss_without_fix", no_fix}, {"gnss_rejected", rejected}, {"map_disagrees", disagree}};
-            j["map_findings"] = nlohmann::ordered_json::array();
-            for (const auto& m : findings)
-                j["map_findings"].push_back({{"kind", m.kind}, {"from_frame", m.from_frame}, {"to_frame", m.to_frame}, {"frames", m.frames},
-                                             {"length_m", m.length_m}, {"offset_m", m.offset_m}});
+            j["map_findings"] = findings_json(findings);
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
             std::fprintf(stderr, "lanemap: %s: %zu frames in %.2f s, %.0f frames per second (%s map, detector on %s)\n", out_.c_str(), log.frames.size(), s,
                          fps, source->kind().c_str(), localizer.detector().device_name().c_str());
             if (no_fix || rejected)
                 std::fprintf(stderr, "lanemap: GNSS: %d frame(s) without a fix, %d fix(es) off the prediction not used\n", no_fix, rejected);
-            for (const auto& m : findings)
-                std::fprintf(stderr, "lanemap: the map lies %.2f m %s of the paint over %.0f m (frames %d-%d)\n", std::fabs(m.offset_m),
-                             m.offset_m > 0 ? "left" : "right", m.length_m, m.from_frame, m.to_frame);
+            for (const auto& m : findings) std::fprintf(stderr, "lanemap: %s\n", finding_line(m).c_str());
         }
         return 0;
     }
@@ -327,10 +339,7 @@ public:
             j["gnss"]["frames_without_fix"] = e.gnss_without_fix;
             j["gnss"]["rejected_frames"] = e.gnss_rejected_frames;
             j["map_disagrees_frames"] = e.map_disagrees;
-            j["map_findings"] = nlohmann::ordered_json::array();
-            for (const auto& m : e.findings)
-                j["map_findings"].push_back({{"kind", m.kind}, {"from_frame", m.from_frame}, {"to_frame", m.to_frame}, {"frames", m.frames},
-                                             {"length_m", m.length_m}, {"offset_m", m.offset_m}});
+            j["map_findings"] = findings_json(e.findings);
             if (!faults.empty()) j["faults"] = faults;
             if (!plot_.empty()) j["plot"] = plot_;
             if (dc)
@@ -364,9 +373,7 @@ public:
         }
         if (e.gnss_without_fix || e.gnss_rejected_frames)
             std::printf("GNSS: %d frame(s) without a fix, %d fix(es) refused as off the prediction\n", e.gnss_without_fix, e.gnss_rejected_frames);
-        for (const auto& m : e.findings)
-            std::printf("the map lies %.2f m %s of the paint over %.0f m (frames %d-%d)\n", std::fabs(m.offset_m), m.offset_m > 0 ? "left" : "right",
-                        m.length_m, m.from_frame, m.to_frame);
+        for (const auto& m : e.findings) std::printf("%s\n", finding_line(m).c_str());
         if (!faults.empty()) std::printf("faults: %s\n", faults.dump().c_str());
         if (dc) {
             std::printf("detections with the true pose: %.0f points per frame, %.1f %% within %.2f m of a map line (%d frame(s) without map)\n",

@@ -330,8 +330,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // The lane the pose is in against where the fixes have put the car for a while: a start on a fix
     // half a lane off, or paint lost and found again a lane over, locks onto the neighbouring lane's
     // lines, which fit as well as its own, and the gates then keep it there. Fixes lying on one side by
-    // more than half a lane on average over lane_watch_s (their own error is a few decimetres to a
-    // metre) move the pose a lane towards them.
+    // more than lane_watch_share of a lane on average over lane_watch_s (their own error is a few
+    // decimetres to a metre) move the pose a lane towards them.
     if (use_fix && started_) {
         const Eigen::Vector2d across_now(-std::sin(pose_.theta), std::cos(pose_.theta));
         lane_watch_.push_back({time, across_now.dot(Eigen::Vector2d(g.x - pose_.x, g.y - pose_.y))});

@@ -111,7 +111,7 @@ enum class Fallback {
     lane_unconfirmed, ///< a neighbouring lane fitted, on fewer frames in a row than lane_change_frames
     map_disagrees,    ///< the lines fit, but lie off where odometry and the prior put the car (map_offset)
     no_fix,           ///< no GNSS fix yet to start from: the row holds the record's position
-    lane_from_gnss,   ///< the fixes lay more than half a lane to one side for lane_watch_s: the pose moved a lane over
+    lane_from_gnss,   ///< the fixes lay more than lane_watch_share of a lane to one side for lane_watch_s: the pose moved a lane over
 };
 const char* to_string(Fallback f);
 
