@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
         v.metres_per_px *= i % 2 ? 1.02 : 0.98;
         t0 = now_ms();
         QPainter p(&img);
-        render(p, doc, nullptr, v, layers, {});
+        render(p, doc, v, layers, {});
         p.end();
         frames.push_back(now_ms() - t0);
         t0 = now_ms();
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
         v.metres_per_px *= (i / 10) % 2 ? 1.01 : 0.99;
         t0 = now_ms();
         QPainter p(&img);
-        renders += cache.draw(p, doc, nullptr, v, layers, {});
+        renders += cache.draw(p, doc, v, layers, {});
         p.end();
         cached.push_back(now_ms() - t0);
     }

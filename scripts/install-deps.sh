@@ -14,6 +14,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   qt6-base-dev
   osmium-tool time bc
+  xvfb xdotool openbox imagemagick
   clang libclang-rt-14-dev
 )
 

@@ -2,11 +2,17 @@
 
 #include "lanemap/map/error.hpp"
 
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+
+#include <cpl_conv.h>
 #include <gdal.h>
 #include <ogr_srs_api.h>
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +23,7 @@ struct Imagery::Impl {
     std::array<double, 6> gt{};
     std::array<double, 6> inv{};
     OGRCoordinateTransformationH to_raster = nullptr; ///< lon/lat -> raster CRS (null: the raster is lon/lat)
+    OGRCoordinateTransformationH from_raster = nullptr; ///< and back
     const LocalProjection* proj = nullptr;
     int bands = 1, width = 0, height = 0;
     std::array<double, 3> lo{0, 0, 0}, hi{255, 255, 255};
@@ -32,7 +39,7 @@ struct Imagery::Impl {
     }
 };
 
-Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_(std::make_unique<Impl>()) {
+Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_(std::make_unique<Impl>()), path_(path) {
     GDALAllRegister();
     // GDAL's own messages would be a second stderr line: its last message goes into our error instead.
     CPLSetErrorHandler(CPLQuietErrorHandler);
@@ -40,20 +47,57 @@ Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_
     m.proj = &projection;
     m.ds = GDALOpen(path.toStdString().c_str(), GA_ReadOnly);
     if (!m.ds) throw InputError("cannot open imagery '" + path.toStdString() + "': " + CPLGetLastErrorMsg());
+    // A constructor that throws runs no destructor: what is open so far is closed here.
+    struct Guard {
+        Impl& m;
+        bool armed = true;
+        ~Guard() {
+            if (!armed) return;
+            if (m.to_raster) OCTDestroyCoordinateTransformation(m.to_raster), m.to_raster = nullptr;
+            if (m.from_raster) OCTDestroyCoordinateTransformation(m.from_raster), m.from_raster = nullptr;
+            if (m.ds) GDALClose(m.ds), m.ds = nullptr;
+        }
+    } guard{m};
     if (GDALGetGeoTransform(m.ds, m.gt.data()) != CE_None) throw InputError("imagery '" + path.toStdString() + "' has no georeferencing");
     if (!GDALInvGeoTransform(m.gt.data(), m.inv.data())) throw InputError("imagery '" + path.toStdString() + "' has a degenerate geotransform");
     m.width = GDALGetRasterXSize(m.ds), m.height = GDALGetRasterYSize(m.ds);
     m.bands = std::min(3, GDALGetRasterCount(m.ds));
     if (m.bands == 2) m.bands = 1;
-    const char* wkt = GDALGetProjectionRef(m.ds);
+    std::string wkt = GDALGetProjectionRef(m.ds) ? GDALGetProjectionRef(m.ds) : "";
+    if (wkt.empty()) {
+        // A world file (.jgw, .pgw, .tfw, .wld) carries no coordinate system; GIS keep it in a .prj
+        // of the same name beside the image (ESRI's convention), which GDAL does not read for us.
+        const QFileInfo fi(path);
+        const QString prj = fi.dir().filePath(fi.completeBaseName() + ".prj");
+        QFile f(prj);
+        if (f.open(QIODevice::ReadOnly)) {
+            const QByteArray text = f.readAll().trimmed();
+            OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+            char* out = nullptr;
+            if (OSRSetFromUserInput(srs, text.constData()) == OGRERR_NONE && OSRExportToWkt(srs, &out) == OGRERR_NONE && out) wkt = out;
+            CPLFree(out);
+            OSRDestroySpatialReference(srs);
+            if (wkt.empty()) throw InputError("imagery '" + path.toStdString() + "': cannot read the coordinate system in '" + prj.toStdString() + "'");
+        }
+    }
     OGRSpatialReferenceH wgs84 = OSRNewSpatialReference(nullptr);
     OSRImportFromEPSG(wgs84, 4326);
     OSRSetAxisMappingStrategy(wgs84, OAMS_TRADITIONAL_GIS_ORDER);
-    if (wkt && *wkt) {
-        OGRSpatialReferenceH srs = OSRNewSpatialReference(wkt);
+    if (!wkt.empty()) {
+        OGRSpatialReferenceH srs = OSRNewSpatialReference(wkt.c_str());
         OSRSetAxisMappingStrategy(srs, OAMS_TRADITIONAL_GIS_ORDER);
-        if (!OSRIsSame(srs, wgs84)) m.to_raster = OCTNewCoordinateTransformation(wgs84, srs);
+        if (!OSRIsSame(srs, wgs84)) m.to_raster = OCTNewCoordinateTransformation(wgs84, srs), m.from_raster = OCTNewCoordinateTransformation(srs, wgs84);
         OSRDestroySpatialReference(srs);
+    } else {
+        // No coordinate system: longitudes and latitudes if the corners are such, else unknown.
+        for (const double px : {0.0, static_cast<double>(m.width)})
+            for (const double py : {0.0, static_cast<double>(m.height)}) {
+                const double x = m.gt[0] + m.gt[1] * px + m.gt[2] * py, y = m.gt[3] + m.gt[4] * px + m.gt[5] * py;
+                if (!(std::abs(x) <= 180 && std::abs(y) <= 90)) {
+                    OSRDestroySpatialReference(wgs84);
+                    throw InputError("imagery '" + path.toStdString() + "' has no coordinate system and its coordinates are not degrees (a world file needs a .prj of the same name beside it)");
+                }
+            }
     }
     OSRDestroySpatialReference(wgs84);
     // Contrast: bytes as they are; anything wider stretched from its 2nd to 98th percentile.
@@ -80,11 +124,31 @@ Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_
         }
         m.lo[static_cast<std::size_t>(b)] = p2, m.hi[static_cast<std::size_t>(b)] = std::max(p98, p2 + 1e-9);
     }
+    guard.armed = false;
 }
 
 Imagery::~Imagery() {
     if (impl_->to_raster) OCTDestroyCoordinateTransformation(impl_->to_raster);
+    if (impl_->from_raster) OCTDestroyCoordinateTransformation(impl_->from_raster);
     if (impl_->ds) GDALClose(impl_->ds);
+}
+
+QRectF Imagery::bounds() const {
+    const auto& m = *impl_;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    constexpr int n = 16;
+    for (int k = 0; k <= 4 * n; ++k) {
+        // Around the raster's edge, n points a side.
+        const int side = std::min(k / n, 3), i = k - side * n;
+        const double t = static_cast<double>(i) / n;
+        const double px = side == 0 ? t * m.width : side == 1 ? m.width : side == 2 ? (1 - t) * m.width : 0;
+        const double py = side == 0 ? 0 : side == 1 ? t * m.height : side == 2 ? m.height : (1 - t) * m.height;
+        double x = m.gt[0] + m.gt[1] * px + m.gt[2] * py, y = m.gt[3] + m.gt[4] * px + m.gt[5] * py, z = 0;
+        if (m.from_raster && !OCTTransform(m.from_raster, 1, &x, &y, &z)) continue;
+        const auto q = m.proj->forward({x, y});
+        x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    }
+    return x1 >= x0 ? QRectF(QPointF(x0, y0), QPointF(x1, y1)) : QRectF();
 }
 
 QImage Imagery::view(const QRectF& area, QSize size) const {

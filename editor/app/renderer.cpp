@@ -1,6 +1,7 @@
 #include "renderer.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <QFontMetrics>
 #include <QPainterPath>
@@ -15,14 +16,15 @@ QPointF ViewState::to_local(QPointF s) const {
     return {centre.x() + (s.x() - size.width() / 2.0) * metres_per_px, centre.y() - (s.y() - size.height() / 2.0) * metres_per_px};
 }
 
-void render(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& v, const Layers& layers,
+void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& layers,
             const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings) {
     p.setRenderHint(QPainter::Antialiasing);
     p.fillRect(QRect(QPoint(0, 0), v.size), QColor(40, 44, 52));
     const QRectF area(v.to_local(QPointF(0, v.size.height())), v.to_local(QPointF(v.size.width(), 0)));
-    if (imagery && layers.imagery.visible) {
-        p.setOpacity(layers.imagery.opacity);
-        p.drawImage(QPoint(0, 0), imagery->view(area.normalized(), v.size));
+    for (const auto& im : layers.imagery) {
+        if (!im.source || !im.layer.visible) continue;
+        p.setOpacity(im.layer.opacity);
+        p.drawImage(QPoint(0, 0), im.source->view(area.normalized(), v.size));
         p.setOpacity(1.0);
     }
     auto path_of = [&](const QVector<QPointF>& pts) {
@@ -164,7 +166,35 @@ void draw_attribution(QPainter& p, QSize size, const QString& attribution) {
     p.drawText(box, Qt::AlignCenter, attribution);
 }
 
-bool SceneCache::draw(QPainter& p, const Document& doc, const Imagery* imagery, const ViewState& view, const Layers& layers,
+double scale_bar_metres(double metres_per_px, int max_px) {
+    if (!(metres_per_px > 0)) return 0;
+    const double most = metres_per_px * max_px;
+    const double decade = std::pow(10.0, std::floor(std::log10(most)));
+    for (const double f : {5.0, 2.0, 1.0})
+        if (f * decade <= most) return f * decade;
+    return decade;
+}
+
+void draw_scale_bar(QPainter& p, QSize size, double metres_per_px) {
+    const double m = scale_bar_metres(metres_per_px);
+    if (!(m > 0)) return;
+    const int px = static_cast<int>(std::lround(m / metres_per_px));
+    const QString label = m >= 1000 ? QString("%1 km").arg(m / 1000) : m >= 1 ? QString("%1 m").arg(m) : QString("%1 cm").arg(m * 100);
+    QFont f = p.font();
+    f.setPixelSize(11);
+    p.setFont(f);
+    p.setOpacity(1.0);
+    const QRect box(6, size.height() - 30, px + 12, 24);
+    p.fillRect(box, QColor(255, 255, 255, 200));
+    p.setPen(QPen(Qt::black, 2));
+    const int y = box.bottom() - 5, x0 = box.left() + 6, x1 = x0 + px;
+    p.drawLine(x0, y, x1, y);
+    p.drawLine(x0, y - 4, x0, y);
+    p.drawLine(x1, y - 4, x1, y);
+    p.drawText(QRect(x0, box.top(), px, 14), Qt::AlignCenter, label);
+}
+
+bool SceneCache::draw(QPainter& p, const Document& doc, const ViewState& view, const Layers& layers,
                       const std::vector<QVector<QPointF>>& roads, const std::vector<Finding>& findings) {
     const double scale = valid_ ? cached_.metres_per_px / view.metres_per_px : 0;
     // Where the view's corners fall in the cached picture.
@@ -178,7 +208,7 @@ bool SceneCache::draw(QPainter& p, const Document& doc, const Imagery* imagery, 
         cached_.size = view.size * 2;
         image_ = QImage(cached_.size, QImage::Format_ARGB32_Premultiplied);
         QPainter cp(&image_);
-        render(cp, doc, imagery, cached_, layers, roads, findings);
+        render(cp, doc, cached_, layers, roads, findings);
         valid_ = true;
         rendered = true;
     }

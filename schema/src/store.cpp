@@ -344,6 +344,11 @@ void Store::begin() { exec(impl_->db, "BEGIN", "begin"); }
 void Store::commit() { exec(impl_->db, "COMMIT", "commit"); }
 void Store::rollback() { exec(impl_->db, "ROLLBACK", "rollback"); }
 
+void Store::copy_to(const std::string& path) const {
+    Stmt s(impl_->db, "VACUUM INTO ?");
+    s.bind(1, path).run();
+}
+
 void Store::set_meta(const std::string& key, const std::string& value) {
     Stmt s(impl_->db, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     s.bind(1, key).bind(2, value).run();

@@ -252,6 +252,58 @@ TEST_F(EditorModel, UndoHistorySurvivesASave) {
     EXPECT_EQ(dashed_middles(r), drawn_before + 1) << "a drawn line redone after a save that deleted it is lost";
 }
 
+
+TEST_F(EditorModel, SaveAsWritesANewMapAndKeepsTheOld) {
+    auto first_point = [](const Document& d, std::int64_t id) {
+        const QPointF p = d.line(id)->points[0];
+        return d.projection().reverse({p.x(), p.y()});
+    };
+    const std::string copy = (dir_ / "copy.sqlite").string();
+    std::int64_t id = 0;
+    LonLat was{}, moved{};
+    {
+        Document d(QString::fromStdString(map_));
+        id = some_line(d);
+        was = first_point(d, id);
+        d.move_line(id, QPointF(2.0, 1.0));
+        moved = first_point(d, id);
+        d.add_line({{1, 1}, {30, 2}}, MarkingKind::border, MarkingStyle::solid);
+        ASSERT_TRUE(QFile::exists(d.journal_path()));
+        const QString old_journal = d.journal_path();
+        // A folder that is not there: an error, and the document still edits the old map, unsaved.
+        EXPECT_THROW(d.save_as(QString::fromStdString((dir_ / "no" / "such.sqlite").string())), Error);
+        EXPECT_EQ(d.path().toStdString(), map_);
+        EXPECT_TRUE(d.dirty());
+        d.save_as(QString::fromStdString(copy));
+        EXPECT_EQ(d.path().toStdString(), copy);
+        EXPECT_FALSE(d.dirty());
+        EXPECT_FALSE(QFile::exists(old_journal)) << "the old map's journal names work that is saved now";
+        for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+        // Editing goes on in the new file; the history too.
+        EXPECT_EQ(d.undo_stack().count(), 2);
+        d.undo_stack().undo();
+        d.save();
+    }
+    {
+        Document old(QString::fromStdString(map_));
+        EXPECT_NEAR(first_point(old, id).lon, was.lon, 1e-9) << "Save As changed the map it came from";
+        EXPECT_EQ(Store::open(map_).query_int("SELECT count(*) FROM edits"), 0);
+        EXPECT_FALSE(old.recovery_available());
+    }
+    Document d(QString::fromStdString(copy));
+    EXPECT_NEAR(first_point(d, id).lon, moved.lon, 1e-9);
+    EXPECT_NEAR(first_point(d, id).lat, moved.lat, 1e-9);
+    const Store s = Store::open(copy);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE action = 'create'"), 1);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE action = 'delete'"), 1) << "the undone line's removal, saved after";
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM markings"), Store::open(map_).query_int("SELECT count(*) FROM markings"));
+    // Save As onto the file itself (another spelling) is a plain save.
+    d.move_line(id, QPointF(-2.0, -1.0));
+    d.save_as(QString::fromStdString((dir_ / "." / "copy.sqlite").string()));
+    EXPECT_FALSE(d.dirty());
+    EXPECT_NEAR(first_point(Document(QString::fromStdString(copy)), id).lon, was.lon, 1e-9);
+}
+
 } // namespace
 
 TEST(EditorFindings, ADrivesReportReadsAsStretchesInTheMapsFrame) {

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 namespace {
@@ -26,19 +27,24 @@ fs::path temp_dir(const char* name) {
     return d;
 }
 
-TEST(EditorRender, SampleTownIsDrawn) {
-    const auto dir = temp_dir("town");
+/// The sample town's map generated into `dir`; returns its path.
+std::string town_map_in(const fs::path& dir) {
     gen::GenerateOptions o;
     o.input = std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm";
     o.output = (dir / "town.sqlite").string();
     gen::generate(o);
-    Document doc(QString::fromStdString(o.output));
+    return o.output;
+}
+
+TEST(EditorRender, SampleTownIsDrawn) {
+    const auto dir = temp_dir("town");
+    Document doc(QString::fromStdString(town_map_in(dir)));
     ViewState v;
     v.centre = doc.bounds().center();
     v.metres_per_px = doc.bounds().width() / 1200;
     QImage img(v.size, QImage::Format_ARGB32);
     QPainter p(&img);
-    render(p, doc, nullptr, v, Layers{}, doc.roads());
+    render(p, doc, v, Layers{}, doc.roads());
     p.end();
     long bright = 0;
     std::set<QRgb> colours;
@@ -62,11 +68,11 @@ double roughness_under_lines(const Document& doc, const Imagery& im, QPointF shi
     const QRectF area(v.to_local(QPointF(0, v.size.height())), v.to_local(QPointF(v.size.width(), 0)));
     const QImage base = im.view(area.normalized(), v.size);
     Layers only_markings;
-    only_markings.imagery.visible = only_markings.roads.visible = only_markings.junctions.visible = false;
+    only_markings.roads.visible = only_markings.junctions.visible = false;
     QImage lines(v.size, QImage::Format_ARGB32);
     lines.fill(Qt::black);
     QPainter p(&lines);
-    render(p, doc, nullptr, v, only_markings, {});
+    render(p, doc, v, only_markings, {});
     p.end();
     double under = 0, all = 0;
     long n_under = 0, n_all = 0;
@@ -127,6 +133,62 @@ TEST(EditorRender, LasVegasLinesFallOnTheRoads) {
     });
     std::printf("farthest marking vertex from its road's centreline: %.2f m\n", worst);
     EXPECT_LT(worst, 8.0); // half of the widest carriageway with parking and margins
+    fs::remove_all(dir);
+}
+
+
+// An offline tile cache (a folder of z/x/y.png, as tile tools and caches lay it out) opened through a
+// GDAL WMS description with a file:// URL: each tile drawn where it lies on the map, the map's own
+// projection and the tiles' web mercator agreeing to a pixel.
+TEST(EditorRender, XyzTileCacheThroughGdal) {
+    const auto dir = temp_dir("tiles");
+    Document doc(QString::fromStdString(town_map_in(dir)));
+    const QRectF b = doc.bounds();
+    constexpr int z = 16;
+    const double n = std::pow(2.0, z);
+    auto tile_of = [&](QPointF local) {
+        const LonLat ll = doc.projection().reverse({local.x(), local.y()});
+        const double lat = ll.lat * M_PI / 180;
+        return QPointF((ll.lon + 180) / 360 * n, (1 - std::asinh(std::tan(lat)) / M_PI) / 2 * n);
+    };
+    const QPointF t0 = tile_of(b.topLeft()), t1 = tile_of(b.bottomRight());
+    // Tiles in a checkerboard of two greys, so that a shifted drawing shows.
+    auto grey = [](int x, int y) { return (x + y) % 2 ? 60 : 200; };
+    const int x0 = static_cast<int>(std::min(t0.x(), t1.x())), x1 = static_cast<int>(std::max(t0.x(), t1.x()));
+    const int y0 = static_cast<int>(std::min(t0.y(), t1.y())), y1 = static_cast<int>(std::max(t0.y(), t1.y()));
+    for (int x = x0; x <= x1; ++x)
+        for (int y = y0; y <= y1; ++y) {
+            fs::create_directories(dir / "cache" / std::to_string(z) / std::to_string(x));
+            QImage tile(256, 256, QImage::Format_RGB32);
+            tile.fill(QColor(grey(x, y), grey(x, y), grey(x, y)));
+            ASSERT_TRUE(tile.save(QString::fromStdString((dir / "cache" / std::to_string(z) / std::to_string(x) / (std::to_string(y) + ".png")).string())));
+        }
+    const std::string xml = (dir / "tiles.xml").string();
+    std::ofstream(xml) << "<GDAL_WMS><Service name=\"TMS\"><ServerUrl>file://" << (dir / "cache").string()
+                       << "/${z}/${x}/${y}.png</ServerUrl></Service><DataWindow><UpperLeftX>-20037508.34</UpperLeftX>"
+                          "<UpperLeftY>20037508.34</UpperLeftY><LowerRightX>20037508.34</LowerRightX><LowerRightY>-20037508.34</LowerRightY>"
+                       << "<TileLevel>" << z << "</TileLevel><TileCountX>1</TileCountX><TileCountY>1</TileCountY><YOrigin>top</YOrigin></DataWindow>"
+                          "<Projection>EPSG:3857</Projection><BlockSizeX>256</BlockSizeX><BlockSizeY>256</BlockSizeY><BandsCount>3</BandsCount></GDAL_WMS>\n";
+    const Imagery im(QString::fromStdString(xml), doc.projection());
+    ViewState v;
+    v.size = QSize(600, 400);
+    v.centre = b.center();
+    v.metres_per_px = 1.0;
+    const QRectF area(v.to_local(QPointF(0, v.size.height())), v.to_local(QPointF(v.size.width(), 0)));
+    const QImage img = im.view(area.normalized(), v.size);
+    int right = 0, checked = 0;
+    for (int py = 10; py < v.size.height(); py += 37)
+        for (int px = 10; px < v.size.width(); px += 41) {
+            const QPointF t = tile_of(v.to_local(QPointF(px + 0.5, py + 0.5)));
+            // Away from tile edges (2 px), where a pixel could be either tile.
+            const double fx = (t.x() - std::floor(t.x())) * 256, fy = (t.y() - std::floor(t.y())) * 256;
+            if (fx < 2 || fx > 254 || fy < 2 || fy > 254) continue;
+            const int want = grey(static_cast<int>(std::floor(t.x())), static_cast<int>(std::floor(t.y())));
+            ++checked;
+            right += std::abs(qRed(img.pixel(px, py)) - want) <= 3;
+        }
+    EXPECT_GT(checked, 100);
+    EXPECT_EQ(right, checked) << "tiles drawn off their place";
     fs::remove_all(dir);
 }
 

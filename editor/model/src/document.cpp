@@ -17,6 +17,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <filesystem>
 #include <fstream>
 
 namespace lanemap::editor {
@@ -437,6 +438,32 @@ void Document::save() {
     }
     undo_.setClean();
     QFile::remove(journal_path());
+    emit changed();
+}
+
+void Document::save_as(const QString& target) {
+    namespace fs = std::filesystem;
+    const std::string to = target.toStdString();
+    std::error_code ec;
+    if (fs::exists(to, ec) && fs::equivalent(to, path_.toStdString(), ec)) return save();
+    AtomicFile out(to);
+    Store::open(path_.toStdString()).copy_to(out.temp_path());
+    const QString from = path_, from_journal = journal_path();
+    // Should the rename fail after the save into the copy, the old map lacks the changes: they are
+    // unsaved again (against what the old map holds).
+    const auto lines_before = original_;
+    const auto reviews_before = original_review_;
+    path_ = QString::fromStdString(out.temp_path());
+    try {
+        save();
+        out.commit();
+    } catch (...) {
+        path_ = from;
+        if (undo_.isClean()) original_ = lines_before, original_review_ = reviews_before, undo_.resetClean(), write_journal();
+        throw;
+    }
+    path_ = target;
+    QFile::remove(from_journal);
     emit changed();
 }
 

@@ -57,6 +57,10 @@ public:
     void commit();
     void rollback();
 
+    /// Writes a consistent copy of the whole database to `path` (SQLite's VACUUM INTO: what is
+    /// committed, compacted; the file must not exist). The editor's Save As starts from it.
+    void copy_to(const std::string& path) const;
+
     void set_meta(const std::string& key, const std::string& value);
     std::optional<std::string> meta(const std::string& key) const;
     std::map<std::string, std::string> all_meta() const;

@@ -92,6 +92,12 @@ public:
     /// Writes every change in one transaction, records them in `edits`, marks the stack clean and
     /// removes the journal. Throws lanemap::Error (the map is then unchanged).
     void save();
+    /// Writes the map with every change to `target` (a copy of the saved map, the changes saved into
+    /// it in one transaction, renamed into place when complete) and goes on editing that file; the map
+    /// it was opened from stays as last saved, and its autosave journal goes (the work is in `target`
+    /// now). The same file under any spelling is a plain save. Throws lanemap::Error (then neither
+    /// file has changed, and the document still edits the old one).
+    void save_as(const QString& target);
 
     /// The autosave journal: ".NAME.journal.json" beside the map.
     QString journal_path() const;
