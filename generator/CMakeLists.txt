@@ -23,7 +23,8 @@ add_library(lanemap_generator
   src/vector_import.cpp
   src/road_handler.cpp
   src/generate.cpp
-  src/export.cpp)
+  src/export.cpp
+  src/shared_nodes.cpp)
 add_library(lanemap::generator ALIAS lanemap_generator)
 target_include_directories(lanemap_generator PUBLIC include)
 target_link_libraries(lanemap_generator

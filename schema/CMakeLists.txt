@@ -12,6 +12,7 @@ add_library(lanemap_map
   src/wkb.cpp
   src/layout_json.cpp
   src/store.cpp
+  src/layer_styles.cpp
   src/atomic_file.cpp
   src/output_guard.cpp
   src/temp_registry.cpp

@@ -14,9 +14,18 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   qt6-base-dev
   osmium-tool time bc
-  xvfb xdotool openbox imagemagick
+  xvfb xdotool openbox imagemagick josm
   clang libclang-rt-14-dev
 )
+
+# The web checks' decoder (tests/js: @mapbox/vector-tile, as package-lock.json pins it) from the npm
+# registry, when npm is there; without it tests/cli/tiles_web.sh skips.
+web_deps() {
+  local dir; dir="$(cd "$(dirname "$0")/.." && pwd)/tests/js"
+  [ -d "$dir/node_modules/@mapbox/vector-tile" ] && return 0
+  command -v npm >/dev/null || { echo "lanemap: npm not found; the web tile checks will be skipped"; return 0; }
+  (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error) || echo "lanemap: warning: npm ci in tests/js failed; the web tile checks will be skipped"
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -27,6 +36,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "lanemap: all ${#PACKAGES[@]} dependencies are installed"
+  web_deps
   exit 0
 fi
 
@@ -38,3 +48,4 @@ fi
 echo "lanemap: installing ${missing[*]}"
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+web_deps

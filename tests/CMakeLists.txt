@@ -66,6 +66,10 @@ lanemap_cli_test(monaco extract.sh osm/monaco-2016.osm.pbf)
 lanemap_cli_test(baltimore extract.sh osm/baltimore.osm.pbf)
 lanemap_cli_test(bad_input bad_input.sh)
 lanemap_cli_test(export export.sh)
+# The tiles decoded by @mapbox/vector-tile under Node.js (skipped without node or tests/js/node_modules).
+lanemap_cli_test(tiles_web tiles_web.sh)
+# The map in QGIS with its default styles (python3-qgis; skipped without it).
+lanemap_cli_test(qgis qgis.sh)
 lanemap_cli_test(atomic atomic.sh)
 lanemap_cli_test(data_loss data_loss.sh)
 lanemap_cli_test(damaged_map damaged_map.sh)

@@ -103,6 +103,7 @@ public:
             nlohmann::ordered_json j{{"output", opt_.output},       {"ways_read", s.ways_read},
                                      {"highways", s.highways},      {"roads_used", s.roads_used},
                                      {"roads_written", s.roads_written}, {"markings_written", s.markings_written},
+                                     {"successor_links", s.successor_links},
                                      {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
                                      {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins},
                                      {"through_borders", s.through_borders}, {"gores", s.gores}, {"carriageway_splits", s.carriageway_splits}, {"seconds", s.seconds}};

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,16 +17,21 @@ namespace {
 class TilesCommand : public Command {
 public:
     std::string name() const override { return "tiles"; }
-    std::string synopsis() const override { return "MAP.sqlite -o MAP.mbtiles [--zoom Z] [OPTIONS]"; }
+    std::string synopsis() const override { return "MAP.sqlite -o MAP.mbtiles [--zoom Z] [--min-zoom Z] [OPTIONS]"; }
     std::string description() const override {
-        return "Export the marking lines as Mapbox Vector Tiles in an MBTiles file.\n\n"
-               "One zoom level (default 15), an extent of 2^17 units a tile (under 1 cm), lines cut exactly\n"
-               "at tile edges, gzip-compressed tiles, the MBTiles metadata (bounds, format, attribution).\n"
-               "GDAL reads the file (ogrinfo MAP.mbtiles).";
+        return "Export the map as Mapbox Vector Tiles in an MBTiles file: layers markings, roads and junctions.\n\n"
+               "The car reads the top zoom (--zoom, default 15): an extent of 2^17 units a tile (under 1 cm),\n"
+               "lines cut exactly at tile edges. Below it, down to --min-zoom (default 12), a pyramid for web\n"
+               "maps: 4096 units a tile, lines simplified to half a unit, pieces under a pixel dropped, tiles\n"
+               "over 500 KB simplified further. Tiles gzip-compressed; the MBTiles metadata (bounds, format,\n"
+               "attribution, vector_layers). GDAL, MapLibre and @mapbox/vector-tile read the file. For the car\n"
+               "alone: --min-zoom 15 --layers markings.";
     }
     std::vector<OptionSpec> options() const override {
         return {output_option("MAP.mbtiles", "the file to write"),
-                {"zoom", 'z', "Z", "tile zoom level, 10..20 (default 15)"},
+                {"zoom", 'z', "Z", "the full-precision zoom the car reads, 10..20 (default 15)"},
+                {"min-zoom", 0, "Z", "the pyramid's lowest zoom, 0..Z (default 12; Z for one zoom only)"},
+                {"layers", 0, "LIST", "layers to write, of markings,roads,junctions (default all; the car needs markings)"},
                 overwrite_option("MAP.mbtiles"),
                 quiet_option(),
                 json_option("the summary")};
@@ -34,6 +40,21 @@ public:
         map_ = one_positional(args, "MAP.sqlite");
         opt_.output = required_output(args, "MAP.mbtiles");
         if (auto z = args.get("zoom")) opt_.zoom = static_cast<int>(parse_integer(*z, "--zoom", 10, 20));
+        opt_.min_zoom = std::min(opt_.min_zoom, opt_.zoom);
+        if (auto z = args.get("min-zoom")) opt_.min_zoom = static_cast<int>(parse_integer(*z, "--min-zoom", 0, opt_.zoom));
+        if (auto l = args.get("layers")) {
+            opt_.markings = opt_.roads = opt_.junctions = false;
+            std::size_t at = 0;
+            while (at <= l->size()) {
+                const std::size_t comma = std::min(l->find(',', at), l->size());
+                const std::string name = l->substr(at, comma - at);
+                if (name == "markings") opt_.markings = true;
+                else if (name == "roads") opt_.roads = true;
+                else if (name == "junctions") opt_.junctions = true;
+                else throw UsageError("--layers: '" + name + "' is not a layer (markings, roads, junctions)");
+                at = comma + 1;
+            }
+        }
         check_output(opt_.output, args, {map_});
         quiet_ = args.has("quiet");
         json_ = args.has("json");
@@ -47,10 +68,13 @@ public:
                                      {"tiles", s.tiles},       {"features", s.features},
                                      {"tile_bytes", s.bytes},  {"file_bytes", size},
                                      {"road_km", s.road_km},   {"bytes_per_km", s.road_km > 0 ? s.bytes / s.road_km : 0.0}};
+            j["min_zoom"] = opt_.min_zoom;
+            for (const auto& [z, zs] : s.zooms)
+                j["zooms"][std::to_string(z)] = {{"tiles", zs.tiles}, {"features", zs.features}, {"bytes", zs.bytes}, {"largest_tile_bytes", zs.largest}, {"over_limit", zs.over_limit}};
             std::cout << j.dump(2) << "\n";
         } else if (!quiet_) {
-            std::fprintf(stderr, "lanemap: %s: %lld tiles, %lld line pieces, %.0f bytes of tiles for %.1f km of road (%.0f B/km)\n",
-                         opt_.output.c_str(), static_cast<long long>(s.tiles), static_cast<long long>(s.features),
+            std::fprintf(stderr, "lanemap: %s: zooms %d-%d, %lld tiles, %lld pieces, %.0f bytes of tiles for %.1f km of road (%.0f B/km)\n",
+                         opt_.output.c_str(), opt_.min_zoom, opt_.zoom, static_cast<long long>(s.tiles), static_cast<long long>(s.features),
                          static_cast<double>(s.bytes), s.road_km, s.road_km > 0 ? s.bytes / s.road_km : 0.0);
         }
         return 0;

@@ -6,6 +6,7 @@
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/store.hpp"
 
+#include "shared_nodes.hpp"
 #include "xml_text.hpp"
 
 #include <cerrno>
@@ -14,6 +15,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <unordered_map>
+#include <vector>
 
 namespace lanemap::gen {
 namespace {
@@ -120,57 +123,78 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
     // JOSM treats negative ids as new objects: nodes and ways count down separately.
     std::int64_t next_node = -1;
     std::int64_t next_way = -1;
+    // One node space for all: in OSM two nodes at one place are one node (JOSM flags them otherwise),
+    // so a middle line on its road's centreline shares the road's nodes where --roads writes both.
+    SharedNodes nodes(7, next_node);
+    // The markings first, so that each line's last point is joined to its successors' first before
+    // any node is written.
+    std::vector<Marking> markings;
+    if (opt.markings) {
+        store.for_each_marking([&](const Marking& m) { markings.push_back(m); });
+        std::unordered_map<std::int64_t, const Marking*> by_id;
+        for (const auto& m : markings) by_id[m.id] = &m;
+        nodes.join_successors(store, by_id);
+    }
     std::string way_text;
-    auto way = [&](const std::vector<LonLat>& g, const std::vector<std::pair<std::string, std::string>>& tags) {
-        way_text.clear();
-        way_text += "  <way id='" + std::to_string(next_way--) + "'>\n";
-        std::int64_t first_id = 0;
-        for (std::size_t i = 0; i < g.size(); ++i) {
-            const bool closes = i + 1 == g.size() && g.size() > 2 && g[i].lon == g[0].lon && g[i].lat == g[0].lat;
-            std::int64_t id = first_id;
-            if (!closes) {
-                id = next_node--;
-                if (i == 0) first_id = id;
-                os << "  <node id='" << id << "' lat='" << coord(g[i].lat) << "' lon='" << coord(g[i].lon) << "'/>\n";
+    std::vector<std::int64_t> refs;
+    auto way = [&](const std::vector<LonLat>& g, const std::vector<std::pair<std::string, std::string>>& tags, SharedNodes& space) {
+        refs.clear();
+        for (const auto& p : g) {
+            const auto n = space.at(p);
+            if (n.is_new) {
+                os << "  <node id='" << n.id << "' lat='" << coord(p.lat) << "' lon='" << coord(p.lon) << "'/>\n";
                 ++sum.nodes;
             }
-            way_text += "    <nd ref='" + std::to_string(id) + "'/>\n";
+            // Vertices closer than the written precision are one node, once.
+            if (refs.empty() || refs.back() != n.id) refs.push_back(n.id);
         }
+        if (refs.size() < 2) return; // shorter than a centimetre: nothing to draw
+        way_text.clear();
+        way_text += "  <way id='" + std::to_string(next_way--) + "'>\n";
+        for (const auto id : refs) way_text += "    <nd ref='" + std::to_string(id) + "'/>\n";
         for (const auto& [k, v] : tags) way_text += "    <tag k='" + xml_escape(k) + "' v='" + xml_escape(v) + "'/>\n";
         way_text += "  </way>\n";
         os << way_text;
     };
     if (opt.roads) {
         store.for_each_road([&](const Road& r) {
-            std::vector<std::pair<std::string, std::string>> tags{{"highway", r.highway},
-                                                                  {"lanemap:road_id", std::to_string(r.id)},
-                                                                  {"source:osm_way_id", std::to_string(r.osm_way_id)}};
+            // The way's own OSM tags (layer and bridge among them, so that JOSM sees which roads cross
+            // at different levels), then lanemap's keys.
+            std::vector<std::pair<std::string, std::string>> tags{{"highway", r.highway}};
             if (!r.name.empty()) tags.emplace_back("name", r.name);
-            way(r.geometry, tags);
+            const auto source = nlohmann::json::parse(r.tags_json, nullptr, false);
+            if (source.is_object())
+                for (const auto& [k, v] : source.items())
+                    if (v.is_string() && k != "highway" && k != "name" && k.rfind("lanemap:", 0) != 0) tags.emplace_back(k, v.get<std::string>());
+            tags.emplace_back("lanemap:road_id", std::to_string(r.id));
+            tags.emplace_back("source:osm_way_id", std::to_string(r.osm_way_id));
+            way(r.geometry, tags, nodes);
             ++sum.roads;
         });
     }
     if (opt.junctions) {
         store.for_each_junction([&](const Junction& j) {
-            way(j.polygon, {{"area", "yes"},
-                            {"lanemap:junction", std::string(to_string(j.kind))},
-                            {"lanemap:junction_id", std::to_string(j.id)},
-                            {"lanemap:review_status", std::string(to_string(j.review_status))}});
+            way(j.polygon,
+                {{"area", "yes"},
+                 {"lanemap:junction", std::string(to_string(j.kind))},
+                 {"lanemap:junction_id", std::to_string(j.id)},
+                 {"lanemap:review_status", std::string(to_string(j.review_status))}},
+                nodes);
             ++sum.junctions;
         });
     }
-    if (opt.markings) {
-        store.for_each_marking([&](const Marking& m) {
-            char off[32];
-            std::snprintf(off, sizeof off, "%.2f", m.offset);
-            way(m.geometry, {{"marking", std::string(to_string(m.kind))},
-                             {"style", std::string(to_string(m.style))},
-                             {"lanemap:position", std::to_string(m.position)},
-                             {"lanemap:offset", off},
-                             {"lanemap:road_id", std::to_string(m.road_id)},
-                             {"source:osm_way_id", std::to_string(m.osm_way_id)}});
-            ++sum.markings;
-        });
+    for (const Marking& m : markings) {
+        char off[32];
+        std::snprintf(off, sizeof off, "%.2f", m.offset);
+        way(m.geometry,
+            {{"marking", std::string(to_string(m.kind))},
+             {"style", std::string(to_string(m.style))},
+             {"lanemap:position", std::to_string(m.position)},
+             {"lanemap:offset", off},
+             {"lanemap:road_id", std::to_string(m.road_id)},
+             {"source:osm_way_id", std::to_string(m.osm_way_id)}},
+            nodes);
+        ++sum.markings;
     }
     os << "</osm>\n";
     return sum;

@@ -166,6 +166,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         if (clip) store->set_meta("clip_bbox", box_string(*clip));
         const auto t_rows = std::chrono::steady_clock::now();
         store->restore_spatial_indexes();
+        sum.successor_links = store->rebuild_successors();
         tx.commit();
         if (!opt.keep_edits.empty()) {
             const Store from = Store::open(opt.keep_edits, Store::Mode::read_only);

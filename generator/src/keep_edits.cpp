@@ -114,6 +114,8 @@ KeptEdits apply_kept_edits(Store& to, const Store& from) {
             res.unplaced.push_back(describe(e) + ": unreadable record (" + ex.what() + ")");
         }
     }
+    // The kept edits moved, added or removed lines: the topology again.
+    to.rebuild_successors();
     tx.commit();
     return res;
 }

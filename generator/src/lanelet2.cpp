@@ -9,6 +9,7 @@
 #include "lanemap/map/projection.hpp"
 #include "lanemap/map/store.hpp"
 #include "lanelet2_read.hpp"
+#include "shared_nodes.hpp"
 
 #include <cerrno>
 #include <osmium/handler.hpp>
@@ -27,6 +28,7 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 namespace lanemap::gen {
 namespace lanelet2 {
@@ -219,6 +221,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             store.insert_road(road);
             ++sum.lanes;
         }
+        store.rebuild_successors();
         tx.commit();
     }
     out.commit();
@@ -242,15 +245,27 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
         std::map<std::int64_t, std::int64_t> way_of; // marking id -> way id
         std::string ways, rels;
         char buf[160];
+        // Bounds that run on share their end nodes: Lanelet2's routing graph connects lanelets whose
+        // bounds' end points are their successors' start points.
+        SharedNodes nodes(9, next);
+        {
+            std::unordered_map<std::int64_t, const Marking*> by_id;
+            for (const auto& [road, ms] : by_road)
+                for (const auto& [pos, m] : ms) by_id[m.id] = &m;
+            nodes.join_successors(store, by_id);
+        }
         for (const auto& [road, ms] : by_road)
             for (const auto& [pos, m] : ms) {
                 std::vector<std::int64_t> ids;
                 for (const auto& p : m.geometry) {
-                    std::snprintf(buf, sizeof buf, "  <node id='%lld' visible='true' version='1' lat='%.9f' lon='%.9f' />\n",
-                                  static_cast<long long>(next), p.lat, p.lon);
-                    os << buf;
-                    ids.push_back(next--);
-                    ++sum.nodes;
+                    const auto n = nodes.at(p);
+                    if (n.is_new) {
+                        std::snprintf(buf, sizeof buf, "  <node id='%lld' visible='true' version='1' lat='%.9f' lon='%.9f' />\n",
+                                      static_cast<long long>(n.id), p.lat, p.lon);
+                        os << buf;
+                        ++sum.nodes;
+                    }
+                    if (ids.empty() || ids.back() != n.id) ids.push_back(n.id);
                 }
                 const std::int64_t wid = next--;
                 way_of[m.id] = wid;

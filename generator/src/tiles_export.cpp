@@ -12,16 +12,34 @@
 #include <protozero/pbf_writer.hpp>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 namespace lanemap::gen {
 namespace {
 
-struct Piece {
-    const Marking* m;
-    std::vector<std::pair<std::int64_t, std::int64_t>> pts; ///< tile units
+using IPt = std::pair<std::int64_t, std::int64_t>; ///< tile units
+
+/// A property value of a feature: text or an integer (MVT's string_value and int_value).
+struct Value {
+    bool is_int = false;
+    std::string text;
+    std::int64_t number = 0;
+    auto operator<=>(const Value&) const = default;
+};
+Value text(std::string v) { return {false, std::move(v), 0}; }
+Value integer(std::int64_t v) { return {true, {}, v}; }
+using Props = std::vector<std::pair<std::string, Value>>;
+
+struct Feature {
+    std::uint64_t id = 0;
+    int type = 2;                        ///< 2 line, 3 polygon
+    const Props* props = nullptr;        ///< shared by the pieces of one source feature
+    std::vector<std::vector<IPt>> parts; ///< a line's points, or a polygon's one exterior ring
 };
 
 std::string gzip(const std::string& in) {
@@ -40,126 +58,247 @@ std::string gzip(const std::string& in) {
 
 std::uint32_t zigzag(std::int64_t v) { return static_cast<std::uint32_t>((v << 1) ^ (v >> 63)); }
 
-std::string encode(const std::vector<Piece>& pieces, std::uint32_t extent) {
-    std::vector<std::string> keys{"marking", "style", "position", "osm_way_id", "road_id"};
-    std::map<std::pair<int, std::string>, std::uint32_t> value_index; // (type: 0 string, 1 int), text
-    std::vector<std::pair<int, std::string>> values;
-    auto value = [&](int type, std::string text) {
-        auto key = std::make_pair(type, text);
-        auto it = value_index.find(key);
-        if (it != value_index.end()) return it->second;
-        const auto idx = static_cast<std::uint32_t>(values.size());
-        value_index.emplace(key, idx);
-        values.push_back(std::move(key));
-        return idx;
+/// One MVT layer (version 2): keys and values indexed in order of first use.
+std::string encode_layer(const std::string& name, const std::vector<Feature>& features, std::uint32_t extent) {
+    std::vector<std::string> keys;
+    std::map<std::string, std::uint32_t> key_index;
+    std::map<Value, std::uint32_t> value_index;
+    std::vector<Value> values;
+    auto index_of = [](auto& index, auto& list, const auto& v) {
+        const auto it = index.find(v);
+        if (it != index.end()) return it->second;
+        const auto i = static_cast<std::uint32_t>(list.size());
+        index.emplace(v, i);
+        list.push_back(v);
+        return i;
     };
     std::string layer;
-    {
-        protozero::pbf_writer lw(layer);
-        lw.add_uint32(15, 2);
-        lw.add_string(1, "markings");
-        for (const auto& p : pieces) {
-            std::string feature;
-            protozero::pbf_writer fw(feature);
-            fw.add_uint64(1, static_cast<std::uint64_t>(p.m->id));
-            const std::uint32_t tags[] = {0, value(0, std::string(to_string(p.m->kind))),
-                                          1, value(0, std::string(to_string(p.m->style))),
-                                          2, value(1, std::to_string(p.m->position)),
-                                          3, value(1, std::to_string(p.m->osm_way_id)),
-                                          4, value(1, std::to_string(p.m->road_id))};
-            fw.add_packed_uint32(2, std::begin(tags), std::end(tags));
-            fw.add_enum(3, 2); // LINESTRING
-            std::vector<std::uint32_t> geom;
-            geom.push_back((1u << 3) | 1u); // MoveTo, 1
-            geom.push_back(zigzag(p.pts[0].first));
-            geom.push_back(zigzag(p.pts[0].second));
-            geom.push_back((static_cast<std::uint32_t>(p.pts.size() - 1) << 3) | 2u); // LineTo
-            for (std::size_t i = 1; i < p.pts.size(); ++i) {
-                geom.push_back(zigzag(p.pts[i].first - p.pts[i - 1].first));
-                geom.push_back(zigzag(p.pts[i].second - p.pts[i - 1].second));
+    protozero::pbf_writer lw(layer);
+    lw.add_uint32(15, 2);
+    lw.add_string(1, name);
+    for (const auto& f : features) {
+        std::string feature;
+        protozero::pbf_writer fw(feature);
+        fw.add_uint64(1, f.id);
+        std::vector<std::uint32_t> tags;
+        for (const auto& [k, v] : *f.props) tags.push_back(index_of(key_index, keys, k)), tags.push_back(index_of(value_index, values, v));
+        fw.add_packed_uint32(2, tags.begin(), tags.end());
+        fw.add_enum(3, f.type);
+        // MoveTo, LineTo and, for a ring, ClosePath, with zigzag deltas from the cursor.
+        std::vector<std::uint32_t> geom;
+        IPt cursor{0, 0};
+        for (const auto& part : f.parts) {
+            const std::size_t n = f.type == 3 ? part.size() - 1 : part.size(); // a ring's last point repeats its first
+            geom.push_back((1u << 3) | 1u);
+            geom.push_back(zigzag(part[0].first - cursor.first));
+            geom.push_back(zigzag(part[0].second - cursor.second));
+            cursor = part[0];
+            geom.push_back((static_cast<std::uint32_t>(n - 1) << 3) | 2u);
+            for (std::size_t i = 1; i < n; ++i) {
+                geom.push_back(zigzag(part[i].first - cursor.first));
+                geom.push_back(zigzag(part[i].second - cursor.second));
+                cursor = part[i];
             }
-            fw.add_packed_uint32(4, geom.begin(), geom.end());
-            lw.add_message(2, feature);
+            if (f.type == 3) geom.push_back((1u << 3) | 7u);
         }
-        for (const auto& k : keys) lw.add_string(3, k);
-        for (const auto& [type, text] : values) {
-            std::string v;
-            protozero::pbf_writer vw(v);
-            if (type == 0) vw.add_string(1, text);
-            else vw.add_int64(4, std::stoll(text));
-            lw.add_message(4, v);
-        }
-        lw.add_uint32(5, extent);
+        fw.add_packed_uint32(4, geom.begin(), geom.end());
+        lw.add_message(2, feature);
     }
-    std::string tile;
-    protozero::pbf_writer tw(tile);
-    tw.add_message(3, layer);
-    return tile;
+    for (const auto& k : keys) lw.add_string(3, k);
+    for (const auto& v : values) {
+        std::string e;
+        protozero::pbf_writer vw(e);
+        if (v.is_int) vw.add_int64(4, v.number);
+        else vw.add_string(1, v.text);
+        lw.add_message(4, e);
+    }
+    lw.add_uint32(5, extent);
+    return layer;
+}
+
+/// A source feature: its geometry in fractional tile coordinates of zoom 0 scaled to the output zoom
+/// on use, and its properties.
+struct Source {
+    std::uint64_t id = 0;
+    int type = 2;
+    Props props;
+    std::vector<LonLat> geometry;
+};
+
+/// How one zoom is cut: its extent, how much lines may be simplified and what is too small to keep.
+struct ZoomRule {
+    int z = 15;
+    std::uint32_t extent = 4096;
+    double tolerance = 0;   ///< tile units (Douglas-Peucker); 0 at the full-precision zoom
+    double min_length = 0;  ///< tile units: shorter line pieces are dropped
+    double min_area = 0;    ///< square tile units: smaller polygon pieces are dropped
+};
+
+/// The pieces of `src` in each tile of `rule.z` it touches: lines clipped exactly at the tile edge (the
+/// pieces of neighbouring tiles meet there), rings clipped with a small buffer (no seams where they are
+/// filled), simplified and thinned by the rule.
+void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<Feature>>& layer) {
+    Polyline t;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const auto& p : src.geometry) {
+        double x = 0, y = 0;
+        tile_coords(p, rule.z, x, y);
+        if (!t.empty() && t.back().x == x && t.back().y == y) continue;
+        t.push_back({x, y});
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    if (t.size() < (src.type == 3 ? 4u : 2u)) return;
+    const double ext = rule.extent;
+    const double buffer = src.type == 3 ? 64.0 / 4096 : 0.0;
+    const int n = 1 << rule.z;
+    for (int tx = std::max(0, static_cast<int>(std::floor(x0 - buffer))); tx <= std::min(n - 1, static_cast<int>(std::floor(x1 + buffer))); ++tx) {
+        for (int ty = std::max(0, static_cast<int>(std::floor(y0 - buffer))); ty <= std::min(n - 1, static_cast<int>(std::floor(y1 + buffer))); ++ty) {
+            std::vector<Polyline> parts;
+            if (src.type == 3) {
+                if (auto r = clip_ring_to_rect(t, {tx - buffer, ty - buffer}, {tx + 1 + buffer, ty + 1 + buffer}); !r.empty()) parts.push_back(std::move(r));
+            } else {
+                parts = clip_to_rect(t, {static_cast<double>(tx), static_cast<double>(ty)}, {tx + 1.0, ty + 1.0});
+            }
+            for (auto& part : parts) {
+                Polyline units;
+                for (const auto& p : part) units.push_back({(p.x - tx) * ext, (p.y - ty) * ext});
+                if (rule.tolerance > 0) units = simplify(units, rule.tolerance);
+                if (src.type == 2 && rule.min_length > 0 && length(units) < rule.min_length) continue;
+                Feature f{src.id, src.type, &src.props, {{}}};
+                for (const auto& p : units) {
+                    const IPt q{std::llround(p.x), std::llround(p.y)};
+                    if (f.parts[0].empty() || f.parts[0].back() != q) f.parts[0].push_back(q);
+                }
+                auto& ring = f.parts[0];
+                if (src.type == 2 && ring.size() < 2) continue;
+                if (src.type == 3) {
+                    if (ring.size() < 4 || ring.front() != ring.back()) continue;
+                    Polyline r;
+                    for (const auto& q : ring) r.push_back({static_cast<double>(q.first), static_cast<double>(q.second)});
+                    const double a2 = twice_signed_area(r);
+                    if (std::abs(a2) / 2 < std::max(rule.min_area, 1.0)) continue;
+                    // MVT 2: an exterior ring has a positive surveyor's area in tile coordinates (y down).
+                    if (a2 < 0) std::reverse(ring.begin(), ring.end());
+                }
+                layer[{rule.z, tx, ty}].push_back(std::move(f));
+            }
+        }
+    }
 }
 
 } // namespace
 
 TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     if (opt.zoom < 10 || opt.zoom > 20) throw InputError("--zoom " + std::to_string(opt.zoom) + " is outside 10..20");
-    std::vector<Marking> marks;
-    store.for_each_marking([&](const Marking& m) { marks.push_back(m); });
+    if (opt.min_zoom < 0 || opt.min_zoom > opt.zoom)
+        throw InputError("--min-zoom " + std::to_string(opt.min_zoom) + " is outside 0.." + std::to_string(opt.zoom) + " (the zoom)");
     TilesSummary sum;
+    // The three layers' features: markings (what the car reads), roads and junction areas (for a map
+    // a person looks at).
+    std::vector<Source> markings, roads, junctions;
+    store.for_each_marking([&](const Marking& m) {
+        markings.push_back({static_cast<std::uint64_t>(m.id), 2,
+                            {{"marking", text(std::string(to_string(m.kind)))},
+                             {"style", text(std::string(to_string(m.style)))},
+                             {"position", integer(m.position)},
+                             {"osm_way_id", integer(m.osm_way_id)},
+                             {"road_id", integer(m.road_id)}},
+                            m.geometry});
+    });
     store.for_each_road([&](const Road& r) {
-        if (r.junction_id || r.geometry.size() < 2) return;
+        if (r.geometry.size() < 2) return;
+        Props p{{"highway", text(r.highway)}};
+        if (!r.name.empty()) p.emplace_back("name", text(r.name));
+        p.emplace_back("lanes", integer(static_cast<std::int64_t>(r.layout.lanes.size())));
+        p.emplace_back("oneway", integer(r.layout.oneway));
+        p.emplace_back("osm_way_id", integer(r.osm_way_id));
+        p.emplace_back("road_id", integer(r.id));
+        roads.push_back({static_cast<std::uint64_t>(r.id), 2, std::move(p), r.geometry});
+        if (r.junction_id) return;
         const LocalProjection proj(r.geometry[r.geometry.size() / 2]);
         Polyline l;
-        for (const auto& p : r.geometry) l.push_back(proj.forward(p));
+        for (const auto& q : r.geometry) l.push_back(proj.forward(q));
         sum.road_km += length(l) / 1000.0;
     });
+    store.for_each_junction([&](const Junction& j) {
+        junctions.push_back({static_cast<std::uint64_t>(j.id), 3,
+                             {{"junction_id", integer(j.id)},
+                              {"kind", text(std::string(to_string(j.kind)))},
+                              {"review_status", text(std::string(to_string(j.review_status)))}},
+                             j.polygon});
+    });
+    std::vector<std::pair<const char*, const std::vector<Source>*>> layers;
+    if (opt.markings) layers.emplace_back("markings", &markings);
+    if (opt.roads) layers.emplace_back("roads", &roads);
+    if (opt.junctions) layers.emplace_back("junctions", &junctions);
+    if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, roads, junctions)");
 
-    std::map<TileId, std::vector<Piece>> by_tile;
-    const double ext = opt.extent;
-    for (const auto& m : marks) {
-        Polyline t; // tile coordinates
-        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-        for (const auto& p : m.geometry) {
-            double x = 0, y = 0;
-            tile_coords(p, opt.zoom, x, y);
-            t.push_back({x, y});
-            x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-        }
-        if (t.size() < 2) continue;
-        for (int tx = static_cast<int>(std::floor(x0)); tx <= static_cast<int>(std::floor(x1)); ++tx) {
-            for (int ty = static_cast<int>(std::floor(y0)); ty <= static_cast<int>(std::floor(y1)); ++ty) {
-                // Clipped exactly at the tile's edge: the pieces of neighbouring tiles meet there.
-                for (const auto& part : clip_to_rect(t, {static_cast<double>(tx), static_cast<double>(ty)},
-                                                     {tx + 1.0, ty + 1.0})) {
-                    Piece piece{&m, {}};
-                    for (const auto& p : part) {
-                        const auto q = std::make_pair(static_cast<std::int64_t>(std::llround((p.x - tx) * ext)),
-                                                      static_cast<std::int64_t>(std::llround((p.y - ty) * ext)));
-                        if (piece.pts.empty() || piece.pts.back() != q) piece.pts.push_back(q);
-                    }
-                    if (piece.pts.size() >= 2) by_tile[{opt.zoom, tx, ty}].push_back(std::move(piece));
-                }
+    // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
+    auto build = [&](const ZoomRule& rule, const std::set<TileId>* only) {
+        std::vector<std::map<TileId, std::vector<Feature>>> cut_layers(layers.size());
+        for (std::size_t k = 0; k < layers.size(); ++k)
+            for (const auto& src : *layers[k].second) cut(src, rule, cut_layers[k]);
+        std::set<TileId> ids;
+        for (const auto& l : cut_layers)
+            for (const auto& [id, f] : l)
+                if (!only || only->count(id)) ids.insert(id);
+        std::map<TileId, std::pair<std::string, std::int64_t>> out; // gzip, features
+        for (const auto& id : ids) {
+            std::string tile;
+            std::int64_t n = 0;
+            for (std::size_t k = 0; k < layers.size(); ++k) {
+                const auto it = cut_layers[k].find(id);
+                if (it == cut_layers[k].end()) continue;
+                protozero::pbf_writer(tile).add_message(3, encode_layer(layers[k].first, it->second, rule.extent));
+                n += static_cast<std::int64_t>(it->second.size());
             }
+            out[id] = {gzip(tile), n};
         }
-    }
+        return out;
+    };
 
     std::map<TileId, std::string> tiles;
-    for (const auto& [id, pieces] : by_tile) {
-        tiles[id] = gzip(encode(pieces, opt.extent));
-        sum.features += static_cast<std::int64_t>(pieces.size());
-        sum.bytes += static_cast<std::int64_t>(tiles[id].size());
+    for (int z = opt.min_zoom; z <= opt.zoom; ++z) {
+        // The full-precision zoom as it is; below it 4096 units a tile, lines simplified to half a unit
+        // and pieces under 8 units (a pixel of a 512 px tile) dropped.
+        ZoomRule rule{z, z == opt.zoom ? opt.extent : 4096u, z == opt.zoom ? 0.0 : 0.5, z == opt.zoom ? 0.0 : 8.0, z == opt.zoom ? 0.0 : 16.0};
+        auto built = build(rule, nullptr);
+        // Tiles over the size limit are cut again, simplified twice as much each time (not the
+        // full-precision zoom, whose lines the car reads).
+        for (int round = 0; round < 6 && z < opt.zoom; ++round) {
+            std::set<TileId> big;
+            for (const auto& [id, t] : built)
+                if (t.first.size() > opt.max_tile_bytes) big.insert(id);
+            if (big.empty()) break;
+            rule.tolerance *= 2, rule.min_length *= 2, rule.min_area *= 4;
+            for (auto& [id, t] : build(rule, &big)) built[id] = std::move(t);
+        }
+        auto& zs = sum.zooms[z];
+        for (auto& [id, t] : built) {
+            if (t.first.size() > opt.max_tile_bytes) ++zs.over_limit;
+            zs.features += t.second;
+            zs.bytes += static_cast<std::int64_t>(t.first.size());
+            zs.largest = std::max<std::int64_t>(zs.largest, static_cast<std::int64_t>(t.first.size()));
+            ++zs.tiles;
+            tiles[id] = std::move(t.first);
+        }
+        sum.tiles += zs.tiles, sum.features += zs.features, sum.bytes += zs.bytes;
     }
-    sum.tiles = static_cast<std::int64_t>(tiles.size());
 
     const Box b = store.bounds();
     char bounds[128], center[128];
     std::snprintf(bounds, sizeof bounds, "%.7f,%.7f,%.7f,%.7f", b.min_lon, b.min_lat, b.max_lon, b.max_lat);
     std::snprintf(center, sizeof center, "%.7f,%.7f,%d", (b.min_lon + b.max_lon) / 2, (b.min_lat + b.max_lat) / 2, opt.zoom);
-    nlohmann::ordered_json layers;
-    layers["vector_layers"] = nlohmann::ordered_json::array(
-        {{{"id", "markings"},
-          {"description", "lane marking lines"},
-          {"minzoom", opt.zoom},
-          {"maxzoom", opt.zoom},
-          {"fields", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}}}});
+    auto layer_json = [&](const char* id, const char* description, nlohmann::ordered_json fields) {
+        return nlohmann::ordered_json{{"id", id}, {"description", description}, {"minzoom", opt.min_zoom}, {"maxzoom", opt.zoom}, {"fields", std::move(fields)}};
+    };
+    nlohmann::ordered_json vector_layers;
+    vector_layers["vector_layers"] = nlohmann::ordered_json::array();
+    if (opt.markings)
+        vector_layers["vector_layers"].push_back(layer_json("markings", "lane marking lines", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
+    if (opt.roads)
+        vector_layers["vector_layers"].push_back(layer_json("roads", "the source's road centrelines", {{"highway", "String"}, {"name", "String"}, {"lanes", "Number"}, {"oneway", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
+    if (opt.junctions) vector_layers["vector_layers"].push_back(layer_json("junctions", "junction areas", {{"junction_id", "Number"}, {"kind", "String"}, {"review_status", "String"}}));
     std::map<std::string, std::string> meta{
         {"name", "lanemap markings"},
         {"format", "pbf"},
@@ -169,9 +308,9 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         {"attribution", read_credit(store).attribution},
         {"bounds", bounds},
         {"center", center},
-        {"minzoom", std::to_string(opt.zoom)},
+        {"minzoom", std::to_string(opt.min_zoom)},
         {"maxzoom", std::to_string(opt.zoom)},
-        {"json", layers.dump()},
+        {"json", vector_layers.dump()},
         {"lanemap:extent", std::to_string(opt.extent)}};
     // The lines' accuracy travels with them (the localizer reads it from either format).
     if (const auto acc = read_accuracy(store.all_meta())) write_accuracy(*acc, meta);

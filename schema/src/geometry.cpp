@@ -242,6 +242,91 @@ Polyline offset_polyline(const Polyline& line, double d, const OffsetOptions& op
     return remove_reversals(out, std::max(0.5, std::abs(d)));
 }
 
+Polyline clip_ring_to_rect(const Polyline& ring, Point2 mn, Point2 mx) {
+    Polyline pts = ring;
+    if (pts.size() >= 2 && pts.front().x == pts.back().x && pts.front().y == pts.back().y) pts.pop_back();
+    // Each side in turn: keep what lies inside it, adding the crossings.
+    for (int side = 0; side < 4 && !pts.empty(); ++side) {
+        auto inside = [&](Point2 p) {
+            switch (side) {
+            case 0: return p.x >= mn.x;
+            case 1: return p.x <= mx.x;
+            case 2: return p.y >= mn.y;
+            default: return p.y <= mx.y;
+            }
+        };
+        auto cross = [&](Point2 a, Point2 b) {
+            const double t = side == 0 ? (mn.x - a.x) / (b.x - a.x) : side == 1 ? (mx.x - a.x) / (b.x - a.x) : side == 2 ? (mn.y - a.y) / (b.y - a.y) : (mx.y - a.y) / (b.y - a.y);
+            Point2 c{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+            // Exactly on the side, whatever the rounding.
+            if (side == 0) c.x = mn.x;
+            else if (side == 1) c.x = mx.x;
+            else if (side == 2) c.y = mn.y;
+            else c.y = mx.y;
+            return c;
+        };
+        Polyline out;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const Point2 cur = pts[i], prev = pts[(i + pts.size() - 1) % pts.size()];
+            const bool ci = inside(cur), pi = inside(prev);
+            if (ci) {
+                if (!pi) out.push_back(cross(prev, cur));
+                out.push_back(cur);
+            } else if (pi) {
+                out.push_back(cross(prev, cur));
+            }
+        }
+        pts = std::move(out);
+    }
+    if (pts.size() < 3) return {};
+    pts.push_back(pts.front());
+    return pts;
+}
+
+Polyline simplify(const Polyline& line, double tolerance) {
+    if (line.size() <= 2 || !(tolerance > 0)) return line;
+    std::vector<char> keep(line.size(), 0);
+    keep.front() = keep.back() = 1;
+    // A closed ring: split at the vertex farthest from its start, so both halves have distinct ends.
+    std::vector<std::pair<std::size_t, std::size_t>> stack;
+    const bool closed = line.front().x == line.back().x && line.front().y == line.back().y;
+    if (closed) {
+        std::size_t far = 0;
+        double best = -1;
+        for (std::size_t i = 1; i + 1 < line.size(); ++i)
+            if (const double d = std::hypot(line[i].x - line[0].x, line[i].y - line[0].y); d > best) best = d, far = i;
+        keep[far] = 1;
+        stack = {{0, far}, {far, line.size() - 1}};
+    } else {
+        stack = {{0, line.size() - 1}};
+    }
+    while (!stack.empty()) {
+        const auto [a, b] = stack.back();
+        stack.pop_back();
+        double best = -1;
+        std::size_t at = a;
+        for (std::size_t i = a + 1; i < b; ++i)
+            if (const double d = distance_to_segment(line[i], line[a], line[b]); d > best) best = d, at = i;
+        if (best > tolerance) {
+            keep[at] = 1;
+            stack.push_back({a, at});
+            stack.push_back({at, b});
+        }
+    }
+    Polyline out;
+    for (std::size_t i = 0; i < line.size(); ++i)
+        if (keep[i]) out.push_back(line[i]);
+    return out;
+}
+
+double twice_signed_area(const Polyline& ring) {
+    double a = 0;
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) a += ring[i].x * ring[i + 1].y - ring[i + 1].x * ring[i].y;
+    if (ring.size() >= 2 && !(ring.front().x == ring.back().x && ring.front().y == ring.back().y))
+        a += ring.back().x * ring.front().y - ring.front().x * ring.back().y;
+    return a;
+}
+
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 mn, Point2 mx) {
     std::vector<Polyline> parts;
     Polyline cur;

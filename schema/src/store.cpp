@@ -1,6 +1,7 @@
 #include "lanemap/map/store.hpp"
 
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/layer_styles.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/output_guard.hpp"
 #include "migrations.hpp"
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
+#include <unordered_map>
 #include <map>
 #include <mutex>
 #include <unistd.h>
@@ -237,7 +239,26 @@ struct Store::Impl {
     void check_is_map() const {
         Stmt s(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name IN ('meta','roads','markings')");
         s.step();
-        if (s.col_int(0) != 3) throw InputError("'" + path + "' is not a lanemap map (no meta/roads/markings tables)");
+        if (s.col_int(0) != 3) throw InputError("'" + path + "' is not a lanemap map (" + what_it_is() + ")");
+    }
+
+    /// What a database that is not a lanemap map is, for the error: a GeoPackage (its application id
+    /// 'GPKG', and a user_version of 10200 and up that is its own), a SpatiaLite file, or some SQLite.
+    std::string what_it_is() const {
+        Stmt id(db, "PRAGMA application_id");
+        id.step();
+        if (id.col_int(0) == 0x47504B47) return "a GeoPackage without lanemap's meta";
+        Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name = 'geometry_columns'");
+        t.step();
+        return t.col_int(0) > 0 ? "a SpatiaLite database without lanemap's meta/roads/markings tables" : "no meta/roads/markings tables";
+    }
+    /// Whether the database has lanemap's meta table with a schema version (a map of lanemap's).
+    bool has_lanemap_meta() const {
+        Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name = 'meta'");
+        t.step();
+        if (t.col_int(0) == 0) return false;
+        Stmt m(db, "SELECT count(*) FROM meta WHERE key = 'schema_version'");
+        return m.step() && m.col_int(0) > 0;
     }
 };
 
@@ -251,7 +272,9 @@ Store Store::create(const std::string& path) {
     auto impl = std::make_unique<Impl>();
     impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
     impl->migrate();
-    return Store(std::move(impl));
+    Store store(std::move(impl));
+    write_default_layer_styles(store);
+    return store;
 }
 
 namespace {
@@ -292,14 +315,25 @@ Store Store::open(const std::string& path, Mode mode) {
                              "only a writable open can undo, and its folder cannot be written");
         throw InputError("'" + path + "' is not an SQLite database");
     }
+    // A user_version from another format (a GeoPackage's 10200, say) is not a newer lanemap.
+    if (version > latest_schema_version() && !impl->has_lanemap_meta()) throw InputError("'" + path + "' is not a lanemap map (" + impl->what_it_is() + ")");
     if (version > latest_schema_version()) {
         throw InputError("'" + path + "' has schema version " + std::to_string(version) +
                          ", newer than this lanemap knows (" + std::to_string(latest_schema_version()) + ")");
     }
-    if (version == 0) throw InputError("'" + path + "' is not a lanemap map (schema version 0)");
+    if (version == 0) throw InputError("'" + path + "' is not a lanemap map (" + (impl->has_lanemap_meta() ? std::string("schema version 0") : impl->what_it_is()) + ")");
     if (mode == Mode::read_write) impl->migrate();
     impl->check_is_map();
-    return Store(std::move(impl));
+    Store store(std::move(impl));
+    // A map from before the topology table gets it filled on its first writable open, and one from
+    // before the QGIS styles gets them.
+    if (mode == Mode::read_write && version < 6) {
+        Transaction tx(store);
+        if (version < 5) store.rebuild_successors();
+        write_default_layer_styles(store);
+        tx.commit();
+    }
+    return store;
 }
 
 int Store::schema_version() const { return impl_->user_version(); }
@@ -347,6 +381,19 @@ void Store::rollback() { exec(impl_->db, "ROLLBACK", "rollback"); }
 void Store::copy_to(const std::string& path) const {
     Stmt s(impl_->db, "VACUUM INTO ?");
     s.bind(1, path).run();
+}
+
+void Store::set_default_layer_style(const std::string& table, const std::string& column, const std::string& qml, const std::string& description) {
+    Stmt del(impl_->db, "DELETE FROM layer_styles WHERE f_table_name = ? AND styleName = 'lanemap'");
+    del.bind(1, table).run();
+    // Other default styles of the table (a user's) give way: QGIS applies the default one.
+    Stmt un(impl_->db, "UPDATE layer_styles SET useAsDefault = 0 WHERE f_table_name = ?");
+    un.bind(1, table).run();
+    // QGIS's SpatiaLite provider looks a layer's styles up by f_table_schema IS NULL (no schemas in a
+    // SpatiaLite file).
+    Stmt s(impl_->db, "INSERT INTO layer_styles (f_table_catalog, f_table_schema, f_table_name, f_geometry_column, styleName, styleQML, styleSLD, "
+                      "useAsDefault, description, owner, ui) VALUES (NULL, NULL, ?, ?, 'lanemap', ?, '', 1, ?, 'lanemap', '')");
+    s.bind(1, table).bind(2, column).bind(3, qml).bind(4, description).run();
 }
 
 void Store::set_meta(const std::string& key, const std::string& value) {
@@ -525,6 +572,69 @@ void Store::for_each_road(const std::function<void(const Road&)>& fn) const {
         r.junction_id = s.col_int(9);
         fn(r);
     }
+}
+
+std::int64_t Store::rebuild_successors(double tolerance_m) {
+    if (!(tolerance_m > 0 && tolerance_m <= 1)) throw DatabaseError("successor tolerance " + std::to_string(tolerance_m) + " m is not in (0, 1]");
+    struct End {
+        std::int64_t id;
+        double x, y; ///< metres, an equirectangular frame at the map's mean latitude (exact enough within 1 m)
+    };
+    double lat_sum = 0;
+    Stmt s(impl_->db, "SELECT id, geom FROM markings ORDER BY id");
+    std::vector<std::pair<std::int64_t, std::pair<LonLat, LonLat>>> ends;
+    while (s.step()) {
+        const std::int64_t id = s.col_int(0);
+        const auto g = s.col_linestring(1, "markings", id);
+        if (g.size() < 2) continue;
+        ends.push_back({id, {g.front(), g.back()}});
+        lat_sum += g.front().lat;
+    }
+    exec(impl_->db, "DELETE FROM marking_successors", "clear successors");
+    if (ends.empty()) return 0;
+    const double lat0 = lat_sum / static_cast<double>(ends.size());
+    const double kx = 111320.0 * std::cos(lat0 * 3.14159265358979323846 / 180), ky = 110574.0;
+    // Starts hashed on a grid of the tolerance; a last point looks in its cell and the eight around it.
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
+    auto cell = [&](double x, double y) {
+        const auto cx = static_cast<std::int64_t>(std::floor(x / tolerance_m)), cy = static_cast<std::int64_t>(std::floor(y / tolerance_m));
+        return std::pair{cx, cy};
+    };
+    auto key = [](std::int64_t cx, std::int64_t cy) { return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffu); };
+    std::vector<End> starts;
+    for (const auto& [id, e] : ends) {
+        starts.push_back({id, e.first.lon * kx, e.first.lat * ky});
+        const auto [cx, cy] = cell(starts.back().x, starts.back().y);
+        grid[key(cx, cy)].push_back(starts.size() - 1);
+    }
+    Stmt ins(impl_->db, "INSERT OR IGNORE INTO marking_successors (marking_id, successor_id) VALUES (?, ?)");
+    std::int64_t links = 0;
+    for (const auto& [id, e] : ends) {
+        const double x = e.second.lon * kx, y = e.second.lat * ky;
+        const auto [cx, cy] = cell(x, y);
+        std::vector<std::int64_t> found;
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                const auto it = grid.find(key(cx + dx, cy + dy));
+                if (it == grid.end()) continue;
+                for (const std::size_t k : it->second)
+                    if (starts[k].id != id && std::hypot(starts[k].x - x, starts[k].y - y) <= tolerance_m) found.push_back(starts[k].id);
+            }
+        std::sort(found.begin(), found.end());
+        for (const auto to : found) {
+            ins.bind(1, id).bind(2, to).run();
+            ++links;
+        }
+    }
+    return links;
+}
+
+std::vector<std::pair<std::int64_t, std::int64_t>> Store::successors() const {
+    std::vector<std::pair<std::int64_t, std::int64_t>> out;
+    if (impl_->user_version() < 5) return out;
+    Stmt s(impl_->db, "SELECT marking_id, successor_id FROM marking_successors ORDER BY marking_id, successor_id");
+    while (s.step()) out.emplace_back(s.col_int(0), s.col_int(1));
+    return out;
 }
 
 void Store::for_each_marking(const std::function<void(const Marking&)>& fn) const {

@@ -316,7 +316,9 @@ std::map<std::string, std::string> TileReader::metadata() const {
 std::vector<TileId> TileReader::tiles() const {
     std::vector<TileId> out;
     sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(db_, "SELECT zoom_level, tile_column, tile_row FROM tiles", -1, &s, nullptr) != SQLITE_OK) return out;
+    // The zoom the reader reads (maxzoom): the pyramid below it is for web maps.
+    if (sqlite3_prepare_v2(db_, "SELECT zoom_level, tile_column, tile_row FROM tiles WHERE zoom_level = ?", -1, &s, nullptr) != SQLITE_OK) return out;
+    sqlite3_bind_int(s, 1, zoom_);
     while (sqlite3_step(s) == SQLITE_ROW) {
         const int z = sqlite3_column_int(s, 0);
         const int x = sqlite3_column_int(s, 1);

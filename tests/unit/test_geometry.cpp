@@ -179,3 +179,41 @@ TEST(GridCells, EveryCellWithinTheMarginOnce) {
     lanemap::for_each_cell_along(0, 0, 5e6, 3e6, 2.0, 0.0, [&](std::int64_t, std::int64_t) { ++n; });
     EXPECT_LT(n, 5'000'000); // about (5e6 + 3e6) / 2 cells, not 4e12
 }
+
+// The tiles' low zooms: a ring cut to a tile stays closed and inside it, with its area the part inside.
+TEST(Geometry, ClipRingToRect) {
+    const Polyline square{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}};
+    const auto half = clip_ring_to_rect(square, {0, -5}, {5, 5});
+    ASSERT_GE(half.size(), 4u);
+    EXPECT_EQ(half.front().x, half.back().x);
+    EXPECT_EQ(half.front().y, half.back().y);
+    for (const auto& p : half) EXPECT_GE(p.x, 0.0);
+    EXPECT_NEAR(twice_signed_area(half) / 2, 2.0, 1e-12) << "the right half of a 2 x 2 square";
+    EXPECT_NEAR(twice_signed_area(square) / 2, 4.0, 1e-12) << "counter-clockwise is positive";
+    EXPECT_TRUE(clip_ring_to_rect(square, {5, 5}, {6, 6}).empty());
+    // An L (concave): cut across both arms, one ring whose area is what lies inside.
+    const Polyline ell{{0, 0}, {3, 0}, {3, 1}, {1, 1}, {1, 3}, {0, 3}, {0, 0}};
+    EXPECT_NEAR(std::abs(twice_signed_area(clip_ring_to_rect(ell, {0, 0}, {2, 2}))) / 2, 3.0, 1e-12);
+}
+
+TEST(Geometry, SimplifyKeepsTheShapeWithinTheTolerance) {
+    Polyline wiggle;
+    for (int i = 0; i <= 100; ++i) wiggle.push_back({i * 1.0, 0.05 * std::sin(i * 1.3)});
+    const auto flat = simplify(wiggle, 0.1);
+    ASSERT_EQ(flat.size(), 2u) << "wiggles under the tolerance go";
+    EXPECT_EQ(flat.front().x, 0.0);
+    EXPECT_EQ(flat.back().x, 100.0);
+    const Polyline corner{{0, 0}, {5, 0.01}, {10, 0}, {10, 5}, {10, 10}};
+    const auto kept = simplify(corner, 0.1);
+    ASSERT_EQ(kept.size(), 3u);
+    EXPECT_EQ(kept[1].x, 10.0);
+    EXPECT_EQ(kept[1].y, 0.0);
+    for (const auto& p : corner) {
+        double d = 1e9;
+        for (std::size_t i = 0; i + 1 < kept.size(); ++i) d = std::min(d, distance_to_segment(p, kept[i], kept[i + 1]));
+        EXPECT_LE(d, 0.1);
+    }
+    const Polyline ring{{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 0}};
+    const auto r = simplify(ring, 0.5);
+    EXPECT_EQ(r.size(), 5u) << "a ring keeps its corners and stays closed";
+}

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -139,6 +140,23 @@ TEST(Store, RejectsNewerSchema) {
     EXPECT_THROW(Store::open(path), InputError);
 }
 
+// A GeoPackage's user_version (10200 and up) is its own, not a newer lanemap schema: the error says
+// what the file is.
+TEST(Store, AGeoPackageIsNotANewerMap) {
+    TempDir tmp;
+    const auto path = tmp.file("other.gpkg");
+    sqlite3* db = nullptr;
+    sqlite3_open(path.c_str(), &db);
+    sqlite3_exec(db, "PRAGMA application_id = 1196444487; PRAGMA user_version = 10200; CREATE TABLE gpkg_contents (table_name TEXT)", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+    try {
+        Store::open(path);
+        ADD_FAILURE() << "opened";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("not a lanemap map (a GeoPackage without lanemap's meta)"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Store, JunctionsRoundTripAsRealPolygons) {
     TempDir tmp;
     const auto path = tmp.file("map.sqlite");
@@ -175,4 +193,50 @@ TEST(Store, JunctionsRoundTripAsRealPolygons) {
         EXPECT_EQ(j.polygon.size(), 5u);
     });
     EXPECT_EQ(n, 1);
+}
+
+// The lines' topology: a marking's successors are the markings starting where it ends (within a
+// centimetre), rebuilt from the geometry, gone with a deleted line, and filled in for an older map on
+// its first writable open.
+TEST(Store, SuccessorsFromTheGeometry) {
+    TempDir tmp;
+    const auto path = tmp.file("map.sqlite");
+    const double m_lon = 1 / (111320.0 * std::cos(47.1 * 3.14159265358979 / 180)); // degrees of longitude a metre
+    std::int64_t a = 0, b = 0, c = 0, d = 0;
+    {
+        Store s = Store::create(path);
+        Transaction tx(s);
+        Road r = sample_road();
+        s.insert_road(r);
+        auto line = [&](std::vector<LonLat> g) {
+            Marking m;
+            m.road_id = r.id, m.osm_way_id = 42, m.geometry = std::move(g);
+            return s.insert_marking(m);
+        };
+        a = line({{9.5, 47.1}, {9.501, 47.1}});
+        b = line({{9.501 + 0.003 * m_lon, 47.1}, {9.502, 47.1}});  // 3 mm on: runs on
+        c = line({{9.501 + 0.05 * m_lon, 47.1}, {9.502, 47.101}}); // 5 cm off: a gap, not a successor
+        d = line({{9.502, 47.1}, {9.503, 47.1}});                   // after b
+        EXPECT_EQ(s.rebuild_successors(), 2);
+        tx.commit();
+        EXPECT_EQ(s.successors(), (std::vector<std::pair<std::int64_t, std::int64_t>>{{a, b}, {b, d}}));
+        EXPECT_THROW(s.rebuild_successors(0), DatabaseError);
+        s.delete_marking(b);
+        EXPECT_EQ(s.successors(), (std::vector<std::pair<std::int64_t, std::int64_t>>{})) << "a deleted line's links stay";
+        EXPECT_EQ(s.rebuild_successors(), 0);
+        b = line({{9.501, 47.1}, {9.502, 47.1}});
+        EXPECT_EQ(s.rebuild_successors(), 2);
+    }
+    (void)c;
+    // A map of schema 4 (no topology table): read-only it has no successors; its first writable open
+    // migrates it and fills them in.
+    sqlite3* db = nullptr;
+    sqlite3_open(path.c_str(), &db);
+    sqlite3_exec(db, "DROP TABLE marking_successors; DROP TABLE layer_styles; PRAGMA user_version = 4", nullptr, nullptr, nullptr);
+    sqlite3_close(db);
+    EXPECT_TRUE(Store::open(path).successors().empty());
+    { Store::open(path, Store::Mode::read_write); }
+    const Store s = Store::open(path);
+    EXPECT_EQ(s.schema_version(), latest_schema_version());
+    EXPECT_EQ(s.successors(), (std::vector<std::pair<std::int64_t, std::int64_t>>{{a, b}, {b, d}}));
 }

@@ -412,6 +412,8 @@ void Document::save() {
             e.after_json = compact({{"osm_node_ids", nodes}, {"review_status", QString::fromStdString(std::string(to_string(j.status)))}});
             store.insert_edit(e);
         }
+        // Moved, drawn, split or joined lines: their topology again, from the saved geometry.
+        store.rebuild_successors();
         tx.commit();
     }
     // The saved state is the new original; new lines take their row ids, in the lines and in the undo

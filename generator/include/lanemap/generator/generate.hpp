@@ -33,6 +33,7 @@ struct GenerateSummary {
     std::int64_t roads_used = 0;    ///< of those, ways that gave at least one road
     std::int64_t roads_written = 0; ///< road rows (a way cut by the bounds gives several)
     std::int64_t markings_written = 0;
+    std::int64_t successor_links = 0; ///< markings that run on into another (marking_successors rows)
     std::int64_t outside_bounds = 0;
     std::int64_t junctions = 0;
     std::int64_t tapers = 0;

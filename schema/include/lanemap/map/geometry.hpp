@@ -45,6 +45,18 @@ std::vector<std::pair<Point2, double>> offset_polyline_with_arclength(const Poly
 /// Parts of `line` inside the rectangle [min, max] (Liang-Barsky per segment).
 std::vector<Polyline> clip_to_rect(const Polyline& line, Point2 min, Point2 max);
 
+/// The part of a closed ring (first point == last, or taken as closed) inside the rectangle [min, max]
+/// (Sutherland-Hodgman against its four sides): a closed ring again, empty when none of it is inside.
+/// A concave ring that leaves and re-enters gives one ring with edges along the rectangle's side.
+Polyline clip_ring_to_rect(const Polyline& ring, Point2 min, Point2 max);
+
+/// Douglas-Peucker: the line's vertices that keep it within `tolerance` (its units) of the original;
+/// the end points always stay (a closed ring stays closed).
+Polyline simplify(const Polyline& line, double tolerance);
+
+/// Twice the signed area of a ring (shoelace; positive counter-clockwise with y up).
+double twice_signed_area(const Polyline& ring);
+
 /// Where segments ab and cd meet (crossing, or for collinear overlaps the first shared point of cd).
 std::optional<Point2> segment_intersection(Point2 a, Point2 b, Point2 c, Point2 d);
 

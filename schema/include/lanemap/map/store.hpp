@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 struct sqlite3;
 
@@ -62,6 +64,9 @@ public:
     void copy_to(const std::string& path) const;
 
     void set_meta(const std::string& key, const std::string& value);
+    /// Stores `qml` as the default QGIS style of `table` (its geometry column `column`) in
+    /// layer_styles, named "lanemap", replacing lanemap's earlier one (a user's own styles stay).
+    void set_default_layer_style(const std::string& table, const std::string& column, const std::string& qml, const std::string& description);
     std::optional<std::string> meta(const std::string& key) const;
     std::map<std::string, std::string> all_meta() const;
 
@@ -80,6 +85,14 @@ public:
     /// One recorded edit; returns its id.
     std::int64_t insert_edit(const Edit& edit);
     void for_each_edit(const std::function<void(const Edit&)>& fn) const;
+
+    /// Recomputes the markings' topology (table marking_successors) from their geometry: B succeeds A
+    /// where A's last point lies within `tolerance_m` metres (0 < tolerance_m <= 1) of B's first. Call
+    /// it after writing markings, inside the write's transaction. Returns the number of links.
+    std::int64_t rebuild_successors(double tolerance_m = 0.01);
+    /// The links (marking id, successor id), in order; none for a map of schema 4 or older opened
+    /// read-only.
+    std::vector<std::pair<std::int64_t, std::int64_t>> successors() const;
 
     void for_each_road(const std::function<void(const Road&)>& fn) const;
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;

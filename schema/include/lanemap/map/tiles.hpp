@@ -83,6 +83,7 @@ public:
 
     int zoom() const { return zoom_; }
     std::map<std::string, std::string> metadata() const;
+    /// The tiles of the zoom it reads (maxzoom); the pyramid below is for web maps.
     std::vector<TileId> tiles() const;
 
     /// The lines of one tile (empty when the file has no such tile). Throws TileError naming the tile

@@ -1,0 +1,117 @@
+#include "lanemap/map/layer_styles.hpp"
+
+#include "lanemap/map/store.hpp"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lanemap {
+namespace {
+
+constexpr const char* kWhite = "245,245,245,255";
+constexpr const char* kYellow = "245,200,0,255";
+
+std::string option(const char* name, const std::string& value) {
+    return "<Option type=\"QString\" name=\"" + std::string(name) + "\" value=\"" + value + "\"/>";
+}
+
+/// One SimpleLine symbol layer: width and offset in mm (QGIS: positive to the right of the line's
+/// direction, checked by rendering one), dashed or not.
+std::string line_layer(const char* color, double width_mm, bool dashed, double offset_mm = 0) {
+    std::string s = "<layer class=\"SimpleLine\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">";
+    s += option("line_color", color);
+    s += option("line_width", std::to_string(width_mm));
+    s += option("line_width_unit", "MM");
+    s += option("line_style", "solid");
+    s += option("capstyle", "flat");
+    s += option("joinstyle", "round");
+    s += option("offset", std::to_string(offset_mm));
+    s += option("offset_unit", "MM");
+    s += option("use_custom_dash", dashed ? "1" : "0");
+    s += option("customdash", "2.5;2.5");
+    s += option("customdash_unit", "MM");
+    s += "</Option></layer>";
+    return s;
+}
+
+std::string line_symbol(int index, const std::vector<std::string>& layers) {
+    std::string s = "<symbol type=\"line\" name=\"" + std::to_string(index) + "\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">";
+    for (const auto& l : layers) s += l;
+    return s + "</symbol>";
+}
+
+std::string xml_attr(std::string v) {
+    std::string out;
+    for (const char c : v) {
+        if (c == '"') out += "&quot;";
+        else if (c == '<') out += "&lt;";
+        else if (c == '>') out += "&gt;";
+        else if (c == '&') out += "&amp;";
+        else out += c;
+    }
+    return out;
+}
+
+std::string document(const std::string& renderer) {
+    return "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n<qgis version=\"3.22.16-Białowieża\" styleCategories=\"Symbology\">" +
+           renderer + "<blendMode>0</blendMode><featureBlendMode>0</featureBlendMode><layerOpacity>1</layerOpacity></qgis>\n";
+}
+
+/// A rule-based renderer of (label, filter expression, symbol layers) rules.
+std::string rule_renderer(const std::vector<std::pair<std::string, std::pair<std::string, std::vector<std::string>>>>& rules) {
+    std::string r = "<renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\"><rules key=\"root\">";
+    std::string symbols = "<symbols>";
+    int i = 0;
+    for (const auto& [label, rule] : rules) {
+        r += "<rule key=\"r" + std::to_string(i) + "\" symbol=\"" + std::to_string(i) + "\" label=\"" + xml_attr(label) + "\" filter=\"" + xml_attr(rule.first) + "\"/>";
+        symbols += line_symbol(i, rule.second);
+        ++i;
+    }
+    return r + "</rules>" + symbols + "</symbols></renderer-v2>";
+}
+
+} // namespace
+
+std::string markings_qml() {
+    std::vector<std::pair<std::string, std::pair<std::string, std::vector<std::string>>>> rules;
+    for (const auto& [kind, color] : {std::pair{"border", kWhite}, std::pair{"middle", kYellow}}) {
+        const std::string k = std::string("\"marking\" = '") + kind + "'";
+        const double w = 0.5, o = 0.35; // a line's width; half the distance of a double line's two
+        rules.push_back({std::string(kind) + " solid", {k + " AND \"style\" = 'solid'", {line_layer(color, w, false)}}});
+        rules.push_back({std::string(kind) + " dashed", {k + " AND \"style\" = 'dashed'", {line_layer(color, w, true)}}});
+        // Two lines: the left one (negative offset) first, as the style names them.
+        rules.push_back({std::string(kind) + " double solid", {k + " AND \"style\" = 'double_solid'", {line_layer(color, w * 0.6, false, -o), line_layer(color, w * 0.6, false, o)}}});
+        rules.push_back({std::string(kind) + " solid | dashed", {k + " AND \"style\" = 'solid_dashed'", {line_layer(color, w * 0.6, false, -o), line_layer(color, w * 0.6, true, o)}}});
+        rules.push_back({std::string(kind) + " dashed | solid", {k + " AND \"style\" = 'dashed_solid'", {line_layer(color, w * 0.6, true, -o), line_layer(color, w * 0.6, false, o)}}});
+    }
+    rules.push_back({"edge without paint", {"\"style\" = 'none'", {line_layer("150,150,150,255", 0.2, true)}}});
+    return document(rule_renderer(rules));
+}
+
+std::string roads_qml() {
+    return document(rule_renderer({{"road centreline", {"TRUE", {line_layer("120,120,120,200", 0.25, false)}}}}));
+}
+
+std::string junctions_qml() {
+    std::string r = "<renderer-v2 type=\"categorizedSymbol\" attr=\"review_status\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\"><categories>";
+    const std::vector<std::pair<const char*, const char*>> cats = {{"unreviewed", "240,170,40"}, {"needs_fix", "230,60,60"}, {"reviewed", "60,200,90"}};
+    std::string symbols = "<symbols>";
+    int i = 0;
+    for (const auto& [status, rgb] : cats) {
+        r += "<category render=\"true\" symbol=\"" + std::to_string(i) + "\" value=\"" + status + "\" label=\"" + status + "\"/>";
+        symbols += "<symbol type=\"fill\" name=\"" + std::to_string(i) + "\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\"><layer class=\"SimpleFill\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">" +
+                   option("color", std::string(rgb) + ",90") + option("style", "solid") + option("outline_color", std::string(rgb) + ",255") +
+                   option("outline_style", "solid") + option("outline_width", "0.3") + option("outline_width_unit", "MM") + "</Option></layer></symbol>";
+        ++i;
+    }
+    return document(r + "</categories>" + symbols + "</symbols></renderer-v2>");
+}
+
+void write_default_layer_styles(Store& store) {
+    store.set_default_layer_style("markings", "geom", markings_qml(), "lanemap: lines as painted (border white, middle yellow; dashed, double, mixed)");
+    store.set_default_layer_style("junctions", "geom", junctions_qml(), "lanemap: junction areas by review status");
+    store.set_default_layer_style("roads", "geom", roads_qml(), "lanemap: the source's road centrelines");
+}
+
+} // namespace lanemap
