@@ -76,6 +76,8 @@ if(LANEMAP_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
+include(LanemapInstall)
+
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)

@@ -52,9 +52,37 @@ add_library(lanemap_localizer_tools
   tools/src/sim_faults.cpp
   tools/src/sim_given_map.cpp
   tools/src/kitti_import.cpp
+  tools/src/ros_messages.cpp
+  tools/src/rosbag_import.cpp
   tools/src/evaluate.cpp)
 add_library(lanemap::localizer_tools ALIAS lanemap_localizer_tools)
 target_include_directories(lanemap_localizer_tools PUBLIC tools/include)
 find_package(Threads REQUIRED) # the simulator renders rows in parallel
 target_link_libraries(lanemap_localizer_tools PUBLIC lanemap::localizer PRIVATE OpenCVParts::OpenCVParts ${GeographicLib_LIBRARIES} Threads::Threads)
 lanemap_warnings(lanemap_localizer_tools)
+# ROS 1 bags through ROS's own reader (Debian: librosbag-storage-dev), when it is there.
+find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h)
+# bag.h includes pluginlib, and it class_loader, rcpputils, rcutils and ament_index_cpp, whose headers Debian keeps one
+# folder further down (/usr/include/NAME/NAME/...).
+set(ROS_NESTED_INCLUDE_DIRS "")
+set(ROS_NESTED_FOUND ON)
+foreach(pkg pluginlib class_loader rcpputils rcutils ament_index_cpp)
+  find_path(ROS_${pkg}_INCLUDE_DIR ${pkg} PATH_SUFFIXES ${pkg} NO_CACHE)
+  if(ROS_${pkg}_INCLUDE_DIR)
+    list(APPEND ROS_NESTED_INCLUDE_DIRS ${ROS_${pkg}_INCLUDE_DIR})
+  else()
+    set(ROS_NESTED_FOUND OFF)
+  endif()
+endforeach()
+find_library(ROSBAG_STORAGE_LIBRARY rosbag_storage)
+find_library(ROSTIME_LIBRARY rostime)
+find_library(ROS_CPP_COMMON_LIBRARY cpp_common)
+find_library(ROS_CONSOLE_BRIDGE_LIBRARY console_bridge)
+set(LANEMAP_HAVE_ROSBAG OFF)
+if(ROSBAG_INCLUDE_DIR AND ROS_NESTED_FOUND AND ROSBAG_STORAGE_LIBRARY AND ROSTIME_LIBRARY AND ROS_CPP_COMMON_LIBRARY)
+  set(LANEMAP_HAVE_ROSBAG ON)
+  set_source_files_properties(tools/src/rosbag_import.cpp PROPERTIES COMPILE_DEFINITIONS LANEMAP_HAVE_ROSBAG=1)
+  target_include_directories(lanemap_localizer_tools SYSTEM PRIVATE ${ROSBAG_INCLUDE_DIR} ${ROS_NESTED_INCLUDE_DIRS})
+  target_link_libraries(lanemap_localizer_tools PRIVATE ${ROSBAG_STORAGE_LIBRARY} ${ROSTIME_LIBRARY} ${ROS_CPP_COMMON_LIBRARY} ${ROS_CONSOLE_BRIDGE_LIBRARY})
+endif()
+message(STATUS "lanemap: ROS bag import ${LANEMAP_HAVE_ROSBAG}")

@@ -15,6 +15,7 @@ PACKAGES=(
   qt6-base-dev
   osmium-tool time bc
   xvfb xdotool openbox imagemagick josm
+  librosbag-storage-dev python3-rosbag python3-sensor-msgs python3-geometry-msgs
   clang libclang-rt-14-dev
 )
 

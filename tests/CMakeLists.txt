@@ -45,6 +45,8 @@ target_link_libraries(test_sim PRIVATE lanemap::localizer_tools)
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/localizer/tools/src)
 lanemap_unit_test(test_faults unit/test_faults.cpp)
 target_link_libraries(test_faults PRIVATE lanemap::localizer_tools)
+lanemap_unit_test(test_ros_messages unit/test_ros_messages.cpp)
+target_link_libraries(test_ros_messages PRIVATE lanemap::localizer_tools)
 lanemap_unit_test(test_osm2lanes unit/test_osm2lanes.cpp)
 target_link_libraries(test_osm2lanes PRIVATE yaml-cpp)
 lanemap_unit_test(test_osm2streets unit/test_osm2streets.cpp)
@@ -66,6 +68,10 @@ lanemap_cli_test(monaco extract.sh osm/monaco-2016.osm.pbf)
 lanemap_cli_test(baltimore extract.sh osm/baltimore.osm.pbf)
 lanemap_cli_test(bad_input bad_input.sh)
 lanemap_cli_test(export export.sh)
+# A ROS 1 bag written from the KITTI drive by python3-rosbag, imported and replayed (skipped without them).
+lanemap_cli_test(rosbag rosbag.sh)
+# The Debian package from this build (CPack), unpacked and run.
+lanemap_cli_test(package package.sh)
 # The tiles decoded by @mapbox/vector-tile under Node.js (skipped without node or tests/js/node_modules).
 lanemap_cli_test(tiles_web tiles_web.sh)
 # The map in QGIS with its default styles (python3-qgis; skipped without it).

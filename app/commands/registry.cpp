@@ -17,6 +17,7 @@ std::unique_ptr<Command> make_evaluate_command();
 std::unique_ptr<Command> make_import_lanelet2_command();
 std::unique_ptr<Command> make_compare_command();
 std::unique_ptr<Command> make_import_kitti_command();
+std::unique_ptr<Command> make_import_rosbag_command();
 
 std::vector<std::unique_ptr<Command>> all_commands() {
     std::vector<std::unique_ptr<Command>> out;
@@ -33,6 +34,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_evaluate_command());
     out.push_back(make_import_lanelet2_command());
     out.push_back(make_import_kitti_command());
+    out.push_back(make_import_rosbag_command());
     out.push_back(make_compare_command());
     return out;
 }

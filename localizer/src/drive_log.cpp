@@ -64,6 +64,15 @@ std::vector<std::string> nonempty_lines(const fs::path& path, const std::string&
 
 } // namespace detail
 
+bool write_oxts_record(const std::string& path, const Oxts& record, int precision) {
+    std::ofstream f(path);
+    f.precision(precision);
+    for (std::size_t k = 0; k < record.f.size(); ++k) f << (k ? " " : "") << record.f[k];
+    f << "\n";
+    f.close();
+    return static_cast<bool>(f);
+}
+
 Oxts read_oxts_record(const std::string& path) {
     std::ifstream f(path);
     if (!f) throw InputError("log: cannot read '" + path + "'");

@@ -229,14 +229,7 @@ KittiImportResult import_kitti(const std::string& drive_dir, const std::string& 
             ox.f[8] = tr.vf() * speed_scale + odo.speed_noise * n01(rng);
             ox.f[22] = tr.wu() + gyro_bias + odo.gyro_noise * n01(rng);
             ox.f[23] = o.gnss.stated_accuracy();
-            {
-                std::ofstream f(tmp / "oxts" / "data" / (images[i].stem().string() + ".txt"));
-                f.precision(14);
-                for (int k = 0; k < 30; ++k) f << (k ? " " : "") << ox.f[static_cast<std::size_t>(k)];
-                f << "\n";
-                f.close();
-                if (!f) out.fail_write(errno);
-            }
+            if (!write_oxts_record((tmp / "oxts" / "data" / (images[i].stem().string() + ".txt")).string(), ox, 14)) out.fail_write(errno);
             img_ts << image_times[i] << "\n";
             oxts_ts << oxts_times[i] << "\n";
             TruthRow row{static_cast<int>(i), t[i] - t[0], tr.lat(), tr.lon(), tr.yaw(), s, 0, 3.5};

@@ -239,14 +239,7 @@ SimResult simulate(const std::string& world, const std::string& out_dir, const S
                 ++res.dropped;
                 continue;
             }
-            {
-                std::ofstream f(tmp / "oxts" / "data" / (std::string(name) + ".txt"));
-                f.precision(12);
-                for (int i = 0; i < 30; ++i) f << (i ? " " : "") << ox.f[static_cast<std::size_t>(i)];
-                f << "\n";
-                f.close();
-                if (!f) out.fail_write(errno);
-            }
+            if (!write_oxts_record((tmp / "oxts" / "data" / (std::string(name) + ".txt")).string(), ox, 12)) out.fail_write(errno);
             img_ts << kitti_timestamp(t) << "\n";
             oxts_ts << kitti_timestamp(t) << "\n";
         }

@@ -64,6 +64,9 @@ DriveLog read_log(const std::string& dir);
 /// One OXTS record (30 numbers); InputError naming the file and the field when one is not a finite
 /// number or out of its physical range (latitude, angles, speeds, rates, accuracy).
 Oxts read_oxts_record(const std::string& path);
+/// Writes one OXTS record as KITTI does (30 numbers on a line, `precision` significant digits).
+/// Returns false when the file could not be written (errno says why), for the caller to report.
+bool write_oxts_record(const std::string& path, const Oxts& record, int precision);
 /// The frame folder of a log: image_02 when there (simulated logs, KITTI's left colour camera), else
 /// the one image_00/01/03 present (a KITTI import of that camera).
 std::string log_camera_dir(const std::string& dir);
