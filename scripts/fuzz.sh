@@ -64,7 +64,19 @@ PY
     fuzz_log)
       for f in "$DATA"/kitti/2011_09_26/2011_09_26_drive_0001_sync/oxts/data/000000000[0-3].txt "$DATA"/kitti/2011_09_26/calib_cam_to_cam.txt; do
         [ -e "$f" ] && cp -n "$f" "$d"/
-      done; true ;;
+      done
+      # ROS messages as a publisher serializes them (Debian's python3 message packages, when there).
+      /usr/bin/python3 - "$d" <<'PY' 2>/dev/null || true
+import io, sys
+from geometry_msgs.msg import TwistStamped
+from sensor_msgs.msg import CameraInfo, CompressedImage, Image, Imu, NavSatFix
+msgs = {"navsat": NavSatFix(latitude=49.01, longitude=8.43, altitude=116.4, position_covariance=[0.5, 0, 0, 0, 0.5, 0, 0, 0, 1]),
+        "imu": Imu(), "twist": TwistStamped(), "info": CameraInfo(width=4, height=2, D=[0.1, 0.0, 0.0, 0.0, 0.0], K=[700, 0, 2, 0, 700, 1, 0, 0, 1]),
+        "image": Image(height=2, width=3, encoding="rgb8", step=9, data=bytes(range(18))), "compressed": CompressedImage(format="png", data=b"\x89PNG")}
+for name, m in msgs.items():
+    b = io.BytesIO(); m.serialize(b); open(f"{sys.argv[1]}/ros-{name}", "wb").write(b.getvalue())
+PY
+      true ;;
     fuzz_blob|fuzz_tile)
       [ -e build/lanemap ] || return 0
       local tmp; tmp=$(mktemp -d)

@@ -1,13 +1,16 @@
-// libFuzzer: the readers of a drive log and of KITTI's calibration files: an OXTS record, a KITTI
-// timestamp and a calibration file, each from the same bytes. Values or an InputError, bounded.
+// libFuzzer: the readers of a drive log, of KITTI's calibration files and of a ROS bag's messages: an
+// OXTS record, a KITTI timestamp, a calibration file and each ROS message parser, each from the same
+// bytes. Values or an InputError, bounded.
 #include "lanemap/localizer/drive_log.hpp"
 #include "lanemap/localizer/kitti_import.hpp"
+#include "lanemap/localizer/ros_messages.hpp"
 #include "lanemap/map/error.hpp"
 
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -30,5 +33,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)calib.get("P_rect_00", 12);
     } catch (const InputError&) {
     }
+    const std::vector<std::uint8_t> bytes(data, data + size);
+    auto ros_message = [&](auto parse) {
+        try {
+            (void)parse(bytes, "fuzz");
+        } catch (const InputError&) {
+        }
+    };
+    ros_message(loc::ros::parse_image);
+    ros_message(loc::ros::parse_compressed_image);
+    ros_message(loc::ros::parse_navsat_fix);
+    ros_message(loc::ros::parse_imu);
+    ros_message(loc::ros::parse_twist_stamped);
+    ros_message(loc::ros::parse_camera_info);
     return 0;
 }
