@@ -41,7 +41,7 @@ PY
 # JOSM's own validator (headless, when JOSM is installed): no duplicated nodes, on the town and Monaco.
 if command -v josm >/dev/null && [ -e /usr/share/josm/josm.jar ]; then
   josm_warnings() { # josm_warnings FILE.osm: "COUNT MESSAGE" lines of JOSM's validator
-    HOME="$WORK/josm-home" timeout 300 java -Djava.awt.headless=true -jar /usr/share/josm/josm.jar validate -i "$1" -o "$1.validator.geojson" >"$WORK/josm.log" 2>&1
+    timeout 300 java -Duser.home="$WORK/josm-home" -Djava.awt.headless=true -jar /usr/share/josm/josm.jar validate -i "$1" -o "$1.validator.geojson" >"$WORK/josm.log" 2>&1
     python3 -c "
 import json, sys, collections
 c = collections.Counter()
@@ -63,7 +63,7 @@ for m, n in c.most_common(): print(n, m)" "$1.validator.geojson"
     check "  ... and found no duplicated nodes (its warnings: $(echo "$w" | tr '\n' ';'))" bash -c "! grep -qi 'duplicated nodes' <<<\"\$1\"" _ "$w"
   done
   # The paint style for the export parses in JOSM (its validator reads MapCSS and names the first error).
-  HOME="$WORK/josm-home" timeout 120 java -Djava.awt.headless=true -jar /usr/share/josm/josm.jar validate -i "$SRC/share/lanemap/lanemap.mapcss" >"$WORK/mapcss.log" 2>&1
+  timeout 120 java -Duser.home="$WORK/josm-home" -Djava.awt.headless=true -jar /usr/share/josm/josm.jar validate -i "$SRC/share/lanemap/lanemap.mapcss" >"$WORK/mapcss.log" 2>&1
   check "JOSM reads share/lanemap/lanemap.mapcss without an error" grep -q "lanemap.mapcss had no errors" "$WORK/mapcss.log"
 else
   echo "SKIP: JOSM's validator (josm not installed)"
