@@ -2,6 +2,9 @@
 # programs' --help texts at build time) where Debian expects them; CPack builds a .deb whose
 # dependencies dpkg-shlibdeps reads off the binaries.
 include(GNUInstallDirs)
+# Installing (and cpack) takes what the build made, never builds: a package made beside a running
+# test suite must not replace the binaries the tests run.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 install(TARGETS lanemap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(lanemap_editor_exe "")
 set(lanemap_man_deps lanemap)

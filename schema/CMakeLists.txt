@@ -13,6 +13,7 @@ add_library(lanemap_map
   src/layout_json.cpp
   src/store.cpp
   src/layer_styles.cpp
+  src/geopackage.cpp
   src/atomic_file.cpp
   src/output_guard.cpp
   src/temp_registry.cpp
@@ -24,7 +25,7 @@ target_include_directories(lanemap_map
   PRIVATE src)
 target_link_libraries(lanemap_map
   PUBLIC ${GeographicLib_LIBRARIES}
-  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB GDAL::GDAL)
 target_include_directories(lanemap_map PRIVATE ${Protozero_INCLUDE_DIR})
 target_include_directories(lanemap_map PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")

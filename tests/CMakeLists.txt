@@ -68,6 +68,8 @@ lanemap_cli_test(monaco extract.sh osm/monaco-2016.osm.pbf)
 lanemap_cli_test(baltimore extract.sh osm/baltimore.osm.pbf)
 lanemap_cli_test(bad_input bad_input.sh)
 lanemap_cli_test(export export.sh)
+# The map as a GeoPackage, read by every command as the SpatiaLite map is.
+lanemap_cli_test(geopackage geopackage.sh)
 # A ROS 1 bag written from the KITTI drive by python3-rosbag, imported and replayed (skipped without them).
 lanemap_cli_test(rosbag rosbag.sh)
 # The Debian package from this build (CPack), unpacked and run.

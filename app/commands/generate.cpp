@@ -21,13 +21,14 @@ namespace {
 class GenerateCommand : public Command {
 public:
     std::string name() const override { return "generate"; }
-    std::string synopsis() const override { return "INPUT -o MAP.sqlite [OPTIONS]"; }
+    std::string synopsis() const override { return "INPUT -o MAP.sqlite|MAP.gpkg [OPTIONS]"; }
     std::string description() const override {
         return "Generate lane markings from an OSM extract into a SpatiaLite map.\n\n"
                "INPUT is any file libosmium reads (.osm.pbf, .osm, .osm.bz2, .osm.gz, .opl). Each drivable\n"
                "road gets lanes+1 marking lines (marking=middle|border, with a style). Output is written\n"
                "to a temporary file and renamed into place only when complete. By default the map is cut\n"
-               "to the extract's bounds from the file header.\n\n"
+               "to the extract's bounds from the file header. -o MAP.gpkg writes a GeoPackage (GDAL's\n"
+               "vector format) instead, which every lanemap command reads as it reads the SpatiaLite map.\n\n"
                "INPUT may also be a GDAL vector source of road centrelines (GeoJSON, GeoPackage, Shapefile):\n"
                "--field maps attribute fields to OSM tags (e.g. --field lane_number=lanes --field\n"
                "'road_type=highway:5=residential'), --tag sets defaults (e.g. --tag highway=residential),\n"
@@ -36,7 +37,7 @@ public:
                "could not be placed.";
     }
     std::vector<OptionSpec> options() const override {
-        return {output_option("MAP.sqlite", "the map to write (required)"),
+        return {output_option("MAP.sqlite", "the map to write (required; .gpkg for a GeoPackage)"),
                 driving_side_option(),
                 {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},

@@ -9,6 +9,7 @@
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/output_guard.hpp"
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/geopackage.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
 
@@ -24,6 +25,7 @@
 #include <filesystem>
 #include <thread>
 #include <unordered_set>
+#include <unistd.h>
 
 namespace lanemap::gen {
 namespace {
@@ -54,6 +56,26 @@ GenerateSummary generate(const GenerateOptions& opt) {
     }
     if (!opt.keep_edits.empty() && !fs::is_regular_file(opt.keep_edits, ec)) throw InputError("--keep-edits map '" + opt.keep_edits + "' does not exist");
     // --keep-edits may name the output itself: it is read before the new map replaces it.
+    if (const std::string& o = opt.output; o.size() > 5 && o.compare(o.size() - 5, 5, ".gpkg") == 0) {
+        // A GeoPackage: the map is made in SpatiaLite (a temporary), then written through GDAL under
+        // the output's temporary name and renamed into place.
+        AtomicFile gpkg(o);
+        GenerateOptions spatialite = opt;
+        spatialite.output = (fs::temp_directory_path() / ("lanemap-generate-" + std::to_string(::getpid()) + ".sqlite")).string();
+        spatialite.overwrite = true;
+        struct Remove {
+            std::string path;
+            ~Remove() {
+                std::error_code e;
+                fs::remove(path, e);
+            }
+        } remove{spatialite.output};
+        GenerateSummary s = generate(spatialite);
+        write_geopackage(Store::open(spatialite.output), gpkg.temp_path());
+        gpkg.commit();
+        s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return s;
+    }
 
     GenerateSummary sum;
     AtomicFile out(opt.output);

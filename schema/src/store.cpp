@@ -1,6 +1,7 @@
 #include "lanemap/map/store.hpp"
 
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/geopackage.hpp"
 #include "lanemap/map/layer_styles.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/output_guard.hpp"
@@ -16,6 +17,7 @@
 #include <spatialite.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fcntl.h>
@@ -154,7 +156,13 @@ struct Store::Impl {
         near = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
+        if (!owned_temp.empty()) {
+            std::error_code ec;
+            std::filesystem::remove(owned_temp, ec);
+        }
     }
+    /// A temporary SpatiaLite copy this store reads (a GeoPackage map's), removed with the store.
+    std::string owned_temp;
 
     void open(const std::string& p, int flags) {
         path = p;
@@ -300,6 +308,24 @@ Store Store::open(const std::string& path, Mode mode) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError("'" + path + "' does not exist");
     if (std::filesystem::is_directory(path, ec)) throw InputError("'" + path + "' is a directory, not a map");
+    if (is_geopackage(path)) {
+        // A GeoPackage map is read through a temporary SpatiaLite copy; lanemap changes maps in SpatiaLite.
+        if (mode == Mode::read_write)
+            throw InputError("'" + path + "' is a GeoPackage: lanemap changes maps in SpatiaLite (save it as a .sqlite map first, e.g. lanemap-editor's Save As)");
+        static std::atomic<int> serial{0};
+        const std::string tmp = (std::filesystem::temp_directory_path() /
+                                 ("lanemap-gpkg-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".sqlite")).string();
+        std::filesystem::remove(tmp, ec);
+        try {
+            read_geopackage(path, tmp);
+        } catch (...) {
+            std::filesystem::remove(tmp, ec);
+            throw;
+        }
+        Store store = open(tmp, Mode::read_only);
+        store.impl_->owned_temp = tmp;
+        return store;
+    }
     if (mode == Mode::read_only) roll_back_hot_journal(path);
     auto impl = std::make_unique<Impl>();
     impl->open(path, (mode == Mode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE) | SQLITE_OPEN_NOMUTEX);

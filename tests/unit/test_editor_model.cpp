@@ -304,6 +304,32 @@ TEST_F(EditorModel, SaveAsWritesANewMapAndKeepsTheOld) {
     EXPECT_NEAR(first_point(Document(QString::fromStdString(copy)), id).lon, was.lon, 1e-9);
 }
 
+
+// A GeoPackage map opens in the editor (read through a SpatiaLite copy); its changes are saved as a
+// .sqlite map (Save As), and a plain save says why it cannot write the GeoPackage.
+TEST_F(EditorModel, AGeoPackageMapIsSavedAsSpatiaLite) {
+    const std::string gpkg = (dir_ / "town.gpkg").string();
+    gen::GenerateOptions o;
+    o.input = std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm";
+    o.output = gpkg;
+    gen::generate(o);
+    Document d(QString::fromStdString(gpkg));
+    EXPECT_EQ(d.lines().size(), Document(QString::fromStdString(map_)).lines().size());
+    const auto id = some_line(d);
+    d.move_line(id, QPointF(1.0, 0.0));
+    try {
+        d.save();
+        ADD_FAILURE() << "saved into a GeoPackage";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("is a GeoPackage"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(d.dirty());
+    const std::string out = (dir_ / "edited.sqlite").string();
+    d.save_as(QString::fromStdString(out));
+    EXPECT_FALSE(d.dirty());
+    EXPECT_EQ(Store::open(out).query_int("SELECT count(*) FROM edits WHERE action = 'modify'"), 1);
+}
+
 } // namespace
 
 TEST(EditorFindings, ADrivesReportReadsAsStretchesInTheMapsFrame) {
