@@ -92,7 +92,8 @@ Imagery::Imagery(const QString& path, const LocalProjection& projection) : impl_
         // No coordinate system: longitudes and latitudes if the corners are such, else unknown.
         for (const double px : {0.0, static_cast<double>(m.width)})
             for (const double py : {0.0, static_cast<double>(m.height)}) {
-                const double x = m.gt[0] + m.gt[1] * px + m.gt[2] * py, y = m.gt[3] + m.gt[4] * px + m.gt[5] * py;
+                double x = 0, y = 0;
+                GDALApplyGeoTransform(m.gt.data(), px, py, &x, &y);
                 if (!(std::abs(x) <= 180 && std::abs(y) <= 90)) {
                     OSRDestroySpatialReference(wgs84);
                     throw InputError("imagery '" + path.toStdString() + "' has no coordinate system and its coordinates are not degrees (a world file needs a .prj of the same name beside it)");
@@ -135,6 +136,7 @@ Imagery::~Imagery() {
 
 QRectF Imagery::bounds() const {
     const auto& m = *impl_;
+    auto gt = m.gt; // GDALApplyGeoTransform takes it non-const
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     constexpr int n = 16;
     for (int k = 0; k <= 4 * n; ++k) {
@@ -143,7 +145,8 @@ QRectF Imagery::bounds() const {
         const double t = static_cast<double>(i) / n;
         const double px = side == 0 ? t * m.width : side == 1 ? m.width : side == 2 ? (1 - t) * m.width : 0;
         const double py = side == 0 ? 0 : side == 1 ? t * m.height : side == 2 ? m.height : (1 - t) * m.height;
-        double x = m.gt[0] + m.gt[1] * px + m.gt[2] * py, y = m.gt[3] + m.gt[4] * px + m.gt[5] * py, z = 0;
+        double x = 0, y = 0, z = 0;
+        GDALApplyGeoTransform(gt.data(), px, py, &x, &y);
         if (m.from_raster && !OCTTransform(m.from_raster, 1, &x, &y, &z)) continue;
         const auto q = m.proj->forward({x, y});
         x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);

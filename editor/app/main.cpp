@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
             QImage out(v.size, QImage::Format_ARGB32);
             QPainter p(&out);
             Layers layers;
-            for (const auto& im : images) layers.imagery.push_back({im.get(), QFileInfo(im->path()).fileName(), Layer{}});
+            for (const auto& im : images) layers.imagery.push_back(ImageryLayer::of(*im));
             render(p, *doc, v, layers, doc->roads(), findings);
             draw_attribution(p, v.size, doc->attribution());
             draw_scale_bar(p, v.size, v.metres_per_px);

@@ -234,7 +234,7 @@ MainWindow::MainWindow(std::unique_ptr<Document> doc, std::vector<std::unique_pt
     statusBar()->addPermanentWidget(cursor_);
     map_ = new MapWidget(*doc_, this);
     map_->findings = std::move(findings);
-    for (const auto& im : imagery_) map_->layers.imagery.push_back({im.get(), QFileInfo(im->path()).fileName(), Layer{}});
+    for (const auto& im : imagery_) map_->layers.imagery.push_back(ImageryLayer::of(*im));
     setCentralWidget(map_);
     connect(map_, &MapWidget::cursor_moved, this, [this](QPointF p) { show_cursor(p); });
     connect(map_, &MapWidget::scale_changed, this, [this] { show_cursor(map_->view.to_local(map_->mapFromGlobal(QCursor::pos()))); });
@@ -448,7 +448,7 @@ bool MainWindow::add_imagery(const QString& path) {
         QMessageBox::critical(this, "lanemap-editor", e.what());
         return false;
     }
-    map_->layers.imagery.push_back({imagery_.back().get(), QFileInfo(path).fileName(), Layer{}});
+    map_->layers.imagery.push_back(ImageryLayer::of(*imagery_.back()));
     build_layer_panel();
     map_->refresh();
     statusBar()->showMessage("imagery: " + path, 3000);

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QFileInfo>
 #include <QFontMetrics>
 #include <QPainterPath>
 
 namespace lanemap::editor {
+
+ImageryLayer ImageryLayer::of(const Imagery& imagery) { return {&imagery, QFileInfo(imagery.path()).fileName(), Layer{}}; }
 
 QPointF ViewState::to_screen(QPointF p) const {
     return {size.width() / 2.0 + (p.x() - centre.x()) / metres_per_px, size.height() / 2.0 - (p.y() - centre.y()) / metres_per_px};

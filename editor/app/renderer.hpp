@@ -28,6 +28,8 @@ struct ImageryLayer {
     const Imagery* source = nullptr;
     QString name;
     Layer layer;
+    /// A layer of `imagery`, shown, named by its file.
+    static ImageryLayer of(const Imagery& imagery);
 };
 
 struct Layers {

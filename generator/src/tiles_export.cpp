@@ -196,37 +196,44 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     // The three layers' features: markings (what the car reads), roads and junction areas (for a map
     // a person looks at).
     std::vector<Source> markings, roads, junctions;
-    store.for_each_marking([&](const Marking& m) {
-        markings.push_back({static_cast<std::uint64_t>(m.id), 2,
-                            {{"marking", text(std::string(to_string(m.kind)))},
-                             {"style", text(std::string(to_string(m.style)))},
-                             {"position", integer(m.position)},
-                             {"osm_way_id", integer(m.osm_way_id)},
-                             {"road_id", integer(m.road_id)}},
-                            m.geometry});
-    });
+    // Layers left out are not read (the roads are, for the kilometres of road).
+    if (opt.markings) {
+        store.for_each_marking([&](const Marking& m) {
+            markings.push_back({static_cast<std::uint64_t>(m.id), 2,
+                                {{"marking", text(std::string(to_string(m.kind)))},
+                                 {"style", text(std::string(to_string(m.style)))},
+                                 {"position", integer(m.position)},
+                                 {"osm_way_id", integer(m.osm_way_id)},
+                                 {"road_id", integer(m.road_id)}},
+                                m.geometry});
+        });
+    }
     store.for_each_road([&](const Road& r) {
         if (r.geometry.size() < 2) return;
-        Props p{{"highway", text(r.highway)}};
-        if (!r.name.empty()) p.emplace_back("name", text(r.name));
-        p.emplace_back("lanes", integer(static_cast<std::int64_t>(r.layout.lanes.size())));
-        p.emplace_back("oneway", integer(r.layout.oneway));
-        p.emplace_back("osm_way_id", integer(r.osm_way_id));
-        p.emplace_back("road_id", integer(r.id));
-        roads.push_back({static_cast<std::uint64_t>(r.id), 2, std::move(p), r.geometry});
+        if (opt.roads) {
+            Props p{{"highway", text(r.highway)}};
+            if (!r.name.empty()) p.emplace_back("name", text(r.name));
+            p.emplace_back("lanes", integer(static_cast<std::int64_t>(r.layout.lanes.size())));
+            p.emplace_back("oneway", integer(r.layout.oneway));
+            p.emplace_back("osm_way_id", integer(r.osm_way_id));
+            p.emplace_back("road_id", integer(r.id));
+            roads.push_back({static_cast<std::uint64_t>(r.id), 2, std::move(p), r.geometry});
+        }
         if (r.junction_id) return;
         const LocalProjection proj(r.geometry[r.geometry.size() / 2]);
         Polyline l;
         for (const auto& q : r.geometry) l.push_back(proj.forward(q));
         sum.road_km += length(l) / 1000.0;
     });
-    store.for_each_junction([&](const Junction& j) {
-        junctions.push_back({static_cast<std::uint64_t>(j.id), 3,
-                             {{"junction_id", integer(j.id)},
-                              {"kind", text(std::string(to_string(j.kind)))},
-                              {"review_status", text(std::string(to_string(j.review_status)))}},
-                             j.polygon});
-    });
+    if (opt.junctions) {
+        store.for_each_junction([&](const Junction& j) {
+            junctions.push_back({static_cast<std::uint64_t>(j.id), 3,
+                                 {{"junction_id", integer(j.id)},
+                                  {"kind", text(std::string(to_string(j.kind)))},
+                                  {"review_status", text(std::string(to_string(j.review_status)))}},
+                                 j.polygon});
+        });
+    }
     std::vector<std::pair<const char*, const std::vector<Source>*>> layers;
     if (opt.markings) layers.emplace_back("markings", &markings);
     if (opt.roads) layers.emplace_back("roads", &roads);

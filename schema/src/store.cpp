@@ -2,6 +2,7 @@
 
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geopackage.hpp"
+#include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/layer_styles.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/output_guard.hpp"
@@ -22,9 +23,9 @@
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
-#include <unordered_map>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <unistd.h>
 #include <utility>
 
@@ -250,12 +251,9 @@ struct Store::Impl {
         if (s.col_int(0) != 3) throw InputError("'" + path + "' is not a lanemap map (" + what_it_is() + ")");
     }
 
-    /// What a database that is not a lanemap map is, for the error: a GeoPackage (its application id
-    /// 'GPKG', and a user_version of 10200 and up that is its own), a SpatiaLite file, or some SQLite.
+    /// What a database that is not a lanemap map is, for the error: a SpatiaLite file or some other
+    /// SQLite (a GeoPackage never gets here: Store::open reads those through read_geopackage).
     std::string what_it_is() const {
-        Stmt id(db, "PRAGMA application_id");
-        id.step();
-        if (id.col_int(0) == 0x47504B47) return "a GeoPackage without lanemap's meta";
         Stmt t(db, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name = 'geometry_columns'");
         t.step();
         return t.col_int(0) > 0 ? "a SpatiaLite database without lanemap's meta/roads/markings tables" : "no meta/roads/markings tables";
@@ -341,7 +339,7 @@ Store Store::open(const std::string& path, Mode mode) {
                              "only a writable open can undo, and its folder cannot be written");
         throw InputError("'" + path + "' is not an SQLite database");
     }
-    // A user_version from another format (a GeoPackage's 10200, say) is not a newer lanemap.
+    // A user_version another program set (without lanemap's meta) is not a newer lanemap.
     if (version > latest_schema_version() && !impl->has_lanemap_meta()) throw InputError("'" + path + "' is not a lanemap map (" + impl->what_it_is() + ")");
     if (version > latest_schema_version()) {
         throw InputError("'" + path + "' has schema version " + std::to_string(version) +
@@ -619,33 +617,25 @@ std::int64_t Store::rebuild_successors(double tolerance_m) {
     exec(impl_->db, "DELETE FROM marking_successors", "clear successors");
     if (ends.empty()) return 0;
     const double lat0 = lat_sum / static_cast<double>(ends.size());
-    const double kx = 111320.0 * std::cos(lat0 * 3.14159265358979323846 / 180), ky = 110574.0;
-    // Starts hashed on a grid of the tolerance; a last point looks in its cell and the eight around it.
-    std::unordered_map<std::uint64_t, std::vector<std::size_t>> grid;
-    auto cell = [&](double x, double y) {
-        const auto cx = static_cast<std::int64_t>(std::floor(x / tolerance_m)), cy = static_cast<std::int64_t>(std::floor(y / tolerance_m));
-        return std::pair{cx, cy};
-    };
-    auto key = [](std::int64_t cx, std::int64_t cy) { return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffu); };
+    const double kx = 111320.0 * std::cos(lat0 * std::numbers::pi / 180), ky = 110574.0;
+    // The starts in the project's sparse hash grid, cells of the tolerance; a last point looks at the
+    // cells within the tolerance around it.
     std::vector<End> starts;
+    SegmentCells grid(tolerance_m);
     for (const auto& [id, e] : ends) {
         starts.push_back({id, e.first.lon * kx, e.first.lat * ky});
-        const auto [cx, cy] = cell(starts.back().x, starts.back().y);
-        grid[key(cx, cy)].push_back(starts.size() - 1);
+        grid.insert(starts.back().x, starts.back().y, starts.back().x, starts.back().y, static_cast<int>(starts.size() - 1));
     }
     Stmt ins(impl_->db, "INSERT OR IGNORE INTO marking_successors (marking_id, successor_id) VALUES (?, ?)");
     std::int64_t links = 0;
     for (const auto& [id, e] : ends) {
         const double x = e.second.lon * kx, y = e.second.lat * ky;
-        const auto [cx, cy] = cell(x, y);
         std::vector<std::int64_t> found;
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                const auto it = grid.find(key(cx + dx, cy + dy));
-                if (it == grid.end()) continue;
-                for (const std::size_t k : it->second)
-                    if (starts[k].id != id && std::hypot(starts[k].x - x, starts[k].y - y) <= tolerance_m) found.push_back(starts[k].id);
-            }
+        grid.for_each_near(x, y, tolerance_m, [&](const std::vector<int>& cell) {
+            for (const int k : cell)
+                if (starts[static_cast<std::size_t>(k)].id != id && std::hypot(starts[static_cast<std::size_t>(k)].x - x, starts[static_cast<std::size_t>(k)].y - y) <= tolerance_m)
+                    found.push_back(starts[static_cast<std::size_t>(k)].id);
+        });
         std::sort(found.begin(), found.end());
         for (const auto to : found) {
             ins.bind(1, id).bind(2, to).run();

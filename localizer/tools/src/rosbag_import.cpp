@@ -7,6 +7,7 @@
 #include "lanemap/map/output_guard.hpp"
 #include "lanemap/map/projection.hpp"
 
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -92,23 +93,10 @@ double gap_to(const std::vector<std::pair<double, T>>& series, double t) {
     return g;
 }
 
-std::array<double, 4> slerp(const std::array<double, 4>& a, std::array<double, 4> b, double f) {
-    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-    if (d < 0) {
-        for (auto& v : b) v = -v;
-        d = -d;
-    }
-    std::array<double, 4> q{};
-    if (d > 0.9995) {
-        for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
-    } else {
-        const double th = std::acos(d), s = std::sin(th);
-        const double wa = std::sin((1 - f) * th) / s, wb = std::sin(f * th) / s;
-        for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = wa * a[static_cast<std::size_t>(k)] + wb * b[static_cast<std::size_t>(k)];
-    }
-    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (auto& v : q) v /= n > 0 ? n : 1;
-    return q;
+/// Eigen's slerp between two orientations (x, y, z, w), the shorter way round.
+std::array<double, 4> slerp(const std::array<double, 4>& a, const std::array<double, 4>& b, double f) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(a[3], a[0], a[1], a[2]).slerp(f, Eigen::Quaterniond(b[3], b[0], b[1], b[2])).normalized();
+    return {q.x(), q.y(), q.z(), q.w()};
 }
 
 template <std::size_t N>
