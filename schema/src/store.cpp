@@ -628,7 +628,8 @@ std::int64_t Store::rebuild_successors(double tolerance_m) {
     }
     Stmt ins(impl_->db, "INSERT OR IGNORE INTO marking_successors (marking_id, successor_id) VALUES (?, ?)");
     std::int64_t links = 0;
-    for (const auto& [id, e] : ends) {
+    for (const auto& [marking, e] : ends) {
+        const std::int64_t id = marking; // a plain variable: clang's lambdas do not capture bindings
         const double x = e.second.lon * kx, y = e.second.lat * ky;
         std::vector<std::int64_t> found;
         grid.for_each_near(x, y, tolerance_m, [&](const std::vector<int>& cell) {
