@@ -43,6 +43,10 @@ public:
             std::fprintf(stderr, "lanemap: %s: %lld markings, %lld roads, %lld junctions\n", opt_.output.c_str(),
                          static_cast<long long>(s.markings), static_cast<long long>(s.roads),
                          static_cast<long long>(s.junctions));
+            if (s.transverse) {
+                std::fprintf(stderr, "lanemap: %s: %lld stop lines, give-way lines and crossings\n", opt_.output.c_str(),
+                             static_cast<long long>(s.transverse));
+            }
         }
         return 0;
     }

@@ -108,6 +108,10 @@ public:
                                      {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
                                      {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins},
                                      {"through_borders", s.through_borders}, {"gores", s.gores}, {"carriageway_splits", s.carriageway_splits}, {"seconds", s.seconds}};
+            const auto& t = s.transverse;
+            j["transverse"] = {{"stop_lines", t.stop_lines}, {"give_way_lines", t.give_way_lines}, {"crossings", t.crossings},
+                               {"unmarked_crossings", t.unmarked_crossings}, {"off_road", t.off_road},
+                               {"no_room", t.no_room}, {"merged", t.merged}};
             j["warnings"] = s.warnings.by_kind;
             if (!opt_.keep_edits.empty()) j["edits"] = {{"applied", s.edits_applied}, {"unplaced", s.edits_unplaced}};
             std::cout << j.dump(2) << "\n";
@@ -122,6 +126,11 @@ public:
                          static_cast<long long>(s.junctions), static_cast<long long>(s.smooth_joins),
                          static_cast<long long>(s.tapers), static_cast<long long>(s.through_borders), static_cast<long long>(s.gores),
                          static_cast<long long>(s.carriageway_splits));
+            if (const auto& t = s.transverse; t.stop_lines + t.give_way_lines + t.crossings + t.unmarked_crossings > 0) {
+                std::fprintf(stderr, "lanemap: %lld stop lines, %lld give-way lines, %lld crossings (%lld unmarked crossings left out)\n",
+                             static_cast<long long>(t.stop_lines), static_cast<long long>(t.give_way_lines),
+                             static_cast<long long>(t.crossings), static_cast<long long>(t.unmarked_crossings));
+            }
             if (s.outside_bounds) {
                 std::fprintf(stderr, "lanemap: %lld ways outside the bounds skipped\n",
                              static_cast<long long>(s.outside_bounds));

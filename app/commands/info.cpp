@@ -34,6 +34,8 @@ public:
             j["markings"] = c.markings;
             j["markings_by_marking"] = c.markings_by_kind;
             j["markings_by_style"] = c.markings_by_style;
+            j["transverse_markings"] = c.transverse;
+            j["transverse_by_kind"] = c.transverse_by_kind;
             j["junctions"] = c.junctions;
             j["junctions_by_kind"] = c.junctions_by_kind;
             j["junctions_by_review"] = c.junctions_by_review;
@@ -49,6 +51,10 @@ public:
         std::printf("markings:        %lld\n", static_cast<long long>(c.markings));
         for (const auto& [k, n] : c.markings_by_kind) std::printf("  marking=%-8s %lld\n", k.c_str(), static_cast<long long>(n));
         for (const auto& [k, n] : c.markings_by_style) std::printf("  style=%-12s %lld\n", k.c_str(), static_cast<long long>(n));
+        if (c.transverse) {
+            std::printf("across the road: %lld\n", static_cast<long long>(c.transverse));
+            for (const auto& [k, n] : c.transverse_by_kind) std::printf("  %-15s %lld\n", k.c_str(), static_cast<long long>(n));
+        }
         std::printf("junctions:       %lld\n", static_cast<long long>(c.junctions));
         for (const auto& [k, n] : c.junctions_by_kind) std::printf("  kind=%-13s %lld\n", k.c_str(), static_cast<long long>(n));
         for (const auto& [k, n] : c.junctions_by_review) std::printf("  review=%-11s %lld\n", k.c_str(), static_cast<long long>(n));

@@ -40,6 +40,10 @@ public:
         const auto layout = gen::interpret_lanes(tags_, side_, w);
         auto j = nlohmann::ordered_json::parse(layout_to_json(layout));
         j["driving_side"] = to_string(side_);
+        if (layout.lanes.empty()) {
+            const std::string hw(tags_.get("highway").value_or(""));
+            j["note"] = "highway=" + hw + " has no carriageway: no lanes, no lines";
+        }
         j["warnings"] = w.messages;
         std::cout << j.dump(2) << "\n";
         return 0;

@@ -131,6 +131,35 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
         }
         p.setOpacity(1.0);
     }
+    if (layers.markings.visible && !doc.transverse().empty()) {
+        // Paint across the road at its true size: a stop line its depth wide, a zebra as stripes
+        // along the road over its band (a wide pen dashed across the road), a signalled crossing as
+        // its two edge lines.
+        p.setOpacity(layers.markings.opacity);
+        const double px = 1.0 / v.metres_per_px;
+        for (const auto& t : doc.transverse()) {
+            if (t.points.size() < 2) continue;
+            const QPointF a = v.to_screen(t.points.front()), b = v.to_screen(t.points.back());
+            if (t.style == TransverseStyle::lines) {
+                const QPointF d = b - a;
+                const double n = std::hypot(d.x(), d.y());
+                if (n <= 0) continue;
+                const QPointF o(-d.y() / n * t.depth / 2 * px, d.x() / n * t.depth / 2 * px);
+                p.setPen(QPen(QColor(250, 250, 250), std::max(1.5, 0.3 * px), Qt::SolidLine, Qt::FlatCap));
+                p.drawLine(a + o, b + o);
+                p.drawLine(a - o, b - o);
+                continue;
+            }
+            const double w = std::max(2.0, t.depth * px);
+            QPen pen(QColor(250, 250, 250), w, Qt::SolidLine, Qt::FlatCap);
+            // Dash lengths are in pen widths: 0.5 m stripes, 0.5 m gaps (zebra); 0.5 m / 0.25 m (give way).
+            if (t.style == TransverseStyle::zebra && 0.5 * px >= 2) pen.setDashPattern({0.5 * px / w, 0.5 * px / w});
+            if (t.style == TransverseStyle::dashed && 0.5 * px >= 2) pen.setDashPattern({0.5 * px / w, 0.25 * px / w});
+            p.setPen(pen);
+            p.drawLine(a, b);
+        }
+        p.setOpacity(1.0);
+    }
     if (layers.findings.visible && !findings.empty()) {
         // Under the lines it is about would hide them; over them, a band wide enough to see at any zoom.
         p.setOpacity(layers.findings.opacity);

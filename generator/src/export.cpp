@@ -105,6 +105,18 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
                     m.geometry);
             ++sum.markings;
         });
+        store.for_each_transverse([&](const TransverseMarking& t) {
+            feature({{"layer", "transverse"},
+                     {"marking", to_string(t.kind)},
+                     {"style", to_string(t.style)},
+                     {"direction", to_string(t.direction)},
+                     {"depth", t.depth},
+                     {"road_id", t.road_id},
+                     {"osm_node_id", t.osm_node_id},
+                     {"source", t.source}},
+                    t.geometry);
+            ++sum.transverse;
+        });
     }
     os << "\n]}\n";
     return sum;
@@ -195,6 +207,21 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
              {"source:osm_way_id", std::to_string(m.osm_way_id)}},
             nodes);
         ++sum.markings;
+    }
+    if (opt.markings) {
+        store.for_each_transverse([&](const TransverseMarking& t) {
+            char depth[32];
+            std::snprintf(depth, sizeof depth, "%.2f", t.depth);
+            way(t.geometry,
+                {{"marking", std::string(to_string(t.kind))},
+                 {"style", std::string(to_string(t.style))},
+                 {"lanemap:direction", std::string(to_string(t.direction))},
+                 {"lanemap:depth", depth},
+                 {"lanemap:road_id", std::to_string(t.road_id)},
+                 {"source:osm_node_id", std::to_string(t.osm_node_id)}},
+                nodes);
+            ++sum.transverse;
+        });
     }
     os << "</osm>\n";
     return sum;

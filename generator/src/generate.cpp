@@ -4,6 +4,7 @@
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/network.hpp"
+#include "feature_handler.hpp"
 #include "road_handler.hpp"
 #include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/atomic_file.hpp"
@@ -120,6 +121,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         } joiner{creator};
 
         std::vector<WayInput> ways;
+        FeatureHandler features;
         {
             LocationIndex index;
             LocationHandler locations(index);
@@ -128,7 +130,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
             osmium::ProgressBar progress(reader.file_size(), opt.progress);
             while (osmium::memory::Buffer buffer = reader.read()) {
                 progress.update(reader.offset());
-                osmium::apply(buffer, locations, roads);
+                osmium::apply(buffer, locations, roads, features);
             }
             progress.done();
             reader.close();
@@ -144,6 +146,8 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.through_borders = net.through_borders;
         sum.gores = net.gores;
         sum.carriageway_splits = net.carriageway_splits;
+        auto transverse = opt.junctions ? place_transverse(ways, net, features.take(ways), TransverseOptions{}, sum.transverse)
+                                        : std::vector<PlacedTransverse>{};
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();
@@ -167,6 +171,10 @@ GenerateSummary generate(const GenerateOptions& opt) {
             }
         }
         sum.roads_used = static_cast<std::int64_t>(used_ways.size());
+        for (auto& t : transverse) {
+            t.marking.road_id = net.roads[t.road].road.id;
+            store->insert_transverse(t.marking);
+        }
 
         std::string stamp = header.get("osmosis_replication_timestamp");
         if (stamp.empty()) stamp = header.get("timestamp");

@@ -1,6 +1,7 @@
 #include "lanemap/generator/highway_defaults.hpp"
 
 #include <array>
+#include <optional>
 #include <utility>
 
 namespace lanemap::gen {
@@ -39,6 +40,27 @@ const HighwayDefaults& highway_defaults(std::string_view highway) {
     }
     static const HighwayDefaults road = kTable[14].second;
     return road;
+}
+
+std::optional<std::string_view> road_highway(std::string_view highway, std::string_view construction,
+                                             bool lanes_tagged) {
+    // Ways for people on foot, on bicycles or horses, and buildings' insides: no carriageway to paint.
+    static constexpr std::array<std::string_view, 17> kNotRoads{
+        "footway", "path", "steps", "cycleway", "bridleway", "corridor", "elevator", "platform",
+        "bus_stop", "via_ferrata", "ladder", "proposed", "abandoned", "disused", "razed", "planned",
+        "no"};
+    if (highway.empty()) return std::string_view("road");
+    for (auto t : kNotRoads) {
+        if (t == highway) return std::nullopt;
+    }
+    // A pedestrian street or square carries traffic lanes only where a mapper gave it some.
+    if (highway == "pedestrian") return lanes_tagged ? std::optional<std::string_view>(highway) : std::nullopt;
+    // A road being built is read as the road it will be (osm2lanes does the same).
+    if (highway == "construction") {
+        if (construction.empty() || construction == "yes") return std::string_view("road");
+        return road_highway(construction == "construction" ? "road" : construction, "", lanes_tagged);
+    }
+    return highway;
 }
 
 bool is_drivable(std::string_view h, bool include_service) {

@@ -254,19 +254,24 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 for (const auto& [pos, m] : ms) by_id[m.id] = &m;
             nodes.join_successors(store, by_id);
         }
+        // A line's nodes, each written where it is first used; vertices within the precision are one.
+        auto node_ids = [&](const std::vector<LonLat>& g) {
+            std::vector<std::int64_t> ids;
+            for (const auto& p : g) {
+                const auto n = nodes.at(p);
+                if (n.is_new) {
+                    std::snprintf(buf, sizeof buf, "  <node id='%lld' visible='true' version='1' lat='%.9f' lon='%.9f' />\n",
+                                  static_cast<long long>(n.id), p.lat, p.lon);
+                    os << buf;
+                    ++sum.nodes;
+                }
+                if (ids.empty() || ids.back() != n.id) ids.push_back(n.id);
+            }
+            return ids;
+        };
         for (const auto& [road, ms] : by_road)
             for (const auto& [pos, m] : ms) {
-                std::vector<std::int64_t> ids;
-                for (const auto& p : m.geometry) {
-                    const auto n = nodes.at(p);
-                    if (n.is_new) {
-                        std::snprintf(buf, sizeof buf, "  <node id='%lld' visible='true' version='1' lat='%.9f' lon='%.9f' />\n",
-                                      static_cast<long long>(n.id), p.lat, p.lon);
-                        os << buf;
-                        ++sum.nodes;
-                    }
-                    if (ids.empty() || ids.back() != n.id) ids.push_back(n.id);
-                }
+                const auto ids = node_ids(m.geometry);
                 const std::int64_t wid = next--;
                 way_of[m.id] = wid;
                 ways += "  <way id='" + std::to_string(wid) + "' visible='true' version='1'>\n";
@@ -279,6 +284,24 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 ways += "  </way>\n";
                 ++sum.ways;
             }
+        // Paint across the road as Lanelet2's own line types: stop_line (a give-way line: subtype
+        // dashed), zebra_marking, pedestrian_marking (a crossing's edge lines). No regulatory
+        // elements yet: they need the lanelets a line belongs to.
+        store.for_each_transverse([&](const TransverseMarking& t) {
+            const auto ids = node_ids(t.geometry);
+            if (ids.size() < 2) return;
+            ways += "  <way id='" + std::to_string(next--) + "' visible='true' version='1'>\n";
+            for (auto id : ids) ways += "    <nd ref='" + std::to_string(id) + "' />\n";
+            if (t.kind == TransverseKind::crossing) {
+                ways += std::string("    <tag k='type' v='") + (t.style == TransverseStyle::zebra ? "zebra_marking" : "pedestrian_marking") + "' />\n";
+            } else {
+                ways += "    <tag k='type' v='stop_line' />\n";
+                if (t.kind == TransverseKind::give_way_line) ways += "    <tag k='subtype' v='dashed' />\n";
+            }
+            ways += "  </way>\n";
+            ++sum.ways;
+            ++sum.transverse;
+        });
         for (const auto& [road, ms] : by_road)
             for (auto it = ms.begin(); it != ms.end(); ++it) {
                 const auto nx = std::next(it);

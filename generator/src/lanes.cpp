@@ -82,9 +82,31 @@ Direction side_direction(int oneway, DrivingSide ds, Side s) {
     return (s == Side::left) == left_is_backward ? Direction::backward : Direction::forward;
 }
 
-bool busway_on(const Ctx& c, Side s) {
-    auto v = sided(c, "busway", s);
-    return v && *v == "lane";
+/// The side on which traffic against the way drives (where a contraflow lane of a one-way road lies);
+/// on a road one-way against the way (oneway=-1), the other side.
+Side oncoming_side(DrivingSide ds, int oneway) {
+    const bool left = (ds == DrivingSide::right) == (oneway != -1);
+    return left ? Side::left : Side::right;
+}
+
+/// Bus lanes of the busway scheme on one side: `busway:SIDE|both=lane|opposite_lane`, and plain
+/// `busway=lane` (both sides) or the deprecated `busway=opposite_lane` (the oncoming side only).
+/// `contraflow` is set where the lane runs against a one-way road's traffic.
+bool busway_on(const Ctx& c, int oneway, Side s, bool& contraflow) {
+    contraflow = false;
+    auto v = c.get(std::string("busway:") + side_name(s));
+    if (!v) v = c.get("busway:both");
+    if (v) {
+        if (*v != "lane" && *v != "opposite_lane") return false;
+        contraflow = oneway != 0 && *v == "opposite_lane" && s == oncoming_side(c.side, oneway);
+        return true;
+    }
+    v = c.get("busway");
+    if (!v) return false;
+    if (*v == "lane") return true;
+    if (*v != "opposite_lane" || s != oncoming_side(c.side, oneway)) return false;
+    contraflow = oneway != 0;
+    return true;
 }
 
 /// Indices into `motor` of the lanes of one direction, listed as that direction's own
@@ -131,7 +153,7 @@ struct Counts {
     int forward = 0, backward = 0, both = 0;
 };
 
-Counts motor_counts(const Ctx& c, int oneway, int bus_left, int bus_right) {
+Counts motor_counts(const Ctx& c, int oneway, int bus_left, int bus_right, int bus_contra) {
     Counts n;
     auto lanes = c.count("lanes");
     if (lanes && *lanes == 0) {
@@ -153,12 +175,13 @@ Counts motor_counts(const Ctx& c, int oneway, int bus_left, int bus_right) {
     const int bus_bwd = bus_left + bus_right - bus_fwd;
 
     if (oneway != 0) {
-        // Explicit lanes:backward on a one-way road is a contraflow lane (usually for buses).
-        const int contra = lb ? *lb : 0;
+        // Explicit lanes:backward on a one-way road is a contraflow lane (usually for buses), as is a
+        // contraflow busway (busway=opposite_lane), which `lanes` counts.
+        const int contra = lb ? *lb : bus_contra;
         int f = 0;
         if (lf) f = *lf;
         else if (lanes) f = *lanes - contra - both_counted;
-        else f = c.def.oneway_lanes + bus_left + bus_right;
+        else f = c.def.oneway_lanes + bus_left + bus_right - bus_contra;
         if (lanes && lf && *lf + contra + both_counted != *lanes) {
             c.w.add("lanes: inconsistent", "lanes=" + std::to_string(*lanes) + " but lanes:forward=" +
                                                std::to_string(*lf) + " (lanes:forward used)");
@@ -240,21 +263,104 @@ std::optional<std::size_t> kerb_lane(const std::vector<Slot>& motor, Direction d
     return kerb_right ? idx[idx.size() - 1 - k] : idx[k];
 }
 
+/// Bicycle lanes that per-lane lists place among the motor lanes (`bicycle:lanes[:forward|:backward]`
+/// with `designated` on a lane closed to vehicles by `vehicle:lanes`/`motor_vehicle:lanes` = no, or
+/// marked `lane` in `cycleway:lanes`): `lanes` does not count them, so such a list has one entry more
+/// than the motor lanes for each of them. They are inserted where the list has them; the directions
+/// that got one are returned (their side's `cycleway=lane` is that lane, not another at the kerb).
+std::vector<Direction> insert_listed_bicycle_lanes(const Ctx& c, std::vector<Slot>& motor, int oneway) {
+    std::vector<Direction> got;
+    std::vector<std::pair<std::string, Direction>> groups{{":forward", Direction::forward}, {":backward", Direction::backward}};
+    if (oneway != 0) groups.insert(groups.begin(), {"", oneway == 1 ? Direction::forward : Direction::backward});
+    for (const auto& group_key : groups) {
+        // Plain variables: clang's lambdas do not capture structured bindings.
+        const std::string& suffix = group_key.first;
+        const Direction d = group_key.second;
+        const auto bl = c.get("bicycle:lanes" + suffix);
+        if (!bl) continue;
+        const auto bikes = split_lanes(*bl);
+        const auto idx = group(motor, d);
+        if (idx.empty() || bikes.size() <= idx.size()) continue;
+        auto list = [&](const std::string& key) {
+            const auto v = c.get(key + suffix);
+            auto parts = v ? split_lanes(*v) : std::vector<std::string_view>{};
+            if (parts.size() != bikes.size()) parts.clear();
+            return parts;
+        };
+        auto vehicle = list("vehicle:lanes");
+        if (vehicle.empty()) vehicle = list("motor_vehicle:lanes");
+        const auto cycleway = list("cycleway:lanes");
+        std::vector<char> bike(bikes.size(), 0);
+        std::size_t k = 0;
+        for (std::size_t i = 0; i < bikes.size(); ++i) {
+            bike[i] = bikes[i] == "designated" &&
+                      ((!vehicle.empty() && vehicle[i] == "no") || (!cycleway.empty() && cycleway[i] == "lane"));
+            k += bike[i] ? 1 : 0;
+        }
+        if (k != bikes.size() - idx.size()) {
+            c.w.add("bicycle:lanes: wrong number of lanes",
+                    "bicycle:lanes" + suffix + " lists " + std::to_string(bikes.size()) + " for " +
+                        std::to_string(idx.size()) + " lanes and " + std::to_string(k) + " bicycle lanes (ignored)");
+            continue;
+        }
+        // The group's own left-to-right order with the bicycle lanes in; back into frame order (a
+        // backward group runs reversed) over the group's place, which is one run of the frame.
+        std::vector<Slot> own;
+        std::size_t m = 0;
+        for (std::size_t i = 0; i < bikes.size(); ++i) {
+            own.push_back(bike[i] ? Slot{Lane{LaneType::bicycle, d, 1.5}} : motor[idx[m++]]);
+        }
+        if (d == Direction::backward) std::reverse(own.begin(), own.end());
+        const auto [lo, hi] = std::minmax_element(idx.begin(), idx.end());
+        motor.erase(motor.begin() + static_cast<std::ptrdiff_t>(*lo), motor.begin() + static_cast<std::ptrdiff_t>(*hi) + 1);
+        motor.insert(motor.begin() + static_cast<std::ptrdiff_t>(*lo), own.begin(), own.end());
+        got.push_back(d);
+    }
+    return got;
+}
+
 void designate_bus(const Ctx& c, std::vector<Slot>& motor, int oneway, bool bus_left, bool bus_right) {
     if (motor.empty()) return;
-    if (bus_left) motor.front().lane.type = LaneType::bus;
-    if (bus_right) motor.back().lane.type = LaneType::bus;
-    for (const char* base : {"bus:lanes", "psv:lanes"}) {
-        per_lane(c, motor, oneway, base, [](Slot& s, std::string_view v, const std::string&) {
-            if (v == "designated") s.lane.type = LaneType::bus;
+    // The busway scheme's lanes are the outermost lanes that carry traffic.
+    auto outer = [&](bool from_left) -> Slot* {
+        for (std::size_t k = 0; k < motor.size(); ++k) {
+            Slot& s = motor[from_left ? k : motor.size() - 1 - k];
+            if (is_motor(s.lane.type)) return &s;
+        }
+        return nullptr;
+    };
+    if (Slot* s = bus_left ? outer(true) : nullptr) s->lane.type = LaneType::bus;
+    if (Slot* s = bus_right ? outer(false) : nullptr) s->lane.type = LaneType::bus;
+    // Per lane: `designated` is a bus lane; a lane closed to general traffic (access:lanes,
+    // vehicle:lanes or motor_vehicle:lanes = no) that buses may use (yes) is one too.
+    std::vector<char> closed(motor.size(), 0), bus_may(motor.size(), 0);
+    auto at = [&](const Slot& s) { return static_cast<std::size_t>(&s - motor.data()); };
+    for (const char* base : {"access:lanes", "vehicle:lanes", "motor_vehicle:lanes"}) {
+        per_lane(c, motor, oneway, base, [&](Slot& s, std::string_view v, const std::string&) {
+            if (v == "no") closed[at(s)] = 1;
         });
     }
+    for (const char* base : {"bus:lanes", "psv:lanes"}) {
+        per_lane(c, motor, oneway, base, [&](Slot& s, std::string_view v, const std::string&) {
+            if (v == "designated") s.lane.type = LaneType::bus;
+            if (v == "designated" || v == "yes") bus_may[at(s)] = 1;
+        });
+    }
+    for (std::size_t i = 0; i < motor.size(); ++i) {
+        if (closed[i] && bus_may[i] && motor[i].lane.type == LaneType::travel) motor[i].lane.type = LaneType::bus;
+    }
+    // lanes:bus / lanes:psv say how many bus lanes a direction has; where the per-lane tags did not
+    // already name that many, the kerb-most lanes make up the rest.
     for (const char* base : {"lanes:bus", "lanes:psv"}) {
         auto mark = [&](const std::string& key, Direction d) {
-            if (auto k = c.count(key)) {
-                for (int i = 0; i < *k; ++i) {
-                    if (auto at = kerb_lane(motor, d, c.side, i)) motor[*at].lane.type = LaneType::bus;
-                }
+            const auto k = c.count(key);
+            if (!k) return;
+            int have = 0;
+            for (const auto& s : motor) have += s.lane.direction == d && s.lane.type == LaneType::bus ? 1 : 0;
+            for (int i = 0; have < *k; ++i) {
+                const auto kerb = kerb_lane(motor, d, c.side, i);
+                if (!kerb) break;
+                if (motor[*kerb].lane.type == LaneType::travel) motor[*kerb].lane.type = LaneType::bus, ++have;
             }
         };
         if (oneway != 0) mark(base, oneway == 1 ? Direction::forward : Direction::backward);
@@ -287,7 +393,7 @@ void apply_lane_widths(const Ctx& c, std::vector<Slot>& motor, int oneway, bool&
 }
 
 /// Bicycle, parking and shoulder lanes on one side, kerb outward last: [shoulder][parking][bicycle].
-std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s) {
+std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s, const std::vector<Direction>& listed_bicycle) {
     std::vector<Slot> out; // from the carriageway's edge inward
     const Direction dir = side_direction(oneway, c.side, s);
     const std::string sn = side_name(s);
@@ -340,6 +446,9 @@ std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s) {
             lane = opposite = true;
         }
     }
+    // A bicycle lane the per-lane lists put among the motor lanes of this side's direction is the one
+    // `cycleway` speaks of.
+    if (std::find(listed_bicycle.begin(), listed_bicycle.end(), dir) != listed_bicycle.end()) lane = false;
     if (lane) {
         Direction bdir = dir;
         const bool contraflow_side = s == (c.side == DrivingSide::right ? Side::left : Side::right);
@@ -485,16 +594,23 @@ MarkingStyle between(const Ctx& c, const Slot& a, const Slot& b) {
 } // namespace
 
 LaneLayout interpret_lanes(const Tags& tags, DrivingSide side, Warnings& warnings) {
-    const std::string highway(tags.get("highway").value_or("road"));
+    bool lanes_tagged = false;
+    for (const auto& [k, v] : tags.items()) lanes_tagged = lanes_tagged || k == "lanes" || k.rfind("lanes:", 0) == 0;
+    const auto road = road_highway(tags.get("highway").value_or(""), tags.get("construction").value_or(""), lanes_tagged);
+    if (!road) return LaneLayout{}; // a footway, steps, a path, ...: no carriageway, no lanes, no lines
+    const std::string highway(*road);
     const Ctx c{tags, side, warnings, highway_defaults(highway)};
 
     bool reversible = false;
     const int oneway = parse_oneway(c, reversible);
-    const bool bus_left = busway_on(c, Side::left);
-    const bool bus_right = busway_on(c, Side::right);
+    bool contra_left = false, contra_right = false;
+    const bool bus_left = busway_on(c, oneway, Side::left, contra_left);
+    const bool bus_right = busway_on(c, oneway, Side::right, contra_right);
 
-    const Counts n = motor_counts(c, oneway, bus_left ? 1 : 0, bus_right ? 1 : 0);
+    const Counts n = motor_counts(c, oneway, bus_left ? 1 : 0, bus_right ? 1 : 0,
+                                  (contra_left ? 1 : 0) + (contra_right ? 1 : 0));
     std::vector<Slot> motor = motor_lanes(n, side, c.def.lane_width);
+    const auto listed_bicycle = insert_listed_bicycle_lanes(c, motor, oneway);
     designate_bus(c, motor, oneway, bus_left, bus_right);
     apply_change_lanes(c, motor, oneway);
     bool lane_widths = false;
@@ -504,9 +620,9 @@ LaneLayout interpret_lanes(const Tags& tags, DrivingSide side, Warnings& warning
     }
 
     // The whole cross-section, left to right.
-    std::vector<Slot> lanes = side_lanes(c, oneway, Side::left);
+    std::vector<Slot> lanes = side_lanes(c, oneway, Side::left, listed_bicycle);
     lanes.insert(lanes.end(), motor.begin(), motor.end());
-    auto right = side_lanes(c, oneway, Side::right);
+    auto right = side_lanes(c, oneway, Side::right, listed_bicycle);
     lanes.insert(lanes.end(), right.rbegin(), right.rend());
     apply_carriageway_width(c, lanes, lane_widths);
 

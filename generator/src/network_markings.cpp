@@ -54,6 +54,8 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
         for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
         built.road.from_node = e.from;
         built.road.to_node = e.to;
+        built.trim_start = e.trim_start;
+        built.trim_end = e.trim_end;
         int junction = e.junction;
         if (junction < 0 && length(local) - e.trim_start - e.trim_end < 0.5) {
             // Trimmed away from both ends: the road lies inside the area at one of them.

@@ -195,9 +195,20 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     TilesSummary sum;
     // The three layers' features: markings (what the car reads), roads and junction areas (for a map
     // a person looks at).
-    std::vector<Source> markings, roads, junctions;
+    std::vector<Source> markings, roads, junctions, transverse;
     // Layers left out are not read (the roads are, for the kilometres of road).
     if (opt.markings) {
+        // Paint across the road goes with the lines, in a layer of its own (other properties).
+        store.for_each_transverse([&](const TransverseMarking& t) {
+            transverse.push_back({static_cast<std::uint64_t>(t.id), 2,
+                                  {{"marking", text(std::string(to_string(t.kind)))},
+                                   {"style", text(std::string(to_string(t.style)))},
+                                   {"direction", text(std::string(to_string(t.direction)))},
+                                   {"depth_cm", integer(std::llround(t.depth * 100.0))},
+                                   {"osm_node_id", integer(t.osm_node_id)},
+                                   {"road_id", integer(t.road_id)}},
+                                  t.geometry});
+        });
         store.for_each_marking([&](const Marking& m) {
             markings.push_back({static_cast<std::uint64_t>(m.id), 2,
                                 {{"marking", text(std::string(to_string(m.kind)))},
@@ -236,6 +247,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     }
     std::vector<std::pair<const char*, const std::vector<Source>*>> layers;
     if (opt.markings) layers.emplace_back("markings", &markings);
+    if (opt.markings && !transverse.empty()) layers.emplace_back("transverse", &transverse);
     if (opt.roads) layers.emplace_back("roads", &roads);
     if (opt.junctions) layers.emplace_back("junctions", &junctions);
     if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, roads, junctions)");
@@ -305,6 +317,9 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         vector_layers["vector_layers"].push_back(layer_json("markings", "lane marking lines", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
     if (opt.roads)
         vector_layers["vector_layers"].push_back(layer_json("roads", "the source's road centrelines", {{"highway", "String"}, {"name", "String"}, {"lanes", "Number"}, {"oneway", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
+    if (opt.markings && !transverse.empty())
+        vector_layers["vector_layers"].push_back(layer_json("transverse", "stop lines, give-way lines and crossings across the road",
+                                                            {{"marking", "String"}, {"style", "String"}, {"direction", "String"}, {"depth_cm", "Number"}, {"osm_node_id", "Number"}, {"road_id", "Number"}}));
     if (opt.junctions) vector_layers["vector_layers"].push_back(layer_json("junctions", "junction areas", {{"junction_id", "Number"}, {"kind", "String"}, {"review_status", "String"}}));
     std::map<std::string, std::string> meta{
         {"name", "lanemap markings"},

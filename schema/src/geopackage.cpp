@@ -222,6 +222,22 @@ void write_geopackage(const Store& store, const std::string& path) {
             .line(j.polygon, true)
             .write("junction " + std::to_string(j.id));
     });
+    OGRLayerH transverse = w.layer("transverse_markings", wkbLineString,
+                                   {{"road_id", OFTInteger64}, {"osm_node_id", OFTInteger64}, {"kind", OFTString}, {"style", OFTString},
+                                    {"direction", OFTString}, {"depth_m", OFTReal}, {"source", OFTString}});
+    store.for_each_transverse([&](const TransverseMarking& t) {
+        Out(transverse)
+            .fid(t.id)
+            .set("road_id", t.road_id)
+            .set("osm_node_id", t.osm_node_id)
+            .set("kind", std::string(to_string(t.kind)))
+            .set("style", std::string(to_string(t.style)))
+            .set("direction", std::string(to_string(t.direction)))
+            .set("depth_m", t.depth)
+            .set("source", t.source)
+            .line(t.geometry, false)
+            .write("transverse marking " + std::to_string(t.id));
+    });
     OGRLayerH meta = w.layer("meta", wkbNone, {{"key", OFTString}, {"value", OFTString}});
     for (const auto& [k, v] : store.all_meta()) Out(meta).set("key", k).set("value", v).write("meta " + k);
     OGRLayerH edits = w.layer("edits", wkbNone,
@@ -306,6 +322,25 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
         m.geometry = points(f);
         marking_of[OGR_F_GetFID(f)] = store.insert_marking(m);
     });
+    if (r.layer("transverse_markings")) {
+        r.each("transverse_markings", [&](OGRFeatureH f) {
+            TransverseMarking t;
+            const auto road = road_of.find(integer(f, "road_id"));
+            const auto kind = transverse_kind_from(text(f, "kind"));
+            const auto style = transverse_style_from(text(f, "style"));
+            const auto dir = direction_from(text(f, "direction"));
+            const std::string what = "'" + gpkg + "': transverse marking " + std::to_string(OGR_F_GetFID(f));
+            if (road == road_of.end()) throw InputError(what + " names no road of the map");
+            if (!kind || !style || !dir || !(real(f, "depth_m") > 0)) throw InputError(what + " has an unknown kind, style, direction or depth");
+            t.road_id = road->second;
+            t.osm_node_id = integer(f, "osm_node_id");
+            t.kind = *kind, t.style = *style, t.direction = *dir;
+            t.depth = real(f, "depth_m");
+            t.source = text(f, "source");
+            t.geometry = points(f);
+            store.insert_transverse(t);
+        });
+    }
     if (r.layer("edits")) {
         r.each("edits", [&](OGRFeatureH f) {
             Edit e;

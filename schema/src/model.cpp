@@ -38,6 +38,13 @@ constexpr std::array<std::pair<MarkingStyle, std::string_view>, 6> kStyles{{
 constexpr std::array<std::pair<DrivingSide, std::string_view>, 2> kSides{{
     {DrivingSide::right, "right"}, {DrivingSide::left, "left"}}};
 
+constexpr std::array<std::pair<TransverseKind, std::string_view>, 3> kTransverseKinds{{
+    {TransverseKind::stop_line, "stop_line"}, {TransverseKind::give_way_line, "give_way_line"},
+    {TransverseKind::crossing, "crossing"}}};
+constexpr std::array<std::pair<TransverseStyle, std::string_view>, 4> kTransverseStyles{{
+    {TransverseStyle::solid, "solid"}, {TransverseStyle::dashed, "dashed"}, {TransverseStyle::zebra, "zebra"},
+    {TransverseStyle::lines, "lines"}}};
+
 constexpr std::array<std::pair<JunctionKind, std::string_view>, 6> kJunctionKinds{{
     {JunctionKind::crossroads, "crossroads"}, {JunctionKind::T, "T"}, {JunctionKind::roundabout, "roundabout"},
     {JunctionKind::merge, "merge"}, {JunctionKind::diverge, "diverge"}, {JunctionKind::other, "other"}}};
@@ -47,6 +54,10 @@ constexpr std::array<std::pair<ReviewStatus, std::string_view>, 3> kReview{{
 
 } // namespace
 
+std::string_view to_string(TransverseKind v) { return name_of(kTransverseKinds, v); }
+std::string_view to_string(TransverseStyle v) { return name_of(kTransverseStyles, v); }
+std::optional<TransverseKind> transverse_kind_from(std::string_view s) { return lookup(kTransverseKinds, s); }
+std::optional<TransverseStyle> transverse_style_from(std::string_view s) { return lookup(kTransverseStyles, s); }
 std::string_view to_string(JunctionKind v) { return name_of(kJunctionKinds, v); }
 std::string_view to_string(ReviewStatus v) { return name_of(kReview, v); }
 std::optional<JunctionKind> junction_kind_from(std::string_view s) { return lookup(kJunctionKinds, s); }

@@ -133,6 +133,7 @@ struct Store::Impl {
     Stmt insert_road;
     Stmt insert_marking;
     Stmt insert_junction;
+    Stmt insert_transverse;
     Stmt near;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
     std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
@@ -154,6 +155,7 @@ struct Store::Impl {
         insert_road = Stmt{};
         insert_marking = Stmt{};
         insert_junction = Stmt{};
+        insert_transverse = Stmt{};
         near = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
@@ -371,7 +373,7 @@ namespace {
 struct SpatialTable {
     const char* name;
 };
-constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"}};
+constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"}, {"transverse_markings"}};
 }
 
 void Store::suspend_spatial_indexes() {
@@ -379,7 +381,7 @@ void Store::suspend_spatial_indexes() {
     // geometry_columns_time on every insert) prepare and run SQL for each row. During a bulk load the
     // inserts fill the R*Trees themselves; the triggers come back as they were afterwards.
     Stmt q(impl_->db, "SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
-                      "('roads', 'markings', 'junctions')");
+                      "('roads', 'markings', 'junctions', 'transverse_markings')");
     while (q.step()) impl_->suspended_triggers.emplace_back(q.col_text(0), q.col_text(1));
     for (const auto& [name, sql] : impl_->suspended_triggers) {
         exec(impl_->db, "DROP TRIGGER \"" + name + "\"", "suspend trigger");
@@ -541,6 +543,45 @@ std::int64_t Store::insert_junction(Junction& j) {
     j.id = sqlite3_last_insert_rowid(impl_->db);
     impl_->index_row("junctions", j.id, j.polygon);
     return j.id;
+}
+
+std::int64_t Store::insert_transverse(TransverseMarking& t) {
+    auto& s = impl_->insert_transverse;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "INSERT INTO transverse_markings (road_id, osm_node_id, kind, style, direction, depth_m, source, geom) "
+                 "VALUES (?,?,?,?,?,?,?,?)");
+    }
+    s.bind(1, t.road_id).bind(2, t.osm_node_id).bind(3, std::string(to_string(t.kind)));
+    s.bind(4, std::string(to_string(t.style))).bind(5, std::string(to_string(t.direction))).bind(6, t.depth);
+    s.bind(7, t.source).bind_blob(8, detail::spatialite_linestring(t.geometry, 4326));
+    s.run();
+    t.id = sqlite3_last_insert_rowid(impl_->db);
+    impl_->index_row("transverse_markings", t.id, t.geometry);
+    return t.id;
+}
+
+void Store::for_each_transverse(const std::function<void(const TransverseMarking&)>& fn) const {
+    if (impl_->user_version() < 7) return;
+    Stmt s(impl_->db, "SELECT id, road_id, osm_node_id, kind, style, direction, depth_m, source, geom "
+                      "FROM transverse_markings ORDER BY id");
+    while (s.step()) {
+        TransverseMarking t;
+        t.id = s.col_int(0);
+        t.road_id = s.col_int(1);
+        t.osm_node_id = s.col_int(2);
+        const auto kind = s.col_text(3), style = s.col_text(4), dir = s.col_text(5);
+        const auto k = transverse_kind_from(kind);
+        const auto st = transverse_style_from(style);
+        const auto d = direction_from(dir);
+        if (!k || !st || !d) throw DatabaseError("transverse marking " + std::to_string(t.id) + " has unknown kind/style/direction '" +
+                                                 kind + "'/'" + style + "'/'" + dir + "'");
+        t.kind = *k, t.style = *st, t.direction = *d;
+        t.depth = s.col_double(6);
+        t.source = s.col_text(7);
+        t.geometry = s.col_linestring(8, "transverse_markings", t.id);
+        fn(t);
+    }
 }
 
 void Store::set_road_junction(std::int64_t road_id, std::int64_t junction_id) {
@@ -710,6 +751,11 @@ StoreCounts Store::counts() const {
     while (k.step()) c.markings_by_kind[k.col_text(0)] = k.col_int(1);
     Stmt st(impl_->db, "SELECT style, count(*) FROM markings GROUP BY style ORDER BY style");
     while (st.step()) c.markings_by_style[st.col_text(0)] = st.col_int(1);
+    if (impl_->user_version() >= 7) {
+        c.transverse = query_int("SELECT count(*) FROM transverse_markings");
+        Stmt tk(impl_->db, "SELECT kind, count(*) FROM transverse_markings GROUP BY kind ORDER BY kind");
+        while (tk.step()) c.transverse_by_kind[tk.col_text(0)] = tk.col_int(1);
+    }
     c.junctions = query_int("SELECT count(*) FROM junctions");
     Stmt jk(impl_->db, "SELECT kind, count(*) FROM junctions GROUP BY kind ORDER BY kind");
     while (jk.step()) c.junctions_by_kind[jk.col_text(0)] = jk.col_int(1);

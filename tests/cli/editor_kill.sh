@@ -45,10 +45,17 @@ for k, p in was.items():
     q = now.get(k)
     if q is None:
         raise SystemExit(f"broken: line {k} missing")
-    dx = (q[0] - p[0]) * 111319.49 * math.cos(math.radians(p[1]))
-    dy = (q[1] - p[1]) * 110574.0
+    # Metres per degree on the WGS84 ellipsoid at the line's latitude (the equator's 111,319 m times
+    # cos(lat) is 0.16 % short at Monaco: 1 mm after 13 saves, which failed a correct map).
+    phi = math.radians(p[1])
+    w = math.sqrt(1 - 0.00669438 * math.sin(phi) ** 2)
+    dx = (q[0] - p[0]) * math.pi / 180 * 6378137.0 * math.cos(phi) / w
+    dy = (q[1] - p[1]) * math.pi / 180 * 6378137.0 * (1 - 0.00669438) / w ** 3
     worst = max(worst, abs(dx - saves * step), abs(dy))
-if worst > 0.001:
+# The editor moves lines east in its own transverse Mercator frame, this check in degrees: they part
+# by a share of the distance moved (grid convergence and scale, 0.1 % at Monaco's edges). A save lost
+# or half-written is a whole step (5 cm) off, far beyond this bound.
+if worst > 0.001 + 0.002 * saves * step:
     raise SystemExit(f"broken: a line is {worst:.4f} m from where {saves} saves put it")
 print(saves)
 PY

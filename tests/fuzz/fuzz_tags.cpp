@@ -1,5 +1,5 @@
 // libFuzzer: tag interpretation. The input is "key=value" lines; interpret_lanes must return a layout
-// of lanes+1 finite markings in order, or warn, for any tags, in both driving sides.
+// of lanes+1 finite markings in order (none at all for a way without a carriageway), or warn, for any tags, in both driving sides.
 #include "lanemap/generator/lanes.hpp"
 
 #include <cmath>
@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto side : {DrivingSide::right, DrivingSide::left}) {
         gen::Warnings w;
         const auto l = gen::interpret_lanes(tags, side, w);
-        if (l.markings.size() != l.lanes.size() + 1) std::abort();
+        // A way without a carriageway (a footway, steps) has neither lanes nor lines.
+        if (!(l.lanes.empty() && l.markings.empty()) && l.markings.size() != l.lanes.size() + 1) std::abort();
         for (std::size_t i = 0; i < l.markings.size(); ++i) {
             if (!std::isfinite(l.markings[i].offset)) std::abort();
             if (i > 0 && l.markings[i].offset < l.markings[i - 1].offset - 1e-9) std::abort();

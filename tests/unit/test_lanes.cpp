@@ -278,3 +278,152 @@ TEST(Lanes, WayLiesInTheMiddleOfTheTrafficLanes) {
     const auto both = read({{"highway", "secondary"}, {"lanes", "2"}, {"cycleway", "lane"}});
     EXPECT_NEAR(both.markings.front().offset, -both.markings.back().offset, 1e-9);
 }
+
+namespace {
+
+std::string types(const LaneLayout& l) {
+    std::string s;
+    for (const auto& lane : l.lanes) s += std::string(s.empty() ? "" : " ") + std::string(to_string(lane.type));
+    return s;
+}
+
+} // namespace
+
+TEST(Lanes, WaysWithoutACarriagewayHaveNoLanes) {
+    for (const char* hw : {"footway", "path", "steps", "cycleway", "bridleway", "corridor", "platform", "proposed",
+                           "pedestrian"}) {
+        const auto l = read({{"highway", hw}});
+        EXPECT_TRUE(l.lanes.empty()) << hw;
+        EXPECT_TRUE(l.markings.empty()) << hw;
+    }
+    // A pedestrian street mapped with lanes has them (a bus or delivery lane through a precinct).
+    const auto p = read({{"highway", "pedestrian"}, {"lanes", "1"}, {"oneway", "yes"}});
+    EXPECT_EQ(dirs(p), "f");
+    ASSERT_EQ(p.markings.size(), 2u);
+}
+
+TEST(Lanes, ConstructionIsReadAsTheRoadBeingBuilt) {
+    const auto l = read({{"highway", "construction"}, {"construction", "motorway"}});
+    EXPECT_EQ(dirs(l), "ff"); // motorway: implied one-way, two lanes
+    EXPECT_DOUBLE_EQ(l.lanes[0].width, 3.75);
+    const auto r = read({{"highway", "construction"}, {"lanes", "1"}, {"oneway", "yes"}});
+    EXPECT_EQ(dirs(r), "f");
+    EXPECT_TRUE(read({{"highway", "construction"}, {"construction", "footway"}}).lanes.empty());
+}
+
+TEST(Lanes, DeprecatedOppositeBusway) {
+    // osm2lanes "busway=opposite_lane, deprecated": on a two-way road the bus lane is the oncoming one.
+    const auto l = read({{"highway", "road"}, {"lanes", "2"}, {"busway", "opposite_lane"}}, DrivingSide::left);
+    EXPECT_EQ(dirs(l), "fb");
+    EXPECT_EQ(types(l), "travel bus");
+    // On a one-way road it is a contraflow bus lane, counted in `lanes`.
+    const auto o = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "3"}, {"busway", "opposite_lane"}});
+    EXPECT_EQ(dirs(o), "bff");
+    EXPECT_EQ(types(o), "bus travel travel");
+    EXPECT_EQ(o.forward, 2);
+    EXPECT_EQ(o.backward, 1);
+    // The sided form, and untagged lanes: the road's one lane plus the bus lane.
+    const auto s = read({{"highway", "residential"}, {"oneway", "yes"}, {"busway:left", "opposite_lane"}});
+    EXPECT_EQ(dirs(s), "bf");
+    EXPECT_EQ(types(s), "bus travel");
+    // Against the way (oneway=-1) the contraflow lane lies on the other side.
+    const auto r = read({{"highway", "residential"}, {"oneway", "-1"}, {"busway", "opposite_lane"}});
+    EXPECT_EQ(dirs(r), "bf");
+    EXPECT_EQ(types(r), "travel bus");
+}
+
+TEST(Lanes, BusLaneCountsDoNotAddToNamedLanes) {
+    // osm2lanes way 490351863 (Kurfuerstendamm): psv:lanes names the middle lane; lanes:psv=1 says
+    // there is one, so the kerb lane stays a travel lane.
+    const auto l = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "3"}, {"lanes:psv", "1"},
+                         {"psv:lanes", "yes|designated|yes"}, {"vehicle:lanes", "yes|no|yes"}});
+    EXPECT_EQ(types(l), "travel bus travel");
+    // A count with no lane named still takes the kerb lane.
+    const auto k = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "3"}, {"lanes:psv", "1"}});
+    EXPECT_EQ(types(k), "travel travel bus");
+}
+
+TEST(Lanes, LaneClosedToTrafficButOpenToBusesIsABusLane) {
+    // access:lanes=no with bus:lanes=yes (the form of osm2lanes way 679636490, without its lanes:bus).
+    const auto l = read({{"highway", "secondary"}, {"lanes", "3"}, {"lanes:forward", "2"}, {"lanes:backward", "1"},
+                         {"access:lanes:backward", "no"}, {"bus:lanes:backward", "yes"}});
+    EXPECT_EQ(types(l), "bus travel travel");
+    // Closed to everything: not a bus lane.
+    const auto c = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "2"}, {"motor_vehicle:lanes", "yes|no"}});
+    EXPECT_EQ(types(c), "travel travel");
+}
+
+TEST(Lanes, BicycleLanesListedAmongTheMotorLanes) {
+    // osm2lanes "Neukoelln Cycle Path" (way 276795234): the backward lists have three entries for two
+    // motor lanes, the middle one a bicycle lane; cycleway:both=lane's left lane is that one.
+    Warnings w;
+    const auto l = read({{"highway", "secondary"}, {"lanes", "3"}, {"lanes:backward", "2"}, {"lanes:forward", "1"},
+                         {"bicycle:lanes:backward", "yes|designated|yes"}, {"cycleway:both", "lane"},
+                         {"cycleway:lanes:backward", "no|lane|no"}, {"vehicle:lanes:backward", "yes|no|yes"},
+                         {"width:lanes:backward", "3|1.5|3"}, {"width:lanes:forward", "6"}},
+                        DrivingSide::right, &w);
+    EXPECT_EQ(types(l), "travel bicycle travel travel bicycle");
+    EXPECT_EQ(dirs(l), "bbbff");
+    EXPECT_EQ(l.backward, 2);
+    EXPECT_EQ(l.forward, 1);
+    EXPECT_DOUBLE_EQ(l.lanes[0].width, 3.0);
+    EXPECT_DOUBLE_EQ(l.lanes[1].width, 1.5);
+    EXPECT_DOUBLE_EQ(l.lanes[3].width, 6.0);
+    EXPECT_EQ(w.total(), 0) << "the lists fit once the bicycle lane is in";
+    // The bicycle lane between motor lanes is bounded by solid lines.
+    EXPECT_EQ(l.markings[1].style, MarkingStyle::solid);
+    EXPECT_EQ(l.markings[2].style, MarkingStyle::solid);
+    // A list one entry longer with no lane it could be: ignored, with a warning.
+    Warnings w2;
+    const auto bad = read({{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "2"}, {"bicycle:lanes", "yes|yes|yes"}},
+                          DrivingSide::right, &w2);
+    EXPECT_EQ(types(bad), "travel travel");
+    EXPECT_EQ(w2.by_kind.count("bicycle:lanes: wrong number of lanes"), 1u);
+}
+
+// The cases of osm2lanes' full public test set (a-b-street/osm2lanes data/tests.yml) that the shared
+// subset (../shared/data/lanes) lacks, on the motor lanes (travel and bus, left to right, with their
+// direction), as test_osm2lanes compares them.
+TEST(Lanes, Osm2LanesFullSetBeyondTheSharedCases) {
+    struct Case {
+        const char* name;
+        Tags tags;
+        DrivingSide side;
+        const char* motor; ///< "t:f" travel forward, "b:b" bus backward, ...
+    };
+    const auto L = DrivingSide::left, R = DrivingSide::right;
+    const std::vector<Case> cases{
+        {"tertiary road (way 3981656)", {{"highway", "tertiary"}}, L, "t:f t:b"},
+        {"steps (way 40297361)", {{"highway", "steps"}}, R, ""},
+        {"sidewalk=right (forward)", {{"highway", "road"}, {"lanes", "1"}, {"oneway", "yes"}, {"sidewalk", "right"}}, R, "t:f"},
+        {"sidewalk:left=yes", {{"highway", "road"}, {"lanes", "1"}, {"oneway", "yes"}, {"sidewalk:left", "yes"}}, L, "t:f"},
+        {"cycleway=lane oneway=yes", {{"highway", "road"}, {"lanes", "2"}, {"oneway", "yes"}, {"cycleway:left", "lane"}}, R, "t:f t:f"},
+        {"cycleway:BACKWARD=lane (way 49207928)", {{"highway", "residential"}, {"cycleway:right", "lane"}, {"sidewalk", "both"}}, L, "t:f t:b"},
+        {"cycleway=opposite_track", {{"highway", "road"}, {"lanes", "1"}, {"oneway", "yes"}, {"cycleway", "opposite_track"}}, R, "t:f"},
+        {"cycleway=opposite_lane, deprecated", {{"highway", "road"}, {"lanes", "1"}, {"oneway", "yes"}, {"cycleway", "opposite_lane"}}, R, "t:f"},
+        {"advisory lane, cycleway:left:oneway=yes (way 25745877 modified)",
+         {{"highway", "residential"}, {"oneway", "yes"}, {"oneway:bicycle", "no"}, {"cycleway:left", "lane"},
+          {"cycleway:left:lane", "advisory"}, {"cycleway:left:oneway", "yes"}, {"cycleway:right", "no"}}, R, "t:f"},
+        {"busway:both=lane", {{"highway", "road"}, {"lanes", "4"}, {"busway:both", "lane"}}, R, "b:b t:b t:f b:f"},
+        {"busway=opposite_lane, deprecated", {{"highway", "road"}, {"lanes", "2"}, {"busway", "opposite_lane"}}, L, "t:f b:b"},
+        {"busway=* and lanes:bus=* (way 988980354)", {{"highway", "primary"}, {"busway", "lane"}, {"lanes:bus", "2"}, {"sidewalk", "both"}}, R, "b:b t:b t:f b:f"},
+        {"construction", {{"highway", "construction"}, {"construction", "road"}, {"lanes", "1"}, {"oneway", "yes"}}, L, "t:f"},
+        {"oneway=no (way 777565028)", {{"highway", "residential"}, {"oneway", "no"}, {"sidewalk", "both"}}, L, "t:f t:b"},
+        {"5 lanes", {{"highway", "road"}, {"lanes", "5"}}, R, "t:b t:b t:f t:f t:f"},
+        {"Rue Gabriel Peri (way 13859146)", {{"highway", "secondary"}, {"busway:both", "lane"}, {"lanes", "4"}}, R, "b:b t:b t:f b:f"},
+        {"Kurfuerstendamm (way 490351863)",
+         {{"highway", "secondary"}, {"cycleway:right", "share_busway"}, {"lanes", "3"}, {"lanes:psv", "1"}, {"oneway", "yes"},
+          {"psv:lanes", "yes|designated|yes"}, {"turn:lanes", "left;through|none|right"}, {"vehicle:lanes", "yes|no|yes"}}, R, "t:f b:f t:f"},
+        {"maxspeed:lanes, no highway", {{"lanes", "3"}, {"oneway", "yes"}, {"maxspeed:lanes", "100|100|80"}}, R, "t:f t:f t:f"},
+        {"Bus lanes wiki: share_busway", {{"highway", "secondary"}, {"oneway", "yes"}, {"lanes", "3"}, {"busway:right", "lane"}, {"cycleway", "share_busway"}}, R, "t:f t:f b:f"},
+    };
+    for (const auto& c : cases) {
+        const auto l = read(c.tags, c.side);
+        std::string got;
+        for (const auto& lane : l.lanes) {
+            if (lane.type != LaneType::travel && lane.type != LaneType::bus) continue;
+            got += std::string(got.empty() ? "" : " ") + (lane.type == LaneType::bus ? "b:" : "t:") + std::string(to_string(lane.direction)).substr(0, 1);
+        }
+        EXPECT_EQ(got, c.motor) << c.name;
+    }
+}

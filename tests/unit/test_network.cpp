@@ -4,6 +4,7 @@
 #include "lanemap/generator/network.hpp"
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
+#include "synthetic_ways.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,17 +18,8 @@ namespace {
 
 const LocalProjection kFrame({9.5, 47.1});
 
-/// A way through local points (metres), node ids given.
 WayInput way(std::int64_t id, std::vector<std::int64_t> nodes, std::vector<Point2> pts, Tags tags) {
-    WayInput w;
-    w.nodes = std::move(nodes);
-    for (const auto& p : pts) w.coords.push_back(kFrame.reverse(p));
-    Warnings warn;
-    w.proto.osm_way_id = id;
-    w.proto.highway = std::string(tags.get("highway").value_or("residential"));
-    w.proto.layout = interpret_lanes(tags, DrivingSide::right, warn);
-    w.roundabout = tags.is("junction", "roundabout");
-    return w;
+    return test::make_way(kFrame, id, std::move(nodes), pts, tags);
 }
 
 Point2 local(const LonLat& p) { return kFrame.forward(p); }

@@ -230,6 +230,11 @@ TEST(Store, SuccessorsFromTheGeometry) {
     (void)c;
     // A map of schema 4 (no topology table): read-only it has no successors; its first writable open
     // migrates it and fills them in.
+    {
+        // The later geometry table through SpatiaLite (its metadata and index with it).
+        Store w = Store::open(path, Store::Mode::read_write);
+        ASSERT_EQ(w.query_int("SELECT DropTable(NULL, 'transverse_markings')"), 1);
+    }
     sqlite3* db = nullptr;
     sqlite3_open(path.c_str(), &db);
     sqlite3_exec(db, "DROP TABLE marking_successors; DROP TABLE layer_styles; PRAGMA user_version = 4", nullptr, nullptr, nullptr);

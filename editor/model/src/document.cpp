@@ -149,6 +149,14 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
         original_review_[j.id] = j.review_status;
         junctions_.push_back(std::move(it));
     });
+    store.for_each_transverse([&](const TransverseMarking& t) {
+        TransverseItem it{t.id, t.kind, t.style, t.depth, {}};
+        for (const auto& p : t.geometry) {
+            const auto q = proj_->forward(p);
+            it.points.push_back({q.x, q.y});
+        }
+        transverse_.push_back(std::move(it));
+    });
     store.for_each_road([&](const Road& r) {
         if (r.highway == "manual" || r.highway == "lanelet2") return;
         QVector<QPointF> l;

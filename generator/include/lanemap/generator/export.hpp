@@ -21,6 +21,7 @@ struct ExportOptions {
 
 struct ExportSummary {
     std::int64_t markings = 0;
+    std::int64_t transverse = 0; ///< stop lines, give-way lines, crossings (with the markings)
     std::int64_t roads = 0;
     std::int64_t junctions = 0;
     std::int64_t nodes = 0; ///< OSM XML only

@@ -2,6 +2,7 @@
 // `lanemap generate`: an OSM extract in, a SpatiaLite lane-marking map out, atomically.
 #include "lanemap/map/credit.hpp"
 #include "lanemap/generator/tags.hpp"
+#include "lanemap/generator/transverse.hpp"
 #include "lanemap/map/model.hpp"
 
 #include <cstdint>
@@ -41,6 +42,7 @@ struct GenerateSummary {
     std::int64_t through_borders = 0; ///< T junctions, merges and diverges whose through road keeps its far border
     std::int64_t gores = 0;           ///< merges and diverges whose facing borders meet at a gore nose
     std::int64_t carriageway_splits = 0; ///< two-way roads going on as two one-way carriageways
+    TransverseSummary transverse;        ///< stop lines, give-way lines, crossings (transverse.hpp)
     Warnings warnings;
     std::optional<Box> clip;
     int edits_applied = 0;

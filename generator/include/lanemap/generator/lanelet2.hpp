@@ -38,6 +38,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
 
 struct Lanelet2ExportSummary {
     std::int64_t lanelets = 0, ways = 0, nodes = 0;
+    std::int64_t transverse = 0; ///< of the ways: stop_line, zebra_marking, pedestrian_marking
 };
 
 /// Writes the map's lanes as Lanelet2 OSM XML, atomically.

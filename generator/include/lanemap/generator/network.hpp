@@ -13,6 +13,9 @@ namespace lanemap::gen {
 struct BuiltRoad {
     Road road;                     ///< id unset
     std::vector<Marking> markings; ///< road_id unset; lanes+1 lines, positions 0..lanes
+    /// Metres of road.geometry (the whole piece) at its start and end that the lines leave to the
+    /// junction areas there.
+    double trim_start = 0.0, trim_end = 0.0;
 };
 
 /// One drivable way as read, before the graph.

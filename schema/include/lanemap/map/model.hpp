@@ -16,12 +16,21 @@ enum class MarkingKind { middle, border };
 /// its left half and dashed on its right (traffic on the right may cross it).
 enum class MarkingStyle { solid, dashed, double_solid, solid_dashed, dashed_solid, none };
 enum class DrivingSide { right, left };
+/// Paint across the road (table transverse_markings).
+enum class TransverseKind { stop_line, give_way_line, crossing };
+/// solid/dashed: one line (a give-way line is dashed); zebra: stripes along the road over the band;
+/// lines: two transverse lines at the band's edges (a crossing at signals).
+enum class TransverseStyle { solid, dashed, zebra, lines };
 
 std::string_view to_string(LaneType v);
 std::string_view to_string(Direction v);
 std::string_view to_string(MarkingKind v);
 std::string_view to_string(MarkingStyle v);
 std::string_view to_string(DrivingSide v);
+std::string_view to_string(TransverseKind v);
+std::string_view to_string(TransverseStyle v);
+std::optional<TransverseKind> transverse_kind_from(std::string_view s);
+std::optional<TransverseStyle> transverse_style_from(std::string_view s);
 
 std::optional<LaneType> lane_type_from(std::string_view s);
 std::optional<Direction> direction_from(std::string_view s);
@@ -106,6 +115,19 @@ struct Marking {
     int position = 0; ///< 0 = leftmost line of the carriageway
     double offset = 0.0;
     std::vector<LonLat> geometry;
+};
+
+/// A line across the road: a stop line, a give-way line or a pedestrian crossing.
+struct TransverseMarking {
+    std::int64_t id = 0;
+    std::int64_t road_id = 0;
+    std::int64_t osm_node_id = 0; ///< the OSM node it was read from
+    TransverseKind kind = TransverseKind::stop_line;
+    TransverseStyle style = TransverseStyle::solid;
+    Direction direction = Direction::both; ///< the traffic it stops, along the road; both for a crossing
+    double depth = 0.3;                    ///< metres along the road: a line's width, a crossing's band
+    std::string source;                    ///< the tags it was read from, e.g. "highway=stop direction=forward"
+    std::vector<LonLat> geometry;          ///< across the carriageway, left to right looking along the road
 };
 
 /// A segment of a marking line, for map matching.

@@ -29,6 +29,8 @@ struct StoreCounts {
     std::map<std::string, std::int64_t> junctions_by_review; ///< 'unreviewed', 'reviewed', 'needs_fix'
     std::map<std::string, std::int64_t> markings_by_kind;  ///< 'middle', 'border'
     std::map<std::string, std::int64_t> markings_by_style; ///< 'solid', ...
+    std::int64_t transverse = 0;                            ///< stop lines, give-way lines, crossings
+    std::map<std::string, std::int64_t> transverse_by_kind; ///< 'stop_line', 'give_way_line', 'crossing'
 };
 
 class Store {
@@ -74,6 +76,7 @@ public:
     std::int64_t insert_road(Road& road);
     std::int64_t insert_marking(Marking& marking);
     std::int64_t insert_junction(Junction& junction);
+    std::int64_t insert_transverse(TransverseMarking& marking);
     /// Marks the roads with these ids as lying inside the junction.
     void set_road_junction(std::int64_t road_id, std::int64_t junction_id);
 
@@ -97,6 +100,9 @@ public:
     void for_each_road(const std::function<void(const Road&)>& fn) const;
     void for_each_marking(const std::function<void(const Marking&)>& fn) const;
     void for_each_junction(const std::function<void(const Junction&)>& fn) const;
+    /// Stop lines, give-way lines and crossings in id order; none for a map of schema 6 or older
+    /// opened read-only.
+    void for_each_transverse(const std::function<void(const TransverseMarking&)>& fn) const;
 
     /// Marking segments with any point within `radius_m` metres of p (R*Tree, then exact distance).
     std::vector<MapSegment> segments_near(LonLat p, double radius_m) const;

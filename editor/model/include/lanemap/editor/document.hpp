@@ -45,6 +45,15 @@ struct JunctionItem {
     QPointF centre;
 };
 
+/// A stop line, give-way line or crossing, as read (shown, not edited: the editor edits lane lines).
+struct TransverseItem {
+    std::int64_t id = 0;
+    TransverseKind kind = TransverseKind::stop_line;
+    TransverseStyle style = TransverseStyle::solid;
+    double depth = 0.5;       ///< metres along the road
+    QVector<QPointF> points;  ///< local metres, across the road
+};
+
 class Document : public QObject {
     Q_OBJECT
 public:
@@ -57,6 +66,7 @@ public:
     const std::map<std::int64_t, Line>& lines() const { return lines_; }
     const Line* line(std::int64_t id) const;
     const std::vector<JunctionItem>& junctions() const { return junctions_; }
+    const std::vector<TransverseItem>& transverse() const { return transverse_; }
     /// The OSM centrelines (local metres), read with the map; roads the editor or an import made for
     /// their lines (highway=manual, lanelet2) are left out.
     const std::vector<QVector<QPointF>>& roads() const { return roads_; }
@@ -126,6 +136,7 @@ private:
     std::map<std::int64_t, Line> original_; ///< as loaded
     std::vector<JunctionItem> junctions_;
     std::vector<QVector<QPointF>> roads_;
+    std::vector<TransverseItem> transverse_;
     std::map<std::int64_t, ReviewStatus> original_review_;
     QUndoStack undo_;
     std::int64_t next_new_ = -1;
