@@ -21,6 +21,8 @@ class FeatureHandler : public osmium::handler::Handler {
 public:
     void node(const osmium::Node& n) {
         if (!n.location().valid() || n.tags().empty()) return;
+        // Most tagged nodes (addresses, shops, trees) have neither key: leave them before copying tags.
+        if (!n.tags()["highway"] && !n.tags()["crossing"]) return;
         Tags t;
         for (const auto& tag : n.tags()) t.set(tag.key(), tag.value());
         if (!is_transverse_feature(t)) return;

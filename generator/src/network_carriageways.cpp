@@ -25,13 +25,6 @@ Point2 direction(const Graph& g, const End& e, const LocalProjection& proj) {
 double degrees(Point2 a, Point2 b) { return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
 double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
 
-// Distance from p to the nearest point of the line.
-double distance_to_line(const Polyline& line, Point2 p) {
-    double best = 1e300;
-    for (std::size_t i = 0; i + 1 < line.size(); ++i) best = std::min(best, distance_to_segment(p, line[i], line[i + 1]));
-    return best;
-}
-
 // Where segments a0-a1 and b0-b1 cross strictly inside both (beyond `eps` of either's ends); touching
 // and parallel segments do not count.
 std::optional<Point2> proper_crossing(Point2 a0, Point2 a1, Point2 b0, Point2 b1, double eps) {
@@ -75,7 +68,7 @@ Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& pro
 }
 
 // How far the carriageway's centreline at p lies from the other's.
-double separation(const Parting& pt, int k, Point2 p) { return distance_to_line(pt.line[1 - k], p); }
+double separation(const Parting& pt, int k, Point2 p) { return distance_to_polyline(pt.line[1 - k], p); }
 
 // The point at arclength u and the line's left normal there.
 Point2 point_and_left_at(const Polyline& line, double u, Point2* left) {

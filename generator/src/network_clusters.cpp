@@ -172,7 +172,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
                             const double from = need;
                             sample_across(out_line, from, reach, 0.25, off, [&](double u, Point2 p) {
                                 if (p.x >= bx0 && p.x <= bx1 && p.y >= by0 && p.y <= by1 && inside_ring(area, p) &&
-                                    distance_to_ring(area, p) > 0.05) {
+                                    distance_to_polyline(area, p) > 0.05) {
                                     need = std::max(need, u + 0.25);
                                 }
                                 return true;

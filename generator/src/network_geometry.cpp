@@ -113,12 +113,6 @@ bool inside_ring(const Polyline& r, Point2 p) {
     return in;
 }
 
-double distance_to_ring(const Polyline& r, Point2 p) {
-    double d = 1e300;
-    for (std::size_t i = 0; i + 1 < r.size(); ++i) d = std::min(d, distance_to_segment(p, r[i], r[i + 1]));
-    return d;
-}
-
 /// The crossing of the line with the ring farthest along the line.
 std::optional<Point2> last_intersection(const Polyline& line, const Polyline& ring) {
     // The ring's box first: most of a road lies far outside it.

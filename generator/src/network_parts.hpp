@@ -80,8 +80,6 @@ bool same_offsets(const std::vector<double>& a, const std::vector<double>& b);
 Point2 offset_point(const Polyline& line, double s, double off);
 /// Point in a closed ring (even-odd).
 bool inside_ring(const Polyline& r, Point2 p);
-/// Metres from p to the ring's boundary.
-double distance_to_ring(const Polyline& r, Point2 p);
 /// The crossing of the line with the ring farthest along the line.
 std::optional<Point2> last_intersection(const Polyline& line, const Polyline& ring);
 /// A closed ring without repeated points and without spikes (a vertex whose neighbours coincide).

@@ -90,7 +90,7 @@ void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionCluster
             for (double u = 0.0; clear && u <= span; u += 0.25) {
                 const double f = span > 0.0 ? u / span : 0.0;
                 const Point2 q{p0.x + f * (p1.x - p0.x), p0.y + f * (p1.y - p0.y)};
-                clear = !inside_ring(area, q) || distance_to_ring(area, q) <= 0.04;
+                clear = !inside_ring(area, q) || distance_to_polyline(area, q) <= 0.04;
             }
             return clear;
         };

@@ -84,12 +84,6 @@ Piece piece_of(const BuiltRoad& r, LonLat origin) {
     return p;
 }
 
-double distance_to(const Polyline& l, Point2 q) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i + 1 < l.size(); ++i) best = std::min(best, distance_to_segment(q, l[i], l[i + 1]));
-    return best;
-}
-
 /// The unit direction of the line at arclength s.
 Point2 tangent_at(const Polyline& l, double s) {
     double acc = 0.0;
@@ -207,6 +201,14 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
     std::unordered_map<std::int64_t, std::size_t> junction_of_node;
     for (std::size_t j = 0; j < net.junctions.size(); ++j)
         for (const auto id : net.junctions[j].osm_node_ids) junction_of_node.emplace(id, j);
+    // The ends of the roads with lines at each junction node, with the traffic that enters there.
+    std::unordered_map<std::int64_t, std::vector<std::pair<std::size_t, Direction>>> entering_at;
+    for (std::size_t r = 0; r < net.roads.size(); ++r) {
+        const auto& road = net.roads[r].road;
+        if (net.road_junction[r] >= 0 || net.roads[r].markings.empty()) continue;
+        if (junction_of_node.count(road.to_node)) entering_at[road.to_node].emplace_back(r, Direction::forward);
+        if (junction_of_node.count(road.from_node)) entering_at[road.from_node].emplace_back(r, Direction::backward);
+    }
 
     // Nodes on a road first, junction nodes after: a line a mapper placed on the approach wins over
     // the one a signal on the junction node implies for that approach.
@@ -220,13 +222,12 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
         }
         // The road piece the node lies on (a node at a way split ends two: either serves).
         std::optional<std::size_t> on;
-        double s = 0.0, len = 0.0;
-        std::optional<Piece> piece;
+        std::optional<Piece> piece; // the road piece in a frame at the node
         for (const auto way : ways_of[i]) {
             for (const auto r : roads_of_way[way]) {
                 Piece p = piece_of(net.roads[r], f.at);
-                if (distance_to(p.line, {0.0, 0.0}) > opt.match_tolerance) continue;
-                on = r, s = arclength_of(p.line, {0.0, 0.0}), len = p.len, piece = std::move(p);
+                if (distance_to_polyline(p.line, {0.0, 0.0}) > opt.match_tolerance) continue;
+                on = r, piece = std::move(p);
                 break;
             }
             if (on) break;
@@ -235,13 +236,16 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
             ++sum.off_road;
             continue;
         }
+        const double s = arclength_of(piece->line, {0.0, 0.0}), len = piece->len;
         const BuiltRoad& road = net.roads[*on];
         const LaneLayout& lay = road.road.layout;
         std::optional<TransverseStyle> cstyle;
         double band = opt.crossing_depth;
         if (is_crossing(t)) {
             cstyle = crossing_style(t);
-            if (const auto w = t.get("width"); w && parse_width(*w) && *parse_width(*w) <= 10.0) band = *parse_width(*w);
+            if (const auto w = t.get("width")) {
+                if (const auto m = parse_width(*w); m && *m <= 10.0) band = *m;
+            }
             if (cstyle) placer.add(*on, s, Direction::both, TransverseKind::crossing, *cstyle, band, f);
             else ++sum.unmarked_crossings;
         }
@@ -288,29 +292,25 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
         const bool stop = t.is("highway", "stop"), give_way = t.is("highway", "give_way");
         if (is_crossing(t) && !crossing_style(t)) ++sum.unmarked_crossings;
         if (!signals && !stop && !give_way) continue;
-        const auto& jn = net.junctions[junction_of_node.at(f.id)];
-        auto in_j = [&](std::int64_t n) { return std::find(jn.osm_node_ids.begin(), jn.osm_node_ids.end(), n) != jn.osm_node_ids.end(); };
         std::vector<std::pair<std::size_t, Direction>> entries;
-        int best = std::numeric_limits<int>::max();
-        for (std::size_t r = 0; r < net.roads.size(); ++r) {
-            const auto& road = net.roads[r].road;
-            if (net.road_junction[r] >= 0 || net.roads[r].markings.empty()) continue;
-            if (in_j(road.to_node)) entries.emplace_back(r, Direction::forward);
-            if (in_j(road.from_node)) entries.emplace_back(r, Direction::backward);
+        for (const auto n : net.junctions[junction_of_node.at(f.id)].osm_node_ids) {
+            if (const auto it = entering_at.find(n); it != entering_at.end()) entries.insert(entries.end(), it->second.begin(), it->second.end());
         }
+        // In road order, entering at the end before the start, so that the lines come out in the same
+        // order whichever of the area's nodes carries the feature.
+        std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+            return a.first != b.first ? a.first < b.first : a.second == Direction::forward && b.second != Direction::forward;
+        });
+        int best = std::numeric_limits<int>::max();
         for (const auto& [r, d] : entries) best = std::min(best, rank(net.roads[r].road.highway));
-        const bool every = signals || t.is("stop", "all");
+        // Roads of the best class keep right of way from a sign, unless all are of that class.
+        const bool one_class = std::all_of(entries.begin(), entries.end(), [&](const auto& e) { return rank(net.roads[e.first].road.highway) <= best; });
+        const bool every = signals || t.is("stop", "all") || one_class;
         for (const auto& [r, d] : entries) {
-            if (!every && rank(net.roads[r].road.highway) <= best && entries.size() > 1) {
-                // Roads of the best class keep right of way, unless all are of that class.
-                bool all_best = true;
-                for (const auto& [r2, d2] : entries) all_best = all_best && rank(net.roads[r2].road.highway) <= best;
-                if (!all_best) continue;
-            }
+            if (!every && rank(net.roads[r].road.highway) <= best) continue;
             const auto& lay = net.roads[r].road.layout;
             if (lay.oneway != 0 && (lay.oneway == 1) != (d == Direction::forward)) continue; // leaves the junction
-            const double len = piece_of(net.roads[r], f.at).len;
-            const auto room = placer.room(r, len);
+            const auto room = placer.room(r, piece_of(net.roads[r], f.at).len);
             if (!room) {
                 ++sum.no_room;
                 continue;

@@ -380,6 +380,12 @@ double distance_to_segment(Point2 p, Point2 a, Point2 b) {
     return dist(p, add(a, mul(ab, t)));
 }
 
+double distance_to_polyline(const Polyline& line, Point2 p) {
+    double best = 1e300;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) best = std::min(best, distance_to_segment(p, line[i], line[i + 1]));
+    return best;
+}
+
 Point2 point_at(const Polyline& line, double s) {
     if (line.empty()) return {};
     if (s <= 0.0) return line.front();

@@ -62,6 +62,9 @@ std::optional<Point2> segment_intersection(Point2 a, Point2 b, Point2 c, Point2 
 
 /// Distance from p to segment ab, metres.
 double distance_to_segment(Point2 p, Point2 a, Point2 b);
+/// Distance from p to the nearest point of the line (or ring), metres; 1e300 for a line of fewer
+/// than two points.
+double distance_to_polyline(const Polyline& line, Point2 p);
 
 /// The point at arclength s along the line (clamped to its ends).
 Point2 point_at(const Polyline& line, double s);
