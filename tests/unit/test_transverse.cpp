@@ -168,3 +168,13 @@ TEST(Transverse, NodesOffTheRoadsGiveNothing) {
     EXPECT_FALSE(is_transverse_feature({{"railway", "level_crossing"}, {"crossing", "barrier"}}));
     EXPECT_FALSE(is_transverse_feature({{"highway", "bus_stop"}}));
 }
+
+TEST(Transverse, AtABendTheLineStandsSquareToBoth) {
+    // A stop sign on the corner node of a street that turns 90 degrees: the line bisects the bend.
+    const std::vector<WayInput> ways{way(8, {80, 81, 82}, {{0, 300}, {30, 300}, {30, 330}}, kResidential)};
+    const auto r = place(ways, {node(81, {30, 300}, {{"highway", "stop"}, {"direction", "forward"}})});
+    ASSERT_EQ(r.placed.size(), 1u);
+    const auto& g = r.placed[0].marking.geometry;
+    expect_at(g[0], {30, 300}, "centre end");
+    expect_at(g[1], {30 + 3 / std::sqrt(2.0), 300 - 3 / std::sqrt(2.0)}, "kerb end, on the bisector's normal");
+}
