@@ -229,18 +229,17 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
             at_junction.push_back(i);
             continue;
         }
-        // The road piece the node lies on (a node at a way split ends two: either serves).
-        std::optional<std::size_t> on;
-        std::optional<Piece> piece; // the road piece in a frame at the node
+        // The road pieces the node lies on (a node at a way split ends two); the first carries the
+        // crossing and gives the directions, a line before the node may lie on the other.
+        std::vector<std::pair<std::size_t, Piece>> pieces; // in frames at the node
         for (const auto way : ways_of[i]) {
             for (const auto r : roads_of_way[way]) {
                 Piece p = piece_of(net.roads[r], f.at);
-                if (distance_to_polyline(p.line, {0.0, 0.0}) > opt.match_tolerance) continue;
-                on = r, piece = std::move(p);
-                break;
+                if (distance_to_polyline(p.line, {0.0, 0.0}) <= opt.match_tolerance) pieces.emplace_back(r, std::move(p));
             }
-            if (on) break;
         }
+        const std::optional<std::size_t> on = pieces.empty() ? std::nullopt : std::optional<std::size_t>(pieces.front().first);
+        const Piece* piece = pieces.empty() ? nullptr : &pieces.front().second;
         if (!on) {
             ++sum.off_road;
             continue;
@@ -278,16 +277,40 @@ std::vector<PlacedTransverse> place_transverse(const std::vector<WayInput>& ways
             else dirs = {to_end ? Direction::forward : Direction::backward};
         }
         // Before the crossing band where the node is a crossing too; inside the stretch where the
-        // lines run (a node inside a junction area puts its line at the area's edge).
+        // lines run (a node inside a junction area puts its line at the area's edge). Where "before"
+        // falls off the piece's end at the node, it lies on the piece that ends there too, for the
+        // traffic on it heading for the node.
         const double back = cstyle ? band / 2.0 + opt.gap_before_crossing : 0.0;
-        const auto room = placer.room(*on, len);
         for (const Direction d : dirs) {
-            if (!room) {
+            std::size_t ri = *on;
+            Direction dd = d;
+            double at = d == Direction::forward ? s - back : s + back;
+            double piece_len = len;
+            if (at < 0.0 || at > len) {
+                const std::int64_t end = at < 0.0 ? road.road.from_node : road.road.to_node;
+                const auto other = std::find_if(pieces.begin() + 1, pieces.end(), [&](const auto& c) {
+                    const auto& rr = net.roads[c.first].road;
+                    return end == f.id && (rr.to_node == f.id || rr.from_node == f.id);
+                });
+                if (other == pieces.end()) {
+                    ++sum.no_room;
+                    continue;
+                }
+                const auto& rr = net.roads[other->first].road;
+                ri = other->first, piece_len = other->second.len;
+                dd = rr.to_node == f.id ? Direction::forward : Direction::backward;
+                at = dd == Direction::forward ? piece_len - back : back;
+            }
+            // Into a junction area ahead the line goes back to the area's edge; behind the traffic (in
+            // the area it has just left) there is no line to draw.
+            const auto room = placer.room(ri, piece_len);
+            const bool behind = room && (dd == Direction::forward ? at < room->first : at > room->second);
+            if (!room || behind) {
                 ++sum.no_room;
                 continue;
             }
-            const double at = std::clamp(d == Direction::forward ? s - back : s + back, room->first, room->second);
-            placer.add(*on, at, d, give_way ? TransverseKind::give_way_line : TransverseKind::stop_line,
+            placer.add(ri, std::clamp(at, room->first, room->second), dd,
+                       give_way ? TransverseKind::give_way_line : TransverseKind::stop_line,
                        give_way ? TransverseStyle::dashed : TransverseStyle::solid, opt.line_depth, f);
         }
     }

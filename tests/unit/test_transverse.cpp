@@ -178,3 +178,21 @@ TEST(Transverse, AtABendTheLineStandsSquareToBoth) {
     expect_at(g[0], {30, 300}, "centre end");
     expect_at(g[1], {30 + 3 / std::sqrt(2.0), 300 - 3 / std::sqrt(2.0)}, "kerb end, on the bisector's normal");
 }
+
+TEST(Transverse, BeforeACrossingAtAWaySplitIsOnThePieceThatEndsThere) {
+    // A signalled crossing on the node where a one-way street's two ways meet: the stop line goes 2.5 m
+    // before it, on the first way, not onto the crossing.
+    const Tags t{{"highway", "tertiary"}, {"oneway", "yes"}, {"lanes", "2"}};
+    const std::vector<WayInput> ways{way(9, {90, 91}, {{0, 400}, {40, 400}}, t), way(10, {91, 92}, {{40, 400}, {80, 400}}, t)};
+    for (const auto& order : {std::vector<std::int64_t>{9, 10}, std::vector<std::int64_t>{10, 9}}) {
+        std::vector<WayInput> w;
+        for (const auto id : order) w.push_back(ways[id == 9 ? 0 : 1]);
+        const auto r = place(w, {node(91, {40, 400}, {{"highway", "traffic_signals"}, {"crossing", "traffic_signals"}})});
+        ASSERT_EQ(r.placed.size(), 2u);
+        const auto& stop = r.placed[1].marking;
+        EXPECT_EQ(stop.kind, TransverseKind::stop_line);
+        EXPECT_EQ(r.net.roads[r.placed[1].road].road.osm_way_id, 9);
+        expect_at(stop.geometry[0], {37.5, 403}, "left end");
+        expect_at(stop.geometry[1], {37.5, 397}, "right end");
+    }
+}
