@@ -441,8 +441,7 @@ std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s, const std::vector
     } else if (auto p = c.get("cycleway")) {
         if (*p == "lane") lane = true;
         // A contraflow lane lies where the other direction would drive.
-        if (*p == "opposite_lane" && oneway != 0 &&
-            s == (c.side == DrivingSide::right ? Side::left : Side::right)) {
+        if (*p == "opposite_lane" && oneway != 0 && s == oncoming_side(c.side, oneway)) {
             lane = opposite = true;
         }
     }
@@ -451,7 +450,7 @@ std::vector<Slot> side_lanes(const Ctx& c, int oneway, Side s, const std::vector
     if (std::find(listed_bicycle.begin(), listed_bicycle.end(), dir) != listed_bicycle.end()) lane = false;
     if (lane) {
         Direction bdir = dir;
-        const bool contraflow_side = s == (c.side == DrivingSide::right ? Side::left : Side::right);
+        const bool contraflow_side = s == oncoming_side(c.side, oneway);
         if (oneway != 0 && (opposite || (contraflow_side && c.t.is("oneway:bicycle", "no")))) {
             bdir = oneway == 1 ? Direction::backward : Direction::forward;
         }

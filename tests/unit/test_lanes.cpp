@@ -427,3 +427,16 @@ TEST(Lanes, Osm2LanesFullSetBeyondTheSharedCases) {
         EXPECT_EQ(got, c.motor) << c.name;
     }
 }
+
+TEST(Lanes, ContraflowCycleLaneOfAWayOneWayAgainstItsDrawing) {
+    // oneway=-1: traffic runs against the way, so its oncoming side (the contraflow lane's) is the
+    // way's right with right-hand traffic, as the busway's is.
+    const auto l = read({{"highway", "residential"}, {"oneway", "-1"}, {"cycleway", "opposite_lane"}});
+    EXPECT_EQ(types(l), "travel bicycle");
+    EXPECT_EQ(dirs(l), "bf");
+    const auto s = read({{"highway", "residential"}, {"oneway", "-1"}, {"oneway:bicycle", "no"}, {"cycleway:right", "lane"}});
+    EXPECT_EQ(types(s), "travel bicycle");
+    EXPECT_EQ(s.lanes[1].direction, Direction::forward) << "the contraflow side's lane runs with the way";
+    // oneway=yes as before: the contraflow lane on the left.
+    EXPECT_EQ(types(read({{"highway", "residential"}, {"oneway", "yes"}, {"cycleway", "opposite_lane"}})), "bicycle travel");
+}
