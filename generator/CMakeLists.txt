@@ -14,6 +14,7 @@ add_library(lanemap_generator
   src/network_markings.cpp
   src/network_geometry.cpp
   src/transverse.cpp
+  src/symbols.cpp
   src/through_lines.cpp
   src/polygon_union.cpp
   src/validate.cpp

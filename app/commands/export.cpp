@@ -47,6 +47,14 @@ public:
                 std::fprintf(stderr, "lanemap: %s: %lld stop lines, give-way lines and crossings\n", opt_.output.c_str(),
                              static_cast<long long>(s.transverse));
             }
+            if (s.symbols) {
+                std::fprintf(stderr, "lanemap: %s: %lld turn arrows and lane symbols\n", opt_.output.c_str(),
+                             static_cast<long long>(s.symbols));
+            }
+            if (s.regulatory_elements) {
+                std::fprintf(stderr, "lanemap: %s: %lld regulatory elements (traffic lights and signs with their stop lines)\n",
+                             opt_.output.c_str(), static_cast<long long>(s.regulatory_elements));
+            }
         }
         return 0;
     }

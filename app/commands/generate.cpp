@@ -112,6 +112,8 @@ public:
             j["transverse"] = {{"stop_lines", t.stop_lines}, {"give_way_lines", t.give_way_lines}, {"crossings", t.crossings},
                                {"unmarked_crossings", t.unmarked_crossings}, {"off_road", t.off_road},
                                {"no_room", t.no_room}, {"merged", t.merged}};
+            const auto& y = s.symbols;
+            j["symbols"] = {{"arrows", y.arrows}, {"bus", y.bus}, {"bicycle", y.bicycle}, {"arrows_without_room", y.no_room}};
             j["warnings"] = s.warnings.by_kind;
             if (!opt_.keep_edits.empty()) j["edits"] = {{"applied", s.edits_applied}, {"unplaced", s.edits_unplaced}};
             std::cout << j.dump(2) << "\n";
@@ -130,6 +132,11 @@ public:
                 std::fprintf(stderr, "lanemap: %lld stop lines, %lld give-way lines, %lld crossings (%lld unmarked crossings left out)\n",
                              static_cast<long long>(t.stop_lines), static_cast<long long>(t.give_way_lines),
                              static_cast<long long>(t.crossings), static_cast<long long>(t.unmarked_crossings));
+            }
+            if (const auto& y = s.symbols; y.arrows + y.bus + y.bicycle + y.no_room > 0) {
+                std::fprintf(stderr, "lanemap: %lld turn arrows (%lld without room), %lld bus lane and %lld cycle lane symbols\n",
+                             static_cast<long long>(y.arrows), static_cast<long long>(y.no_room), static_cast<long long>(y.bus),
+                             static_cast<long long>(y.bicycle));
             }
             if (s.outside_bounds) {
                 std::fprintf(stderr, "lanemap: %lld ways outside the bounds skipped\n",

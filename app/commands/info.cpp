@@ -36,6 +36,8 @@ public:
             j["markings_by_style"] = c.markings_by_style;
             j["transverse_markings"] = c.transverse;
             j["transverse_by_kind"] = c.transverse_by_kind;
+            j["surface_symbols"] = c.symbols;
+            j["symbols_by_kind"] = c.symbols_by_kind;
             j["junctions"] = c.junctions;
             j["junctions_by_kind"] = c.junctions_by_kind;
             j["junctions_by_review"] = c.junctions_by_review;
@@ -54,6 +56,10 @@ public:
         if (c.transverse) {
             std::printf("across the road: %lld\n", static_cast<long long>(c.transverse));
             for (const auto& [k, n] : c.transverse_by_kind) std::printf("  %-15s %lld\n", k.c_str(), static_cast<long long>(n));
+        }
+        if (c.symbols) {
+            std::printf("symbols:         %lld\n", static_cast<long long>(c.symbols));
+            for (const auto& [k, n] : c.symbols_by_kind) std::printf("  %-15s %lld\n", k.c_str(), static_cast<long long>(n));
         }
         std::printf("junctions:       %lld\n", static_cast<long long>(c.junctions));
         for (const auto& [k, n] : c.junctions_by_kind) std::printf("  kind=%-13s %lld\n", k.c_str(), static_cast<long long>(n));

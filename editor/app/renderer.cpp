@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <QFileInfo>
 #include <QFontMetrics>
@@ -157,6 +158,81 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
             if (t.style == TransverseStyle::dashed && 0.5 * px >= 2) pen.setDashPattern({0.5 * px / w, 0.25 * px / w});
             p.setPen(pen);
             p.drawLine(a, b);
+        }
+        p.setOpacity(1.0);
+    }
+    if (layers.markings.visible && !doc.symbols().empty()) {
+        // Arrows and lane symbols at their true size, drawn once a lane is wider than 12 px.
+        p.setOpacity(layers.markings.opacity);
+        const double px = 1.0 / v.metres_per_px;
+        for (const auto& y : doc.symbols()) {
+            if (3.0 * px < 12.0) break;
+            const double a = y.bearing * std::numbers::pi / 180.0;
+            const QPointF u(std::sin(a), std::cos(a)), left(-u.y(), u.x()); // local metres, y north
+            auto at = [&](double along, double across) { return v.to_screen(y.at + u * along + left * across); };
+            const double L = y.length;
+            p.setPen(QPen(QColor(250, 250, 250), std::max(1.5, 0.15 * px), Qt::SolidLine, Qt::FlatCap, Qt::MiterJoin));
+            p.setBrush(Qt::NoBrush);
+            if (y.kind == SymbolKind::arrow) {
+                // The shaft from the tail to the fork, then a branch with a head per turn.
+                auto head = [&](QPointF tip, QPointF dir) { // dir in local metres, unit
+                    const QPointF side(-dir.y(), dir.x());
+                    const QPointF base = tip - dir * (0.22 * L);
+                    QPolygonF tri{v.to_screen(tip), v.to_screen(base + side * (0.12 * L)), v.to_screen(base - side * (0.12 * L))};
+                    p.setBrush(QColor(250, 250, 250));
+                    p.drawPolygon(tri);
+                    p.setBrush(Qt::NoBrush);
+                };
+                const double fork = 0.05 * L;
+                p.drawLine(at(-L / 2, 0), at(fork, 0));
+                for (const auto& part : y.value.split(';')) {
+                    const double sgn = part.contains("right") ? -1.0 : 1.0; // + is left
+                    double deg = 0.0;
+                    if (part == "through") deg = 0;
+                    else if (part.startsWith("slight_") || part.startsWith("merge_to_") || part.startsWith("slide_")) deg = 40;
+                    else if (part.startsWith("sharp_")) deg = 120;
+                    else if (part == "reverse") deg = 180;
+                    else deg = 80;
+                    const double r = deg * std::numbers::pi / 180.0;
+                    const QPointF dir = u * std::cos(r) + left * (sgn * std::sin(r));
+                    if (part == "reverse") {
+                        // Back down beside the shaft on the left.
+                        const QPointF s0 = y.at + u * fork, s1 = s0 + left * (0.3 * L);
+                        p.drawLine(v.to_screen(s0), v.to_screen(s1));
+                        p.drawLine(v.to_screen(s1), v.to_screen(s1 - u * (0.25 * L)));
+                        head(s1 - u * (0.45 * L), -u);
+                        continue;
+                    }
+                    const double reach = deg == 0 ? L / 2 - fork : 0.35 * L;
+                    const QPointF tip = y.at + u * fork + dir * reach;
+                    p.drawLine(at(fork, 0), v.to_screen(tip - dir * (0.2 * L)));
+                    head(tip, dir);
+                }
+                continue;
+            }
+            // Text or symbol along the lane, upright for the driver coming towards it.
+            p.save();
+            p.translate(v.to_screen(y.at));
+            p.rotate(y.bearing);
+            if (y.kind == SymbolKind::bus) {
+                QFont f = p.font();
+                f.setPixelSize(std::max(4, static_cast<int>(L * px / 1.2)));
+                f.setBold(true);
+                p.setFont(f);
+                p.setPen(QColor(250, 250, 250));
+                p.drawText(QRectF(-1.5 * px, -L * px / 2, 3.0 * px, L * px), Qt::AlignCenter, y.value);
+            } else {
+                // A bicycle seen from the side, wheels along the lane.
+                const double r = 0.28 * L * px / 1.8;
+                const QPointF w1(0, -0.28 * L * px), w2(0, 0.28 * L * px);
+                p.drawEllipse(w1, r, r);
+                p.drawEllipse(w2, r, r);
+                const QPointF seat(0.2 * L * px, 0.05 * L * px), bar(0.25 * L * px, -0.2 * L * px);
+                p.drawPolyline(QPolygonF{w2, seat, QPointF(0, 0), w2});
+                p.drawPolyline(QPolygonF{QPointF(0, 0), bar, w1});
+                p.drawLine(seat, bar);
+            }
+            p.restore();
         }
         p.setOpacity(1.0);
     }

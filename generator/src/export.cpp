@@ -117,6 +117,23 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
                     t.geometry);
             ++sum.transverse;
         });
+        store.for_each_symbol([&](const SurfaceSymbol& y) {
+            nlohmann::ordered_json f;
+            f["type"] = "Feature";
+            f["properties"] = {{"layer", "symbol"},
+                               {"marking", to_string(y.kind)},
+                               {"value", y.value},
+                               {"direction", to_string(y.direction)},
+                               {"bearing", y.bearing},
+                               {"length", y.length},
+                               {"lane", y.lane},
+                               {"road_id", y.road_id},
+                               {"osm_way_id", y.osm_way_id}};
+            f["geometry"] = {{"type", "Point"}, {"coordinates", line_coords({y.at}).front()}};
+            os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+            first = false;
+            ++sum.symbols;
+        });
     }
     os << "\n]}\n";
     return sum;
@@ -222,6 +239,27 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
                 nodes);
             ++sum.transverse;
         });
+        // A symbol is a node of its own (never one of a line's): the lane's middle, with its bearing
+        // in OSM's `direction` (degrees clockwise from north).
+        store.for_each_symbol([&](const SurfaceSymbol& y) {
+            char bearing[32], len[32];
+            std::snprintf(bearing, sizeof bearing, "%.0f", y.bearing);
+            std::snprintf(len, sizeof len, "%.1f", y.length);
+            os << "  <node id='" << next_node-- << "' lat='" << coord(y.at.lat) << "' lon='" << coord(y.at.lon) << "'>\n";
+            std::vector<std::pair<std::string, std::string>> tags{{"marking", std::string(to_string(y.kind))}};
+            if (y.kind == SymbolKind::arrow) tags.emplace_back("turn", y.value);
+            else tags.emplace_back("lanemap:value", y.value);
+            tags.insert(tags.end(), {{"direction", bearing},
+                                     {"lanemap:direction", std::string(to_string(y.direction))},
+                                     {"lanemap:lane", std::to_string(y.lane)},
+                                     {"lanemap:length", len},
+                                     {"lanemap:road_id", std::to_string(y.road_id)},
+                                     {"source:osm_way_id", std::to_string(y.osm_way_id)}});
+            for (const auto& [k, v] : tags) os << "    <tag k='" << xml_escape(k) << "' v='" << xml_escape(v) << "'/>\n";
+            os << "  </node>\n";
+            ++sum.nodes;
+            ++sum.symbols;
+        });
     }
     os << "</osm>\n";
     return sum;
@@ -241,6 +279,7 @@ ExportSummary export_map(const Store& store, const ExportOptions& opt) {
         const auto l = export_lanelet2(store, opt.output);
         ExportSummary sum;
         sum.markings = l.ways, sum.nodes = l.nodes, sum.lanelets = l.lanelets;
+        sum.transverse = l.transverse, sum.symbols = l.symbols, sum.regulatory_elements = l.regulatory_elements;
         return sum;
     }
     AtomicFile out(opt.output);

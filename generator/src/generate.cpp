@@ -4,6 +4,7 @@
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/network.hpp"
+#include "lanemap/generator/symbols.hpp"
 #include "feature_handler.hpp"
 #include "road_handler.hpp"
 #include "lanemap/map/accuracy.hpp"
@@ -148,6 +149,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.carriageway_splits = net.carriageway_splits;
         auto transverse = opt.junctions ? place_transverse(ways, net, features.take(ways), TransverseOptions{}, sum.transverse)
                                         : std::vector<PlacedTransverse>{};
+        auto symbols = opt.junctions ? place_symbols(net, transverse, SymbolOptions{}, sum.symbols) : std::vector<PlacedSymbol>{};
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();
@@ -174,6 +176,10 @@ GenerateSummary generate(const GenerateOptions& opt) {
         for (auto& t : transverse) {
             t.marking.road_id = net.roads[t.road].road.id;
             store->insert_transverse(t.marking);
+        }
+        for (auto& y : symbols) {
+            y.symbol.road_id = net.roads[y.road].road.id;
+            store->insert_symbol(y.symbol);
         }
 
         std::string stamp = header.get("osmosis_replication_timestamp");

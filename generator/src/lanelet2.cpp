@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 #include <set>
 #include <unordered_map>
 
@@ -160,6 +161,25 @@ std::optional<MarkingStyle> style_of(const LineString& l) {
     return MarkingStyle::solid; // unknown subtype of a painted line: drawn solid
 }
 
+/// Lanelet2's arrow subtypes (straight, left, right, straight_left, straight_right, left_right) for
+/// turn:lanes values; other turns keep OSM's names, ';' read as '_' ("slight_left", "left_reverse").
+std::string arrow_subtype(const std::string& turn) {
+    std::set<std::string> parts;
+    std::size_t at = 0;
+    while (at <= turn.size()) {
+        const auto end = std::min(turn.find(';', at), turn.size());
+        parts.insert(turn.substr(at, end - at));
+        at = end + 1;
+    }
+    const bool s = parts.count("through"), l = parts.count("left"), r = parts.count("right");
+    if (parts.size() == 1 && (s || l || r)) return s ? "straight" : l ? "left" : "right";
+    if (parts.size() == 2 && s && (l || r)) return l ? "straight_left" : "straight_right";
+    if (parts.size() == 2 && l && r) return "left_right";
+    std::string out = turn;
+    std::replace(out.begin(), out.end(), ';', '_');
+    return out;
+}
+
 std::string_view lanelet_subtype(MarkingStyle s) {
     switch (s) {
     case MarkingStyle::solid: return "solid";
@@ -233,7 +253,11 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
     std::map<std::int64_t, std::map<int, Marking>> by_road;
     store.for_each_marking([&](const Marking& m) { by_road[m.road_id][m.position] = m; });
     std::map<std::int64_t, int> oneway;
-    store.for_each_road([&](const Road& r) { oneway[r.id] = r.layout.oneway; });
+    std::map<std::int64_t, LaneLayout> layouts;
+    store.for_each_road([&](const Road& r) {
+        oneway[r.id] = r.layout.oneway;
+        layouts[r.id] = r.layout;
+    });
     AtomicFile out(output);
     Lanelet2ExportSummary sum;
     {
@@ -285,22 +309,89 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 ++sum.ways;
             }
         // Paint across the road as Lanelet2's own line types: stop_line (a give-way line: subtype
-        // dashed), zebra_marking, pedestrian_marking (a crossing's edge lines). No regulatory
-        // elements yet: they need the lanelets a line belongs to.
+        // dashed), zebra_marking, pedestrian_marking (a crossing's edge lines). A stop or give-way
+        // line is the ref_line of a regulatory element (traffic_light at signals, else traffic_sign)
+        // that the lanelets it spans reference; its light or sign stands at the kerb side's end of
+        // the line, a metre out (OSM says where the signal is, not where its post stands).
+        const bool right_hand = store.meta("driving_side").value_or("right") != "left";
+        std::map<std::pair<std::int64_t, int>, std::vector<std::int64_t>> regulations; // (road, lane) -> relations
+        auto write_way = [&](const std::vector<std::int64_t>& ids, const std::string& tags) {
+            const std::int64_t wid = next--;
+            ways += "  <way id='" + std::to_string(wid) + "' visible='true' version='1'>\n";
+            for (auto id : ids) ways += "    <nd ref='" + std::to_string(id) + "' />\n";
+            ways += tags + "  </way>\n";
+            ++sum.ways;
+            return wid;
+        };
         store.for_each_transverse([&](const TransverseMarking& t) {
             const auto ids = node_ids(t.geometry);
             if (ids.size() < 2) return;
-            ways += "  <way id='" + std::to_string(next--) + "' visible='true' version='1'>\n";
-            for (auto id : ids) ways += "    <nd ref='" + std::to_string(id) + "' />\n";
+            std::string tags;
             if (t.kind == TransverseKind::crossing) {
-                ways += std::string("    <tag k='type' v='") + (t.style == TransverseStyle::zebra ? "zebra_marking" : "pedestrian_marking") + "' />\n";
+                tags = std::string("    <tag k='type' v='") + (t.style == TransverseStyle::zebra ? "zebra_marking" : "pedestrian_marking") + "' />\n";
             } else {
-                ways += "    <tag k='type' v='stop_line' />\n";
-                if (t.kind == TransverseKind::give_way_line) ways += "    <tag k='subtype' v='dashed' />\n";
+                tags = "    <tag k='type' v='stop_line' />\n";
+                if (t.kind == TransverseKind::give_way_line) tags += "    <tag k='subtype' v='dashed' />\n";
             }
-            ways += "  </way>\n";
-            ++sum.ways;
+            const std::int64_t line = write_way(ids, tags);
             ++sum.transverse;
+            if (t.kind == TransverseKind::crossing) return;
+            const auto road = layouts.find(t.road_id);
+            if (road == layouts.end()) return;
+            // The lanes the line spans: those of its traffic between its two ends.
+            const LocalProjection proj(t.geometry.front());
+            const Point2 b = proj.forward(t.geometry.back());
+            const double span = std::hypot(b.x, b.y);
+            const auto& lay = road->second;
+            std::vector<int> lanes;
+            for (std::size_t i = 0; i < lay.lanes.size(); ++i) {
+                const auto d = lay.lanes[i].direction;
+                if (d != t.direction && d != Direction::both && t.direction != Direction::both) continue;
+                if (lay.lanes[i].type == LaneType::parking || lay.lanes[i].type == LaneType::shoulder) continue;
+                lanes.push_back(static_cast<int>(i));
+            }
+            if (lanes.empty() || span <= 0.0) return;
+            // The kerb side's end: the right of the traffic with right-hand traffic.
+            const bool along = t.direction != Direction::backward;
+            const bool at_back = along == right_hand;
+            const Point2 u{b.x / span, b.y / span};
+            const Point2 end = at_back ? b : Point2{0.0, 0.0};
+            const double out_sign = at_back ? 1.0 : -1.0;
+            const std::vector<LonLat> post{proj.reverse({end.x + out_sign * 1.0 * u.x, end.y + out_sign * 1.0 * u.y}),
+                                           proj.reverse({end.x + out_sign * 1.5 * u.x, end.y + out_sign * 1.5 * u.y})};
+            const bool signals = t.source.find("traffic_signals") != std::string::npos;
+            std::string sign_tags;
+            if (signals) {
+                sign_tags = "    <tag k='type' v='traffic_light' />\n    <tag k='subtype' v='red_yellow_green' />\n    <tag k='height' v='0.8' />\n";
+            } else {
+                // No country is known here, so not Lanelet2's ISO code + number ("de206"): the OSM value.
+                sign_tags = std::string("    <tag k='type' v='traffic_sign' />\n    <tag k='subtype' v='") +
+                            (t.kind == TransverseKind::give_way_line ? "give_way" : "stop") + "' />\n";
+            }
+            const std::int64_t sign = write_way(node_ids(post), sign_tags);
+            const std::int64_t rid = next--;
+            rels += "  <relation id='" + std::to_string(rid) + "' visible='true' version='1'>\n";
+            rels += "    <member type='way' ref='" + std::to_string(sign) + "' role='refers' />\n";
+            rels += "    <member type='way' ref='" + std::to_string(line) + "' role='ref_line' />\n";
+            rels += std::string("    <tag k='type' v='regulatory_element' />\n    <tag k='subtype' v='") +
+                    (signals ? "traffic_light" : "traffic_sign") + "' />\n";
+            rels += "    <tag k='lanemap:osm_node_id' v='" + std::to_string(t.osm_node_id) + "' />\n  </relation>\n";
+            ++sum.regulatory_elements;
+            for (const int lane : lanes) regulations[{t.road_id, lane}].push_back(rid);
+        });
+        // Turn arrows as Lanelet2's arrow (tail to head along the lane, two points), the lane symbols
+        // as `symbol` line strings of lanemap's own subtypes (bus, bicycle).
+        store.for_each_symbol([&](const SurfaceSymbol& y) {
+            const LocalProjection proj(y.at);
+            const double a = y.bearing * std::numbers::pi / 180.0, h = y.length / 2.0;
+            const Point2 u{std::sin(a), std::cos(a)};
+            const auto ids = node_ids({proj.reverse({-h * u.x, -h * u.y}), proj.reverse({h * u.x, h * u.y})});
+            if (ids.size() < 2) return;
+            std::string tags = y.kind == SymbolKind::arrow
+                                   ? "    <tag k='type' v='arrow' />\n    <tag k='subtype' v='" + arrow_subtype(y.value) + "' />\n"
+                                   : "    <tag k='type' v='symbol' />\n    <tag k='subtype' v='" + std::string(to_string(y.kind)) + "' />\n";
+            write_way(ids, tags);
+            ++sum.symbols;
         });
         for (const auto& [road, ms] : by_road)
             for (auto it = ms.begin(); it != ms.end(); ++it) {
@@ -311,6 +402,8 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 rels += "    <member type='way' ref='" + std::to_string(way_of[it->second.id]) + "' role='left' />\n";
                 rels += "    <member type='way' ref='" + std::to_string(way_of[nx->second.id]) + "' role='right' />\n";
                 rels += "    <tag k='type' v='lanelet' />\n    <tag k='subtype' v='road' />\n    <tag k='location' v='urban' />\n";
+                if (const auto reg = regulations.find({road, it->first}); reg != regulations.end())
+                    for (const auto id : reg->second) rels += "    <member type='relation' ref='" + std::to_string(id) + "' role='regulatory_element' />\n";
                 rels += std::string("    <tag k='one_way' v='") + (oneway[road] != 0 ? "yes" : "no") + "' />\n  </relation>\n";
                 ++sum.lanelets;
             }

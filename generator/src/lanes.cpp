@@ -380,6 +380,46 @@ void apply_change_lanes(const Ctx& c, std::vector<Slot>& motor, int oneway) {
     });
 }
 
+/// One lane's turn:lanes entry, its known parts kept in the order given ("left;through"); "none" and an
+/// empty entry mean no arrow. Unknown parts are dropped with a warning.
+std::string read_turn(const Ctx& c, std::string_view v, const std::string& key) {
+    static constexpr std::string_view kTurns[] = {"left", "slight_left", "sharp_left", "through", "right", "slight_right",
+                                                  "sharp_right", "reverse", "merge_to_left", "merge_to_right", "slide_left", "slide_right"};
+    std::string out;
+    std::size_t at = 0;
+    while (at <= v.size()) {
+        const std::size_t end = std::min(v.find(';', at), v.size());
+        const std::string_view part = trim(v.substr(at, end - at));
+        at = end + 1;
+        if (part.empty() || part == "none") continue;
+        if (std::find(std::begin(kTurns), std::end(kTurns), part) == std::end(kTurns)) {
+            c.w.add("turn:lanes: unknown value", key + "=" + std::string(v) + " ('" + std::string(part) + "' ignored)");
+            continue;
+        }
+        out += (out.empty() ? "" : ";") + std::string(part);
+    }
+    return out;
+}
+
+/// turn:lanes (and its :forward/:backward forms), then turn / turn:forward / turn:backward for the
+/// lanes of a direction that no per-lane list named.
+void apply_turn_lanes(const Ctx& c, std::vector<Slot>& motor, int oneway) {
+    std::vector<bool> listed(motor.size(), false);
+    per_lane(c, motor, oneway, "turn:lanes", [&](Slot& s, std::string_view v, const std::string& key) {
+        s.lane.turn = read_turn(c, v, key);
+        listed[static_cast<std::size_t>(&s - motor.data())] = true;
+    });
+    for (std::size_t i = 0; i < motor.size(); ++i) {
+        const Direction d = motor[i].lane.direction;
+        if (listed[i] || d == Direction::both) continue;
+        const std::string key = std::string("turn:") + (d == Direction::forward ? "forward" : "backward");
+        auto v = c.get(key);
+        std::string used = key;
+        if (!v && (oneway == 0 || (oneway == 1) == (d == Direction::forward))) v = c.get("turn"), used = "turn";
+        if (v) motor[i].lane.turn = read_turn(c, *v, used);
+    }
+}
+
 void apply_lane_widths(const Ctx& c, std::vector<Slot>& motor, int oneway, bool& any) {
     per_lane(c, motor, oneway, "width:lanes", [&](Slot& s, std::string_view v, const std::string& key) {
         if (v.empty()) return;
@@ -612,6 +652,7 @@ LaneLayout interpret_lanes(const Tags& tags, DrivingSide side, Warnings& warning
     const auto listed_bicycle = insert_listed_bicycle_lanes(c, motor, oneway);
     designate_bus(c, motor, oneway, bus_left, bus_right);
     apply_change_lanes(c, motor, oneway);
+    apply_turn_lanes(c, motor, oneway);
     bool lane_widths = false;
     apply_lane_widths(c, motor, oneway, lane_widths);
     if (reversible) {

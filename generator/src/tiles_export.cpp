@@ -37,7 +37,7 @@ using Props = std::vector<std::pair<std::string, Value>>;
 
 struct Feature {
     std::uint64_t id = 0;
-    int type = 2;                        ///< 2 line, 3 polygon
+    int type = 2;                        ///< 1 point, 2 line, 3 polygon
     const Props* props = nullptr;        ///< shared by the pieces of one source feature
     std::vector<std::vector<IPt>> parts; ///< a line's points, or a polygon's one exterior ring
 };
@@ -93,6 +93,7 @@ std::string encode_layer(const std::string& name, const std::vector<Feature>& fe
             geom.push_back(zigzag(part[0].first - cursor.first));
             geom.push_back(zigzag(part[0].second - cursor.second));
             cursor = part[0];
+            if (f.type == 1) continue; // a point is its MoveTo
             geom.push_back((static_cast<std::uint32_t>(n - 1) << 3) | 2u);
             for (std::size_t i = 1; i < n; ++i) {
                 geom.push_back(zigzag(part[i].first - cursor.first));
@@ -138,6 +139,17 @@ struct ZoomRule {
 /// pieces of neighbouring tiles meet there), rings clipped with a small buffer (no seams where they are
 /// filled), simplified and thinned by the rule.
 void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<Feature>>& layer) {
+    if (src.type == 1) {
+        if (src.geometry.empty()) return;
+        double x = 0, y = 0;
+        tile_coords(src.geometry.front(), rule.z, x, y);
+        const int n = 1 << rule.z;
+        const int tx = std::clamp(static_cast<int>(std::floor(x)), 0, n - 1), ty = std::clamp(static_cast<int>(std::floor(y)), 0, n - 1);
+        const double ext = rule.extent;
+        Feature f{src.id, 1, &src.props, {{IPt{std::llround((x - tx) * ext), std::llround((y - ty) * ext)}}}};
+        layer[{rule.z, tx, ty}].push_back(std::move(f));
+        return;
+    }
     Polyline t;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const auto& p : src.geometry) {
@@ -195,7 +207,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     TilesSummary sum;
     // The three layers' features: markings (what the car reads), roads and junction areas (for a map
     // a person looks at).
-    std::vector<Source> markings, roads, junctions, transverse;
+    std::vector<Source> markings, roads, junctions, transverse, symbols;
     // Layers left out are not read (the roads are, for the kilometres of road).
     if (opt.markings) {
         // Paint across the road goes with the lines, in a layer of its own (other properties).
@@ -208,6 +220,17 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
                                    {"osm_node_id", integer(t.osm_node_id)},
                                    {"road_id", integer(t.road_id)}},
                                   t.geometry});
+        });
+        store.for_each_symbol([&](const SurfaceSymbol& y) {
+            symbols.push_back({static_cast<std::uint64_t>(y.id), 1,
+                               {{"marking", text(std::string(to_string(y.kind)))},
+                                {"value", text(y.value)},
+                                {"direction", text(std::string(to_string(y.direction)))},
+                                {"bearing", integer(std::llround(y.bearing) % 360)},
+                                {"length_dm", integer(std::llround(y.length * 10.0))},
+                                {"lane", integer(y.lane)},
+                                {"road_id", integer(y.road_id)}},
+                               {y.at}});
         });
         store.for_each_marking([&](const Marking& m) {
             markings.push_back({static_cast<std::uint64_t>(m.id), 2,
@@ -248,15 +271,20 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     std::vector<std::pair<const char*, const std::vector<Source>*>> layers;
     if (opt.markings) layers.emplace_back("markings", &markings);
     if (opt.markings && !transverse.empty()) layers.emplace_back("transverse", &transverse);
+    if (opt.markings && !symbols.empty()) layers.emplace_back("symbols", &symbols);
     if (opt.roads) layers.emplace_back("roads", &roads);
     if (opt.junctions) layers.emplace_back("junctions", &junctions);
     if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, roads, junctions)");
 
+    const int symbols_min_zoom = std::max(opt.min_zoom, std::min(opt.zoom, 14));
     // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
     auto build = [&](const ZoomRule& rule, const std::set<TileId>* only) {
         std::vector<std::map<TileId, std::vector<Feature>>> cut_layers(layers.size());
-        for (std::size_t k = 0; k < layers.size(); ++k)
+        for (std::size_t k = 0; k < layers.size(); ++k) {
+            // Symbols a few metres long are for the zooms where a lane is wider than a pixel.
+            if (layers[k].second == &symbols && rule.z < symbols_min_zoom) continue;
             for (const auto& src : *layers[k].second) cut(src, rule, cut_layers[k]);
+        }
         std::set<TileId> ids;
         for (const auto& l : cut_layers)
             for (const auto& [id, f] : l)
@@ -320,6 +348,10 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     if (opt.markings && !transverse.empty())
         vector_layers["vector_layers"].push_back(layer_json("transverse", "stop lines, give-way lines and crossings across the road",
                                                             {{"marking", "String"}, {"style", "String"}, {"direction", "String"}, {"depth_cm", "Number"}, {"osm_node_id", "Number"}, {"road_id", "Number"}}));
+    if (opt.markings && !symbols.empty())
+        vector_layers["vector_layers"].push_back(layer_json("symbols", "turn arrows and lane symbols painted in the lanes (points; bearing in degrees clockwise from north)",
+                                                            {{"marking", "String"}, {"value", "String"}, {"direction", "String"}, {"bearing", "Number"}, {"length_dm", "Number"}, {"lane", "Number"}, {"road_id", "Number"}}));
+    if (opt.markings && !symbols.empty()) vector_layers["vector_layers"].back()["minzoom"] = symbols_min_zoom;
     if (opt.junctions) vector_layers["vector_layers"].push_back(layer_json("junctions", "junction areas", {{"junction_id", "Number"}, {"kind", "String"}, {"review_status", "String"}}));
     std::map<std::string, std::string> meta{
         {"name", "lanemap markings"},

@@ -84,27 +84,6 @@ Piece piece_of(const BuiltRoad& r, LonLat origin) {
     return p;
 }
 
-/// The unit direction of the line at arclength s; at a vertex (within a centimetre) the bisector of
-/// the segments meeting there, so that a line at a bend stands square to both (a node is a vertex:
-/// taking either segment made the choice, and the line's angle, depend on rounding).
-Point2 tangent_at(const Polyline& l, double s) {
-    double acc = 0.0;
-    std::optional<Point2> before;
-    for (std::size_t i = 0; i + 1 < l.size(); ++i) {
-        const double dx = l[i + 1].x - l[i].x, dy = l[i + 1].y - l[i].y, d = std::hypot(dx, dy);
-        if (d <= 0.0) continue;
-        const Point2 u{dx / d, dy / d};
-        if (before && std::abs(s - acc) <= 0.01) {
-            const double bx = before->x + u.x, by = before->y + u.y, b = std::hypot(bx, by);
-            return b > 1e-9 ? Point2{bx / b, by / b} : u;
-        }
-        if (acc + d - 0.01 >= s || i + 2 == l.size()) return u;
-        acc += d;
-        before = u;
-    }
-    return {1.0, 0.0};
-}
-
 /// The lanes a line for traffic in `d` spans, as offsets (left, right) of the road's lines; the whole
 /// carriageway for `both`. nullopt when the road has no lane in that direction.
 std::optional<std::pair<double, double>> span(const LaneLayout& lay, Direction d) {

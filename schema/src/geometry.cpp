@@ -386,6 +386,27 @@ double distance_to_polyline(const Polyline& line, Point2 p) {
     return best;
 }
 
+// The unit direction of the line at arclength s; at a vertex (within a centimetre) the bisector of
+// the segments meeting there, so that a line at a bend stands square to both (a node is a vertex:
+// taking either segment made the choice, and the line's angle, depend on rounding).
+Point2 tangent_at(const Polyline& l, double s) {
+    double acc = 0.0;
+    std::optional<Point2> before;
+    for (std::size_t i = 0; i + 1 < l.size(); ++i) {
+        const double dx = l[i + 1].x - l[i].x, dy = l[i + 1].y - l[i].y, d = std::hypot(dx, dy);
+        if (d <= 0.0) continue;
+        const Point2 u{dx / d, dy / d};
+        if (before && std::abs(s - acc) <= 0.01) {
+            const double bx = before->x + u.x, by = before->y + u.y, b = std::hypot(bx, by);
+            return b > 1e-9 ? Point2{bx / b, by / b} : u;
+        }
+        if (acc + d - 0.01 >= s || i + 2 == l.size()) return u;
+        acc += d;
+        before = u;
+    }
+    return {1.0, 0.0};
+}
+
 Point2 point_at(const Polyline& line, double s) {
     if (line.empty()) return {};
     if (s <= 0.0) return line.front();

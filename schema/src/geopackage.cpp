@@ -93,6 +93,12 @@ public:
         OGR_F_SetGeometryDirectly(f_, geom);
         return *this;
     }
+    Out& point(LonLat p) {
+        OGRGeometryH geom = OGR_G_CreateGeometry(wkbPoint);
+        OGR_G_SetPoint_2D(geom, 0, p.lon, p.lat);
+        OGR_F_SetGeometryDirectly(f_, geom);
+        return *this;
+    }
     void write(const std::string& what) {
         if (OGR_L_CreateFeature(l_, f_) != OGRERR_NONE) throw Error("cannot write " + what + ": " + gdal_error());
     }
@@ -238,6 +244,23 @@ void write_geopackage(const Store& store, const std::string& path) {
             .line(t.geometry, false)
             .write("transverse marking " + std::to_string(t.id));
     });
+    OGRLayerH symbols = w.layer("surface_symbols", wkbPoint,
+                                {{"road_id", OFTInteger64}, {"osm_way_id", OFTInteger64}, {"lane", OFTInteger64}, {"kind", OFTString},
+                                 {"value", OFTString}, {"direction", OFTString}, {"bearing_deg", OFTReal}, {"length_m", OFTReal}});
+    store.for_each_symbol([&](const SurfaceSymbol& y) {
+        Out(symbols)
+            .fid(y.id)
+            .set("road_id", y.road_id)
+            .set("osm_way_id", y.osm_way_id)
+            .set("lane", static_cast<std::int64_t>(y.lane))
+            .set("kind", std::string(to_string(y.kind)))
+            .set("value", y.value)
+            .set("direction", std::string(to_string(y.direction)))
+            .set("bearing_deg", y.bearing)
+            .set("length_m", y.length)
+            .point(y.at)
+            .write("surface symbol " + std::to_string(y.id));
+    });
     OGRLayerH meta = w.layer("meta", wkbNone, {{"key", OFTString}, {"value", OFTString}});
     for (const auto& [k, v] : store.all_meta()) Out(meta).set("key", k).set("value", v).write("meta " + k);
     OGRLayerH edits = w.layer("edits", wkbNone,
@@ -339,6 +362,28 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
             t.source = text(f, "source");
             t.geometry = points(f);
             store.insert_transverse(t);
+        });
+    }
+    if (r.layer("surface_symbols")) {
+        r.each("surface_symbols", [&](OGRFeatureH f) {
+            SurfaceSymbol y;
+            const auto road = road_of.find(integer(f, "road_id"));
+            const auto kind = symbol_kind_from(text(f, "kind"));
+            const auto dir = direction_from(text(f, "direction"));
+            const auto at = points(f);
+            const double bearing = real(f, "bearing_deg"), len = real(f, "length_m");
+            const std::string what = "'" + gpkg + "': surface symbol " + std::to_string(OGR_F_GetFID(f));
+            if (road == road_of.end()) throw InputError(what + " names no road of the map");
+            if (!kind || !dir || *dir == Direction::both || !(bearing >= 0 && bearing < 360) || !(len > 0) || at.size() != 1 || integer(f, "lane") < 0)
+                throw InputError(what + " has an unknown kind or direction, or a bad lane, bearing, length or point");
+            y.road_id = road->second;
+            y.osm_way_id = integer(f, "osm_way_id");
+            y.lane = static_cast<int>(integer(f, "lane"));
+            y.kind = *kind, y.direction = *dir;
+            y.value = text(f, "value");
+            y.bearing = bearing, y.length = len;
+            y.at = at.front();
+            store.insert_symbol(y);
         });
     }
     if (r.layer("edits")) {

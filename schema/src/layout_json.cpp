@@ -30,6 +30,7 @@ std::string layout_to_json(const LaneLayout& layout, int indent) {
         j["lanes"].push_back({{"type", to_string(lane.type)},
                               {"direction", to_string(lane.direction)},
                               {"width", cm(lane.width)}});
+        if (!lane.turn.empty()) j["lanes"].back()["turn"] = lane.turn;
     }
     j["markings"] = nlohmann::ordered_json::array();
     for (const auto& m : layout.markings) {
@@ -61,6 +62,7 @@ LaneLayout layout_from_json(const std::string& text) {
             lane.type = parse_enum(lane_type_from(t), "lane type", t);
             lane.direction = parse_enum(direction_from(d), "direction", d);
             lane.width = l.at("width").get<double>();
+            lane.turn = l.value("turn", std::string{});
             out.lanes.push_back(lane);
         }
         for (const auto& m : j.at("markings")) {

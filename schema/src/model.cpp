@@ -44,6 +44,8 @@ constexpr std::array<std::pair<TransverseKind, std::string_view>, 3> kTransverse
 constexpr std::array<std::pair<TransverseStyle, std::string_view>, 4> kTransverseStyles{{
     {TransverseStyle::solid, "solid"}, {TransverseStyle::dashed, "dashed"}, {TransverseStyle::zebra, "zebra"},
     {TransverseStyle::lines, "lines"}}};
+constexpr std::array<std::pair<SymbolKind, std::string_view>, 3> kSymbolKinds{{
+    {SymbolKind::arrow, "arrow"}, {SymbolKind::bus, "bus"}, {SymbolKind::bicycle, "bicycle"}}};
 
 constexpr std::array<std::pair<JunctionKind, std::string_view>, 6> kJunctionKinds{{
     {JunctionKind::crossroads, "crossroads"}, {JunctionKind::T, "T"}, {JunctionKind::roundabout, "roundabout"},
@@ -58,6 +60,8 @@ std::string_view to_string(TransverseKind v) { return name_of(kTransverseKinds, 
 std::string_view to_string(TransverseStyle v) { return name_of(kTransverseStyles, v); }
 std::optional<TransverseKind> transverse_kind_from(std::string_view s) { return lookup(kTransverseKinds, s); }
 std::optional<TransverseStyle> transverse_style_from(std::string_view s) { return lookup(kTransverseStyles, s); }
+std::string_view to_string(SymbolKind v) { return name_of(kSymbolKinds, v); }
+std::optional<SymbolKind> symbol_kind_from(std::string_view s) { return lookup(kSymbolKinds, s); }
 std::string_view to_string(JunctionKind v) { return name_of(kJunctionKinds, v); }
 std::string_view to_string(ReviewStatus v) { return name_of(kReview, v); }
 std::optional<JunctionKind> junction_kind_from(std::string_view s) { return lookup(kJunctionKinds, s); }

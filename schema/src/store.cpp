@@ -95,6 +95,9 @@ public:
     std::vector<LonLat> col_polygon(int i, const char* table, std::int64_t id) const {
         return col_geometry(i, table, id, detail::parse_spatialite_polygon);
     }
+    LonLat col_point(int i, const char* table, std::int64_t id) const {
+        return col_geometry(i, table, id, [](const void* d, std::size_t n) { return std::vector<LonLat>{detail::parse_spatialite_point(d, n)}; }).front();
+    }
 
 private:
     template <typename Parse>
@@ -134,6 +137,7 @@ struct Store::Impl {
     Stmt insert_marking;
     Stmt insert_junction;
     Stmt insert_transverse;
+    Stmt insert_symbol;
     Stmt near;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
     std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
@@ -156,6 +160,7 @@ struct Store::Impl {
         insert_marking = Stmt{};
         insert_junction = Stmt{};
         insert_transverse = Stmt{};
+        insert_symbol = Stmt{};
         near = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
@@ -373,7 +378,7 @@ namespace {
 struct SpatialTable {
     const char* name;
 };
-constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"}, {"transverse_markings"}};
+constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"}, {"transverse_markings"}, {"surface_symbols"}};
 }
 
 void Store::suspend_spatial_indexes() {
@@ -381,7 +386,7 @@ void Store::suspend_spatial_indexes() {
     // geometry_columns_time on every insert) prepare and run SQL for each row. During a bulk load the
     // inserts fill the R*Trees themselves; the triggers come back as they were afterwards.
     Stmt q(impl_->db, "SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
-                      "('roads', 'markings', 'junctions', 'transverse_markings')");
+                      "('roads', 'markings', 'junctions', 'transverse_markings', 'surface_symbols')");
     while (q.step()) impl_->suspended_triggers.emplace_back(q.col_text(0), q.col_text(1));
     for (const auto& [name, sql] : impl_->suspended_triggers) {
         exec(impl_->db, "DROP TRIGGER \"" + name + "\"", "suspend trigger");
@@ -584,6 +589,46 @@ void Store::for_each_transverse(const std::function<void(const TransverseMarking
     }
 }
 
+std::int64_t Store::insert_symbol(SurfaceSymbol& y) {
+    auto& s = impl_->insert_symbol;
+    if (!s.prepared()) {
+        s = Stmt(impl_->db,
+                 "INSERT INTO surface_symbols (road_id, osm_way_id, lane, kind, value, direction, bearing_deg, length_m, geom) "
+                 "VALUES (?,?,?,?,?,?,?,?,?)");
+    }
+    s.bind(1, y.road_id).bind(2, y.osm_way_id).bind(3, y.lane).bind(4, std::string(to_string(y.kind)));
+    s.bind(5, y.value).bind(6, std::string(to_string(y.direction))).bind(7, y.bearing).bind(8, y.length);
+    s.bind_blob(9, detail::spatialite_point(y.at, 4326));
+    s.run();
+    y.id = sqlite3_last_insert_rowid(impl_->db);
+    impl_->index_row("surface_symbols", y.id, {y.at});
+    return y.id;
+}
+
+void Store::for_each_symbol(const std::function<void(const SurfaceSymbol&)>& fn) const {
+    if (impl_->user_version() < 8) return;
+    Stmt s(impl_->db, "SELECT id, road_id, osm_way_id, lane, kind, value, direction, bearing_deg, length_m, geom "
+                      "FROM surface_symbols ORDER BY id");
+    while (s.step()) {
+        SurfaceSymbol y;
+        y.id = s.col_int(0);
+        y.road_id = s.col_int(1);
+        y.osm_way_id = s.col_int(2);
+        y.lane = static_cast<int>(s.col_int(3));
+        const auto kind = s.col_text(4), dir = s.col_text(6);
+        const auto k = symbol_kind_from(kind);
+        const auto d = direction_from(dir);
+        if (!k || !d || *d == Direction::both)
+            throw DatabaseError("surface symbol " + std::to_string(y.id) + " has unknown kind/direction '" + kind + "'/'" + dir + "'");
+        y.kind = *k, y.direction = *d;
+        y.value = s.col_text(5);
+        y.bearing = s.col_double(7);
+        y.length = s.col_double(8);
+        y.at = s.col_point(9, "surface_symbols", y.id);
+        fn(y);
+    }
+}
+
 void Store::set_road_junction(std::int64_t road_id, std::int64_t junction_id) {
     Stmt s(impl_->db, "UPDATE roads SET junction_id = ? WHERE id = ?");
     s.bind(1, junction_id).bind(2, road_id).run();
@@ -755,6 +800,11 @@ StoreCounts Store::counts() const {
         c.transverse = query_int("SELECT count(*) FROM transverse_markings");
         Stmt tk(impl_->db, "SELECT kind, count(*) FROM transverse_markings GROUP BY kind ORDER BY kind");
         while (tk.step()) c.transverse_by_kind[tk.col_text(0)] = tk.col_int(1);
+    }
+    if (impl_->user_version() >= 8) {
+        c.symbols = query_int("SELECT count(*) FROM surface_symbols");
+        Stmt sk(impl_->db, "SELECT kind, count(*) FROM surface_symbols GROUP BY kind ORDER BY kind");
+        while (sk.step()) c.symbols_by_kind[sk.col_text(0)] = sk.col_int(1);
     }
     c.junctions = query_int("SELECT count(*) FROM junctions");
     Stmt jk(impl_->db, "SELECT kind, count(*) FROM junctions GROUP BY kind ORDER BY kind");

@@ -90,6 +90,16 @@ std::string spatialite_polygon(const std::vector<LonLat>& ring, int srid) {
     return out;
 }
 
+std::string spatialite_point(LonLat p, int srid) {
+    std::string out;
+    out.reserve(60);
+    spatialite_header(out, {p}, srid, 1);
+    put(out, p.lon);
+    put(out, p.lat);
+    out.push_back(static_cast<char>(0xFE));
+    return out;
+}
+
 std::string polygon_wkb(const std::vector<LonLat>& ring) {
     std::string out;
     out.reserve(13 + ring.size() * 16);
@@ -180,6 +190,19 @@ std::vector<LonLat> parse_spatialite_linestring(const void* data, std::size_t si
     auto pts = read_points(r, per_vertex);
     r.finish();
     return pts;
+}
+
+LonLat parse_spatialite_point(const void* data, std::size_t size) {
+    BlobReader r(data, size);
+    const auto [base, per_vertex] = class_of(r.u32());
+    if (base != 1) throw DatabaseError("geometry is not a POINT (SpatiaLite class " + std::to_string(base) + ")");
+    LonLat q;
+    q.lon = r.f64(), q.lat = r.f64();
+    for (int k = 2; k < per_vertex; ++k) (void)r.f64();
+    if (!(std::fabs(q.lon) <= 180.0 && std::fabs(q.lat) <= 90.0))
+        throw DatabaseError("geometry blob is damaged (a coordinate out of range or not a number)");
+    r.finish();
+    return q;
 }
 
 std::vector<LonLat> parse_spatialite_polygon(const void* data, std::size_t size) {

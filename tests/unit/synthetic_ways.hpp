@@ -26,4 +26,14 @@ inline gen::WayInput make_way(const LocalProjection& frame, std::int64_t id, std
     return w;
 }
 
+/// Ways and points in one local frame: way() as make_way, local() and at() between degrees and metres.
+struct Synthetic {
+    LocalProjection frame;
+    gen::WayInput way(std::int64_t id, std::vector<std::int64_t> nodes, const std::vector<Point2>& pts, const gen::Tags& tags) const {
+        return make_way(frame, id, std::move(nodes), pts, tags);
+    }
+    Point2 local(const LonLat& p) const { return frame.forward(p); }
+    LonLat at(Point2 p) const { return frame.reverse(p); }
+};
+
 } // namespace lanemap::test

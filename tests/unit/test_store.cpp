@@ -234,6 +234,7 @@ TEST(Store, SuccessorsFromTheGeometry) {
         // The later geometry table through SpatiaLite (its metadata and index with it).
         Store w = Store::open(path, Store::Mode::read_write);
         ASSERT_EQ(w.query_int("SELECT DropTable(NULL, 'transverse_markings')"), 1);
+        ASSERT_EQ(w.query_int("SELECT DropTable(NULL, 'surface_symbols')"), 1);
     }
     sqlite3* db = nullptr;
     sqlite3_open(path.c_str(), &db);

@@ -157,6 +157,10 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
         }
         transverse_.push_back(std::move(it));
     });
+    store.for_each_symbol([&](const SurfaceSymbol& y) {
+        const auto q = proj_->forward(y.at);
+        symbols_.push_back({y.id, y.kind, QString::fromStdString(y.value), y.bearing, y.length, QPointF(q.x, q.y)});
+    });
     store.for_each_road([&](const Road& r) {
         if (r.highway == "manual" || r.highway == "lanelet2") return;
         QVector<QPointF> l;

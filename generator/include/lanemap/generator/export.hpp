@@ -22,6 +22,8 @@ struct ExportOptions {
 struct ExportSummary {
     std::int64_t markings = 0;
     std::int64_t transverse = 0; ///< stop lines, give-way lines, crossings (with the markings)
+    std::int64_t symbols = 0;    ///< turn arrows, bus and cycle lane symbols (with the markings)
+    std::int64_t regulatory_elements = 0; ///< Lanelet2 only: traffic lights and signs with their stop lines
     std::int64_t roads = 0;
     std::int64_t junctions = 0;
     std::int64_t nodes = 0; ///< OSM XML only

@@ -2,6 +2,7 @@
 // `lanemap generate`: an OSM extract in, a SpatiaLite lane-marking map out, atomically.
 #include "lanemap/map/credit.hpp"
 #include "lanemap/generator/tags.hpp"
+#include "lanemap/generator/symbols.hpp"
 #include "lanemap/generator/transverse.hpp"
 #include "lanemap/map/model.hpp"
 
@@ -43,6 +44,7 @@ struct GenerateSummary {
     std::int64_t gores = 0;           ///< merges and diverges whose facing borders meet at a gore nose
     std::int64_t carriageway_splits = 0; ///< two-way roads going on as two one-way carriageways
     TransverseSummary transverse;        ///< stop lines, give-way lines, crossings (transverse.hpp)
+    SymbolSummary symbols;               ///< turn arrows, bus and cycle lane symbols (symbols.hpp)
     Warnings warnings;
     std::optional<Box> clip;
     int edits_applied = 0;

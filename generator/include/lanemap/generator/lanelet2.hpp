@@ -39,6 +39,8 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
 struct Lanelet2ExportSummary {
     std::int64_t lanelets = 0, ways = 0, nodes = 0;
     std::int64_t transverse = 0; ///< of the ways: stop_line, zebra_marking, pedestrian_marking
+    std::int64_t regulatory_elements = 0; ///< traffic_light and traffic_sign, one per stop or give-way line
+    std::int64_t symbols = 0;    ///< of the ways: arrow and symbol line strings
 };
 
 /// Writes the map's lanes as Lanelet2 OSM XML, atomically.

@@ -68,6 +68,10 @@ double distance_to_polyline(const Polyline& line, Point2 p);
 
 /// The point at arclength s along the line (clamped to its ends).
 Point2 point_at(const Polyline& line, double s);
+/// The unit direction of the line at arclength s; at a vertex (within a centimetre) the bisector of
+/// the segments meeting there, so that paint across the road at a bend stands square to both. (1, 0)
+/// for a line without length.
+Point2 tangent_at(const Polyline& line, double s);
 /// The part of the line between arclengths s0 < s1 (clamped); empty when s1 - s0 < 1e-6.
 Polyline cut(const Polyline& line, double s0, double s1);
 /// Arclength of the point of the line closest to p.

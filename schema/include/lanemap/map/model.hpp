@@ -21,6 +21,9 @@ enum class TransverseKind { stop_line, give_way_line, crossing };
 /// solid/dashed: one line (a give-way line is dashed); zebra: stripes along the road over the band;
 /// lines: two transverse lines at the band's edges (a crossing at signals).
 enum class TransverseStyle { solid, dashed, zebra, lines };
+/// A symbol painted in a lane (table surface_symbols): a turn arrow, the text of a bus lane, the
+/// bicycle of a cycle lane.
+enum class SymbolKind { arrow, bus, bicycle };
 
 std::string_view to_string(LaneType v);
 std::string_view to_string(Direction v);
@@ -31,6 +34,8 @@ std::string_view to_string(TransverseKind v);
 std::string_view to_string(TransverseStyle v);
 std::optional<TransverseKind> transverse_kind_from(std::string_view s);
 std::optional<TransverseStyle> transverse_style_from(std::string_view s);
+std::string_view to_string(SymbolKind v);
+std::optional<SymbolKind> symbol_kind_from(std::string_view s);
 
 std::optional<LaneType> lane_type_from(std::string_view s);
 std::optional<Direction> direction_from(std::string_view s);
@@ -43,6 +48,9 @@ struct Lane {
     LaneType type = LaneType::travel;
     Direction direction = Direction::forward;
     double width = 3.0; ///< metres, > 0
+    /// Where the lane may turn at its end, as turn:lanes gives it ("left;through"); empty: untold or
+    /// "none" (no arrow painted).
+    std::string turn;
 };
 
 /// One marking line of a carriageway, at `offset` metres from the OSM centreline.
@@ -128,6 +136,20 @@ struct TransverseMarking {
     double depth = 0.3;                    ///< metres along the road: a line's width, a crossing's band
     std::string source;                    ///< the tags it was read from, e.g. "highway=stop direction=forward"
     std::vector<LonLat> geometry;          ///< across the carriageway, left to right looking along the road
+};
+
+/// A symbol painted in the middle of a lane.
+struct SurfaceSymbol {
+    std::int64_t id = 0;
+    std::int64_t road_id = 0;
+    std::int64_t osm_way_id = 0;
+    int lane = 0;            ///< index into the road's layout lanes, left to right looking along the way
+    SymbolKind kind = SymbolKind::arrow;
+    std::string value;       ///< an arrow's turns ("left;through"), "BUS", "bicycle"
+    Direction direction = Direction::forward; ///< the traffic it is for, along the road (never both)
+    double bearing = 0.0;    ///< degrees clockwise from north the traffic drives, [0, 360)
+    double length = 5.0;     ///< metres along the lane, > 0
+    LonLat at;               ///< the symbol's centre
 };
 
 /// A segment of a marking line, for map matching.

@@ -31,6 +31,8 @@ struct StoreCounts {
     std::map<std::string, std::int64_t> markings_by_style; ///< 'solid', ...
     std::int64_t transverse = 0;                            ///< stop lines, give-way lines, crossings
     std::map<std::string, std::int64_t> transverse_by_kind; ///< 'stop_line', 'give_way_line', 'crossing'
+    std::int64_t symbols = 0;                               ///< arrows and lane symbols
+    std::map<std::string, std::int64_t> symbols_by_kind;    ///< 'arrow', 'bus', 'bicycle'
 };
 
 class Store {
@@ -77,6 +79,7 @@ public:
     std::int64_t insert_marking(Marking& marking);
     std::int64_t insert_junction(Junction& junction);
     std::int64_t insert_transverse(TransverseMarking& marking);
+    std::int64_t insert_symbol(SurfaceSymbol& symbol);
     /// Marks the roads with these ids as lying inside the junction.
     void set_road_junction(std::int64_t road_id, std::int64_t junction_id);
 
@@ -103,6 +106,8 @@ public:
     /// Stop lines, give-way lines and crossings in id order; none for a map of schema 6 or older
     /// opened read-only.
     void for_each_transverse(const std::function<void(const TransverseMarking&)>& fn) const;
+    /// Turn arrows and lane symbols in id order; none for a map of schema 7 or older opened read-only.
+    void for_each_symbol(const std::function<void(const SurfaceSymbol&)>& fn) const;
 
     /// Marking segments with any point within `radius_m` metres of p (R*Tree, then exact distance).
     std::vector<MapSegment> segments_near(LonLat p, double radius_m) const;

@@ -54,6 +54,16 @@ struct TransverseItem {
     QVector<QPointF> points;  ///< local metres, across the road
 };
 
+/// A turn arrow or lane symbol, as read (shown, not edited).
+struct SymbolItem {
+    std::int64_t id = 0;
+    SymbolKind kind = SymbolKind::arrow;
+    QString value;        ///< an arrow's turns ("left;through"), "BUS", "bicycle"
+    double bearing = 0.0; ///< degrees clockwise from north the traffic drives
+    double length = 5.0;  ///< metres along the lane
+    QPointF at;           ///< local metres
+};
+
 class Document : public QObject {
     Q_OBJECT
 public:
@@ -67,6 +77,7 @@ public:
     const Line* line(std::int64_t id) const;
     const std::vector<JunctionItem>& junctions() const { return junctions_; }
     const std::vector<TransverseItem>& transverse() const { return transverse_; }
+    const std::vector<SymbolItem>& symbols() const { return symbols_; }
     /// The OSM centrelines (local metres), read with the map; roads the editor or an import made for
     /// their lines (highway=manual, lanelet2) are left out.
     const std::vector<QVector<QPointF>>& roads() const { return roads_; }
@@ -137,6 +148,7 @@ private:
     std::vector<JunctionItem> junctions_;
     std::vector<QVector<QPointF>> roads_;
     std::vector<TransverseItem> transverse_;
+    std::vector<SymbolItem> symbols_;
     std::map<std::int64_t, ReviewStatus> original_review_;
     QUndoStack undo_;
     std::int64_t next_new_ = -1;
