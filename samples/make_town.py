@@ -22,6 +22,7 @@ M_PER_DEG = 111195.0
 nodes = {}      # id -> (lat, lon)
 node_at = {}    # rounded (x, y) -> id, so ways that meet share nodes
 ways = []       # (id, [node ids], {tags})
+node_tags = {}  # node id -> {tags}: signals, signs, crossings
 next_node = [1]
 
 
@@ -79,7 +80,8 @@ way(bezier((-250, 430), (-40, 430), (0, 350)), highway="motorway_link", lanes="1
 way(line(0, -600, 0, -300), highway="primary", name="Hauptstrasse", lanes="5", lanes__forward="3",
     lanes__backward="2", bus__lanes__forward="||designated", maxspeed="50")
 way(line(0, -300, 0, 0), highway="primary", name="Hauptstrasse", lanes="5", lanes__forward="3",
-    lanes__backward="2", bus__lanes__forward="||designated", maxspeed="50")
+    lanes__backward="2", bus__lanes__forward="||designated", maxspeed="50",
+    turn__lanes__forward="left|through|through;right")
 way(line(0, 0, 0, 350), highway="primary", name="Hauptstrasse", lanes="4", lanes__forward="2",
     lanes__backward="2", maxspeed="50", overtaking="no")
 
@@ -117,6 +119,15 @@ way(line(450, -200, 700, -200), highway="residential", name="Am Bach", width="16
 way(line(0, -450, 120, -450), highway="service", service="parking_aisle")
 way(line(-310, -150, -600, -150), highway="footway")
 
+# Paint across the road: signals at the crossroads (a stop line on each approach), a signalled
+# pedestrian crossing on Bahnhofstrasse, a zebra on Hauptstrasse, a stop sign where Schulweg meets
+# Hauptstrasse and a give-way sign where Seestrasse enters the roundabout.
+node_tags[node(0, 0)] = {"highway": "traffic_signals"}
+node_tags[node(-150, 0)] = {"highway": "traffic_signals", "crossing": "traffic_signals"}
+node_tags[node(0, -150)] = {"highway": "crossing", "crossing": "zebra"}
+node_tags[node(0, -300)] = {"highway": "stop"}
+node_tags[node(475, 0)] = {"highway": "give_way"}
+
 xs = [v[1] for v in nodes.values()]
 ys = [v[0] for v in nodes.values()]
 pad = 0.002
@@ -126,8 +137,14 @@ out = ["<?xml version='1.0' encoding='UTF-8'?>",
        f"  <bounds minlat='{min(ys) - pad:.7f}' minlon='{min(xs) - pad:.7f}' "
        f"maxlat='{max(ys) + pad:.7f}' maxlon='{max(xs) + pad:.7f}'/>"]
 for nid, (lat, lon) in nodes.items():
-    out.append(f"  <node id='{nid}' version='1' timestamp='2026-12-01T00:00:00Z' "
-               f"lat='{lat:.7f}' lon='{lon:.7f}'/>")
+    head = (f"  <node id='{nid}' version='1' timestamp='2026-12-01T00:00:00Z' "
+            f"lat='{lat:.7f}' lon='{lon:.7f}'")
+    if nid not in node_tags:
+        out.append(head + "/>")
+        continue
+    out.append(head + ">")
+    out += [f"    <tag k={quoteattr(k)} v={quoteattr(v)}/>" for k, v in node_tags[nid].items()]
+    out.append("  </node>")
 for wid, refs, tags in ways:
     out.append(f"  <way id='{wid}' version='1' timestamp='2026-12-01T00:00:00Z'>")
     out += [f"    <nd ref='{r}'/>" for r in refs]

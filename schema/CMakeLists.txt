@@ -9,6 +9,7 @@ add_library(lanemap_map
   src/model.cpp
   src/projection.cpp
   src/geometry.cpp
+  src/transverse_lines.cpp
   src/wkb.cpp
   src/layout_json.cpp
   src/store.cpp

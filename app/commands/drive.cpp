@@ -170,6 +170,7 @@ public:
                 output_option("TRAJ.csv", "the trajectory to write"),
                 {"device", 0, "cpu|cuda|auto", "where the detector runs (default auto)"},
                 {"no-hypotheses", 0, "", "do not try the neighbouring lanes"},
+                {"no-across", 0, "", "register to the lane lines only, not to stop lines and crossings"},
                 {"report", 0, "REPORT.geojson", "where the map disagrees with the paint seen (GeoJSON, for the editor's review)"},
                 overwrite_option("TRAJ.csv"),
                 quiet_option(),
@@ -185,6 +186,7 @@ public:
         opt_.detector.device = loc::parse_device(args.get("device").value_or("auto"));
         loc::require_device(opt_.detector.device);
         opt_.hypotheses = !args.has("no-hypotheses");
+        opt_.across_lines = !args.has("no-across");
         if (const auto r = args.get("report")) {
             report_ = *r;
             check_output(report_, args, {map_, log_dir_});
@@ -283,7 +285,7 @@ public:
     }
     std::vector<OptionSpec> options() const override {
         return {{"truth", 0, "CSV", "ground_truth.csv of the log"},
-                {"map", 0, "MAP", "with --log: the detector and the map seen with the true pose"},
+                {"map", 0, "MAP", "the longitudinal error after lines across the road of MAP; with --log: the detector and the map seen with the true pose"},
                 {"log", 0, "LOGDIR", "with --map: the log the trajectory came from"},
                 {"every", 0, "N", "with --map/--log: look at every N-th frame (default 1)"},
                 {"points", 0, "OUT.csv", "with --map/--log: every detection with its distance to the map (CSV)"},
@@ -300,14 +302,14 @@ public:
         plot_ = args.get("plot").value_or("");
         map_ = args.get("map").value_or("");
         log_ = args.get("log").value_or("");
-        if (map_.empty() != log_.empty()) throw UsageError("--map and --log go together (the detections of the log against the map)");
+        if (map_.empty() && !log_.empty()) throw UsageError("--log needs --map (the detections of the log against the map)");
         if (const auto n = args.get("every")) every_ = static_cast<int>(parse_integer(*n, "--every", 1, 1000000));
         if (!plot_.empty()) check_output(plot_, args, {traj_, truth_, args.get("map").value_or(""), args.get("log").value_or("")});
         points_ = args.get("points").value_or("");
         report_ = args.get("map-report").value_or("");
         for (const auto& [out, name] : {std::pair{points_, "--points"}, std::pair{report_, "--map-report"}}) {
             if (out.empty()) continue;
-            if (map_.empty()) throw UsageError(std::string(name) + " needs --map and --log (the detections of the log against the map)");
+            if (map_.empty() || log_.empty()) throw UsageError(std::string(name) + " needs --map and --log (the detections of the log against the map)");
             check_output(out, args, {traj_, truth_, map_, log_, plot_});
         }
         if (!points_.empty() && points_ == report_) throw UsageError("--points and --map-report name the same file");
@@ -325,7 +327,9 @@ public:
         if (!plot_.empty()) loc::plot_evaluation(e, plot_, "lanemap localize: " + fs::path(traj_).filename().string());
         std::optional<loc::DetectionCheck> dc;
         std::vector<loc::CheckedPoint> points;
-        if (!map_.empty()) dc = loc::check_detections(map_, log_, truth_, every_, 0.25, points_.empty() ? nullptr : &points);
+        if (!log_.empty()) dc = loc::check_detections(map_, log_, truth_, every_, 0.25, points_.empty() ? nullptr : &points);
+        std::optional<loc::ErrorStats> after_across;
+        if (!map_.empty()) after_across = loc::longitudinal_after_across(e, map_, truth_);
         if (!points_.empty()) write_points(points_, points);
         if (!report_.empty()) write_report(report_, *dc);
         if (json_) {
@@ -340,6 +344,7 @@ public:
             j["gnss"]["rejected_frames"] = e.gnss_rejected_frames;
             j["map_disagrees_frames"] = e.map_disagrees;
             j["map_findings"] = findings_json(e.findings);
+            if (after_across) j["longitudinal_after_across_m"] = stats_json(*after_across);
             if (!faults.empty()) j["faults"] = faults;
             if (!plot_.empty()) j["plot"] = plot_;
             if (dc)
@@ -361,6 +366,10 @@ public:
         line("longitudinal", e.longitudinal, "m");
         line("  where the map constrains", e.longitudinal_constrained, "m");
         line("  on straight stretches", e.longitudinal_unconstrained, "m");
+        if (after_across) {
+            if (after_across->n) line("  after a line across the road", *after_across, "m");
+            else std::printf("  no line across the road in view on this drive\n");
+        }
         line("heading", e.heading_deg, "deg");
         line("GNSS lateral", e.gnss_lateral, "m");
         line("GNSS longitudinal", e.gnss_longitudinal, "m");

@@ -17,8 +17,9 @@ public:
     std::string synopsis() const override { return "MAP.osm -o HD.sqlite [--overwrite] [--json]"; }
     std::string description() const override {
         return "Turn a Lanelet2 map (OSM XML) into a lanemap map: its painted line strings (line_thin, line_thick\n"
-               "with their solid/dashed subtypes, stop lines) become markings, middle where they bound two\n"
-               "lanelets and border otherwise, so a surveyed HD map can serve as the truth world or as the map.";
+               "with their solid/dashed subtypes) become markings, middle where they bound two lanelets and border\n"
+               "otherwise, and its stop lines paint across the road, so a surveyed HD map can serve as the truth\n"
+               "world or as the map.";
     }
     std::vector<OptionSpec> options() const override {
         return {output_option("HD.sqlite", "the map to write"), overwrite_option("it"), quiet_option(), json_option("the summary")};
@@ -35,13 +36,13 @@ public:
         const auto s = gen::import_lanelet2(input_, output_, overwrite_);
         if (json_) {
             std::cout << nlohmann::ordered_json{{"output", output_}, {"line_strings", s.line_strings}, {"lanelets", s.lanelets},
-                                                {"markings", s.markings}, {"skipped", s.skipped}, {"lanes", s.lanes}}
+                                                {"markings", s.markings}, {"stop_lines", s.stop_lines}, {"skipped", s.skipped}, {"lanes", s.lanes}}
                              .dump(2)
                       << "\n";
         } else if (!quiet_) {
-            std::fprintf(stderr, "lanemap: %s: %lld markings from %lld line strings (%lld not paint), %lld lanelets (%lld drivable lanes)\n", output_.c_str(),
-                         static_cast<long long>(s.markings), static_cast<long long>(s.line_strings), static_cast<long long>(s.skipped),
-                         static_cast<long long>(s.lanelets), static_cast<long long>(s.lanes));
+            std::fprintf(stderr, "lanemap: %s: %lld markings and %lld stop lines from %lld line strings (%lld not paint), %lld lanelets (%lld drivable lanes)\n",
+                         output_.c_str(), static_cast<long long>(s.markings), static_cast<long long>(s.stop_lines), static_cast<long long>(s.line_strings),
+                         static_cast<long long>(s.skipped), static_cast<long long>(s.lanelets), static_cast<long long>(s.lanes));
         }
         return 0;
     }

@@ -19,19 +19,21 @@ public:
     std::string name() const override { return "tiles"; }
     std::string synopsis() const override { return "MAP.sqlite -o MAP.mbtiles [--zoom Z] [--min-zoom Z] [OPTIONS]"; }
     std::string description() const override {
-        return "Export the map as Mapbox Vector Tiles in an MBTiles file: layers markings, roads and junctions.\n\n"
+        return "Export the map as Mapbox Vector Tiles in an MBTiles file: layers markings, transverse (stop lines,\n"
+               "give-way lines, crossings), symbols (turn arrows, bus and cycle lane symbols; points, zoom 14 up),\n"
+               "roads and junctions.\n\n"
                "The car reads the top zoom (--zoom, default 15): an extent of 2^17 units a tile (under 1 cm),\n"
                "lines cut exactly at tile edges. Below it, down to --min-zoom (default 12), a pyramid for web\n"
                "maps: 4096 units a tile, lines simplified to half a unit, pieces under a pixel dropped, tiles\n"
                "over 500 KB simplified further. Tiles gzip-compressed; the MBTiles metadata (bounds, format,\n"
                "attribution, vector_layers). GDAL, MapLibre and @mapbox/vector-tile read the file. For the car\n"
-               "alone: --min-zoom 15 --layers markings.";
+               "alone: --min-zoom 15 --layers markings,transverse.";
     }
     std::vector<OptionSpec> options() const override {
         return {output_option("MAP.mbtiles", "the file to write"),
                 {"zoom", 'z', "Z", "the full-precision zoom the car reads, 10..20 (default 15)"},
                 {"min-zoom", 0, "Z", "the pyramid's lowest zoom, 0..Z (default 12; Z for one zoom only)"},
-                {"layers", 0, "LIST", "layers to write, of markings,roads,junctions (default all; the car needs markings)"},
+                {"layers", 0, "LIST", "layers to write, of markings,transverse,symbols,roads,junctions (default all; the car needs markings,transverse)"},
                 overwrite_option("MAP.mbtiles"),
                 quiet_option(),
                 json_option("the summary")};
@@ -43,15 +45,17 @@ public:
         opt_.min_zoom = std::min(opt_.min_zoom, opt_.zoom);
         if (auto z = args.get("min-zoom")) opt_.min_zoom = static_cast<int>(parse_integer(*z, "--min-zoom", 0, opt_.zoom));
         if (auto l = args.get("layers")) {
-            opt_.markings = opt_.roads = opt_.junctions = false;
+            opt_.markings = opt_.transverse = opt_.symbols = opt_.roads = opt_.junctions = false;
             std::size_t at = 0;
             while (at <= l->size()) {
                 const std::size_t comma = std::min(l->find(',', at), l->size());
                 const std::string name = l->substr(at, comma - at);
                 if (name == "markings") opt_.markings = true;
+                else if (name == "transverse") opt_.transverse = true;
+                else if (name == "symbols") opt_.symbols = true;
                 else if (name == "roads") opt_.roads = true;
                 else if (name == "junctions") opt_.junctions = true;
-                else throw UsageError("--layers: '" + name + "' is not a layer (markings, roads, junctions)");
+                else throw UsageError("--layers: '" + name + "' is not a layer (markings, transverse, symbols, roads, junctions)");
                 at = comma + 1;
             }
         }

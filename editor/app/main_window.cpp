@@ -531,7 +531,15 @@ void MainWindow::refresh_panels() {
     // The highlight stays on the junction on screen (a mark re-sorts the queue; the view stays).
     if (const int row = row_of_shown(); row >= 0) queue_->setCurrentRow(row);
     // The properties are those of the one selected line; with none (or several) there is nothing to show.
-    const Line* selected = doc_->selection.size() == 1 ? doc_->line(*doc_->selection.begin()) : nullptr;
+    // A line across the road has no lane-line kind or style (its own are shown in the status bar).
+    const Line* one = doc_->selection.size() == 1 ? doc_->line(*doc_->selection.begin()) : nullptr;
+    const Line* selected = one && !one->across ? one : nullptr;
+    if (one && one->across)
+        statusBar()->showMessage(QString("%1, %2, %3 m deep (%4)")
+                                     .arg(QString::fromStdString(std::string(to_string(one->across->kind))))
+                                     .arg(QString::fromStdString(std::string(to_string(one->across->style))))
+                                     .arg(one->across->depth, 0, 'f', 2)
+                                     .arg(QString::fromStdString(one->across->source)));
     kind_->setEnabled(selected != nullptr);
     style_->setEnabled(selected != nullptr);
     if (selected) {

@@ -91,6 +91,8 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
         const double w = std::max(2.0, 0.15 / v.metres_per_px);
         for (const auto& [id, l] : doc.lines()) {
             const bool sel = doc.selection.contains(id);
+            // Paint across the road is drawn at its true size below; here only when selected.
+            if (l.across && !sel) continue;
             const QColor c = sel ? QColor(0, 200, 255) : l.kind == MarkingKind::middle ? QColor(255, 215, 0) : QColor(250, 250, 250);
             const QPainterPath path = path_of(l.points);
             auto stroke = [&](Qt::PenStyle style, double offset_px) {

@@ -19,6 +19,7 @@ struct State {
     std::vector<LonLat> geometry;
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
+    TransverseMarking across; ///< a line across the road's own (its "across" object); geometry as above
 };
 
 State parse_state(const std::string& json) {
@@ -27,6 +28,16 @@ State parse_state(const std::string& json) {
     for (const auto& p : j.at("geometry")) s.geometry.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
     s.kind = marking_kind_from(j.value("marking", "border")).value_or(MarkingKind::border);
     s.style = marking_style_from(j.value("style", "solid")).value_or(MarkingStyle::solid);
+    if (j.contains("across")) {
+        const auto& a = j.at("across");
+        s.across.kind = transverse_kind_from(a.value("kind", "stop_line")).value_or(TransverseKind::stop_line);
+        s.across.style = transverse_style_from(a.value("style", "solid")).value_or(TransverseStyle::solid);
+        s.across.direction = direction_from(a.value("direction", "both")).value_or(Direction::both);
+        s.across.depth = a.value("depth", 0.5);
+        s.across.osm_node_id = a.value("osm_node_id", std::int64_t{0});
+        s.across.source = a.value("source", std::string{});
+    }
+    s.across.geometry = s.geometry;
     return s;
 }
 
@@ -46,6 +57,16 @@ double mean_distance(const std::vector<LonLat>& a, const std::vector<LonLat>& b)
     return sum / static_cast<double>(a.size());
 }
 
+/// The candidate whose line lies nearest `was` (mean distance under `within` metres), or end().
+template <typename Lines>
+typename Lines::iterator nearest_within(Lines& cands, const std::vector<LonLat>& was, double within = 5.0) {
+    auto best = cands.end();
+    double bd = within;
+    for (auto it = cands.begin(); it != cands.end(); ++it)
+        if (const double d = mean_distance(was, it->geometry); d < bd) bd = d, best = it;
+    return best;
+}
+
 } // namespace
 
 KeptEdits apply_kept_edits(Store& to, const Store& from) {
@@ -57,11 +78,33 @@ KeptEdits apply_kept_edits(Store& to, const Store& from) {
     if (edits.empty()) return res;
     std::map<std::pair<std::int64_t, int>, std::vector<Marking>> by_key;
     to.for_each_marking([&](const Marking& m) { by_key[{m.osm_way_id, m.position}].push_back(m); });
+    // Paint across the road by the OSM node it was read from (a crossing's two lines share one).
+    std::map<std::int64_t, std::vector<TransverseMarking>> across_by_node;
+    to.for_each_transverse([&](const TransverseMarking& t) { across_by_node[t.osm_node_id].push_back(t); });
     std::map<std::set<std::int64_t>, std::int64_t> junction_by_nodes;
     to.for_each_junction([&](const Junction& j) { junction_by_nodes[{j.osm_node_ids.begin(), j.osm_node_ids.end()}] = j.id; });
     Transaction tx(to);
     auto describe = [](const Edit& e) {
+        if (e.object == "transverse") return e.action + " of transverse marking " + std::to_string(e.object_id);
         return e.action + " of " + e.object + " " + std::to_string(e.object_id) + " (way " + std::to_string(e.osm_way_id) + ", line " + std::to_string(e.position) + ")";
+    };
+    // The road a line across the road lies on in the new map: the one under its middle.
+    auto road_under = [&](const std::vector<LonLat>& g) -> std::int64_t {
+        if (g.size() < 2) return 0;
+        const LonLat mid{(g.front().lon + g.back().lon) / 2, (g.front().lat + g.back().lat) / 2};
+        std::int64_t best = 0;
+        double bd = 30.0;
+        for (const auto& seg : to.segments_near(mid, 30.0)) {
+            const LocalProjection proj(mid);
+            const double d = distance_to_segment({0, 0}, proj.forward(seg.a), proj.forward(seg.b));
+            if (d < bd) bd = d, best = seg.marking_id;
+        }
+        if (!best) return 0;
+        std::int64_t road = 0;
+        to.for_each_marking([&](const Marking& m) {
+            if (m.id == best) road = m.road_id;
+        });
+        return road;
     };
     for (const auto& e : edits) {
         try {
@@ -76,6 +119,34 @@ KeptEdits apply_kept_edits(Store& to, const Store& from) {
                     continue;
                 }
                 to.set_review_status(it->second, *st);
+            } else if (e.object == "transverse") {
+                if (e.action == "create") {
+                    State after = parse_state(e.after_json);
+                    after.across.road_id = road_under(after.geometry);
+                    if (!after.across.road_id) {
+                        res.unplaced.push_back(describe(e) + ": no road under it in the new map");
+                        continue;
+                    }
+                    to.insert_transverse(after.across);
+                } else {
+                    const State before = parse_state(e.before_json);
+                    auto& cands = across_by_node[before.across.osm_node_id];
+                    const auto best = nearest_within(cands, before.geometry);
+                    if (best == cands.end()) {
+                        res.unplaced.push_back(describe(e) + ": no such line near its old place in the new map");
+                        continue;
+                    }
+                    if (e.action == "delete") {
+                        to.delete_transverse(best->id);
+                        cands.erase(best);
+                    } else {
+                        const State after = parse_state(e.after_json);
+                        const std::int64_t id = best->id, road = best->road_id;
+                        *best = after.across;
+                        best->id = id, best->road_id = road;
+                        to.update_transverse(*best);
+                    }
+                }
             } else if (e.action == "create") {
                 const State after = parse_state(e.after_json);
                 Road road;
@@ -90,10 +161,7 @@ KeptEdits apply_kept_edits(Store& to, const Store& from) {
             } else {
                 const State before = parse_state(e.before_json);
                 auto& cands = by_key[{e.osm_way_id, e.position}];
-                auto best = cands.end();
-                double bd = 5.0;
-                for (auto it = cands.begin(); it != cands.end(); ++it)
-                    if (const double d = mean_distance(before.geometry, it->geometry); d < bd) bd = d, best = it;
+                const auto best = nearest_within(cands, before.geometry);
                 if (best == cands.end()) {
                     res.unplaced.push_back(describe(e) + ": no such line near its old place in the new map");
                     continue;

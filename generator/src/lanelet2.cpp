@@ -1,6 +1,7 @@
 #include "lanemap/map/credit.hpp"
 #include "xml_text.hpp"
 #include "lanemap/generator/lanelet2.hpp"
+#include "lanemap/generator/tags.hpp"
 
 #include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/atomic_file.hpp"
@@ -38,6 +39,9 @@ void Collect::way(const osmium::Way& w) {
     LineString l;
     l.type = w.tags().get_value_by_key("type", "");
     l.subtype = w.tags().get_value_by_key("subtype", "");
+    if (const char* wd = w.tags().get_value_by_key("width")) {
+        if (const auto m = parse_width(wd)) l.width = *m;
+    }
     for (const auto& n : w.nodes()) {
         if (!n.location().valid()) throw InputError("Lanelet2 way " + std::to_string(w.id()) + " refers to a missing node " + std::to_string(n.ref()));
         l.geometry.push_back({n.location().lon(), n.location().lat()});
@@ -225,6 +229,23 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             road.tags_json = nlohmann::json{{"type", l.type}, {"subtype", l.subtype}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             road.geometry = l.geometry;
             store.insert_road(road);
+            if (l.type == "stop_line") {
+                // Paint across the road: a stop line (a dashed one is a give-way line), its depth the
+                // line string's width where tagged, else 0.5 m (German RMS; 0.3-0.6 m elsewhere). Which
+                // traffic it stops is the lanelets' business: both.
+                TransverseMarking t;
+                t.road_id = road.id;
+                t.osm_node_id = id;
+                t.kind = l.subtype == "dashed" ? TransverseKind::give_way_line : TransverseKind::stop_line;
+                t.style = l.subtype == "dashed" ? TransverseStyle::dashed : TransverseStyle::solid;
+                t.direction = Direction::both;
+                t.depth = l.width > 0 && l.width <= 2.0 ? l.width : 0.5;
+                t.source = "lanelet2 type=stop_line" + (l.subtype.empty() ? "" : " subtype=" + l.subtype);
+                t.geometry = l.geometry;
+                store.insert_transverse(t);
+                ++sum.stop_lines;
+                continue;
+            }
             Marking m;
             m.road_id = road.id;
             m.osm_way_id = id;
@@ -234,7 +255,7 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             store.insert_marking(m);
             ++sum.markings;
         }
-        if (sum.markings == 0) throw InputError("'" + input + "' has no painted line strings (line_thin, line_thick, stop_line)");
+        if (sum.markings == 0) throw InputError("'" + input + "' has no painted line strings (line_thin, line_thick)");
         // Drivable lanelets as one-lane roads along their centrelines (no markings of their own), so
         // that the simulator can drive the HD map: successors share their bounds' end nodes.
         for (auto& road : lanelet2::lane_roads(c)) {

@@ -17,6 +17,7 @@ namespace lanemap::gen::lanelet2 {
 
 struct LineString {
     std::string type, subtype;
+    double width = 0; ///< its `width` tag, metres; 0 when untagged or not a number
     std::vector<LonLat> geometry;
     std::int64_t first = 0, last = 0; ///< end node ids
 };

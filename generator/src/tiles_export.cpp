@@ -205,12 +205,12 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     if (opt.min_zoom < 0 || opt.min_zoom > opt.zoom)
         throw InputError("--min-zoom " + std::to_string(opt.min_zoom) + " is outside 0.." + std::to_string(opt.zoom) + " (the zoom)");
     TilesSummary sum;
-    // The three layers' features: markings (what the car reads), roads and junction areas (for a map
-    // a person looks at).
+    // The layers' features: markings and the paint across the road (what the car reads), the symbols
+    // in the lanes, roads and junction areas (for a map a person looks at).
     std::vector<Source> markings, roads, junctions, transverse, symbols;
     // Layers left out are not read (the roads are, for the kilometres of road).
-    if (opt.markings) {
-        // Paint across the road goes with the lines, in a layer of its own (other properties).
+    if (opt.transverse) {
+        // Paint across the road: a layer of its own (other properties).
         store.for_each_transverse([&](const TransverseMarking& t) {
             transverse.push_back({static_cast<std::uint64_t>(t.id), 2,
                                   {{"marking", text(std::string(to_string(t.kind)))},
@@ -221,6 +221,8 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
                                    {"road_id", integer(t.road_id)}},
                                   t.geometry});
         });
+    }
+    if (opt.symbols) {
         store.for_each_symbol([&](const SurfaceSymbol& y) {
             symbols.push_back({static_cast<std::uint64_t>(y.id), 1,
                                {{"marking", text(std::string(to_string(y.kind)))},
@@ -232,6 +234,8 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
                                 {"road_id", integer(y.road_id)}},
                                {y.at}});
         });
+    }
+    if (opt.markings) {
         store.for_each_marking([&](const Marking& m) {
             markings.push_back({static_cast<std::uint64_t>(m.id), 2,
                                 {{"marking", text(std::string(to_string(m.kind)))},
@@ -270,11 +274,11 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     }
     std::vector<std::pair<const char*, const std::vector<Source>*>> layers;
     if (opt.markings) layers.emplace_back("markings", &markings);
-    if (opt.markings && !transverse.empty()) layers.emplace_back("transverse", &transverse);
-    if (opt.markings && !symbols.empty()) layers.emplace_back("symbols", &symbols);
+    if (opt.transverse && !transverse.empty()) layers.emplace_back("transverse", &transverse);
+    if (opt.symbols && !symbols.empty()) layers.emplace_back("symbols", &symbols);
     if (opt.roads) layers.emplace_back("roads", &roads);
     if (opt.junctions) layers.emplace_back("junctions", &junctions);
-    if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, roads, junctions)");
+    if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, transverse, symbols, roads, junctions)");
 
     const int symbols_min_zoom = std::max(opt.min_zoom, std::min(opt.zoom, 14));
     // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
@@ -345,13 +349,13 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         vector_layers["vector_layers"].push_back(layer_json("markings", "lane marking lines", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
     if (opt.roads)
         vector_layers["vector_layers"].push_back(layer_json("roads", "the source's road centrelines", {{"highway", "String"}, {"name", "String"}, {"lanes", "Number"}, {"oneway", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
-    if (opt.markings && !transverse.empty())
+    if (opt.transverse && !transverse.empty())
         vector_layers["vector_layers"].push_back(layer_json("transverse", "stop lines, give-way lines and crossings across the road",
                                                             {{"marking", "String"}, {"style", "String"}, {"direction", "String"}, {"depth_cm", "Number"}, {"osm_node_id", "Number"}, {"road_id", "Number"}}));
-    if (opt.markings && !symbols.empty())
+    if (opt.symbols && !symbols.empty())
         vector_layers["vector_layers"].push_back(layer_json("symbols", "turn arrows and lane symbols painted in the lanes (points; bearing in degrees clockwise from north)",
                                                             {{"marking", "String"}, {"value", "String"}, {"direction", "String"}, {"bearing", "Number"}, {"length_dm", "Number"}, {"lane", "Number"}, {"road_id", "Number"}}));
-    if (opt.markings && !symbols.empty()) vector_layers["vector_layers"].back()["minzoom"] = symbols_min_zoom;
+    if (opt.symbols && !symbols.empty()) vector_layers["vector_layers"].back()["minzoom"] = symbols_min_zoom;
     if (opt.junctions) vector_layers["vector_layers"].push_back(layer_json("junctions", "junction areas", {{"junction_id", "Number"}, {"kind", "String"}, {"review_status", "String"}}));
     std::map<std::string, std::string> meta{
         {"name", "lanemap markings"},

@@ -235,10 +235,17 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     const CameraModel cam = camera_->for_image(width, height);
     const GroundHomography ground(cam, roll, pitch);
     RidgeOptions ro = options_.ridge;
-    ro.levels = levels_for(options_.max_width_m / spec.resolution);
+    const int lane_levels = levels_for(options_.max_width_m / spec.resolution);
+    ro.levels = std::max(lane_levels, options_.max_across_width_m > 0 ? levels_for(options_.max_across_width_m / spec.resolution) : 1);
     ro.min_chain_length = static_cast<float>(options_.min_length_m / spec.resolution);
     std::vector<RidgePoint> pts;
     engine_->warp_detect_levels(bgr, width, height, stride, ground.warp(spec), spec, ro.params, ro.levels, birdseye_, pts);
+    if (ro.levels > lane_levels) {
+        // The wide levels are for paint across the road: in the bird's-eye image (rows ahead, columns
+        // left) a line across the heading runs along the rows, pixel direction near 0 or pi.
+        const double min_cos = std::cos(options_.max_across_angle_deg * kPi / 180.0);
+        std::erase_if(pts, [&](const RidgePoint& p) { return p.level >= lane_levels && std::fabs(std::cos(p.angle)) < min_cos; });
+    }
     finish_ridges(pts, ro);
     filter_by_surroundings(pts, options_.min_flank_symmetry, options_.max_flank_roughness, options_.min_paint_contrast);
     std::vector<Detection> out;

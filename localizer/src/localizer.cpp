@@ -61,7 +61,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     }
     if (!proj_) {
         proj_.emplace(LonLat{ox.lon(), ox.lat()});
-        local_map_ = std::make_unique<LocalMap>(map_, *proj_);
+        local_map_ = std::make_unique<LocalMap>(map_, *proj_, 70.0, 20.0, o_.across_lines);
     }
     const Point2 g = proj_->forward({ox.lon(), ox.lat()});
     const double sg = o_.gnss_sigma > 0 ? o_.gnss_sigma : std::clamp(ox.pos_accuracy(), 0.3, 20.0);

@@ -15,7 +15,7 @@ namespace {
 class StoreSource : public MapSource {
 public:
     explicit StoreSource(const std::string& path) : store_(Store::open(path, Store::Mode::read_only)) {}
-    std::vector<MapSegment> segments_near(LonLat p, double r) override { return store_.segments_near(p, r); }
+    std::vector<MapSegment> segments_near(LonLat p, double r, bool across) override { return store_.segments_near(p, r, across); }
     std::string kind() const override { return "spatialite"; }
     std::optional<LineAccuracy> accuracy() const override { return read_accuracy(store_.all_meta()); }
     std::string attribution() const override { return read_credit(store_).attribution; }
@@ -27,7 +27,7 @@ private:
 class TileSource : public MapSource {
 public:
     explicit TileSource(const std::string& path) : reader_(path, 64) {}
-    std::vector<MapSegment> segments_near(LonLat p, double r) override { return reader_.segments_near(p, r); }
+    std::vector<MapSegment> segments_near(LonLat p, double r, bool across) override { return reader_.segments_near(p, r, across); }
     std::string kind() const override { return "mbtiles"; }
     std::optional<LineAccuracy> accuracy() const override { return read_accuracy(reader_.metadata()); }
     std::string attribution() const override {
@@ -50,8 +50,8 @@ std::unique_ptr<MapSource> open_map_source(const std::string& path) {
     return std::make_unique<StoreSource>(path);
 }
 
-LocalMap::LocalMap(MapSource& source, const LocalProjection& projection, double radius_m, double refresh_m)
-    : source_(source), projection_(projection), radius_(radius_m), refresh_(refresh_m) {}
+LocalMap::LocalMap(MapSource& source, const LocalProjection& projection, double radius_m, double refresh_m, bool across)
+    : source_(source), projection_(projection), radius_(radius_m), refresh_(refresh_m), across_(across) {}
 
 const std::vector<IcpSegment>& LocalMap::around(const Point2& p) {
     if (have_ && std::hypot(p.x - centre_.x, p.y - centre_.y) < refresh_) return segments_;
@@ -59,7 +59,7 @@ const std::vector<IcpSegment>& LocalMap::around(const Point2& p) {
     centre_ = p;
     have_ = true;
     try {
-        const auto segs = source_.segments_near(projection_.reverse(p), radius_);
+        const auto segs = source_.segments_near(projection_.reverse(p), radius_, across_);
         segments_.clear();
         segments_.reserve(segs.size());
         for (const auto& s : segs) {

@@ -1,4 +1,5 @@
 #include "lanemap/map/store.hpp"
+#include "lanemap/map/transverse_lines.hpp"
 
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geopackage.hpp"
@@ -139,6 +140,7 @@ struct Store::Impl {
     Stmt insert_transverse;
     Stmt insert_symbol;
     Stmt near;
+    Stmt near_across;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
     std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
     bool bulk = false;
@@ -162,6 +164,7 @@ struct Store::Impl {
         insert_transverse = Stmt{};
         insert_symbol = Stmt{};
         near = Stmt{};
+        near_across = Stmt{};
         if (db) sqlite3_close_v2(db);
         if (splite_cache) spatialite_cleanup_ex(splite_cache);
         if (!owned_temp.empty()) {
@@ -504,6 +507,21 @@ void Store::delete_marking(std::int64_t id) {
     if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no marking " + std::to_string(id) + " to delete");
 }
 
+void Store::update_transverse(const TransverseMarking& t) {
+    Stmt s(impl_->db, "UPDATE transverse_markings SET kind = ?, style = ?, direction = ?, depth_m = ?, geom = ? WHERE id = ?");
+    s.bind(1, std::string(to_string(t.kind))).bind(2, std::string(to_string(t.style))).bind(3, std::string(to_string(t.direction)));
+    s.bind(4, t.depth).bind_blob(5, detail::spatialite_linestring(t.geometry, 4326)).bind(6, t.id);
+    s.run();
+    if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no transverse marking " + std::to_string(t.id) + " to update");
+}
+
+void Store::delete_transverse(std::int64_t id) {
+    Stmt s(impl_->db, "DELETE FROM transverse_markings WHERE id = ?");
+    s.bind(1, id);
+    s.run();
+    if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no transverse marking " + std::to_string(id) + " to delete");
+}
+
 void Store::set_review_status(std::int64_t junction_id, ReviewStatus status) {
     Stmt s(impl_->db, "UPDATE junctions SET review_status = ? WHERE id = ?");
     s.bind(1, std::string(to_string(status))).bind(2, junction_id);
@@ -764,7 +782,7 @@ void Store::for_each_marking(const std::function<void(const Marking&)>& fn) cons
     }
 }
 
-std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
+std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m, bool across) const {
     auto& s = impl_->near;
     if (!s.prepared()) {
         s = Stmt(impl_->db,
@@ -785,6 +803,29 @@ std::vector<MapSegment> Store::segments_near(LonLat p, double radius_m) const {
         }
     }
     s.reset();
+    if (!across || impl_->user_version() < 7) return out;
+    auto& t = impl_->near_across;
+    if (!t.prepared()) {
+        t = Stmt(impl_->db,
+                 "SELECT id, kind, style, depth_m, geom FROM transverse_markings WHERE ROWID IN (SELECT pkid FROM "
+                 "idx_transverse_markings_geom WHERE xmax >= ? AND xmin <= ? AND ymax >= ? AND ymin <= ?)");
+    }
+    t.bind(1, q.min_lon).bind(2, q.max_lon).bind(3, q.min_lat).bind(4, q.max_lat);
+    while (t.step()) {
+        TransverseMarking m;
+        m.id = t.col_int(0);
+        const auto k = transverse_kind_from(t.col_text(1));
+        const auto st = transverse_style_from(t.col_text(2));
+        if (!k || !st) continue;
+        m.kind = *k, m.style = *st, m.depth = t.col_double(3);
+        m.geometry = t.col_linestring(4, "transverse_markings", m.id);
+        for (const auto& g : seen_lines(m)) {
+            for (std::size_t i = 0; i + 1 < g.size(); ++i) {
+                if (frame.distance(g[i], g[i + 1]) <= radius_m) out.push_back({g[i], g[i + 1], m.id, MarkingKind::border, MarkingStyle::solid, true});
+            }
+        }
+    }
+    t.reset();
     return out;
 }
 

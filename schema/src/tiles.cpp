@@ -1,4 +1,5 @@
 #include "lanemap/map/tiles.hpp"
+#include "lanemap/map/transverse_lines.hpp"
 #include "sqlite_failure.hpp"
 
 #include "lanemap/map/error.hpp"
@@ -143,36 +144,57 @@ std::vector<TileLine> decode_tile(const std::string& pbf, TileId id) {
                 default: layer.skip();
                 }
             }
-            if (layer_name != "markings") continue;
+            // The lane lines, and the paint across the road (its lines as seen, transverse_lines.hpp).
+            const bool across = layer_name == "transverse";
+            if (layer_name != "markings" && !across) continue;
             if (extent == 0) throw TileError("tile " + name(id) + ": layer extent 0");
             for (auto& [fid, tg] : features) {
                 auto& [tags, geom] = tg;
                 TileLine line;
                 line.marking_id = static_cast<std::int64_t>(fid);
+                line.across = across;
+                TransverseMarking crossing;
+                bool known = !across;
                 for (std::size_t k = 0; k + 1 < tags.size(); k += 2) {
                     if (tags[k] >= keys.size() || tags[k + 1] >= values.size()) throw TileError("tile " + name(id) + ": tag index out of range");
                     const auto& key = keys[tags[k]];
                     const auto& val = values[tags[k + 1]];
+                    if (across) {
+                        if (key == "marking") {
+                            const auto t = transverse_kind_from(val);
+                            known = t.has_value();
+                            if (t) crossing.kind = *t;
+                        } else if (key == "style") crossing.style = transverse_style_from(val).value_or(TransverseStyle::solid);
+                        else if (key == "depth_cm") crossing.depth = std::stoll(val) / 100.0;
+                        continue;
+                    }
                     if (key == "marking") line.kind = marking_kind_from(val).value_or(MarkingKind::border);
                     else if (key == "style") line.style = marking_style_from(val).value_or(MarkingStyle::solid);
                     else if (key == "position") line.position = std::stoi(val);
                     else if (key == "osm_way_id") line.osm_way_id = std::stoll(val);
                 }
+                if (!known) continue;
                 // Geometry: MoveTo/LineTo commands with zigzag deltas in tile units.
                 std::int64_t cx = 0, cy = 0;
                 std::size_t i = 0;
                 auto zz = [](std::uint32_t v) { return static_cast<std::int64_t>(static_cast<std::int32_t>((v >> 1) ^ (0u - (v & 1u)))); };
                 std::vector<LonLat> part;
+                auto add = [&](std::vector<LonLat> g) {
+                    TileLine piece = line;
+                    piece.box = {g[0].lon, g[0].lat, g[0].lon, g[0].lat};
+                    for (const auto& q : g) {
+                        piece.box.min_lon = std::min(piece.box.min_lon, q.lon), piece.box.max_lon = std::max(piece.box.max_lon, q.lon);
+                        piece.box.min_lat = std::min(piece.box.min_lat, q.lat), piece.box.max_lat = std::max(piece.box.max_lat, q.lat);
+                    }
+                    piece.geometry = std::move(g);
+                    out.push_back(std::move(piece));
+                };
                 auto flush = [&] {
-                    if (part.size() >= 2) {
-                        TileLine piece = line;
-                        piece.box = {part[0].lon, part[0].lat, part[0].lon, part[0].lat};
-                        for (const auto& q : part) {
-                            piece.box.min_lon = std::min(piece.box.min_lon, q.lon), piece.box.max_lon = std::max(piece.box.max_lon, q.lon);
-                            piece.box.min_lat = std::min(piece.box.min_lat, q.lat), piece.box.max_lat = std::max(piece.box.max_lat, q.lat);
-                        }
-                        piece.geometry = std::move(part);
-                        out.push_back(std::move(piece));
+                    if (part.size() >= 2 && across) {
+                        crossing.geometry = part;
+                        for (auto& g : seen_lines(crossing)) add(std::move(g));
+                    } else if (part.size() >= 2) {
+                        add(std::move(part));
                     }
                     part.clear();
                 };
@@ -357,7 +379,7 @@ const std::vector<TileLine>& TileReader::tile(TileId id) {
     return lru_.front().second;
 }
 
-std::vector<MapSegment> TileReader::segments_near(LonLat p, double radius_m) {
+std::vector<MapSegment> TileReader::segments_near(LonLat p, double radius_m, bool across) {
     std::vector<MapSegment> out;
     const NearFrame frame(p);
     const Box q = frame.box(radius_m);
@@ -365,13 +387,14 @@ std::vector<MapSegment> TileReader::segments_near(LonLat p, double radius_m) {
     for (int x = a.x; x <= b.x; ++x) {
         for (int y = a.y; y <= b.y; ++y) {
             for (const auto& line : tile({zoom_, x, y})) {
+                if (line.across && !across) continue;
                 if (line.box.max_lon < q.min_lon || line.box.min_lon > q.max_lon || line.box.max_lat < q.min_lat ||
                     line.box.min_lat > q.max_lat) {
                     continue;
                 }
                 for (std::size_t i = 0; i + 1 < line.geometry.size(); ++i) {
                     if (frame.distance(line.geometry[i], line.geometry[i + 1]) <= radius_m) {
-                        out.push_back({line.geometry[i], line.geometry[i + 1], line.marking_id, line.kind, line.style});
+                        out.push_back({line.geometry[i], line.geometry[i + 1], line.marking_id, line.kind, line.style, line.across});
                     }
                 }
             }

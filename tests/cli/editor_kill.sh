@@ -35,7 +35,7 @@ def firsts(path):
         out[i] = struct.unpack_from(e + "dd", g, 47)
     return db, out
 db, now = firsts(m)
-edits = db.execute("SELECT count(*) FROM edits WHERE action='modify'").fetchone()[0]
+edits = db.execute("SELECT count(*) FROM edits WHERE action='modify' AND object='marking'").fetchone()[0]
 if edits % lines:
     raise SystemExit(f"broken: {edits} edit rows, not a multiple of {lines} lines")
 saves = edits // lines

@@ -3,11 +3,12 @@ source "$(dirname "$0")/lib.sh"
 MAP="$WORK/town.sqlite"
 "$LANEMAP" generate "$SRC/samples/town.osm" -o "$MAP" -q || { fail "generate"; finish; }
 markings=$(sql "$MAP" "SELECT count(*) FROM markings")
+across=$(sql "$MAP" "SELECT count(*) FROM transverse_markings")
 
 "$LANEMAP" export "$MAP" -o "$WORK/town.osm" -q
 check "export .osm exits 0" test $? -eq 0
 info=$(osmium fileinfo -e "$WORK/town.osm" 2>&1)
-check "osmium reads the export" grep -q "Number of ways: $markings" <<<"$info"
+check "osmium reads the export: a way a line (lane lines and lines across the road)" grep -q "Number of ways: $((markings + across))" <<<"$info"
 check "all ids negative" test -z "$(grep -oE "id='[0-9]" "$WORK/town.osm")"
 check "upload='never'" grep -q "upload='never'" "$WORK/town.osm"
 check "marking and style tags" bash -c "grep -q \"k='marking' v='border'\" '$WORK/town.osm' && grep -q \"k='style' v='dashed'\" '$WORK/town.osm'"
@@ -32,7 +33,8 @@ check "Lanelet2: lanelets whose bounds run on are connected (shared end points)"
 import re, sys
 s = open(sys.argv[1]).read()
 ways = {w: re.findall(r"<nd ref='(-?\d+)' />", b) for w, b in re.findall(r"<way id='(-?\d+)'[^>]*>(.*?)</way>", s, re.S)}
-lls = [(re.search(r"ref='(-?\d+)' role='left'", b).group(1), re.search(r"ref='(-?\d+)' role='right'", b).group(1)) for b in re.findall(r"<relation[^>]*>(.*?)</relation>", s, re.S)]
+lls = [(re.search(r"ref='(-?\d+)' role='left'", b).group(1), re.search(r"ref='(-?\d+)' role='right'", b).group(1))
+       for b in re.findall(r"<relation[^>]*>(.*?)</relation>", s, re.S) if "v='lanelet'" in b]
 starts = {(ways[l][0], ways[r][0]) for l, r in lls}
 connected = sum((ways[l][-1], ways[r][-1]) in starts for l, r in lls)
 print(f"{connected} of {len(lls)} lanelets have a successor", file=sys.stderr)

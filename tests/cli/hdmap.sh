@@ -5,8 +5,9 @@ cd "$WORK"
 need_data hdmap/karlsruhe-lanelet2-mapping-example.osm
 "$LANEMAP" import-lanelet2 "$DATA/hdmap/karlsruhe-lanelet2-mapping-example.osm" -o ka.sqlite --json >ka.json
 check "import: exit 0" test $? -eq 0
-check "import: 371 lanelets, 215 painted lines, over 300 drivable lanes" python3 -c "
-import json,sys; j=json.load(open('ka.json')); print(j); sys.exit(0 if j['lanelets']==371 and j['markings']==215 and j['lanes']>300 else 1)"
+check "import: 371 lanelets, 215 painted lines (187 along the road, 28 stop lines), over 300 drivable lanes" python3 -c "
+import json,sys; j=json.load(open('ka.json')); print(j); sys.exit(0 if j['lanelets']==371 and j['markings']==187 and j['stop_lines']==28 and j['lanes']>300 else 1)"
+check "import: the stop lines as paint across the road" test "$(sql ka.sqlite "SELECT count(*) FROM transverse_markings WHERE kind = 'stop_line'")" = 28
 check "import: dashed and solid lines, middle and border" test "$(sql ka.sqlite "SELECT count(DISTINCT style) || count(DISTINCT marking) FROM markings")" = "42"
 
 # Floors (measured 2026-12-17, real-looking frames: lateral RMS 0.026 m, heading 0.106 deg, right lane
@@ -27,6 +28,22 @@ sys.exit(0 if e["lateral_m"]["rms"] <= 0.06 and e["heading_deg"]["rms"] <= 0.15 
          and e["longitudinal_m"]["rms"] <= 1.25 * e["gnss"]["longitudinal_m"]["rms"] else 1)
 PY
 done
+
+# Through a signalled junction of the survey (its lanelets leading to stop line 15 and on): lines
+# across the road fix the position along it. Longitudinal error on the frames with a stop line in view
+# in the last 20 m: with them, within 0.3 m and below the run without (measured 2026-12-20, seed 1:
+# 0.041 m against 0.212 m without).
+"$LANEMAP" simulate ka.sqlite -o log-stop --frames 250 --seed 1 --route "49.004662,8.415437;49.004769,8.417007" -q
+for a in across no; do
+  "$LANEMAP" localize ka.sqlite --log log-stop -o traj-stop-$a.csv $([ $a = no ] && echo --no-across) -q
+  "$LANEMAP" evaluate traj-stop-$a.csv --truth log-stop/ground_truth.csv --map ka.sqlite --json >eval-stop-$a.json
+done
+check "HD map stop line: along <= 0.3 m after it, better than without it" python3 - eval-stop-across.json eval-stop-no.json <<'PY'
+import json, sys
+a, n = (json.load(open(f))["longitudinal_after_across_m"] for f in sys.argv[1:3])
+print(f"after a stop line: along RMS {a['rms']:.3f} m ({a['frames']} frames), without using it {n['rms']:.3f} m")
+sys.exit(0 if a["frames"] >= 30 and a["rms"] <= 0.3 and a["rms"] < n["rms"] else 1)
+PY
 
 # Our map as Lanelet2 and back: the same lines.
 "$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q

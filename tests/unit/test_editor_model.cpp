@@ -40,6 +40,18 @@ protected:
             if (l.points.size() > n) n = static_cast<int>(l.points.size()), best = id;
         return best;
     }
+    /// A new map from the same extract with the map's edits re-applied (--keep-edits); all `edits` placed.
+    std::string regenerate(int edits) const {
+        const std::string regen = (dir_ / "regen.sqlite").string();
+        gen::GenerateOptions o;
+        o.input = std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm";
+        o.output = regen;
+        o.keep_edits = map_;
+        const auto sum = gen::generate(o);
+        EXPECT_EQ(sum.edits_applied, edits);
+        EXPECT_TRUE(sum.edits_unplaced.empty());
+        return regen;
+    }
     fs::path dir_;
     std::string map_;
 };
@@ -99,7 +111,7 @@ TEST_F(EditorModel, SaveReloadAndEditsTable) {
         moved_ll = d.projection().reverse({moved.x(), moved.y()});
         d.move_node(id, 0, moved);
         for (const auto& [i, l] : d.lines())
-            if (i != id) {
+            if (i != id && !l.across) {
                 deleted = i;
                 break;
             }
@@ -125,6 +137,65 @@ TEST_F(EditorModel, SaveReloadAndEditsTable) {
     EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE action = 'delete'"), 1);
     EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE action = 'create'"), 1);
     EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE before_json LIKE '%geometry%' AND after_json LIKE '%geometry%'"), 1);
+}
+
+// Stop lines and crossings are lines like the others: moved, split, deleted, undone and saved, into
+// their own table, with their kind, style and depth kept, and recorded as `transverse` edits.
+TEST_F(EditorModel, LinesAcrossTheRoadAreEditedLikeAnyLine) {
+    std::int64_t moved_row = 0, deleted_row = 0;
+    LonLat moved_to;
+    int across = 0;
+    {
+        Document d(QString::fromStdString(map_));
+        std::vector<std::int64_t> ids;
+        for (const auto& [i, l] : d.lines())
+            if (l.across) ids.push_back(i);
+        across = static_cast<int>(ids.size());
+        ASSERT_GE(across, 4);
+        EXPECT_EQ(d.transverse().size(), ids.size());
+        const Line stop = *d.line(ids[0]);
+        moved_row = stop.across->transverse_id;
+        d.move_line(ids[0], QPointF(0.5, 0.0));
+        const QPointF p = d.line(ids[0])->points[0];
+        moved_to = d.projection().reverse({p.x(), p.y()});
+        // Its kind and style stay: lane-line properties do not apply.
+        d.set_properties(ids[0], MarkingKind::middle, MarkingStyle::dashed);
+        EXPECT_TRUE(d.line(ids[0])->across && d.line(ids[0])->across->kind == stop.across->kind);
+        // A lane line and a line across the road do not join.
+        std::int64_t lane = 0;
+        for (const auto& [i, l] : d.lines())
+            if (!l.across) lane = i;
+        const auto before = d.lines();
+        d.join_lines(lane, ids[1]);
+        EXPECT_EQ(d.lines(), before);
+        deleted_row = d.line(ids[1])->across->transverse_id;
+        d.delete_line(ids[1]);
+        // Split one into two rows (its kind, depth and road kept).
+        const std::int64_t split = ids[2];
+        d.insert_node(split, 0, (d.line(split)->points[0] + d.line(split)->points[1]) / 2);
+        ASSERT_NE(d.split_line(split, 1), 0);
+        d.save();
+        EXPECT_FALSE(d.dirty());
+        // Undo past the save brings the deleted one back; saved again it has a row again.
+        d.undo_stack().undo(); // the split
+        d.undo_stack().undo(); // the node
+        d.undo_stack().undo(); // the delete
+        d.save();
+    }
+    const Store s = Store::open(map_);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM transverse_markings"), across); // deleted, split, both undone
+    EXPECT_GE(s.query_int("SELECT count(*) FROM edits WHERE object = 'transverse' AND action = 'modify'"), 1);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE object = 'transverse' AND action = 'delete'"), 2); // the one, then the split piece
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM edits WHERE object = 'transverse' AND action = 'create'"), 2); // the split piece, then the one back
+    bool found = false;
+    s.for_each_transverse([&](const TransverseMarking& t) {
+        if (t.id != moved_row) return;
+        found = true;
+        EXPECT_NEAR(t.geometry[0].lon, moved_to.lon, 1e-8);
+        EXPECT_NEAR(t.geometry[0].lat, moved_to.lat, 1e-8);
+    });
+    EXPECT_TRUE(found);
+    (void)deleted_row;
 }
 
 TEST_F(EditorModel, RecoversAfterACrash) {
@@ -165,7 +236,7 @@ TEST_F(EditorModel, EditsSurviveRegeneration) {
         moved_ll = d.projection().reverse({moved.x(), moved.y()});
         d.move_node(id, 0, moved);
         for (const auto& [i, l] : d.lines())
-            if (i != id && l.osm_way_id != osm) {
+            if (i != id && l.osm_way_id != osm && !l.across) {
                 deleted_osm = l.osm_way_id, deleted_pos = l.position;
                 d.delete_line(i);
                 break;
@@ -173,14 +244,7 @@ TEST_F(EditorModel, EditsSurviveRegeneration) {
         d.save();
     }
     // A new map from the same extract (new row ids), with the edits re-applied.
-    const std::string regen = (dir_ / "regen.sqlite").string();
-    gen::GenerateOptions o;
-    o.input = std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm";
-    o.output = regen;
-    o.keep_edits = map_;
-    const auto sum = gen::generate(o);
-    EXPECT_EQ(sum.edits_applied, 2);
-    EXPECT_TRUE(sum.edits_unplaced.empty());
+    const std::string regen = regenerate(2);
     Document r(QString::fromStdString(regen));
     bool moved_found = false, deleted_found = false;
     int same_key_before = 0;
@@ -194,6 +258,38 @@ TEST_F(EditorModel, EditsSurviveRegeneration) {
     (void)deleted_found; // a way may carry other pieces with the same key; the edit removed the one it matched
     const Store s = Store::open(regen);
     EXPECT_EQ(s.query_int("SELECT count(*) FROM edits"), 2); // carried forward again
+}
+
+// A stop line moved and a crossing deleted by hand are moved and deleted again in a map generated
+// anew from the same extract (found by their OSM node and place).
+TEST_F(EditorModel, EditsOfLinesAcrossTheRoadSurviveRegeneration) {
+    LonLat moved_to;
+    std::int64_t moved_node = 0, deleted_node = 0;
+    {
+        Document d(QString::fromStdString(map_));
+        std::int64_t stop = 0, crossing = 0; // edited after the walk: an edit changes the lines
+        for (const auto& [i, l] : d.lines()) {
+            if (!l.across) continue;
+            if (!stop && l.across->kind == TransverseKind::stop_line) stop = i, moved_node = l.across->osm_node_id;
+            if (!crossing && l.across->kind == TransverseKind::crossing) crossing = i, deleted_node = l.across->osm_node_id;
+        }
+        ASSERT_TRUE(stop && crossing);
+        d.move_line(stop, QPointF(0.0, 0.8));
+        const QPointF p = d.line(stop)->points[0];
+        moved_to = d.projection().reverse({p.x(), p.y()});
+        d.delete_line(crossing);
+        ASSERT_TRUE(moved_node && deleted_node);
+        d.save();
+    }
+    const std::string regen = regenerate(2);
+    const Store s = Store::open(regen);
+    int moved = 0, deleted = 0;
+    s.for_each_transverse([&](const TransverseMarking& t) {
+        if (t.osm_node_id == moved_node && std::hypot(t.geometry[0].lon - moved_to.lon, t.geometry[0].lat - moved_to.lat) < 1e-7) ++moved;
+        if (t.osm_node_id == deleted_node && t.kind == TransverseKind::crossing) ++deleted;
+    });
+    EXPECT_EQ(moved, 1);
+    EXPECT_EQ(deleted, 0);
 }
 
 // As in JOSM and QGIS, the undo history survives a save: undo past it (a move, a drawn line that the

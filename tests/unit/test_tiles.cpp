@@ -47,7 +47,8 @@ void check_roundtrip(const std::string& input, const std::string& tag) {
     EXPECT_EQ(reader.metadata().at("attribution"), "© OpenStreetMap contributors");
     std::map<std::int64_t, std::vector<TileLine>> pieces;
     for (const auto& id : reader.tiles()) {
-        for (const auto& line : reader.tile(id)) pieces[line.marking_id].push_back(line);
+        for (const auto& line : reader.tile(id))
+            if (!line.across) pieces[line.marking_id].push_back(line);
     }
     int markings = 0, crossing_edges = 0;
     double worst = 0.0;
@@ -98,6 +99,42 @@ void check_roundtrip(const std::string& input, const std::string& tag) {
 } // namespace
 
 TEST(Tiles, SampleTownRoundTrip) { check_roundtrip(std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm", "town"); }
+
+// The lines across the road (the sample town's signals, stop sign, give-way sign and signalled
+// crossing) come with the lane lines only when asked for, the same from the SpatiaLite map and from
+// its tiles: a stop or give-way line as itself, a signalled crossing as its two edges, a zebra not.
+TEST(Tiles, LinesAcrossTheRoadOnRequest) {
+    Maps maps(std::string(LANEMAP_SOURCE_DIR) + "/samples/town.osm", "across");
+    const Store store = Store::open(maps.sqlite);
+    TileReader reader(maps.mbtiles);
+    std::map<TransverseKind, int> kinds;
+    std::map<std::int64_t, TransverseMarking> by_id;
+    store.for_each_transverse([&](const TransverseMarking& t) { ++kinds[t.kind], by_id[t.id] = t; });
+    ASSERT_GE(kinds[TransverseKind::stop_line], 4);
+    ASSERT_GE(kinds[TransverseKind::crossing], 2);
+    for (const auto& [id, t] : by_id) {
+        const LonLat at{(t.geometry.front().lon + t.geometry.back().lon) / 2, (t.geometry.front().lat + t.geometry.back().lat) / 2};
+        for (const bool across : {false, true}) {
+            std::map<std::int64_t, int> from_store, from_tiles;
+            for (const auto& g : store.segments_near(at, 5.0, across)) from_store[g.across ? g.marking_id : -1] += g.across;
+            for (const auto& g : reader.segments_near(at, 5.0, across)) from_tiles[g.across ? g.marking_id : -1] += g.across;
+            const int want = !across ? 0 : t.style == TransverseStyle::zebra ? 0 : t.style == TransverseStyle::lines ? 2 : 1;
+            EXPECT_EQ(from_store.count(id) ? from_store[id] : 0, want) << "transverse " << id << " across " << across;
+            EXPECT_EQ(from_tiles.count(id) ? from_tiles[id] : 0, want) << "transverse " << id << " across " << across << " (tiles)";
+        }
+    }
+    // A signalled crossing's edges lie half its band either side of its line.
+    for (const auto& [id, t] : by_id) {
+        if (t.style != TransverseStyle::lines) continue;
+        const LocalProjection proj(t.geometry.front());
+        const Point2 a = proj.forward(t.geometry.front()), b = proj.forward(t.geometry.back());
+        for (const auto& g : store.segments_near(t.geometry.front(), 5.0, true)) {
+            if (!g.across || g.marking_id != id) continue;
+            const double d = distance_to_segment(proj.forward(g.a), a, b);
+            EXPECT_NEAR(d, t.depth / 2, 0.01);
+        }
+    }
+}
 
 TEST(Tiles, LiechtensteinRoundTrip) {
     const std::string path = std::string(LANEMAP_DATA_DIR) + "/osm/liechtenstein-2022-07.osm.pbf";

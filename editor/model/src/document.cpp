@@ -58,6 +58,8 @@ public:
             if (it == rows.end()) return;
             l.id = it->second.first;
             if (l.road_id == 0) l.road_id = it->second.second;
+            // A piece split off a line across the road has its row now: its key says which.
+            if (l.across && l.id < across_key(0)) l.across->transverse_id = across_key(0) - l.id;
         };
         for (auto& c : lines_) {
             if (const auto it = rows.find(c.id); it != rows.end()) c.id = it->second.first;
@@ -97,9 +99,17 @@ QJsonObject line_json(const Line& l, const LocalProjection& proj) {
         const LonLat ll = proj.reverse({p.x(), p.y()});
         g.append(QJsonArray{ll.lon, ll.lat});
     }
-    return QJsonObject{{"id", static_cast<qint64>(l.id)}, {"road_id", static_cast<qint64>(l.road_id)}, {"osm_way_id", static_cast<qint64>(l.osm_way_id)},
-                       {"position", l.position}, {"marking", QString::fromStdString(std::string(to_string(l.kind)))},
-                       {"style", QString::fromStdString(std::string(to_string(l.style)))}, {"geometry", g}};
+    QJsonObject o{{"id", static_cast<qint64>(l.id)}, {"road_id", static_cast<qint64>(l.road_id)}, {"osm_way_id", static_cast<qint64>(l.osm_way_id)},
+                  {"position", l.position}, {"marking", QString::fromStdString(std::string(to_string(l.kind)))},
+                  {"style", QString::fromStdString(std::string(to_string(l.style)))}, {"geometry", g}};
+    if (l.across) {
+        const Across& a = *l.across;
+        o["across"] = QJsonObject{{"transverse_id", static_cast<qint64>(a.transverse_id)}, {"kind", QString::fromStdString(std::string(to_string(a.kind)))},
+                                  {"style", QString::fromStdString(std::string(to_string(a.style)))},
+                                  {"direction", QString::fromStdString(std::string(to_string(a.direction)))}, {"depth", a.depth},
+                                  {"osm_node_id", static_cast<qint64>(a.osm_node_id)}, {"source", QString::fromStdString(a.source)}};
+    }
+    return o;
 }
 
 Line line_from_json(const QJsonObject& o, const LocalProjection& proj) {
@@ -112,6 +122,18 @@ Line line_from_json(const QJsonObject& o, const LocalProjection& proj) {
         const auto a = v.toArray();
         const auto p = proj.forward({a[0].toDouble(), a[1].toDouble()});
         l.points.push_back({p.x, p.y});
+    }
+    if (o.contains("across")) {
+        const auto a = o["across"].toObject();
+        Across x;
+        x.transverse_id = a["transverse_id"].toInteger();
+        x.kind = transverse_kind_from(a["kind"].toString().toStdString()).value_or(TransverseKind::stop_line);
+        x.style = transverse_style_from(a["style"].toString().toStdString()).value_or(TransverseStyle::solid);
+        x.direction = direction_from(a["direction"].toString().toStdString()).value_or(Direction::both);
+        x.depth = a["depth"].toDouble(0.5);
+        x.osm_node_id = a["osm_node_id"].toInteger();
+        x.source = a["source"].toString().toStdString();
+        l.across = x;
     }
     return l;
 }
@@ -150,12 +172,14 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
         junctions_.push_back(std::move(it));
     });
     store.for_each_transverse([&](const TransverseMarking& t) {
-        TransverseItem it{t.id, t.kind, t.style, t.depth, {}};
+        Line l;
+        l.id = across_key(t.id), l.road_id = t.road_id;
+        l.across = Across{t.id, t.kind, t.style, t.direction, t.depth, t.osm_node_id, t.source};
         for (const auto& p : t.geometry) {
             const auto q = proj_->forward(p);
-            it.points.push_back({q.x, q.y});
+            l.points.push_back({q.x, q.y});
         }
-        transverse_.push_back(std::move(it));
+        lines_[l.id] = l;
     });
     store.for_each_symbol([&](const SurfaceSymbol& y) {
         const auto q = proj_->forward(y.at);
@@ -181,6 +205,13 @@ Document::~Document() {
     // Destroying the stack clears it, which would look like a clean state and drop the journal: the
     // journal must outlive an unsaved session (that is what it is for).
     disconnect(&undo_, nullptr, this, nullptr);
+}
+
+std::vector<TransverseItem> Document::transverse() const {
+    std::vector<TransverseItem> out;
+    for (const auto& [id, l] : lines_)
+        if (l.across) out.push_back({id, l.across->kind, l.across->style, l.across->depth, l.points});
+    return out;
 }
 
 const Line* Document::line(std::int64_t id) const {
@@ -275,6 +306,7 @@ std::int64_t Document::split_line(std::int64_t id, int index) {
     first.points = l->points.mid(0, index + 1);
     second.points = l->points.mid(index);
     second.id = next_new_id();
+    if (second.across) second.across->transverse_id = 0; // a row of its own when saved
     auto* c = new StateCommand(*this, tr("Split line"));
     c->change_line(id, *l, first);
     c->change_line(second.id, std::nullopt, second);
@@ -286,6 +318,7 @@ void Document::join_lines(std::int64_t a, std::int64_t b) {
     const Line* la = line(a);
     const Line* lb = line(b);
     if (!la || !lb || a == b) return;
+    if (la->across.has_value() != lb->across.has_value()) return; // a lane line and a stop line are not one line
     Line joined = *la;
     QVector<QPointF> tail = lb->points;
     // Join at the nearest ends.
@@ -304,7 +337,7 @@ void Document::join_lines(std::int64_t a, std::int64_t b) {
 
 void Document::set_properties(std::int64_t id, MarkingKind kind, MarkingStyle style) {
     const Line* l = line(id);
-    if (!l || (l->kind == kind && l->style == style)) return;
+    if (!l || l->across || (l->kind == kind && l->style == style)) return;
     Line after = *l;
     after.kind = kind, after.style = style;
     auto* c = new StateCommand(*this, tr("Set properties"));
@@ -372,6 +405,7 @@ void Document::save() {
     Store store = Store::open(path_.toStdString(), Store::Mode::read_write);
     const std::string now = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
     std::map<std::int64_t, std::pair<std::int64_t, std::int64_t>> new_rows; ///< old id -> new id, road id
+    std::map<std::int64_t, std::int64_t> new_across; ///< old key -> its new transverse_markings row
     {
         Transaction tx(store);
         auto to_marking = [&](const Line& l) {
@@ -380,26 +414,51 @@ void Document::save() {
             for (const auto& p : l.points) m.geometry.push_back(proj_->reverse({p.x(), p.y()}));
             return m;
         };
+        auto to_transverse = [&](const Line& l) {
+            const Across& a = *l.across;
+            TransverseMarking t;
+            // The row is the key's (a state from the undo history may carry the row it was split from).
+            t.id = l.id < across_key(0) ? across_key(0) - l.id : 0, t.road_id = l.road_id, t.osm_node_id = a.osm_node_id, t.kind = a.kind, t.style = a.style;
+            t.direction = a.direction, t.depth = a.depth, t.source = a.source;
+            for (const auto& p : l.points) t.geometry.push_back(proj_->reverse({p.x(), p.y()}));
+            return t;
+        };
         auto record = [&](const char* action, const Line& keyed, const std::optional<Line>& before, const std::optional<Line>& after, std::int64_t id) {
             Edit e;
-            e.time = now, e.object = "marking", e.object_id = id, e.action = action, e.osm_way_id = keyed.osm_way_id, e.position = keyed.position;
+            e.time = now, e.object = keyed.across ? "transverse" : "marking", e.object_id = id, e.action = action;
+            e.osm_way_id = keyed.across ? 0 : keyed.osm_way_id, e.position = keyed.across ? -1 : keyed.position;
             if (before) e.before_json = compact(line_json(*before, *proj_));
             if (after) e.after_json = compact(line_json(*after, *proj_));
             store.insert_edit(e);
         };
         for (const auto& [id, orig] : original_) {
             const auto it = lines_.find(id);
+            const std::int64_t row = orig.across ? across_key(0) - id : id;
             if (it == lines_.end()) {
-                store.delete_marking(id);
-                record("delete", orig, orig, std::nullopt, id);
+                if (orig.across) store.delete_transverse(row);
+                else store.delete_marking(id);
+                record("delete", orig, orig, std::nullopt, row);
             } else if (!(it->second == orig)) {
-                store.update_marking(to_marking(it->second));
-                record("modify", orig, orig, it->second, id);
+                if (orig.across) store.update_transverse(to_transverse(it->second));
+                else store.update_marking(to_marking(it->second));
+                record("modify", orig, orig, it->second, row);
             }
         }
         for (auto& [id, l] : lines_) {
-            // New: drawn in this session, or brought back by an undo past a save that deleted it.
-            if (id >= 0 && original_.count(id)) continue;
+            // New: drawn or split off in this session, or brought back by an undo past a save that
+            // deleted it.
+            if (original_.count(id)) continue;
+            if (l.across) {
+                // A piece of a line across the road (a split): a row of its own on the same road.
+                TransverseMarking t = to_transverse(l);
+                store.insert_transverse(t);
+                Line saved = l;
+                saved.id = across_key(t.id), saved.across->transverse_id = t.id;
+                new_rows[id] = {saved.id, l.road_id};
+                new_across[id] = t.id;
+                record("create", saved, std::nullopt, saved, t.id);
+                continue;
+            }
             // A drawn line gets a road row of its own (the schema links every marking to a road).
             Marking m = to_marking(l);
             Road road;
@@ -434,6 +493,7 @@ void Document::save() {
     for (auto& [id, l] : lines_) {
         Line c = l;
         if (const auto it = new_rows.find(id); it != new_rows.end()) c.id = it->second.first, c.road_id = it->second.second;
+        if (const auto it = new_across.find(id); it != new_across.end()) c.across->transverse_id = it->second;
         renumbered[c.id] = c;
     }
     lines_ = renumbered;

@@ -132,6 +132,35 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
     return e;
 }
 
+ErrorStats longitudinal_after_across(const Evaluation& e, const std::string& map_path, const std::string& truth_csv, double window_m) {
+    const auto source = open_map_source(map_path);
+    const auto truth = read_truth(truth_csv);
+    std::vector<double> seen_at; // distances driven where a line across was in view, ascending
+    for (const auto& t : truth) {
+        const LocalProjection proj(LonLat{t.lon, t.lat});
+        const double c = std::cos(t.heading), sn = std::sin(t.heading);
+        const double min_cos_across = std::cos(60.0 * kPi / 180.0); // |cos| of the angle to the heading
+        bool seen = false;
+        for (const auto& g : source->segments_near({t.lon, t.lat}, 25.0, true)) {
+            if (!g.across) continue;
+            const Point2 a = proj.forward(g.a), b = proj.forward(g.b);
+            const double dx = b.x - a.x, dy = b.y - a.y, n = std::hypot(dx, dy);
+            if (n <= 0 || std::fabs(c * dx + sn * dy) / n > min_cos_across) continue;
+            // The segment's middle in the vehicle frame (x ahead, y left).
+            const double mx = 0.5 * (a.x + b.x), my = 0.5 * (a.y + b.y);
+            const double ahead = c * mx + sn * my, left = -sn * mx + c * my;
+            seen = seen || (ahead >= 3.0 && ahead <= 20.0 && std::fabs(left) <= 5.0 + 0.5 * n);
+        }
+        if (seen) seen_at.push_back(t.s);
+    }
+    std::vector<double> lon;
+    for (std::size_t k = 0; k < e.s.size(); ++k) {
+        const auto it = std::upper_bound(seen_at.begin(), seen_at.end(), e.s[k]);
+        if (it != seen_at.begin() && e.s[k] - *std::prev(it) <= window_m) lon.push_back(e.lon_err[k]);
+    }
+    return error_stats(lon);
+}
+
 nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordered_json& faults) {
     nlohmann::ordered_json out = nlohmann::ordered_json::object();
     const std::size_t n = e.time.size();

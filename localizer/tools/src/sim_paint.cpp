@@ -4,6 +4,7 @@
 #include "sim_segment.hpp"
 
 #include "lanemap/map/store.hpp"
+#include "lanemap/map/transverse_lines.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,8 +20,17 @@ double paint_stretch_field(double x, double y, std::uint64_t seed) {
     return 0.7 * value_noise(x / 40.0, y / 40.0, seed + 0x9A1) + 0.3 * value_noise(x / 15.0, y / 15.0, seed + 0x9A2);
 }
 
+namespace {
+/// How far paint reaches beside its segments (a zebra's band is metres deep), metres.
+double reach_of(const std::vector<PaintSeg>& segs) {
+    double r = 0.5;
+    for (const auto& s : segs) r = std::max(r, std::fabs(s.offset) + 0.5 * s.width + 0.1);
+    return r;
+}
+} // namespace
+
 PaintIndex::PaintIndex(std::vector<PaintSeg> segs, DashPattern dashes, bool worn, std::uint64_t seed, double line_error_m, double present_share)
-    : segs_(std::move(segs)), dashes_(dashes), worn_(worn), seed_(seed), line_error_(line_error_m), cells_(2.0, 0.5 + 3.0 * line_error_m) {
+    : segs_(std::move(segs)), dashes_(dashes), worn_(worn), seed_(seed), line_error_(line_error_m), cells_(2.0, reach_of(segs_) + 3.0 * line_error_m) {
     for (std::size_t i = 0; i < segs_.size(); ++i) {
         const auto& s = segs_[i];
         cells_.insert(s.a.x, s.a.y, s.b.x, s.b.y, static_cast<int>(i));
@@ -59,8 +69,9 @@ PaintIndex::Sample PaintIndex::at(double px, double py, double fp) const {
         double c = std::clamp(0.5 + (0.5 * s.width - std::fabs(n)) / fp, 0.0, 1.0);
         if (c <= 0) continue;
         if (s.dashed) {
-            const double in = std::fmod(along, period);
-            c *= std::clamp(std::min(in, dashes_.dash - in) / fp + 0.5, 0.0, 1.0);
+            const double dash = s.dash > 0 ? s.dash : dashes_.dash;
+            const double in = std::fmod(along, s.dash > 0 ? s.dash + s.gap : period);
+            c *= std::clamp(std::min(in, dash - in) / fp + 0.5, 0.0, 1.0);
             if (c <= 0) continue;
         }
         if (worn_ && s.look.wear > 0) {
@@ -102,9 +113,39 @@ PaintIndex paint_from(const Store& store, const LocalProjection& proj, bool worn
         Point2 prev = proj.forward(m.geometry[0]);
         for (std::size_t i = 1; i < m.geometry.size(); ++i) {
             const Point2 cur = proj.forward(m.geometry[i]);
-            for (const auto& [off, dashed] : parts) segs.push_back({prev, cur, s, width, dashed, off, look, key});
+            for (const auto& [off, dashed] : parts) segs.push_back({prev, cur, s, width, dashed, 0.0, 0.0, off, look, key});
             s += std::hypot(cur.x - prev.x, cur.y - prev.y);
             prev = cur;
+        }
+    });
+    // Paint across the road. Its segments run across (left to right); along them a give-way line's
+    // dashes, a zebra's stripes.
+    store.for_each_transverse([&](const TransverseMarking& t) {
+        if (t.geometry.size() < 2) return;
+        PaintLook look;
+        const std::uint64_t key = mix64(static_cast<std::uint64_t>(t.id) ^ (seed * 0x9E3779B97F4A7C15ull) ^ 0x7A3Eull);
+        if (worn) {
+            look.tone = 175 + 45 * unit(key, 3);
+            look.wear = 0.15 * unit(key, 5); // across the wheel paths: worn more than lane lines
+        }
+        auto add = [&](const std::vector<LonLat>& g, double width, bool dashed, double dash, double gap) {
+            double s = 0;
+            Point2 prev = proj.forward(g[0]);
+            for (std::size_t i = 1; i < g.size(); ++i) {
+                const Point2 cur = proj.forward(g[i]);
+                PaintSeg seg{prev, cur, s, width, dashed, dash, gap, 0.0, look, key};
+                segs.push_back(seg);
+                s += std::hypot(cur.x - prev.x, cur.y - prev.y);
+                prev = cur;
+            }
+        };
+        switch (t.style) {
+        case TransverseStyle::solid: add(t.geometry, t.depth, false, 0, 0); break;
+        case TransverseStyle::dashed: add(t.geometry, t.depth, true, 0.5, 0.25); break;
+        case TransverseStyle::zebra: add(t.geometry, t.depth, true, 0.5, 0.5); break;
+        case TransverseStyle::lines:
+            for (const auto& g : seen_lines(t)) add(g, 0.12, true, 0.5, 0.2);
+            break;
         }
     });
     return PaintIndex(std::move(segs), worn ? dash_pattern_for(seed) : DashPattern{3.0, 9.0}, worn, seed, line_error_m, present_share);

@@ -34,6 +34,7 @@ struct PaintSeg {
     double s0 = 0;        ///< arclength of a along its marking, metres
     double width = 0.12;  ///< metres
     bool dashed = false;
+    double dash = 0, gap = 0; ///< its own dash pattern, metres (paint across the road); 0: the lane lines'
     double offset = 0;    ///< lateral shift (double lines: +-0.1 m)
     PaintLook look;
     std::uint64_t key = 0; ///< for this line's own wear texture and error
@@ -64,7 +65,9 @@ private:
     SegmentCells cells_; ///< 2 m cells, paint up to 0.5 m (and three times the line error) beside its segment
 };
 
-/// The painted lines of every marking in `store` (style none is not painted), in the projection's frame.
+/// The painted lines of every marking in `store` (style none is not painted) and the paint across the
+/// road (stop lines their depth wide, give-way lines dashed 0.5 m / 0.25 m, a zebra's 0.5 m stripes
+/// over its band, a signalled crossing's dashed edges), in the projection's frame.
 /// With `worn`, each line gets its own tone (fresh to faded) and wear (most lines a little, some much).
 PaintIndex paint_from(const Store& store, const LocalProjection& projection, bool worn, std::uint64_t seed, double line_error_m = 0.0,
                       double present_share = 1.0);

@@ -28,6 +28,7 @@ struct Lanelet2ImportSummary {
     std::int64_t line_strings = 0; ///< ways read
     std::int64_t lanelets = 0;     ///< lanelet relations read
     std::int64_t markings = 0;     ///< markings written
+    std::int64_t stop_lines = 0;   ///< stop_line line strings, written as paint across the road
     std::int64_t skipped = 0;      ///< line strings that are not paint
     std::int64_t lanes = 0;        ///< drivable lanelets kept as one-lane roads (for the simulator)
 };

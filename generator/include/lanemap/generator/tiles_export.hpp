@@ -23,8 +23,9 @@ struct TilesOptions {
     /// Compressed bytes a tile below `zoom` may take (Mapbox's and MapLibre's limit is 500 KB); a
     /// larger one is simplified further.
     std::size_t max_tile_bytes = 500 * 1024;
-    /// The layers to write, of markings, roads, junctions (the car needs only markings).
-    bool markings = true, roads = true, junctions = true;
+    /// The layers to write, of markings, transverse (stop lines, crossings), symbols (arrows, lane
+    /// symbols), roads, junctions (the car needs markings and transverse).
+    bool markings = true, transverse = true, symbols = true, roads = true, junctions = true;
 };
 
 struct ZoomSummary {

@@ -78,6 +78,12 @@ struct DetectorOptions {
     double max_flank_roughness = 0.10;
     /// Marking widths searched, metres (bird's-eye) — they choose the pyramid levels.
     double min_width_m = 0.08, max_width_m = 0.40;
+    /// Bird's-eye only: paint across the road is wider (stop lines 0.3-0.6 m: Germany 0.5 m, the United
+    /// States 12-24 in, the United Kingdom 0.2-0.3 m): the levels beyond max_width_m's are searched too,
+    /// and keep only points whose line runs across the car's heading within max_across_angle_deg (a
+    /// wide bright streak along the road is a kerb's top or a car, not paint). 0: not searched.
+    double max_across_width_m = 0.60;
+    double max_across_angle_deg = 30.0;
 };
 
 class Detector {

@@ -93,6 +93,9 @@ struct LocalizeOptions {
     double lane_watch_s = 10.0, lane_watch_share = 0.7;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
+    /// Register to the lines across the road too (stop and give-way lines, signalled crossings'
+    /// edges): they fix the position along the road, which lane lines cannot.
+    bool across_lines = true;
     std::size_t max_points = 2000; ///< points given to the ICP (evenly thinned)
     /// Points farther than this (metres) weigh less, as (range / distance)^2: their place on the
     /// ground is known worse in proportion to the distance (on curves and oblique lines, where the

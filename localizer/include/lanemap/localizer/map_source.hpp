@@ -16,9 +16,10 @@ namespace lanemap::loc {
 class MapSource {
 public:
     virtual ~MapSource() = default;
-    /// Marking segments with a point within radius_m of p. Throws lanemap::Error (TileError for a
-    /// corrupt tile).
-    virtual std::vector<MapSegment> segments_near(LonLat p, double radius_m) = 0;
+    /// Marking segments with a point within radius_m of p; with `across`, also the lines seen of paint
+    /// across the road (stop and give-way lines, signalled crossings' edges). Throws lanemap::Error
+    /// (TileError for a corrupt tile).
+    virtual std::vector<MapSegment> segments_near(LonLat p, double radius_m, bool across = false) = 0;
     virtual std::string kind() const = 0; ///< "spatialite" or "mbtiles"
     /// How far the map's lines may lie from the paint, from its meta; nullopt for a map that does not
     /// say (made before lanemap wrote it).
@@ -35,7 +36,9 @@ class LocalMap {
 public:
     /// @param radius_m query radius, metres (covers the bird's-eye view from any point between refreshes)
     /// @param refresh_m distance the car may move before the next query, metres
-    LocalMap(MapSource& source, const LocalProjection& projection, double radius_m = 70.0, double refresh_m = 20.0);
+    /// @param across with the lines across the road (they fix the position along it)
+    LocalMap(MapSource& source, const LocalProjection& projection, double radius_m = 70.0, double refresh_m = 20.0,
+             bool across = false);
 
     /// Segments around local point p. A map error (a corrupt tile) keeps the last good segments,
     /// counts the error and remembers its message: the localizer goes on with the GNSS prior.
@@ -48,6 +51,7 @@ private:
     MapSource& source_;
     const LocalProjection& projection_;
     double radius_, refresh_;
+    bool across_ = false;
     bool have_ = false;
     Point2 centre_;
     std::vector<IcpSegment> segments_;

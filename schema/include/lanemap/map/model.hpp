@@ -158,6 +158,9 @@ struct MapSegment {
     std::int64_t marking_id = 0;
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
+    /// A line across the road (a stop or give-way line, a signalled crossing's edge): marking_id is
+    /// then the transverse_markings id.
+    bool across = false;
 };
 
 enum class JunctionKind { crossroads, T, roundabout, merge, diverge, other };

@@ -87,6 +87,10 @@ public:
     void update_marking(const Marking& marking);
     /// Deletes a marking (the editor's delete).
     void delete_marking(std::int64_t id);
+    /// Replaces a line across the road's geometry, kind, style, direction and depth; deletes one (the
+    /// editor's). DatabaseError if absent.
+    void update_transverse(const TransverseMarking& marking);
+    void delete_transverse(std::int64_t id);
     void set_review_status(std::int64_t junction_id, ReviewStatus status);
     /// One recorded edit; returns its id.
     std::int64_t insert_edit(const Edit& edit);
@@ -109,8 +113,9 @@ public:
     /// Turn arrows and lane symbols in id order; none for a map of schema 7 or older opened read-only.
     void for_each_symbol(const std::function<void(const SurfaceSymbol&)>& fn) const;
 
-    /// Marking segments with any point within `radius_m` metres of p (R*Tree, then exact distance).
-    std::vector<MapSegment> segments_near(LonLat p, double radius_m) const;
+    /// Marking segments with any point within `radius_m` metres of p (R*Tree, then exact distance);
+    /// with `across`, also the lines seen of paint across the road (transverse_lines.hpp), `across` set.
+    std::vector<MapSegment> segments_near(LonLat p, double radius_m, bool across = false) const;
 
     StoreCounts counts() const;
     /// Bounds of all marking and road geometry; invalid Box when empty.

@@ -53,11 +53,12 @@ struct TileLine {
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
     int position = 0;
+    bool across = false; ///< a line seen of paint across the road (layer "transverse"; marking_id its id)
     std::vector<LonLat> geometry;
     Box box; ///< of geometry
 };
 
-/// Decodes an (uncompressed) MVT tile's "markings" layer. Throws TileError on malformed data.
+/// Decodes an (uncompressed) MVT tile's "markings" layer, and the lines seen of its "transverse" one. Throws TileError on malformed data.
 std::vector<TileLine> decode_tile(const std::string& pbf, TileId id);
 
 /// gunzip/inflate; the input may also be uncompressed protobuf (returned as is). Throws TileError.
@@ -91,7 +92,7 @@ public:
     const std::vector<TileLine>& tile(TileId id);
 
     /// Segments with any point within `radius_m` metres of p, from the tiles around p.
-    std::vector<MapSegment> segments_near(LonLat p, double radius_m);
+    std::vector<MapSegment> segments_near(LonLat p, double radius_m, bool across = false);
 
 private:
     sqlite3* db_ = nullptr;

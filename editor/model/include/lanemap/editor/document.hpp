@@ -18,10 +18,24 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
 
 namespace lanemap::editor {
 
-/// One marking line as the editor holds it.
+/// What a line across the road (a stop or give-way line, a crossing) carries beyond its points.
+struct Across {
+    std::int64_t transverse_id = 0; ///< its transverse_markings row; 0 for one made in this session
+    TransverseKind kind = TransverseKind::stop_line;
+    TransverseStyle style = TransverseStyle::solid;
+    Direction direction = Direction::both;
+    double depth = 0.5;             ///< metres along the road
+    std::int64_t osm_node_id = 0;
+    std::string source;
+    bool operator==(const Across&) const = default;
+};
+
+/// One line as the editor holds it: a marking line, or (with `across`) paint across the road, edited
+/// alike (move, nodes, split, delete; undo) and saved to its own table.
 struct Line {
     std::int64_t id = 0;         ///< the map's row id; negative for lines made in this session
     std::int64_t road_id = 0, osm_way_id = 0;
@@ -29,10 +43,14 @@ struct Line {
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
     QVector<QPointF> points;     ///< local metres (x east, y north)
+    std::optional<Across> across; ///< set for a line across the road (kind and style then unused)
     bool operator==(const Line& o) const {
-        return id == o.id && kind == o.kind && style == o.style && points == o.points;
+        return id == o.id && kind == o.kind && style == o.style && points == o.points && across == o.across;
     }
 };
+
+/// The editor's key of a line across the road: negative, far below the ids of lines drawn in a session.
+constexpr std::int64_t across_key(std::int64_t transverse_id) { return -(std::int64_t{1} << 40) - transverse_id; }
 
 struct JunctionItem {
     std::int64_t id = 0;
@@ -45,9 +63,9 @@ struct JunctionItem {
     QPointF centre;
 };
 
-/// A stop line, give-way line or crossing, as read (shown, not edited: the editor edits lane lines).
+/// A stop line, give-way line or crossing as drawn (from its Line).
 struct TransverseItem {
-    std::int64_t id = 0;
+    std::int64_t id = 0; ///< the Line's key
     TransverseKind kind = TransverseKind::stop_line;
     TransverseStyle style = TransverseStyle::solid;
     double depth = 0.5;       ///< metres along the road
@@ -76,7 +94,8 @@ public:
     const std::map<std::int64_t, Line>& lines() const { return lines_; }
     const Line* line(std::int64_t id) const;
     const std::vector<JunctionItem>& junctions() const { return junctions_; }
-    const std::vector<TransverseItem>& transverse() const { return transverse_; }
+    /// The lines across the road, from the lines with `across`.
+    std::vector<TransverseItem> transverse() const;
     const std::vector<SymbolItem>& symbols() const { return symbols_; }
     /// The OSM centrelines (local metres), read with the map; roads the editor or an import made for
     /// their lines (highway=manual, lanelet2) are left out.
@@ -147,7 +166,6 @@ private:
     std::map<std::int64_t, Line> original_; ///< as loaded
     std::vector<JunctionItem> junctions_;
     std::vector<QVector<QPointF>> roads_;
-    std::vector<TransverseItem> transverse_;
     std::vector<SymbolItem> symbols_;
     std::map<std::int64_t, ReviewStatus> original_review_;
     QUndoStack undo_;

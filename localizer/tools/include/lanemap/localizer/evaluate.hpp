@@ -103,6 +103,12 @@ struct CheckedPoint {
 DetectionCheck check_detections(const std::string& map_path, const std::string& log_dir, const std::string& truth_csv, int every = 1,
                                 double within_m = 0.25, std::vector<CheckedPoint>* points = nullptr);
 
+/// The longitudinal error on the frames that had a line across the road (a stop or give-way line, a
+/// signalled crossing's edge) of the map at `map_path` in view within the last `window_m` metres
+/// driven: in view is 3-20 m ahead of the true pose and within 5 m of its line, running across the
+/// heading within 30 degrees. Frames of `e` (evaluate_trajectory of the same truth). Throws InputError.
+ErrorStats longitudinal_after_across(const Evaluation& e, const std::string& map_path, const std::string& truth_csv, double window_m = 20.0);
+
 /// Error over distance: lateral and longitudinal panels, localizer and GNSS. Writes a PNG atomically.
 void plot_evaluation(const Evaluation& e, const std::string& png, const std::string& title);
 
