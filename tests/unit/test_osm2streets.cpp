@@ -78,6 +78,10 @@ Ring ring_of(const nlohmann::json& coords, const LocalProjection& proj) {
 struct CaseResult {
     std::string name;
     std::vector<double> junction_iou, road_iou;
+    /// Keyed by theirs: each of their intersections of three or more roads (Intersection, Fork) whose
+    /// nodes lie on roads we draw, against the union of our areas sharing one of its nodes (0: none).
+    std::vector<double> theirs_iou;
+    std::map<std::string, int> missed_kinds; ///< their kinds of the intersections we have no area at
     int their_junctions = 0, our_junctions = 0;
 };
 
@@ -87,6 +91,9 @@ struct CaseResult {
 // a change that makes the geometry worse fails; see generator/README.md for why not higher.
 constexpr double kRoadFloor = 0.50;
 constexpr double kJunctionFloor = 0.60;
+// Keyed by their intersections (three or more roads, ours missing counting 0): measured 2026-12-20 0.57
+// over 469 (27 missed).
+constexpr double kTheirJunctionFloor = 0.52;
 
 TEST(Osm2Streets, JunctionAndRoadOverlap) {
     const fs::path root = fs::path(LANEMAP_DATA_DIR) / "osm" / "junctions";
@@ -137,6 +144,8 @@ TEST(Osm2Streets, JunctionAndRoadOverlap) {
 
         // Ours: junction polygons by node, carriageway outlines by way.
         std::map<std::int64_t, std::size_t> junction_of_node;
+        std::set<std::int64_t> our_nodes; // graph nodes of the roads we draw
+        store.for_each_road([&](const Road& r) { our_nodes.insert(r.from_node), our_nodes.insert(r.to_node); });
         std::vector<GEOSGeometry*> our_junctions;
         store.for_each_junction([&](const Junction& j) {
             Ring r;
@@ -173,6 +182,20 @@ TEST(Osm2Streets, JunctionAndRoadOverlap) {
             const std::string type = p.value("type", "");
             if (type == "intersection") {
                 const auto ids = p.value("osm_node_ids", std::vector<std::int64_t>{});
+                const std::string kind = p.value("intersection_kind", "");
+                if ((kind == "Intersection" || kind == "Fork") && std::any_of(ids.begin(), ids.end(), [&](auto n) { return our_nodes.count(n) > 0; })) {
+                    std::set<std::size_t> ours;
+                    for (auto n : ids)
+                        if (const auto it = junction_of_node.find(n); it != junction_of_node.end()) ours.insert(it->second);
+                    std::vector<GEOSGeometry*> parts;
+                    for (const auto k : ours) parts.push_back(our_junctions[k] ? GEOSGeom_clone_r(h, our_junctions[k]) : nullptr);
+                    GEOSGeometry* mine = union_all(h, parts); // takes the parts
+                    GEOSGeometry* theirs = polygon(h, ring_of(f["geometry"]["coordinates"][0], proj));
+                    res.theirs_iou.push_back(iou(h, mine, theirs));
+                    if (!mine) res.missed_kinds[kind + (p.contains("movements") ? " of " + std::to_string(p["movements"].size()) + " movements" : "")]++;
+                    if (mine) GEOSGeom_destroy_r(h, mine);
+                    if (theirs) GEOSGeom_destroy_r(h, theirs);
+                }
                 for (auto n : ids) {
                     auto it = junction_of_node.find(n);
                     if (it == junction_of_node.end()) continue;
@@ -203,11 +226,16 @@ TEST(Osm2Streets, JunctionAndRoadOverlap) {
     }
     fs::remove_all(tmp);
 
-    std::vector<double> all_j, all_r, case_j, case_r;
-    std::printf("%-28s %8s %8s %12s %8s %10s\n", "case", "ours", "matched", "junction IoU", "ways", "road IoU");
+    std::vector<double> all_j, all_r, case_j, case_r, all_t;
+    std::printf("%-28s %8s %8s %12s %8s %10s %8s %12s %8s\n", "case", "ours", "matched", "junction IoU", "ways", "road IoU", "theirs",
+                "their IoU", "missed");
     for (const auto& r : results) {
-        std::printf("%-28s %8d %8d %12.2f %8zu %10.2f\n", r.name.c_str(), r.our_junctions, r.their_junctions,
-                    median(r.junction_iou), r.road_iou.size(), median(r.road_iou));
+        const auto missed = std::count(r.theirs_iou.begin(), r.theirs_iou.end(), 0.0);
+        std::printf("%-28s %8d %8d %12.2f %8zu %10.2f %8zu %12.2f %8ld\n", r.name.c_str(), r.our_junctions, r.their_junctions,
+                    median(r.junction_iou), r.road_iou.size(), median(r.road_iou), r.theirs_iou.size(), median(r.theirs_iou),
+                    static_cast<long>(missed));
+        all_t.insert(all_t.end(), r.theirs_iou.begin(), r.theirs_iou.end());
+        for (const auto& [k, n] : r.missed_kinds) std::printf("    missed: %d x %s\n", n, k.c_str());
         all_j.insert(all_j.end(), r.junction_iou.begin(), r.junction_iou.end());
         all_r.insert(all_r.end(), r.road_iou.begin(), r.road_iou.end());
         if (!r.junction_iou.empty()) case_j.push_back(median(r.junction_iou));
@@ -216,8 +244,11 @@ TEST(Osm2Streets, JunctionAndRoadOverlap) {
     std::printf("median over all: junction IoU %.2f (%zu junctions), road IoU %.2f (%zu ways); "
                 "median of case medians: %.2f, %.2f\n",
                 median(all_j), all_j.size(), median(all_r), all_r.size(), median(case_j), median(case_r));
+    std::printf("keyed by theirs: junction IoU %.2f over %zu of their intersections (%ld with no area of ours)\n", median(all_t), all_t.size(),
+                static_cast<long>(std::count(all_t.begin(), all_t.end(), 0.0)));
     ASSERT_GE(results.size(), 15u);
     // Floors: see generator/README.md ("Against osm2streets").
     EXPECT_GE(median(all_r), kRoadFloor);
     EXPECT_GE(median(all_j), kJunctionFloor);
+    EXPECT_GE(median(all_t), kTheirJunctionFloor);
 }
