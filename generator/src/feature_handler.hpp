@@ -19,8 +19,10 @@ namespace lanemap::gen {
 
 class FeatureHandler : public osmium::handler::Handler {
 public:
+    /// A handler that reads nothing (generate --lines-only).
+    explicit FeatureHandler(bool enabled = true) : enabled_(enabled) {}
     void node(const osmium::Node& n) {
-        if (!n.location().valid() || n.tags().empty()) return;
+        if (!enabled_ || !n.location().valid() || n.tags().empty()) return;
         // Most tagged nodes (addresses, shops, trees) have neither key: leave them before copying tags.
         if (!n.tags()["highway"] && !n.tags()["crossing"]) return;
         Tags t;
@@ -31,6 +33,7 @@ public:
     }
 
     void way(const osmium::Way& w) {
+        if (!enabled_) return;
         const char* footway = w.tags()["footway"];
         const char* cycleway = w.tags()["cycleway"];
         const bool crossing = (footway && std::string_view(footway) == "crossing") ||
@@ -62,6 +65,7 @@ private:
     std::vector<FeatureNode> nodes_;
     std::unordered_set<std::int64_t> seen_;
     std::unordered_map<std::int64_t, Tags> crossing_way_nodes_;
+    bool enabled_ = true;
 };
 
 } // namespace lanemap::gen

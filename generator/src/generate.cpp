@@ -122,7 +122,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         } joiner{creator};
 
         std::vector<WayInput> ways;
-        FeatureHandler features;
+        FeatureHandler features(opt.junctions && opt.surface);
         {
             LocationIndex index;
             LocationHandler locations(index);
@@ -147,9 +147,12 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.through_borders = net.through_borders;
         sum.gores = net.gores;
         sum.carriageway_splits = net.carriageway_splits;
-        auto transverse = opt.junctions ? place_transverse(ways, net, features.take(ways), TransverseOptions{}, sum.transverse)
+        const auto t_graph = std::chrono::steady_clock::now();
+        auto transverse = opt.junctions && opt.surface ? place_transverse(ways, net, features.take(ways), TransverseOptions{}, sum.transverse)
                                         : std::vector<PlacedTransverse>{};
-        auto symbols = opt.junctions ? place_symbols(net, transverse, SymbolOptions{}, sum.symbols) : std::vector<PlacedSymbol>{};
+        const auto t_across = std::chrono::steady_clock::now();
+        auto symbols = opt.junctions && opt.surface ? place_symbols(net, transverse, SymbolOptions{}, sum.symbols) : std::vector<PlacedSymbol>{};
+        const auto t_symbols = std::chrono::steady_clock::now();
 
         const auto t_net = std::chrono::steady_clock::now();
         creator.join();
@@ -213,8 +216,8 @@ GenerateSummary generate(const GenerateOptions& opt) {
         if (std::getenv("LANEMAP_TIMING")) {
             const auto t_end = std::chrono::steady_clock::now();
             auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-            std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms, rows %.0f ms, index+commit %.0f ms\n",
-                         ms(t0, t_read), ms(t_read, t_net), ms(t_net, t_rows), ms(t_rows, t_end));
+            std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms (paint across %.0f ms, symbols %.0f ms), rows %.0f ms, index+commit %.0f ms\n",
+                         ms(t0, t_read), ms(t_read, t_net), ms(t_graph, t_across), ms(t_across, t_symbols), ms(t_net, t_rows), ms(t_rows, t_end));
         }
     } catch (const lanemap::Error&) {
         throw;

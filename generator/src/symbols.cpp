@@ -3,6 +3,7 @@
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -88,6 +89,11 @@ std::vector<PlacedSymbol> place_symbols(const BuiltNetwork& net, const std::vect
         if (!usable(r)) continue;
         const BuiltRoad& br = net.roads[r];
         const LaneLayout& lay = br.road.layout;
+        // Most roads have nothing to paint in their lanes: no frame for them.
+        const bool any = std::any_of(lay.lanes.begin(), lay.lanes.end(), [](const Lane& l) {
+            return !l.turn.empty() || l.type == LaneType::bus || l.type == LaneType::bicycle;
+        });
+        if (!any) continue;
         const Piece p = piece_of(br);
         for (std::size_t i = 0; i < lay.lanes.size(); ++i) {
             const Lane& lane = lay.lanes[i];

@@ -62,6 +62,11 @@ check "GeoPackage keeps them" python3 -c "import json; a=json.load(open('$WORK/i
 "$LANEMAP" tiles "$WORK/turns.sqlite" -o "$WORK/turns.mbtiles" --quiet
 check "tiles: a symbols layer" [ "$(sqlite3 "$WORK/turns.mbtiles" "SELECT value FROM metadata WHERE name='json'" | grep -c '"id":"symbols"')" = 1 ]
 
+# --lines-only: the same lane lines, nothing across the road or in the lanes.
+"$LANEMAP" generate "$WORK/turns.osm" -o "$WORK/lines.sqlite" --lines-only -q
+check "--lines-only: no symbols, nothing across the road" [ "$(sql "$WORK/lines.sqlite" "SELECT (SELECT count(*) FROM surface_symbols) + (SELECT count(*) FROM transverse_markings)")" = 0 ]
+check "--lines-only: the same lane lines" [ "$(sql "$WORK/lines.sqlite" "SELECT group_concat(hex(geom)) FROM (SELECT geom FROM markings ORDER BY id)")" = "$(sql "$WORK/turns.sqlite" "SELECT group_concat(hex(geom)) FROM (SELECT geom FROM markings ORDER BY id)")" ]
+
 # Liechtenstein's real turn lanes.
 if [ -e "$DATA/osm/liechtenstein-2022-07.osm.pbf" ]; then
   "$LANEMAP" generate "$DATA/osm/liechtenstein-2022-07.osm.pbf" -o "$WORK/li.sqlite" --json >"$WORK/li.json" 2>/dev/null

@@ -21,6 +21,8 @@ struct GenerateOptions {
     bool overwrite = false;    ///< replace an existing output (atomically)
     bool include_service = false;
     bool junctions = true;     ///< false: each way on its own, no graph, no trims (the plain generator)
+    /// false: the lane lines only, no paint across the road and no symbols in the lanes (--lines-only)
+    bool surface = true;
     bool progress = false;     ///< draw osmium's progress bar on stderr
     std::string keep_edits;    ///< a map whose recorded hand edits are re-applied (keep_edits.hpp)
     /// Whose data the roads are: OpenStreetMap's unless they come from another source (a GDAL vector
