@@ -72,6 +72,7 @@ lanemap_cli_test(bad_input bad_input.sh)
 lanemap_cli_test(export export.sh)
 lanemap_cli_test(transverse transverse.sh)
 lanemap_cli_test(symbols symbols.sh)
+lanemap_cli_test(index index.sh)
 # The map as a GeoPackage, read by every command as the SpatiaLite map is.
 lanemap_cli_test(geopackage geopackage.sh)
 # A ROS 1 bag written from the KITTI drive by python3-rosbag, imported and replayed (skipped without them).

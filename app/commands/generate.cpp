@@ -44,6 +44,7 @@ public:
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
                 {"lines-only", 0, "", "the lane lines only: no stop lines, crossings, turn arrows or lane symbols"},
+                {"index", 0, "TYPE[,FILE]", "libosmium's node-location index: flex_mem (default, in memory), sparse_file_array (on disk, for an extract whose nodes do not fit), dense_file_array (the planet: sized by the largest node id), ...; FILE a new file, removed afterwards"},
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag", true},
                 {"tag", 0, "K=V", "GDAL vector input: a tag on every road unless a field sets it", true},
@@ -63,6 +64,7 @@ public:
         opt_.include_service = args.has("service");
         opt_.junctions = !args.has("no-junctions");
         opt_.surface = !args.has("lines-only");
+        if (const auto i = args.get("index")) opt_.index = *i;
         opt_.keep_edits = args.get("keep-edits").value_or("");
         for (const auto& f : args.all("field")) fields_.push_back(gen::parse_field_mapping(f));
         for (const auto& t : args.all("tag")) {

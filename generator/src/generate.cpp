@@ -15,10 +15,12 @@
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
 
+#include <osmium/index/map/all.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/util/progress_bar.hpp>
 #include <osmium/visitor.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -43,7 +45,37 @@ std::string box_string(const Box& b) {
            std::to_string(b.max_lat);
 }
 
+using IndexFactory = osmium::index::MapFactory<osmium::unsigned_object_id_type, osmium::Location>;
+
+/// The FILE of "TYPE,FILE", or empty.
+std::string index_file(const std::string& spec) {
+    const auto comma = spec.find(',');
+    return comma == std::string::npos ? std::string{} : spec.substr(comma + 1);
+}
+
+/// InputError unless --index names a type there is (the message lists them).
+void check_index(const std::string& spec) {
+    const std::string type = spec.substr(0, spec.find(','));
+    const auto types = IndexFactory::instance().map_types();
+    if (std::find(types.begin(), types.end(), type) != types.end()) return;
+    std::string list;
+    for (const auto& t : types) list += (list.empty() ? "" : ", ") + t;
+    throw InputError("--index '" + spec + "' is not a node-location index (" + list + ")");
+}
+
+/// The index --index names.
+std::unique_ptr<osmium::index::map::Map<osmium::unsigned_object_id_type, osmium::Location>> make_index(const std::string& spec) {
+    check_index(spec);
+    try {
+        return IndexFactory::instance().create_map(spec);
+    } catch (const std::exception& e) {
+        throw InputError("--index '" + spec + "': " + e.what());
+    }
+}
+
 } // namespace
+
+std::vector<std::string> node_location_indexes() { return IndexFactory::instance().map_types(); }
 
 GenerateSummary generate(const GenerateOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -56,6 +88,12 @@ GenerateSummary generate(const GenerateOptions& opt) {
     if (fs::exists(opt.output, ec) && !opt.overwrite) {
         throw InputError("output '" + opt.output + "' exists (use --overwrite to replace it)");
     }
+    if (const std::string f = index_file(opt.index); !f.empty()) {
+        // The index file is lanemap's to write and remove: never one that is there.
+        if (fs::exists(f, ec)) throw InputError("--index file '" + f + "' exists (name a new file; it is removed afterwards)");
+        refuse_output_over_input(f, {opt.input, opt.output});
+    }
+    if (!opt.index.empty()) check_index(opt.index);
     if (!opt.keep_edits.empty() && !fs::is_regular_file(opt.keep_edits, ec)) throw InputError("--keep-edits map '" + opt.keep_edits + "' does not exist");
     // --keep-edits may name the output itself: it is read before the new map replaces it.
     if (const std::string& o = opt.output; o.size() > 5 && o.compare(o.size() - 5, 5, ".gpkg") == 0) {
@@ -124,17 +162,34 @@ GenerateSummary generate(const GenerateOptions& opt) {
         std::vector<WayInput> ways;
         FeatureHandler features(opt.junctions && opt.surface);
         {
-            LocationIndex index;
-            LocationHandler locations(index);
-            locations.ignore_errors(); // missing nodes become a counted warning per way
             RoadHandler roads(opt, clip, sum, ways);
-            osmium::ProgressBar progress(reader.file_size(), opt.progress);
-            while (osmium::memory::Buffer buffer = reader.read()) {
-                progress.update(reader.offset());
-                osmium::apply(buffer, locations, roads, features);
+            auto read_all = [&](auto& locations) {
+                locations.ignore_errors(); // missing nodes become a counted warning per way
+                osmium::ProgressBar progress(reader.file_size(), opt.progress);
+                while (osmium::memory::Buffer buffer = reader.read()) {
+                    progress.update(reader.offset());
+                    osmium::apply(buffer, locations, roads, features);
+                }
+                progress.done();
+                reader.close();
+            };
+            if (opt.index.empty() || opt.index == "flex_mem") {
+                LocationIndex index; // the concrete type: no virtual call per node
+                LocationHandler locations(index);
+                read_all(locations);
+            } else {
+                using AnyIndex = osmium::index::map::Map<osmium::unsigned_object_id_type, osmium::Location>;
+                std::unique_ptr<AnyIndex> index = make_index(opt.index);
+                struct RemoveFile {
+                    std::string path;
+                    ~RemoveFile() {
+                        std::error_code e;
+                        if (!path.empty()) fs::remove(path, e);
+                    }
+                } remove_index{index_file(opt.index)};
+                osmium::handler::NodeLocationsForWays<AnyIndex> locations(*index);
+                read_all(locations);
             }
-            progress.done();
-            reader.close();
         }
         reading = false;
 

@@ -25,6 +25,10 @@ struct GenerateOptions {
     bool surface = true;
     bool progress = false;     ///< draw osmium's progress bar on stderr
     std::string keep_edits;    ///< a map whose recorded hand edits are re-applied (keep_edits.hpp)
+    /// libosmium's node-location index: empty or "flex_mem" (in memory, sparse for extracts, dense for
+    /// countries and the planet), or another of node_location_indexes(), optionally ",FILE" for the file
+    /// ones (a new file, removed afterwards; without it an anonymous temporary file).
+    std::string index;
     /// Whose data the roads are: OpenStreetMap's unless they come from another source (a GDAL vector
     /// source read through a temporary OSM file), written into the map's meta.
     SourceCredit credit = SourceCredit::osm();
@@ -56,6 +60,9 @@ struct GenerateSummary {
 
 /// Throws InputError for bad options or input (before or during reading); on any error the output
 /// path is left untouched and no temporary file remains.
+/// The node-location indexes --index takes (libosmium's map types compiled in), sorted.
+std::vector<std::string> node_location_indexes();
+
 GenerateSummary generate(const GenerateOptions& options);
 
 } // namespace lanemap::gen
