@@ -134,13 +134,13 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
         }
         p.setOpacity(1.0);
     }
-    if (layers.markings.visible && !doc.transverse().empty()) {
+    if (const auto across = layers.markings.visible ? doc.transverse() : std::vector<TransverseItem>{}; !across.empty()) {
         // Paint across the road at its true size: a stop line its depth wide, a zebra as stripes
         // along the road over its band (a wide pen dashed across the road), a signalled crossing as
         // its two edge lines.
         p.setOpacity(layers.markings.opacity);
         const double px = 1.0 / v.metres_per_px;
-        for (const auto& t : doc.transverse()) {
+        for (const auto& t : across) {
             if (t.points.size() < 2) continue;
             const QPointF a = v.to_screen(t.points.front()), b = v.to_screen(t.points.back());
             if (t.style == TransverseStyle::lines) {

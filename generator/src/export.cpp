@@ -48,13 +48,16 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
     os << "\"attribution\":" << nlohmann::json(read_credit(store).attribution).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
        << ",\"features\":[\n";
     bool first = true;
-    auto feature = [&](const nlohmann::ordered_json& props, const std::vector<LonLat>& g) {
+    auto emit = [&](const nlohmann::ordered_json& props, nlohmann::ordered_json geometry) {
         nlohmann::ordered_json f;
         f["type"] = "Feature";
         f["properties"] = props;
-        f["geometry"] = {{"type", "LineString"}, {"coordinates", line_coords(g)}};
+        f["geometry"] = std::move(geometry);
         os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
         first = false;
+    };
+    auto feature = [&](const nlohmann::ordered_json& props, const std::vector<LonLat>& g) {
+        emit(props, {{"type", "LineString"}, {"coordinates", line_coords(g)}});
     };
     if (opt.roads) {
         store.for_each_road([&](const Road& r) {
@@ -71,15 +74,13 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
     }
     if (opt.junctions) {
         store.for_each_junction([&](const Junction& j) {
-            nlohmann::ordered_json f;
-            f["type"] = "Feature";
-            f["properties"] = {{"layer", "junction"},
-                               {"junction_id", j.id},
-                               {"osm_node_ids", j.osm_node_ids},
-                               {"degree", j.degree},
-                               {"kind", to_string(j.kind)},
-                               {"complexity", j.complexity},
-                               {"review_status", to_string(j.review_status)}};
+            const nlohmann::ordered_json props{{"layer", "junction"},
+                                               {"junction_id", j.id},
+                                               {"osm_node_ids", j.osm_node_ids},
+                                               {"degree", j.degree},
+                                               {"kind", to_string(j.kind)},
+                                               {"complexity", j.complexity},
+                                               {"review_status", to_string(j.review_status)}};
             // RFC 7946: exterior rings counter-clockwise.
             auto ring = line_coords(j.polygon);
             double area = 0.0;
@@ -87,9 +88,7 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
                 area += j.polygon[i].lon * j.polygon[i + 1].lat - j.polygon[i + 1].lon * j.polygon[i].lat;
             }
             if (area < 0) std::reverse(ring.begin(), ring.end());
-            f["geometry"] = {{"type", "Polygon"}, {"coordinates", nlohmann::ordered_json::array({ring})}};
-            os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-            first = false;
+            emit(props, {{"type", "Polygon"}, {"coordinates", nlohmann::ordered_json::array({ring})}});
             ++sum.junctions;
         });
     }
@@ -118,20 +117,16 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
             ++sum.transverse;
         });
         store.for_each_symbol([&](const SurfaceSymbol& y) {
-            nlohmann::ordered_json f;
-            f["type"] = "Feature";
-            f["properties"] = {{"layer", "symbol"},
-                               {"marking", to_string(y.kind)},
-                               {"value", y.value},
-                               {"direction", to_string(y.direction)},
-                               {"bearing", y.bearing},
-                               {"length", y.length},
-                               {"lane", y.lane},
-                               {"road_id", y.road_id},
-                               {"osm_way_id", y.osm_way_id}};
-            f["geometry"] = {{"type", "Point"}, {"coordinates", line_coords({y.at}).front()}};
-            os << (first ? "" : ",\n") << f.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-            first = false;
+            emit({{"layer", "symbol"},
+                  {"marking", to_string(y.kind)},
+                  {"value", y.value},
+                  {"direction", to_string(y.direction)},
+                  {"bearing", y.bearing},
+                  {"length", y.length},
+                  {"lane", y.lane},
+                  {"road_id", y.road_id},
+                  {"osm_way_id", y.osm_way_id}},
+                 {{"type", "Point"}, {"coordinates", line_coords({y.at}).front()}});
             ++sum.symbols;
         });
     }

@@ -2,6 +2,7 @@
 #include "xml_text.hpp"
 #include "lanemap/generator/lanelet2.hpp"
 #include "lanemap/generator/tags.hpp"
+#include "lanemap/generator/transverse.hpp"
 
 #include "lanemap/map/accuracy.hpp"
 #include "lanemap/map/atomic_file.hpp"
@@ -365,12 +366,8 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
             const double span = std::hypot(b.x, b.y);
             const auto& lay = road->second;
             std::vector<int> lanes;
-            for (std::size_t i = 0; i < lay.lanes.size(); ++i) {
-                const auto d = lay.lanes[i].direction;
-                if (d != t.direction && d != Direction::both && t.direction != Direction::both) continue;
-                if (lay.lanes[i].type == LaneType::parking || lay.lanes[i].type == LaneType::shoulder) continue;
-                lanes.push_back(static_cast<int>(i));
-            }
+            for (std::size_t i = 0; i < lay.lanes.size(); ++i)
+                if (stopped_by(lay.lanes[i], t.direction)) lanes.push_back(static_cast<int>(i));
             if (lanes.empty() || span <= 0.0) return;
             // The kerb side's end: the right of the traffic with right-hand traffic.
             const bool along = t.direction != Direction::backward;

@@ -12,8 +12,6 @@ namespace {
 
 enum class Side { left, right };
 
-bool is_motor(LaneType t) { return t == LaneType::travel || t == LaneType::bus; }
-
 /// A lane being built, with what the markings need to know about it.
 struct Slot {
     Lane lane;

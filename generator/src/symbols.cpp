@@ -13,8 +13,6 @@
 namespace lanemap::gen {
 namespace {
 
-bool is_motor(LaneType t) { return t == LaneType::travel || t == LaneType::bus; }
-
 /// Degrees clockwise from north of a direction in the local frame (x east, y north), in [0, 360).
 double bearing_of(Point2 t) {
     double b = std::atan2(t.x, t.y) * 180.0 / std::numbers::pi;

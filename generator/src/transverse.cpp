@@ -91,9 +91,7 @@ std::optional<std::pair<double, double>> span(const LaneLayout& lay, Direction d
     if (d == Direction::both) return std::make_pair(lay.markings.front().offset, lay.markings.back().offset);
     std::optional<std::size_t> lo, hi;
     for (std::size_t i = 0; i < lay.lanes.size(); ++i) {
-        const auto& l = lay.lanes[i];
-        if (l.type == LaneType::parking || l.type == LaneType::shoulder) continue;
-        if (l.direction != d && l.direction != Direction::both) continue;
+        if (!stopped_by(lay.lanes[i], d)) continue;
         if (!lo) lo = i;
         hi = i;
     }
@@ -161,6 +159,11 @@ struct Placer {
 };
 
 } // namespace
+
+bool stopped_by(const Lane& lane, Direction d) {
+    if (lane.type == LaneType::parking || lane.type == LaneType::shoulder) return false;
+    return d == Direction::both || lane.direction == d || lane.direction == Direction::both;
+}
 
 bool is_transverse_feature(const Tags& t) {
     const auto h = t.get("highway");

@@ -154,7 +154,7 @@ TEST_F(EditorModel, LinesAcrossTheRoadAreEditedLikeAnyLine) {
         ASSERT_GE(across, 4);
         EXPECT_EQ(d.transverse().size(), ids.size());
         const Line stop = *d.line(ids[0]);
-        moved_row = stop.across->transverse_id;
+        moved_row = transverse_row(ids[0]);
         d.move_line(ids[0], QPointF(0.5, 0.0));
         const QPointF p = d.line(ids[0])->points[0];
         moved_to = d.projection().reverse({p.x(), p.y()});
@@ -168,7 +168,7 @@ TEST_F(EditorModel, LinesAcrossTheRoadAreEditedLikeAnyLine) {
         const auto before = d.lines();
         d.join_lines(lane, ids[1]);
         EXPECT_EQ(d.lines(), before);
-        deleted_row = d.line(ids[1])->across->transverse_id;
+        deleted_row = transverse_row(ids[1]);
         d.delete_line(ids[1]);
         // Split one into two rows (its kind, depth and road kept).
         const std::int64_t split = ids[2];

@@ -15,18 +15,12 @@ using namespace lanemap::gen;
 
 namespace {
 
-const LocalProjection kFrame({8.43, 49.01});
+const test::Synthetic S{LocalProjection({8.43, 49.01})};
 
-WayInput way(std::int64_t id, std::vector<std::int64_t> nodes, std::vector<Point2> pts, Tags tags) {
-    return test::make_way(kFrame, id, std::move(nodes), pts, tags);
-}
-
-FeatureNode node(std::int64_t id, Point2 at, Tags tags) { return {id, kFrame.reverse(at), std::move(tags)}; }
-
-Point2 local(const LonLat& p) { return kFrame.forward(p); }
+FeatureNode node(std::int64_t id, Point2 at, Tags tags) { return {id, S.at(at), std::move(tags)}; }
 
 void expect_at(const LonLat& got, Point2 want, const char* what) {
-    const Point2 g = local(got);
+    const Point2 g = S.local(got);
     EXPECT_NEAR(g.x, want.x, 0.02) << what;
     EXPECT_NEAR(g.y, want.y, 0.02) << what;
 }
@@ -49,8 +43,8 @@ const Tags kResidential{{"highway", "residential"}};
 
 /// A crossroads of two two-way residential streets at (0,0): way 1 west to east, way 2 south to north.
 std::vector<WayInput> crossroads() {
-    return {way(1, {11, 10, 13, 14}, {{-50, 0}, {0, 0}, {25, 0}, {50, 0}}, kResidential),
-            way(2, {20, 21, 10, 23}, {{0, -50}, {0, -20}, {0, 0}, {0, 50}}, kResidential)};
+    return {S.way(1, {11, 10, 13, 14}, {{-50, 0}, {0, 0}, {25, 0}, {50, 0}}, kResidential),
+            S.way(2, {20, 21, 10, 23}, {{0, -50}, {0, -20}, {0, 0}, {0, 50}}, kResidential)};
 }
 
 } // namespace
@@ -93,7 +87,7 @@ TEST(Transverse, SignalsOnTheJunctionNodeStopEveryEntryAtTheAreaEdge) {
         if (p.marking.osm_node_id != 10) continue;
         // Where the road's lines end, a metre back, and outside the junction area.
         const auto& road = r.net.roads[p.road];
-        const Point2 a = local(p.marking.geometry[0]), b = local(p.marking.geometry[1]);
+        const Point2 a = S.local(p.marking.geometry[0]), b = S.local(p.marking.geometry[1]);
         const double from_centre = std::max(std::hypot(a.x, a.y), std::hypot(b.x, b.y));
         EXPECT_GT(from_centre, 3.0) << "way " << road.road.osm_way_id;
         EXPECT_LT(from_centre, 20.0) << "way " << road.road.osm_way_id;
@@ -131,7 +125,7 @@ TEST(Transverse, CrossingKindsFromTheirTags) {
 }
 
 TEST(Transverse, SignalledCrossingOnAOneWayRoadHasItsStopLineBeforeTheBand) {
-    const std::vector<WayInput> ways{way(5, {50, 51, 52}, {{0, 100}, {40, 100}, {80, 100}},
+    const std::vector<WayInput> ways{S.way(5, {50, 51, 52}, {{0, 100}, {40, 100}, {80, 100}},
                                          {{"highway", "tertiary"}, {"oneway", "yes"}, {"lanes", "2"}})};
     const auto r = place(ways, {node(51, {40, 100}, {{"highway", "traffic_signals"}, {"crossing", "traffic_signals"}})});
     ASSERT_EQ(r.placed.size(), 2u);
@@ -148,8 +142,8 @@ TEST(Transverse, SignalledCrossingOnAOneWayRoadHasItsStopLineBeforeTheBand) {
 
 TEST(Transverse, GiveWayOnATJunctionNodeIsTheMinorRoads) {
     const std::vector<WayInput> ways{
-        way(6, {60, 61, 62}, {{0, 200}, {50, 200}, {100, 200}}, {{"highway", "primary"}}),
-        way(7, {63, 61}, {{50, 150}, {50, 200}}, kResidential)};
+        S.way(6, {60, 61, 62}, {{0, 200}, {50, 200}, {100, 200}}, {{"highway", "primary"}}),
+        S.way(7, {63, 61}, {{50, 150}, {50, 200}}, kResidential)};
     const auto r = place(ways, {node(61, {50, 200}, {{"highway", "give_way"}})});
     ASSERT_EQ(r.placed.size(), 1u);
     EXPECT_EQ(r.net.roads[r.placed[0].road].road.osm_way_id, 7);
@@ -171,7 +165,7 @@ TEST(Transverse, NodesOffTheRoadsGiveNothing) {
 
 TEST(Transverse, AtABendTheLineStandsSquareToBoth) {
     // A stop sign on the corner node of a street that turns 90 degrees: the line bisects the bend.
-    const std::vector<WayInput> ways{way(8, {80, 81, 82}, {{0, 300}, {30, 300}, {30, 330}}, kResidential)};
+    const std::vector<WayInput> ways{S.way(8, {80, 81, 82}, {{0, 300}, {30, 300}, {30, 330}}, kResidential)};
     const auto r = place(ways, {node(81, {30, 300}, {{"highway", "stop"}, {"direction", "forward"}})});
     ASSERT_EQ(r.placed.size(), 1u);
     const auto& g = r.placed[0].marking.geometry;
@@ -183,7 +177,7 @@ TEST(Transverse, BeforeACrossingAtAWaySplitIsOnThePieceThatEndsThere) {
     // A signalled crossing on the node where a one-way street's two ways meet: the stop line goes 2.5 m
     // before it, on the first way, not onto the crossing.
     const Tags t{{"highway", "tertiary"}, {"oneway", "yes"}, {"lanes", "2"}};
-    const std::vector<WayInput> ways{way(9, {90, 91}, {{0, 400}, {40, 400}}, t), way(10, {91, 92}, {{40, 400}, {80, 400}}, t)};
+    const std::vector<WayInput> ways{S.way(9, {90, 91}, {{0, 400}, {40, 400}}, t), S.way(10, {91, 92}, {{40, 400}, {80, 400}}, t)};
     for (const auto& order : {std::vector<std::int64_t>{9, 10}, std::vector<std::int64_t>{10, 9}}) {
         std::vector<WayInput> w;
         for (const auto id : order) w.push_back(ways[id == 9 ? 0 : 1]);

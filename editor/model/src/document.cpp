@@ -58,8 +58,6 @@ public:
             if (it == rows.end()) return;
             l.id = it->second.first;
             if (l.road_id == 0) l.road_id = it->second.second;
-            // A piece split off a line across the road has its row now: its key says which.
-            if (l.across && l.id < across_key(0)) l.across->transverse_id = across_key(0) - l.id;
         };
         for (auto& c : lines_) {
             if (const auto it = rows.find(c.id); it != rows.end()) c.id = it->second.first;
@@ -104,7 +102,7 @@ QJsonObject line_json(const Line& l, const LocalProjection& proj) {
                   {"style", QString::fromStdString(std::string(to_string(l.style)))}, {"geometry", g}};
     if (l.across) {
         const Across& a = *l.across;
-        o["across"] = QJsonObject{{"transverse_id", static_cast<qint64>(a.transverse_id)}, {"kind", QString::fromStdString(std::string(to_string(a.kind)))},
+        o["across"] = QJsonObject{{"kind", QString::fromStdString(std::string(to_string(a.kind)))},
                                   {"style", QString::fromStdString(std::string(to_string(a.style)))},
                                   {"direction", QString::fromStdString(std::string(to_string(a.direction)))}, {"depth", a.depth},
                                   {"osm_node_id", static_cast<qint64>(a.osm_node_id)}, {"source", QString::fromStdString(a.source)}};
@@ -126,7 +124,6 @@ Line line_from_json(const QJsonObject& o, const LocalProjection& proj) {
     if (o.contains("across")) {
         const auto a = o["across"].toObject();
         Across x;
-        x.transverse_id = a["transverse_id"].toInteger();
         x.kind = transverse_kind_from(a["kind"].toString().toStdString()).value_or(TransverseKind::stop_line);
         x.style = transverse_style_from(a["style"].toString().toStdString()).value_or(TransverseStyle::solid);
         x.direction = direction_from(a["direction"].toString().toStdString()).value_or(Direction::both);
@@ -174,7 +171,7 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
     store.for_each_transverse([&](const TransverseMarking& t) {
         Line l;
         l.id = across_key(t.id), l.road_id = t.road_id;
-        l.across = Across{t.id, t.kind, t.style, t.direction, t.depth, t.osm_node_id, t.source};
+        l.across = Across{t.kind, t.style, t.direction, t.depth, t.osm_node_id, t.source};
         for (const auto& p : t.geometry) {
             const auto q = proj_->forward(p);
             l.points.push_back({q.x, q.y});
@@ -306,7 +303,6 @@ std::int64_t Document::split_line(std::int64_t id, int index) {
     first.points = l->points.mid(0, index + 1);
     second.points = l->points.mid(index);
     second.id = next_new_id();
-    if (second.across) second.across->transverse_id = 0; // a row of its own when saved
     auto* c = new StateCommand(*this, tr("Split line"));
     c->change_line(id, *l, first);
     c->change_line(second.id, std::nullopt, second);
@@ -405,7 +401,6 @@ void Document::save() {
     Store store = Store::open(path_.toStdString(), Store::Mode::read_write);
     const std::string now = QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString();
     std::map<std::int64_t, std::pair<std::int64_t, std::int64_t>> new_rows; ///< old id -> new id, road id
-    std::map<std::int64_t, std::int64_t> new_across; ///< old key -> its new transverse_markings row
     {
         Transaction tx(store);
         auto to_marking = [&](const Line& l) {
@@ -417,8 +412,7 @@ void Document::save() {
         auto to_transverse = [&](const Line& l) {
             const Across& a = *l.across;
             TransverseMarking t;
-            // The row is the key's (a state from the undo history may carry the row it was split from).
-            t.id = l.id < across_key(0) ? across_key(0) - l.id : 0, t.road_id = l.road_id, t.osm_node_id = a.osm_node_id, t.kind = a.kind, t.style = a.style;
+            t.id = transverse_row(l.id), t.road_id = l.road_id, t.osm_node_id = a.osm_node_id, t.kind = a.kind, t.style = a.style;
             t.direction = a.direction, t.depth = a.depth, t.source = a.source;
             for (const auto& p : l.points) t.geometry.push_back(proj_->reverse({p.x(), p.y()}));
             return t;
@@ -433,7 +427,7 @@ void Document::save() {
         };
         for (const auto& [id, orig] : original_) {
             const auto it = lines_.find(id);
-            const std::int64_t row = orig.across ? across_key(0) - id : id;
+            const std::int64_t row = orig.across ? transverse_row(id) : id;
             if (it == lines_.end()) {
                 if (orig.across) store.delete_transverse(row);
                 else store.delete_marking(id);
@@ -453,9 +447,8 @@ void Document::save() {
                 TransverseMarking t = to_transverse(l);
                 store.insert_transverse(t);
                 Line saved = l;
-                saved.id = across_key(t.id), saved.across->transverse_id = t.id;
+                saved.id = across_key(t.id);
                 new_rows[id] = {saved.id, l.road_id};
-                new_across[id] = t.id;
                 record("create", saved, std::nullopt, saved, t.id);
                 continue;
             }
@@ -493,7 +486,6 @@ void Document::save() {
     for (auto& [id, l] : lines_) {
         Line c = l;
         if (const auto it = new_rows.find(id); it != new_rows.end()) c.id = it->second.first, c.road_id = it->second.second;
-        if (const auto it = new_across.find(id); it != new_across.end()) c.across->transverse_id = it->second;
         renumbered[c.id] = c;
     }
     lines_ = renumbered;

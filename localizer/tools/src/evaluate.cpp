@@ -136,10 +136,10 @@ ErrorStats longitudinal_after_across(const Evaluation& e, const std::string& map
     const auto source = open_map_source(map_path);
     const auto truth = read_truth(truth_csv);
     std::vector<double> seen_at; // distances driven where a line across was in view, ascending
+    const double min_cos_across = std::cos(60.0 * kPi / 180.0); // |cos| of the angle to the heading
     for (const auto& t : truth) {
         const LocalProjection proj(LonLat{t.lon, t.lat});
         const double c = std::cos(t.heading), sn = std::sin(t.heading);
-        const double min_cos_across = std::cos(60.0 * kPi / 180.0); // |cos| of the angle to the heading
         bool seen = false;
         for (const auto& g : source->segments_near({t.lon, t.lat}, 25.0, true)) {
             if (!g.across) continue;

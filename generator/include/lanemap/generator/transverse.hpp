@@ -21,6 +21,12 @@ struct FeatureNode {
     Tags tags;
 };
 
+/// Whether a stop or give-way line for the traffic in `d` (`both`: all of it) stops the traffic of
+/// `lane`: the travel, bus and cycle lanes of that direction and the shared ones, never parking or a
+/// shoulder. The line spans the first to the last of them (place_transverse); the Lanelet2 export's
+/// regulatory element is theirs.
+bool stopped_by(const Lane& lane, Direction d);
+
 /// Whether a node's tags can make paint across a road (what the reader keeps).
 bool is_transverse_feature(const Tags& tags);
 

@@ -10,6 +10,8 @@
 namespace lanemap {
 
 enum class LaneType { travel, bus, bicycle, parking, shoulder };
+/// A lane for motor traffic: travel or bus.
+constexpr bool is_motor(LaneType t) { return t == LaneType::travel || t == LaneType::bus; }
 enum class Direction { forward, backward, both };
 enum class MarkingKind { middle, border };
 /// Line styles. Two-part names read left to right looking along the way: `solid_dashed` is solid on

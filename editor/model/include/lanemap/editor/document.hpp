@@ -24,7 +24,6 @@ namespace lanemap::editor {
 
 /// What a line across the road (a stop or give-way line, a crossing) carries beyond its points.
 struct Across {
-    std::int64_t transverse_id = 0; ///< its transverse_markings row; 0 for one made in this session
     TransverseKind kind = TransverseKind::stop_line;
     TransverseStyle style = TransverseStyle::solid;
     Direction direction = Direction::both;
@@ -51,6 +50,9 @@ struct Line {
 
 /// The editor's key of a line across the road: negative, far below the ids of lines drawn in a session.
 constexpr std::int64_t across_key(std::int64_t transverse_id) { return -(std::int64_t{1} << 40) - transverse_id; }
+/// The transverse_markings row of a line across the road's key; 0 for one made in this session (a
+/// piece split off), which has no row yet.
+constexpr std::int64_t transverse_row(std::int64_t key) { return key < across_key(0) ? across_key(0) - key : 0; }
 
 struct JunctionItem {
     std::int64_t id = 0;
