@@ -16,7 +16,8 @@ add_executable(lanemap
   commands/import_lanelet2.cpp
   commands/import_kitti.cpp
   commands/import_rosbag.cpp
-  commands/compare.cpp)
+  commands/compare.cpp
+  commands/merge.cpp)
 target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::localizer_tools lanemap::map nlohmann_json::nlohmann_json)
 set_target_properties(lanemap PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(lanemap)

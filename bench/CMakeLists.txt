@@ -20,3 +20,9 @@ if(TARGET lanemap_editor_view)
   set_target_properties(bench_editor PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
   lanemap_warnings(bench_editor)
 endif()
+
+# bench/scale's input: an extract N times over (offset ids, shifted coordinates).
+add_executable(bench_osm_repeat osm_repeat.cpp)
+target_link_libraries(bench_osm_repeat PRIVATE Osmium::Osmium ZLIB::ZLIB Threads::Threads)
+set_target_properties(bench_osm_repeat PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+lanemap_warnings(bench_osm_repeat)

@@ -13,6 +13,7 @@ add_library(lanemap_map
   src/wkb.cpp
   src/layout_json.cpp
   src/store.cpp
+  src/merge.cpp
   src/layer_styles.cpp
   src/geopackage.cpp
   src/atomic_file.cpp

@@ -13,7 +13,7 @@ PACKAGES=(
   libgtest-dev libyaml-cpp-dev libgeos-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   qt6-base-dev
-  osmium-tool time bc
+  osmium-tool time bc parallel python3-yaml
   xvfb xdotool openbox imagemagick josm
   librosbag-storage-dev python3-rosbag python3-sensor-msgs python3-geometry-msgs
   clang libclang-rt-14-dev

@@ -20,6 +20,7 @@ lanemap_unit_test(test_tags unit/test_tags.cpp)
 lanemap_unit_test(test_lanes unit/test_lanes.cpp)
 lanemap_unit_test(test_geometry unit/test_geometry.cpp)
 lanemap_unit_test(test_store unit/test_store.cpp)
+lanemap_unit_test(test_merge unit/test_merge.cpp)
 lanemap_unit_test(test_network unit/test_network.cpp)
 lanemap_unit_test(test_transverse unit/test_transverse.cpp)
 lanemap_unit_test(test_symbols unit/test_symbols.cpp)
@@ -73,6 +74,10 @@ lanemap_cli_test(export export.sh)
 lanemap_cli_test(transverse transverse.sh)
 lanemap_cli_test(symbols symbols.sh)
 lanemap_cli_test(index index.sh)
+# Regions: Liechtenstein in four regions (deploy/regions.sh, lanemap merge) equals the map of one run.
+lanemap_cli_test(regions regions.sh)
+# deploy/: the Dockerfile, the Kubernetes Indexed Job and the Slurm array parse and call the region step.
+lanemap_cli_test(deploy deploy.sh)
 # The map as a GeoPackage, read by every command as the SpatiaLite map is.
 lanemap_cli_test(geopackage geopackage.sh)
 # A ROS 1 bag written from the KITTI drive by python3-rosbag, imported and replayed (skipped without them).

@@ -18,7 +18,7 @@ DrivingSide parse_driving_side(const std::string& v) {
     throw UsageError("--driving-side must be 'left' or 'right', not '" + v + "'");
 }
 
-Box parse_bbox(const std::string& v) {
+Box parse_bbox(const std::string& v, const std::string& what) {
     std::vector<double> parts;
     std::size_t start = 0;
     while (start <= v.size()) {
@@ -27,16 +27,16 @@ Box parse_bbox(const std::string& v) {
         double d = 0.0;
         auto [ptr, ec] = std::from_chars(p.data(), p.data() + p.size(), d);
         if (p.empty() || ec != std::errc{} || ptr != p.data() + p.size()) {
-            throw UsageError("--bbox '" + v + "': '" + p + "' is not a number");
+            throw UsageError(what + " '" + v + "': '" + p + "' is not a number");
         }
         parts.push_back(d);
         if (comma == std::string::npos) break;
         start = comma + 1;
     }
-    if (parts.size() != 4) throw UsageError("--bbox '" + v + "' needs 4 numbers: minlon,minlat,maxlon,maxlat");
+    if (parts.size() != 4) throw UsageError(what + " '" + v + "' needs 4 numbers: minlon,minlat,maxlon,maxlat");
     Box b{parts[0], parts[1], parts[2], parts[3]};
     if (!b.valid() || b.min_lon < -180 || b.max_lon > 180 || b.min_lat < -90 || b.max_lat > 90) {
-        throw UsageError("--bbox '" + v + "' is empty or out of range");
+        throw UsageError(what + " '" + v + "' is empty or out of range");
     }
     return b;
 }

@@ -14,7 +14,7 @@ namespace lanemap::cli {
 /// "left" | "right"; UsageError otherwise.
 DrivingSide parse_driving_side(const std::string& v);
 /// "minlon,minlat,maxlon,maxlat" in degrees; UsageError on anything else or an empty box.
-Box parse_bbox(const std::string& v);
+Box parse_bbox(const std::string& v, const std::string& what = "--bbox");
 /// An option's integer value in [min, max]; UsageError naming the option otherwise.
 long parse_integer(const std::string& v, const std::string& what, long min = std::numeric_limits<long>::min(),
                    long max = std::numeric_limits<long>::max());

@@ -40,6 +40,7 @@ public:
         return {output_option("MAP.sqlite", "the map to write (required; .gpkg for a GeoPackage)"),
                 driving_side_option(),
                 {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
+                {"region", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "this map is one region of a larger run: its core box, recorded for lanemap merge (deploy/README.md)"},
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
@@ -59,6 +60,7 @@ public:
         opt_.output = required_output(args, "MAP.sqlite");
         if (auto s = args.get("driving-side")) opt_.driving_side = parse_driving_side(*s);
         if (auto b = args.get("bbox")) opt_.bbox = parse_bbox(*b);
+        if (auto b = args.get("region")) opt_.region = parse_bbox(*b, "--region");
         if (args.has("no-clip") && opt_.bbox) throw UsageError("--bbox and --no-clip exclude each other");
         opt_.clip = !args.has("no-clip");
         opt_.include_service = args.has("service");

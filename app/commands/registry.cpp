@@ -16,6 +16,7 @@ std::unique_ptr<Command> make_localize_command();
 std::unique_ptr<Command> make_evaluate_command();
 std::unique_ptr<Command> make_import_lanelet2_command();
 std::unique_ptr<Command> make_compare_command();
+std::unique_ptr<Command> make_merge_command();
 std::unique_ptr<Command> make_import_kitti_command();
 std::unique_ptr<Command> make_import_rosbag_command();
 
@@ -26,6 +27,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
     out.push_back(make_export_command());
     out.push_back(make_info_command());
     out.push_back(make_validate_command());
+    out.push_back(make_merge_command());
     out.push_back(make_tiles_command());
     out.push_back(make_calibrate_command());
     out.push_back(make_detect_command());

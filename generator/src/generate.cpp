@@ -13,6 +13,7 @@
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/geopackage.hpp"
 #include "lanemap/map/layout_json.hpp"
+#include "lanemap/map/merge.hpp"
 #include "lanemap/map/store.hpp"
 
 #include <osmium/index/map/all.hpp>
@@ -43,6 +44,14 @@ std::string iso_time(std::time_t t) {
 std::string box_string(const Box& b) {
     return std::to_string(b.min_lon) + "," + std::to_string(b.min_lat) + "," + std::to_string(b.max_lon) + "," +
            std::to_string(b.max_lat);
+}
+
+/// Exact (shortest round-trip) degrees: a region's core edges must be the very numbers its
+/// neighbour's are.
+std::string region_string(const Box& b) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g", b.min_lon, b.min_lat, b.max_lon, b.max_lat);
+    return buf;
 }
 
 using IndexFactory = osmium::index::MapFactory<osmium::unsigned_object_id_type, osmium::Location>;
@@ -258,6 +267,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store->set_meta("include_service", opt.include_service ? "yes" : "no");
         store->set_meta("junction_areas", opt.junctions ? "yes" : "no");
         if (clip) store->set_meta("clip_bbox", box_string(*clip));
+        if (opt.region) store->set_meta(kRegionCoreKey, region_string(*opt.region));
         const auto t_rows = std::chrono::steady_clock::now();
         store->restore_spatial_indexes();
         sum.successor_links = store->rebuild_successors();

@@ -4,7 +4,6 @@
 #include "lanemap/map/geometry.hpp"
 #include "lanemap/map/projection.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,8 +23,15 @@ void join_way_splits(Graph& g, BuiltNetwork& out) {
     auto layout_of = [&](std::size_t edge) -> const LaneLayout& { return g.layout_of(edge); };
     auto length_of = [](const Edge& e) { return edge_length(e); };
     // 3. Way splits (degree 2): join smoothly where the lines run on, taper where the layout changes.
-    for (auto& [node, ends] : at_node) {
+    // Nodes in OSM id order, not the hash map's: the map then depends on the data around a node only,
+    // not on how much else the extract holds (a region's map equals the whole one's: lanemap merge).
+    std::vector<std::int64_t> nodes;
+    nodes.reserve(at_node.size());
+    for (const auto& kv : at_node) nodes.push_back(kv.first);
+    std::sort(nodes.begin(), nodes.end());
+    for (const std::int64_t node : nodes) {
         if (!opt.junctions) break;
+        auto& ends = at_node.at(node);
         if (ends.size() >= 3) {
             if (auto split = carriageway_split(g, node, ends)) {
                 g.splits.push_back(*split);

@@ -17,6 +17,8 @@ struct GenerateOptions {
     std::string output; ///< the .sqlite map to write
     DrivingSide driving_side = DrivingSide::right;
     std::optional<Box> bbox;   ///< clip box; default: the file header's bounds
+    /// The core box of a region (`lanemap merge` keeps what it owns); recorded as meta region_core.
+    std::optional<Box> region;
     bool clip = true;          ///< false: keep whole ways even beyond the bounds
     bool overwrite = false;    ///< replace an existing output (atomically)
     bool include_service = false;
