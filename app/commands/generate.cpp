@@ -45,7 +45,7 @@ public:
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
                 {"lines-only", 0, "", "the lane lines only: no stop lines, crossings, turn arrows or lane symbols"},
-                {"index", 0, "TYPE[,FILE]", "libosmium's node-location index: flex_mem (default, in memory), sparse_file_array (on disk, for an extract whose nodes do not fit), dense_file_array (the planet: sized by the largest node id), ...; FILE a new file, removed afterwards"},
+                {"index", 0, "TYPE[,FILE]", "the node-location index: flex_mem (default, in memory), road_nodes (the roads' nodes only: the ways read first, then the file again), sparse_file_array (on disk, for an extract whose nodes do not fit), dense_file_array (the planet: sized by the largest node id), ... (libosmium's); FILE a new file, removed afterwards"},
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag", true},
                 {"tag", 0, "K=V", "GDAL vector input: a tag on every road unless a field sets it", true},

@@ -23,6 +23,10 @@
 
 #include <algorithm>
 #include <chrono>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -54,6 +58,21 @@ std::string region_string(const Box& b) {
     return buf;
 }
 
+/// The process's resident memory (or, with "VmHWM:", its peak) in MB, from /proc; 0 where unknown.
+long resident_mb(const char* key = "VmRSS:") {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    long kb = 0;
+    const std::size_t n = std::strlen(key);
+    while (std::fgets(line, sizeof line, f))
+        if (std::strncmp(line, key, n) == 0) kb = std::atol(line + n);
+    std::fclose(f);
+    return kb / 1024;
+}
+
+constexpr const char* kRoadNodesIndex = "road_nodes";
+
 using IndexFactory = osmium::index::MapFactory<osmium::unsigned_object_id_type, osmium::Location>;
 
 /// The FILE of "TYPE,FILE", or empty.
@@ -65,7 +84,11 @@ std::string index_file(const std::string& spec) {
 /// InputError unless --index names a type there is (the message lists them).
 void check_index(const std::string& spec) {
     const std::string type = spec.substr(0, spec.find(','));
-    const auto types = IndexFactory::instance().map_types();
+    if (type == kRoadNodesIndex) {
+        if (spec != type) throw InputError("--index '" + spec + "': road_nodes is in memory and takes no FILE");
+        return;
+    }
+    const auto types = node_location_indexes();
     if (std::find(types.begin(), types.end(), type) != types.end()) return;
     std::string list;
     for (const auto& t : types) list += (list.empty() ? "" : ", ") + t;
@@ -84,10 +107,21 @@ std::unique_ptr<osmium::index::map::Map<osmium::unsigned_object_id_type, osmium:
 
 } // namespace
 
-std::vector<std::string> node_location_indexes() { return IndexFactory::instance().map_types(); }
+std::vector<std::string> node_location_indexes() {
+    auto types = IndexFactory::instance().map_types();
+    types.push_back(kRoadNodesIndex);
+    std::sort(types.begin(), types.end());
+    return types;
+}
 
 GenerateSummary generate(const GenerateOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
+#if defined(__GLIBC__)
+    // One malloc arena: the network's pieces are built on every core and freed on the main thread,
+    // and with an arena per thread the freed memory stays resident in the workers' arenas (64 copies
+    // of Liechtenstein: peak 906 MB against 822 MB; no measurable time).
+    mallopt(M_ARENA_MAX, 1);
+#endif
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!fs::exists(opt.input, ec)) throw InputError("input '" + opt.input + "' does not exist");
@@ -182,7 +216,11 @@ GenerateSummary generate(const GenerateOptions& opt) {
                 progress.done();
                 reader.close();
             };
-            if (opt.index.empty() || opt.index == "flex_mem") {
+            if (opt.index == kRoadNodesIndex) {
+                // Two passes: the roads' node ids first, then their locations only.
+                RoadNodeLocations locations(road_node_ids(opt.input, opt.include_service), opt.include_service);
+                read_all(locations);
+            } else if (opt.index.empty() || opt.index == "flex_mem") {
                 LocationIndex index; // the concrete type: no virtual call per node
                 LocationHandler locations(index);
                 read_all(locations);
@@ -203,6 +241,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         reading = false;
 
         const auto t_read = std::chrono::steady_clock::now();
+        const long rss_read = resident_mb();
         NetworkOptions nopt;
         nopt.junctions = opt.junctions;
         BuiltNetwork net = build_network(ways, nopt, sum.warnings);
@@ -218,7 +257,15 @@ GenerateSummary generate(const GenerateOptions& opt) {
         auto symbols = opt.junctions && opt.surface ? place_symbols(net, transverse, SymbolOptions{}, sum.symbols) : std::vector<PlacedSymbol>{};
         const auto t_symbols = std::chrono::steady_clock::now();
 
+        // The ways are drawn: all but their tags (written with each piece) goes back
+        // before the map's pages fill the cache.
+        for (auto& w : ways) {
+            std::vector<std::int64_t>().swap(w.nodes);
+            std::vector<LonLat>().swap(w.coords);
+            w.proto.layout = LaneLayout{};
+        }
         const auto t_net = std::chrono::steady_clock::now();
+        const long rss_net = resident_mb();
         creator.join();
         if (store_error) std::rethrow_exception(store_error);
         Transaction tx(*store);
@@ -230,6 +277,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         for (std::size_t i = 0; i < net.roads.size(); ++i) {
             auto& b = net.roads[i];
             if (net.road_junction[i] >= 0) b.road.junction_id = junction_ids[net.road_junction[i]];
+            b.road.tags_json = ways[b.way].proto.tags_json;
             store->insert_road(b.road);
             used_ways.insert(b.road.osm_way_id);
             ++sum.roads_written;
@@ -238,6 +286,13 @@ GenerateSummary generate(const GenerateOptions& opt) {
                 store->insert_marking(m);
                 ++sum.markings_written;
             }
+            // Written: only the row id is needed from here on (the lines across the road and the
+            // symbols name their road by it), so the rest goes as the map's pages come in.
+            std::vector<Marking>().swap(b.markings);
+            std::string().swap(b.road.tags_json);
+            std::string().swap(b.road.layout_json);
+            std::vector<LonLat>().swap(b.road.geometry);
+            b.road.layout = LaneLayout{};
         }
         sum.roads_used = static_cast<std::int64_t>(used_ways.size());
         for (auto& t : transverse) {
@@ -269,6 +324,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         if (clip) store->set_meta("clip_bbox", box_string(*clip));
         if (opt.region) store->set_meta(kRegionCoreKey, region_string(*opt.region));
         const auto t_rows = std::chrono::steady_clock::now();
+        const long rss_rows = resident_mb();
         store->restore_spatial_indexes();
         sum.successor_links = store->rebuild_successors();
         tx.commit();
@@ -283,6 +339,8 @@ GenerateSummary generate(const GenerateOptions& opt) {
             auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
             std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms (paint across %.0f ms, symbols %.0f ms), rows %.0f ms, index+commit %.0f ms\n",
                          ms(t0, t_read), ms(t_read, t_net), ms(t_graph, t_across), ms(t_across, t_symbols), ms(t_net, t_rows), ms(t_rows, t_end));
+            std::fprintf(stderr, "memory: resident after read %ld MB, network %ld MB, rows %ld MB, end %ld MB; peak %ld MB\n", rss_read, rss_net, rss_rows, resident_mb(),
+                         resident_mb("VmHWM:"));
         }
     } catch (const lanemap::Error&) {
         throw;

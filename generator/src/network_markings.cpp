@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
-#include <optional>
 
 namespace lanemap::gen::net {
 
@@ -22,7 +22,10 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
     auto length_of = [](const Edge& e) { return edge_length(e); };
     // 6. Markings, trimmed, joined through way splits.
     std::vector<int> built_of(edges.size(), -1);
-    std::vector<std::optional<BuiltRoad>> built_edges(edges.size());
+    // One pointer an edge, not a BuiltRoad: the roads move into out.roads (reserved to size) and each
+    // shell goes as it is moved, so the roads are held once, not once here and again there (the
+    // largest allocation of a big extract's generate).
+    std::vector<std::unique_ptr<BuiltRoad>> built_edges(edges.size());
     std::vector<int> junction_of_edge(edges.size(), -1);
     std::vector<Warnings> thread_warnings(4);
     for (auto& e : edges) {
@@ -49,7 +52,12 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
             return;
         }
         BuiltRoad built;
-        built.road = w.proto;
+        // The way's tags and layout JSON are not copied to each piece (see BuiltRoad).
+        built.road.osm_way_id = w.proto.osm_way_id;
+        built.road.highway = w.proto.highway;
+        built.road.name = w.proto.name;
+        built.road.layout = w.proto.layout;
+        built.way = e.way;
         built.road.geometry.clear();
         for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
         built.road.from_node = e.from;
@@ -144,14 +152,18 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
                 built.markings.push_back(std::move(m));
             }
         }
-        built_edges[ei] = std::move(built);
+        built_edges[ei] = std::make_unique<BuiltRoad>(std::move(built));
         junction_of_edge[ei] = junction;
     });
     for (auto& tw : thread_warnings) warnings.merge(tw);
+    const auto built_count = static_cast<std::size_t>(std::count_if(built_edges.begin(), built_edges.end(), [](const auto& b) { return b != nullptr; }));
+    out.roads.reserve(out.roads.size() + built_count);
+    out.road_junction.reserve(out.road_junction.size() + built_count);
     for (std::size_t ei = 0; ei < edges.size(); ++ei) {
         if (!built_edges[ei]) continue;
         built_of[ei] = static_cast<int>(out.roads.size());
         out.roads.push_back(std::move(*built_edges[ei]));
+        built_edges[ei].reset();
         out.road_junction.push_back(junction_of_edge[ei]);
     }
 

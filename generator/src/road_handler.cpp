@@ -4,20 +4,60 @@
 #include "lanemap/generator/highway_defaults.hpp"
 #include "lanemap/generator/lanes.hpp"
 #include "lanemap/generator/way_repeats.hpp"
-#include "lanemap/map/layout_json.hpp"
 
+#include <osmium/io/any_input.hpp>
+#include <osmium/memory/buffer.hpp>
+
+#include <algorithm>
 #include <string>
 #include <string_view>
 
 namespace lanemap::gen {
 
-void RoadHandler::way(const osmium::Way& way) {
-    ++sum_.ways_read;
+bool is_road_way(const osmium::Way& way, bool include_service) {
     const char* highway = way.tags()["highway"];
-    if (!highway || !is_drivable(highway, opt_.include_service)) return;
+    if (!highway || !is_drivable(highway, include_service)) return false;
     // Areas drawn as highways are squares, not roads.
     const char* area = way.tags()["area"];
-    if (area && std::string_view(area) == "yes") return;
+    return !(area && std::string_view(area) == "yes");
+}
+
+std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service) {
+    osmium::io::Reader reader(file, osmium::osm_entity_bits::way, osmium::io::read_meta::no);
+    std::vector<osmium::object_id_type> ids;
+    while (osmium::memory::Buffer buffer = reader.read()) {
+        for (const auto& w : buffer.select<osmium::Way>()) {
+            if (!is_road_way(w, include_service)) continue;
+            for (const auto& n : w.nodes()) ids.push_back(n.ref());
+        }
+    }
+    reader.close();
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    ids.shrink_to_fit();
+    return ids;
+}
+
+void RoadNodeLocations::node(const osmium::Node& n) {
+    const auto id = n.id();
+    // Sorted files: walk on; otherwise (or after a step back) search.
+    if (cursor_ > 0 && cursor_ <= ids_.size() && ids_[cursor_ - 1] >= id) cursor_ = static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), id) - ids_.begin());
+    while (cursor_ < ids_.size() && ids_[cursor_] < id) ++cursor_;
+    if (cursor_ < ids_.size() && ids_[cursor_] == id) locations_[cursor_++] = n.location();
+}
+
+void RoadNodeLocations::way(osmium::Way& w) const {
+    if (!is_road_way(w, include_service_)) return;
+    for (auto& n : w.nodes()) {
+        const auto it = std::lower_bound(ids_.begin(), ids_.end(), n.ref());
+        if (it != ids_.end() && *it == n.ref()) n.set_location(locations_[static_cast<std::size_t>(it - ids_.begin())]);
+    }
+}
+
+void RoadHandler::way(const osmium::Way& way) {
+    ++sum_.ways_read;
+    if (!is_road_way(way, opt_.include_service)) return;
+    const char* highway = way.tags()["highway"];
     ++sum_.highways;
 
     ids_.clear();
@@ -39,7 +79,6 @@ void RoadHandler::way(const osmium::Way& way) {
     if (const char* name = way.tags()["name"]) in.proto.name = name;
     in.proto.tags_json = tags.to_json();
     in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
-    in.proto.layout_json = layout_to_json(in.proto.layout);
     in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
     if (coords_.size() < 2) {
         sum_.warnings.add("way: degenerate geometry", "way " + std::to_string(way.id()) + " has fewer than 2 nodes");

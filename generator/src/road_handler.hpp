@@ -8,10 +8,12 @@
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
+#include <osmium/osm/node.hpp>
 #include <osmium/osm/way.hpp>
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace lanemap::gen {
@@ -20,6 +22,34 @@ namespace lanemap::gen {
 // dense enough (country and planet files): the right choice for any size that fits in memory.
 using LocationIndex = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
 using LocationHandler = osmium::handler::NodeLocationsForWays<LocationIndex>;
+
+/// Whether `generate` draws the way: a drivable highway that is not an area (a square).
+bool is_road_way(const osmium::Way& way, bool include_service);
+
+/// --index road_nodes: the locations of the roads' nodes only (a few per cent of an extract's nodes),
+/// for an input whose every node would not fit. The ids come from a first pass over the ways
+/// (road_node_ids); the second pass stores those nodes' locations as they go by and gives them to
+/// the roads. Other ways get none (nothing else needs them).
+class RoadNodeLocations : public osmium::handler::Handler {
+public:
+    /// `ids`: sorted, unique.
+    RoadNodeLocations(std::vector<osmium::object_id_type> ids, bool include_service)
+        : ids_(std::move(ids)), locations_(ids_.size()), include_service_(include_service) {}
+    void node(const osmium::Node& n);
+    void way(osmium::Way& w) const;
+    /// As NodeLocationsForWays after ignore_errors(): a missing node leaves its location invalid
+    /// (the road handler warns); this index never throws for one.
+    void ignore_errors() {}
+
+private:
+    std::vector<osmium::object_id_type> ids_;
+    std::vector<osmium::Location> locations_;
+    std::size_t cursor_ = 0; ///< nodes come in id order: the next id to look at
+    bool include_service_;
+};
+
+/// The first pass of --index road_nodes: the sorted node ids of every road way in `file`.
+std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service);
 
 /// Collects the drivable ways with their node locations, cut to the bounds.
 class RoadHandler : public osmium::handler::Handler {

@@ -4,7 +4,7 @@ source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 lines() { sql "$1" "SELECT group_concat(hex(geom)) FROM (SELECT geom FROM markings ORDER BY id)"; }
 "$LANEMAP" generate "$SRC/samples/town.osm" -o flex.sqlite -q
-for ix in sparse_mem_array sparse_file_array "sparse_file_array,$WORK/nodes.idx"; do
+for ix in sparse_mem_array sparse_file_array "sparse_file_array,$WORK/nodes.idx" road_nodes; do
   "$LANEMAP" generate "$SRC/samples/town.osm" -o other.sqlite --overwrite -q --index "$ix"
   check "--index $ix: exit 0" test $? -eq 0
   check "--index $ix: the same lines as flex_mem" test "$(lines other.sqlite)" = "$(lines flex.sqlite)"
@@ -15,6 +15,7 @@ expect_error "--index names no index" "$LANEMAP" generate "$SRC/samples/town.osm
 touch existing.idx
 expect_error "--index FILE exists" "$LANEMAP" generate "$SRC/samples/town.osm" -o out/x.sqlite --index "sparse_file_array,$WORK/existing.idx"
 check "the existing file is left as it was" test -e existing.idx -a ! -s existing.idx
+expect_error "--index road_nodes takes no FILE" "$LANEMAP" generate "$SRC/samples/town.osm" -o out/x.sqlite --index "road_nodes,$WORK/n.idx"
 expect_error "--index FILE is the input" "$LANEMAP" generate "$SRC/samples/town.osm" -o out/x.sqlite --index "sparse_file_array,$SRC/samples/town.osm"
 check "bad input: nothing written" test -z "$(ls -A out)"
 finish

@@ -11,7 +11,10 @@
 namespace lanemap::gen {
 
 struct BuiltRoad {
-    Road road;                     ///< id unset
+    /// id unset; tags_json empty: the tags stay with the way (`way`), once for all its pieces, until
+    /// the road is written; layout_json empty (the store writes `layout`)
+    Road road;
+    std::size_t way = 0;           ///< index into the ways the network was built from
     std::vector<Marking> markings; ///< road_id unset; lanes+1 lines, positions 0..lanes
     /// Metres of road.geometry (the whole piece) at its start and end that the lines leave to the
     /// junction areas there.
