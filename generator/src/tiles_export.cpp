@@ -33,7 +33,8 @@ struct Value {
 };
 Value text(std::string v) { return {false, std::move(v), 0}; }
 Value integer(std::int64_t v) { return {true, {}, v}; }
-using Props = std::vector<std::pair<std::string, Value>>;
+/// Keys are the layers' fixed field names (string literals): no string a feature.
+using Props = std::vector<std::pair<const char*, Value>>;
 
 struct Feature {
     std::uint64_t id = 0;
@@ -52,6 +53,7 @@ std::string gzip(const std::string& in) {
     zs.avail_out = static_cast<uInt>(out.size());
     deflate(&zs, Z_FINISH);
     out.resize(zs.total_out);
+    out.shrink_to_fit(); // deflateBound reserves more than the tile: kept per tile until written
     deflateEnd(&zs);
     return out;
 }
@@ -124,6 +126,7 @@ struct Source {
     int type = 2;
     Props props;
     std::vector<LonLat> geometry;
+    double min_lon = 0, max_lon = 0; ///< of geometry (set before cutting)
 };
 
 /// How one zoom is cut: its extent, how much lines may be simplified and what is too small to keep.
@@ -138,13 +141,15 @@ struct ZoomRule {
 /// The pieces of `src` in each tile of `rule.z` it touches: lines clipped exactly at the tile edge (the
 /// pieces of neighbouring tiles meet there), rings clipped with a small buffer (no seams where they are
 /// filled), simplified and thinned by the rule.
-void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<Feature>>& layer) {
+/// Only the tiles of columns [tx_lo, tx_hi) are cut (a band of the zoom, see export_tiles).
+void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<Feature>>& layer, int tx_lo, int tx_hi) {
     if (src.type == 1) {
         if (src.geometry.empty()) return;
         double x = 0, y = 0;
         tile_coords(src.geometry.front(), rule.z, x, y);
         const int n = 1 << rule.z;
         const int tx = std::clamp(static_cast<int>(std::floor(x)), 0, n - 1), ty = std::clamp(static_cast<int>(std::floor(y)), 0, n - 1);
+        if (tx < tx_lo || tx >= tx_hi) return;
         const double ext = rule.extent;
         Feature f{src.id, 1, &src.props, {{IPt{std::llround((x - tx) * ext), std::llround((y - ty) * ext)}}}};
         layer[{rule.z, tx, ty}].push_back(std::move(f));
@@ -163,7 +168,7 @@ void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<F
     const double ext = rule.extent;
     const double buffer = src.type == 3 ? 64.0 / 4096 : 0.0;
     const int n = 1 << rule.z;
-    for (int tx = std::max(0, static_cast<int>(std::floor(x0 - buffer))); tx <= std::min(n - 1, static_cast<int>(std::floor(x1 + buffer))); ++tx) {
+    for (int tx = std::max({0, tx_lo, static_cast<int>(std::floor(x0 - buffer))}); tx <= std::min({n - 1, tx_hi - 1, static_cast<int>(std::floor(x1 + buffer))}); ++tx) {
         for (int ty = std::max(0, static_cast<int>(std::floor(y0 - buffer))); ty <= std::min(n - 1, static_cast<int>(std::floor(y1 + buffer))); ++ty) {
             std::vector<Polyline> parts;
             if (src.type == 3) {
@@ -282,12 +287,24 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
 
     const int symbols_min_zoom = std::max(opt.min_zoom, std::min(opt.zoom, 14));
     // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
-    auto build = [&](const ZoomRule& rule, const std::set<TileId>* only) {
+    // The column of a longitude at zoom z (clamped), and whether a source reaches into [lo, hi)
+    // (with the rings' buffer).
+    auto column = [](double lon, int z) {
+        const int n = 1 << z;
+        return std::clamp(static_cast<int>(std::floor((lon + 180.0) / 360.0 * n)), 0, n - 1);
+    };
+    auto reaches = [](const Source& src, int z, int lo, int hi) {
+        const double n = static_cast<double>(1 << z), pad = 64.0 / 4096 + 1e-9;
+        const double x0 = (src.min_lon + 180.0) / 360.0 * n - pad, x1 = (src.max_lon + 180.0) / 360.0 * n + pad;
+        return x1 >= lo && x0 < hi;
+    };
+    auto build = [&](const ZoomRule& rule, const std::set<TileId>* only, int lo, int hi) {
         std::vector<std::map<TileId, std::vector<Feature>>> cut_layers(layers.size());
         for (std::size_t k = 0; k < layers.size(); ++k) {
             // Symbols a few metres long are for the zooms where a lane is wider than a pixel.
             if (layers[k].second == &symbols && rule.z < symbols_min_zoom) continue;
-            for (const auto& src : *layers[k].second) cut(src, rule, cut_layers[k]);
+            for (const auto& src : *layers[k].second)
+                if (reaches(src, rule.z, lo, hi)) cut(src, rule, cut_layers[k], lo, hi);
         }
         std::set<TileId> ids;
         for (const auto& l : cut_layers)
@@ -308,30 +325,47 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         return out;
     };
 
-    std::map<TileId, std::string> tiles;
-    for (int z = opt.min_zoom; z <= opt.zoom; ++z) {
-        // The full-precision zoom as it is; below it 4096 units a tile, lines simplified to half a unit
-        // and pieces under 8 units (a pixel of a 512 px tile) dropped.
-        ZoomRule rule{z, z == opt.zoom ? opt.extent : 4096u, z == opt.zoom ? 0.0 : 0.5, z == opt.zoom ? 0.0 : 8.0, z == opt.zoom ? 0.0 : 16.0};
-        auto built = build(rule, nullptr);
-        // Tiles over the size limit are cut again, simplified twice as much each time (not the
-        // full-precision zoom, whose lines the car reads).
-        for (int round = 0; round < 6 && z < opt.zoom; ++round) {
-            std::set<TileId> big;
-            for (const auto& [id, t] : built)
-                if (t.first.size() > opt.max_tile_bytes) big.insert(id);
-            if (big.empty()) break;
-            rule.tolerance *= 2, rule.min_length *= 2, rule.min_area *= 4;
-            for (auto& [id, t] : build(rule, &big)) built[id] = std::move(t);
+    // Each zoom's tiles go into the file as that zoom is done: never every zoom's at once.
+    AtomicFile out(opt.output);
+    MbtilesWriter writer(out.temp_path());
+    double lon0 = 180, lon1 = -180;
+    for (auto* sources : {&markings, &roads, &junctions, &transverse, &symbols})
+        for (auto& src : *sources) {
+            src.min_lon = 180, src.max_lon = -180;
+            for (const auto& p : src.geometry) src.min_lon = std::min(src.min_lon, p.lon), src.max_lon = std::max(src.max_lon, p.lon);
+            lon0 = std::min(lon0, src.min_lon), lon1 = std::max(lon1, src.max_lon);
         }
+    // A zoom is cut in bands of columns, so that only a band's features are held at a time, not the
+    // whole zoom's (the full-precision zoom of a big map is most of the memory); every tile lies in
+    // one band and comes out as it would whole.
+    constexpr int kBandColumns = 32;
+    for (int z = opt.min_zoom; z <= opt.zoom; ++z) {
         auto& zs = sum.zooms[z];
-        for (auto& [id, t] : built) {
-            if (t.first.size() > opt.max_tile_bytes) ++zs.over_limit;
-            zs.features += t.second;
-            zs.bytes += static_cast<std::int64_t>(t.first.size());
-            zs.largest = std::max<std::int64_t>(zs.largest, static_cast<std::int64_t>(t.first.size()));
-            ++zs.tiles;
-            tiles[id] = std::move(t.first);
+        const int c0 = lon0 <= lon1 ? column(lon0, z) - 1 : 0, c1 = lon0 <= lon1 ? column(lon1, z) + 1 : -1;
+        for (int lo = std::max(0, c0); lo <= c1; lo += kBandColumns) {
+            const int hi = std::min(c1 + 1, lo + kBandColumns);
+            // The full-precision zoom as it is; below it 4096 units a tile, lines simplified to half a
+            // unit and pieces under 8 units (a pixel of a 512 px tile) dropped.
+            ZoomRule rule{z, z == opt.zoom ? opt.extent : 4096u, z == opt.zoom ? 0.0 : 0.5, z == opt.zoom ? 0.0 : 8.0, z == opt.zoom ? 0.0 : 16.0};
+            auto built = build(rule, nullptr, lo, hi);
+            // Tiles over the size limit are cut again, simplified twice as much each time (not the
+            // full-precision zoom, whose lines the car reads).
+            for (int round = 0; round < 6 && z < opt.zoom; ++round) {
+                std::set<TileId> big;
+                for (const auto& [id, t] : built)
+                    if (t.first.size() > opt.max_tile_bytes) big.insert(id);
+                if (big.empty()) break;
+                rule.tolerance *= 2, rule.min_length *= 2, rule.min_area *= 4;
+                for (auto& [id, t] : build(rule, &big, lo, hi)) built[id] = std::move(t);
+            }
+            for (auto& [id, t] : built) {
+                if (t.first.size() > opt.max_tile_bytes) ++zs.over_limit;
+                zs.features += t.second;
+                zs.bytes += static_cast<std::int64_t>(t.first.size());
+                zs.largest = std::max<std::int64_t>(zs.largest, static_cast<std::int64_t>(t.first.size()));
+                ++zs.tiles;
+                writer.add(id, t.first);
+            }
         }
         sum.tiles += zs.tiles, sum.features += zs.features, sum.bytes += zs.bytes;
     }
@@ -372,8 +406,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         {"lanemap:extent", std::to_string(opt.extent)}};
     // The lines' accuracy travels with them (the localizer reads it from either format).
     if (const auto acc = read_accuracy(store.all_meta())) write_accuracy(*acc, meta);
-    AtomicFile out(opt.output);
-    write_mbtiles(out.temp_path(), meta, tiles);
+    writer.finish(meta);
     out.commit();
     return sum;
 }

@@ -224,60 +224,80 @@ std::vector<TileLine> decode_tile(const std::string& pbf, TileId id) {
     return out;
 }
 
-void write_mbtiles(const std::string& path, const std::map<std::string, std::string>& metadata,
-                   const std::map<TileId, std::string>& tiles) {
-    sqlite3* db = nullptr;
-    if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
-        std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
-        sqlite3_close(db);
+MbtilesWriter::MbtilesWriter(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+        std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+        sqlite3_close(db_);
+        db_ = nullptr;
         throw Error("cannot create '" + path + "': " + msg);
     }
-    auto exec = [&](const char* sql) {
-        char* err = nullptr;
-        if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-            sqlite3_free(err);
-            const std::string msg = detail::sqlite_failure(db, "MBTiles");
-            sqlite3_close(db);
-            throw DatabaseError(msg);
-        }
-    };
     exec("PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; BEGIN;"
          "CREATE TABLE metadata (name TEXT, value TEXT);"
          "CREATE TABLE tiles (zoom_level INTEGER, tile_column INTEGER, tile_row INTEGER, tile_data BLOB);"
          "CREATE UNIQUE INDEX tile_index ON tiles (zoom_level, tile_column, tile_row);"
          "CREATE UNIQUE INDEX name ON metadata (name);");
+    if (sqlite3_prepare_v2(db_, "INSERT INTO tiles (zoom_level, tile_column, tile_row, tile_data) VALUES (?, ?, ?, ?)", -1, &insert_, nullptr) != SQLITE_OK)
+        fail("MBTiles: cannot prepare the tile insert");
+}
+
+MbtilesWriter::~MbtilesWriter() {
+    sqlite3_finalize(insert_);
+    sqlite3_close(db_);
+}
+
+void MbtilesWriter::exec(const char* sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+        sqlite3_free(err);
+        fail("MBTiles");
+    }
+}
+
+void MbtilesWriter::fail(const std::string& what) {
+    const std::string msg = detail::sqlite_failure(db_, what);
+    sqlite3_finalize(insert_);
+    insert_ = nullptr;
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw DatabaseError(msg);
+}
+
+void MbtilesWriter::add(const TileId& id, const std::string& data) {
+    if (!db_) throw Error("MBTiles: a tile after the file was finished or failed");
+    sqlite3_bind_int(insert_, 1, id.z);
+    sqlite3_bind_int(insert_, 2, id.x);
+    sqlite3_bind_int(insert_, 3, (1 << id.z) - 1 - id.y);
+    sqlite3_bind_blob(insert_, 4, data.data(), static_cast<int>(data.size()), SQLITE_TRANSIENT);
+    if (sqlite3_step(insert_) != SQLITE_DONE) fail("MBTiles: cannot insert tile " + name(id));
+    sqlite3_reset(insert_);
+}
+
+void MbtilesWriter::finish(const std::map<std::string, std::string>& metadata) {
+    if (!db_) throw Error("MBTiles: finished twice, or after a failure");
     sqlite3_stmt* m = nullptr;
-    sqlite3_prepare_v2(db, "INSERT INTO metadata (name, value) VALUES (?, ?)", -1, &m, nullptr);
+    sqlite3_prepare_v2(db_, "INSERT INTO metadata (name, value) VALUES (?, ?)", -1, &m, nullptr);
     for (const auto& [k, v] : metadata) {
         sqlite3_bind_text(m, 1, k.c_str(), -1, SQLITE_TRANSIENT);
         sqlite3_bind_text(m, 2, v.c_str(), -1, SQLITE_TRANSIENT);
         if (sqlite3_step(m) != SQLITE_DONE) {
-            const std::string msg = detail::sqlite_failure(db, "MBTiles: cannot write metadata '" + k + "'");
             sqlite3_finalize(m);
-            sqlite3_close(db);
-            throw DatabaseError(msg);
+            fail("MBTiles: cannot write metadata '" + k + "'");
         }
         sqlite3_reset(m);
     }
     sqlite3_finalize(m);
-    sqlite3_stmt* t = nullptr;
-    sqlite3_prepare_v2(db, "INSERT INTO tiles (zoom_level, tile_column, tile_row, tile_data) VALUES (?, ?, ?, ?)", -1, &t, nullptr);
-    for (const auto& [id, data] : tiles) {
-        sqlite3_bind_int(t, 1, id.z);
-        sqlite3_bind_int(t, 2, id.x);
-        sqlite3_bind_int(t, 3, (1 << id.z) - 1 - id.y);
-        sqlite3_bind_blob(t, 4, data.data(), static_cast<int>(data.size()), SQLITE_TRANSIENT);
-        if (sqlite3_step(t) != SQLITE_DONE) {
-            const std::string msg = detail::sqlite_failure(db, "MBTiles: cannot insert tile " + name(id));
-            sqlite3_finalize(t);
-            sqlite3_close(db);
-            throw DatabaseError(msg);
-        }
-        sqlite3_reset(t);
-    }
-    sqlite3_finalize(t);
     exec("COMMIT");
-    sqlite3_close(db);
+    sqlite3_finalize(insert_);
+    insert_ = nullptr;
+    if (sqlite3_close(db_) != SQLITE_OK) fail("MBTiles: cannot close");
+    db_ = nullptr;
+}
+
+void write_mbtiles(const std::string& path, const std::map<std::string, std::string>& metadata,
+                   const std::map<TileId, std::string>& tiles) {
+    MbtilesWriter w(path);
+    for (const auto& [id, data] : tiles) w.add(id, data);
+    w.finish(metadata);
 }
 
 TileReader::TileReader(const std::string& path, std::size_t cache_tiles) : cache_tiles_(std::max<std::size_t>(cache_tiles, 1)) {

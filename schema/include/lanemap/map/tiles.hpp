@@ -13,6 +13,7 @@
 #include <vector>
 
 struct sqlite3;
+struct sqlite3_stmt;
 
 namespace lanemap {
 
@@ -64,8 +65,27 @@ std::vector<TileLine> decode_tile(const std::string& pbf, TileId id);
 /// gunzip/inflate; the input may also be uncompressed protobuf (returned as is). Throws TileError.
 std::string inflate_tile(const std::string& data, TileId id);
 
-/// Writes an MBTiles file (SQLite: metadata, tiles) at `path`, which must not exist. Tile data as
-/// given (compressed by the caller); rows in the TMS scheme MBTiles uses.
+/// Writes an MBTiles file (SQLite: metadata, tiles) tile by tile, so that the tiles need not all be
+/// held: `path` must not exist; tile data as given (compressed by the caller), rows in the TMS scheme
+/// MBTiles uses; the metadata at the end (finish), which commits. Destroyed unfinished, the file is
+/// left incomplete (the caller writes to a temporary, atomic_file.hpp). Throws DatabaseError.
+class MbtilesWriter {
+public:
+    explicit MbtilesWriter(const std::string& path);
+    MbtilesWriter(const MbtilesWriter&) = delete;
+    MbtilesWriter& operator=(const MbtilesWriter&) = delete;
+    ~MbtilesWriter();
+    void add(const TileId& id, const std::string& data);
+    void finish(const std::map<std::string, std::string>& metadata);
+
+private:
+    void exec(const char* sql);
+    [[noreturn]] void fail(const std::string& what);
+    sqlite3* db_ = nullptr;
+    sqlite3_stmt* insert_ = nullptr;
+};
+
+/// Writes an MBTiles file (SQLite: metadata, tiles) at `path`, which must not exist (MbtilesWriter).
 void write_mbtiles(const std::string& path, const std::map<std::string, std::string>& metadata,
                    const std::map<TileId, std::string>& tiles);
 
