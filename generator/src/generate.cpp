@@ -187,10 +187,13 @@ GenerateSummary generate(const GenerateOptions& opt) {
         // The empty map (SpatiaLite metadata, migrations) is made on the other core while the file is read.
         std::optional<Store> store;
         std::exception_ptr store_error;
+        double create_ms = 0;
         std::thread creator([&] {
             try {
+                const auto c0 = std::chrono::steady_clock::now();
                 store.emplace(Store::create(out.temp_path()));
                 store->set_bulk_mode();
+                create_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count();
             } catch (...) {
                 store_error = std::current_exception();
             }
@@ -339,6 +342,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
             auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
             std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms (paint across %.0f ms, symbols %.0f ms), rows %.0f ms, index+commit %.0f ms\n",
                          ms(t0, t_read), ms(t_read, t_net), ms(t_graph, t_across), ms(t_across, t_symbols), ms(t_net, t_rows), ms(t_rows, t_end));
+            std::fprintf(stderr, "the empty map (made beside the read): %.0f ms\n", create_ms);
             std::fprintf(stderr, "memory: resident after read %ld MB, network %ld MB, rows %ld MB, end %ld MB; peak %ld MB\n", rss_read, rss_net, rss_rows, resident_mb(),
                          resident_mb("VmHWM:"));
         }
