@@ -14,7 +14,7 @@ PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-calib3d-dev
   qt6-base-dev
   osmium-tool time bc parallel python3-yaml
-  xvfb xdotool openbox imagemagick josm
+  xvfb xdotool openbox imagemagick josm python3-qgis
   librosbag-storage-dev python3-rosbag python3-sensor-msgs python3-geometry-msgs
   clang libclang-rt-14-dev
 )

@@ -35,8 +35,50 @@ std::string line_layer(const char* color, double width_mm, bool dashed, double o
     return s;
 }
 
-std::string line_symbol(int index, const std::vector<std::string>& layers) {
-    std::string s = "<symbol type=\"line\" name=\"" + std::to_string(index) + "\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">";
+/// A SimpleLine in metres on the ground (QGIS's "meters at scale", RenderMetersInMapUnits): paint of
+/// a known size, drawn at its size at every zoom. `dash`: "on;off" metres, or empty for solid.
+std::string ground_line_layer(const char* color, double width_m, const std::string& dash, double offset_m = 0) {
+    std::string s = "<layer class=\"SimpleLine\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">";
+    s += option("line_color", color);
+    s += option("line_width", std::to_string(width_m));
+    s += option("line_width_unit", "RenderMetersInMapUnits");
+    s += option("line_style", "solid");
+    s += option("capstyle", "flat");
+    s += option("joinstyle", "miter");
+    s += option("offset", std::to_string(offset_m));
+    s += option("offset_unit", "RenderMetersInMapUnits");
+    s += option("use_custom_dash", dash.empty() ? "0" : "1");
+    s += option("customdash", dash.empty() ? "1;1" : dash);
+    s += option("customdash_unit", "RenderMetersInMapUnits");
+    s += "</Option></layer>";
+    return s;
+}
+
+/// A SimpleMarker of `shape` (QGIS's names: arrow, circle, square, ...), rotated by the field
+/// `angle_field` (degrees clockwise from north, as QGIS turns markers) when given.
+std::string marker_layer(const char* shape, const char* color, double size_mm, const char* angle_field) {
+    std::string s = "<layer class=\"SimpleMarker\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">";
+    s += option("name", shape);
+    s += option("color", color);
+    s += option("outline_color", "40,40,40,255");
+    s += option("outline_width", "0.2");
+    s += option("outline_width_unit", "MM");
+    s += option("size", std::to_string(size_mm));
+    s += option("size_unit", "MM");
+    s += option("angle", "0");
+    s += "</Option>";
+    if (angle_field) {
+        // A field-based property (QgsProperty type 2) of the symbol layer's "angle".
+        s += "<data_defined_properties><Option type=\"Map\">" + option("name", "") +
+             "<Option type=\"Map\" name=\"properties\"><Option type=\"Map\" name=\"angle\">"
+             "<Option type=\"bool\" name=\"active\" value=\"true\"/>" + option("field", angle_field) +
+             "<Option type=\"int\" name=\"type\" value=\"2\"/></Option></Option>" + option("type", "collection") + "</Option></data_defined_properties>";
+    }
+    return s + "</layer>";
+}
+
+std::string symbol(const char* type, int index, const std::vector<std::string>& layers) {
+    std::string s = "<symbol type=\"" + std::string(type) + "\" name=\"" + std::to_string(index) + "\" alpha=\"1\" clip_to_extent=\"1\" force_rhr=\"0\">";
     for (const auto& l : layers) s += l;
     return s + "</symbol>";
 }
@@ -58,14 +100,15 @@ std::string document(const std::string& renderer) {
            renderer + "<blendMode>0</blendMode><featureBlendMode>0</featureBlendMode><layerOpacity>1</layerOpacity></qgis>\n";
 }
 
-/// A rule-based renderer of (label, filter expression, symbol layers) rules.
-std::string rule_renderer(const std::vector<std::pair<std::string, std::pair<std::string, std::vector<std::string>>>>& rules) {
+/// A rule-based renderer of (label, filter expression, symbol layers) rules; `type` the symbols' kind
+/// (line, marker, fill).
+std::string rule_renderer(const std::vector<std::pair<std::string, std::pair<std::string, std::vector<std::string>>>>& rules, const char* type = "line") {
     std::string r = "<renderer-v2 type=\"RuleRenderer\" symbollevels=\"0\" enableorderby=\"0\" forceraster=\"0\"><rules key=\"root\">";
     std::string symbols = "<symbols>";
     int i = 0;
     for (const auto& [label, rule] : rules) {
         r += "<rule key=\"r" + std::to_string(i) + "\" symbol=\"" + std::to_string(i) + "\" label=\"" + xml_attr(label) + "\" filter=\"" + xml_attr(rule.first) + "\"/>";
-        symbols += line_symbol(i, rule.second);
+        symbols += symbol(type, i, rule.second);
         ++i;
     }
     return r + "</rules>" + symbols + "</symbols></renderer-v2>";
@@ -108,10 +151,37 @@ std::string junctions_qml() {
     return document(r + "</categories>" + symbols + "</symbols></renderer-v2>");
 }
 
+std::string transverse_qml() {
+    // The paint at its size on the ground: a stop line 0.5 m wide, a give-way line of 0.5 m dashes;
+    // a zebra's stripes (0.5 m on, 0.5 m off, along the line across the road) over a 3 m band; a
+    // signalled crossing's two lines at the band's edges. The line runs left to right looking along
+    // the road, so QGIS's positive offset (to the line's right) is towards the traffic.
+    return document(rule_renderer({
+        {"stop line", {"\"kind\" = 'stop_line'", {ground_line_layer(kWhite, 0.5, "")}}},
+        {"give-way line", {"\"kind\" = 'give_way_line'", {ground_line_layer(kWhite, 0.5, "0.5;0.5")}}},
+        {"zebra crossing", {"\"kind\" = 'crossing' AND \"style\" = 'zebra'", {ground_line_layer(kWhite, 3.0, "0.5;0.5")}}},
+        {"crossing at signals", {"\"kind\" = 'crossing' AND \"style\" = 'lines'", {ground_line_layer(kWhite, 0.3, "", -1.5), ground_line_layer(kWhite, 0.3, "", 1.5)}}},
+        {"other crossing", {"\"kind\" = 'crossing' AND \"style\" NOT IN ('zebra', 'lines')", {ground_line_layer(kWhite, 0.3, "0.3;0.3")}}},
+    }));
+}
+
+std::string symbols_qml() {
+    // Arrows point the way the traffic drives (bearing_deg, clockwise from north as QGIS turns
+    // markers); bus lane text and cycle symbols as marks of their own colour.
+    return document(rule_renderer({
+                                      {"turn arrow", {"\"kind\" = 'arrow'", {marker_layer("arrow", kWhite, 3.0, "bearing_deg")}}},
+                                      {"bus lane", {"\"kind\" = 'bus'", {marker_layer("square", "200,40,40,255", 2.5, nullptr)}}},
+                                      {"cycle lane", {"\"kind\" = 'bicycle'", {marker_layer("circle", "40,120,220,255", 2.5, nullptr)}}},
+                                  },
+                                  "marker"));
+}
+
 void write_default_layer_styles(Store& store) {
     store.set_default_layer_style("markings", "geom", markings_qml(), "lanemap: lines as painted (border white, middle yellow; dashed, double, mixed)");
     store.set_default_layer_style("junctions", "geom", junctions_qml(), "lanemap: junction areas by review status");
     store.set_default_layer_style("roads", "geom", roads_qml(), "lanemap: the source's road centrelines");
+    store.set_default_layer_style("transverse_markings", "geom", transverse_qml(), "lanemap: stop and give-way lines, crossings, at their size on the ground");
+    store.set_default_layer_style("surface_symbols", "geom", symbols_qml(), "lanemap: turn arrows along the traffic, bus and cycle lane symbols");
 }
 
 } // namespace lanemap

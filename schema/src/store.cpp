@@ -274,6 +274,12 @@ Store Store::open(const std::string& path, Mode mode) {
         if (version < 5) store.rebuild_successors();
         write_default_layer_styles(store);
         tx.commit();
+    } else if (mode == Mode::read_write &&
+               store.query_int("SELECT count(*) FROM layer_styles WHERE f_table_name = 'surface_symbols' AND styleName = 'lanemap'") == 0) {
+        // A map from before the styles of the paint across the road and the symbols gets them.
+        Transaction tx(store);
+        write_default_layer_styles(store);
+        tx.commit();
     }
     return store;
 }

@@ -4,7 +4,7 @@
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
 "$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
-check "three default styles in layer_styles, for markings, junctions and roads" test "$(sql town.sqlite "SELECT group_concat(f_table_name || '.' || f_geometry_column, ',') FROM (SELECT * FROM layer_styles WHERE useAsDefault AND styleName = 'lanemap' AND f_table_schema IS NULL ORDER BY f_table_name)")" = "junctions.geom,markings.geom,roads.geom"
+check "five default styles in layer_styles: markings, junctions, roads, the paint across the road, the symbols" test "$(sql town.sqlite "SELECT group_concat(f_table_name || '.' || f_geometry_column, ',') FROM (SELECT * FROM layer_styles WHERE useAsDefault AND styleName = 'lanemap' AND f_table_schema IS NULL ORDER BY f_table_name)")" = "junctions.geom,markings.geom,roads.geom,surface_symbols.geom,transverse_markings.geom"
 check "  ... each a well-formed QML document" python3 - town.sqlite <<'PY'
 import subprocess, sys, xml.etree.ElementTree as ET
 out = subprocess.run(["sqlite3", "-batch", "-noheader", sys.argv[1], "SELECT f_table_name, hex(styleQML) FROM layer_styles"], capture_output=True, text=True, check=True).stdout
@@ -24,7 +24,7 @@ app = QgsApplication([], False)
 app.initQgis()
 path, out = sys.argv[1], sys.argv[2]
 layers = {}
-for table in ("junctions", "markings", "roads"):
+for table in ("junctions", "markings", "roads", "transverse_markings", "surface_symbols"):
     l = QgsVectorLayer(f"dbname='{path}' table=\"{table}\" (geom)", table, "spatialite")
     assert l.isValid(), table
     layers[table] = l
@@ -32,6 +32,30 @@ for table in ("junctions", "markings", "roads"):
 assert layers["markings"].renderer().type() == "RuleRenderer", layers["markings"].renderer().type()
 assert len(layers["markings"].renderer().rootRule().children()) == 11
 assert layers["junctions"].renderer().type() == "categorizedSymbol"
+assert layers["transverse_markings"].renderer().type() == "RuleRenderer"
+assert len(layers["transverse_markings"].renderer().rootRule().children()) == 5
+assert layers["surface_symbols"].renderer().type() == "RuleRenderer"
+# The arrows turn with the traffic: the marker's angle is bound to bearing_deg.
+arrow = layers["surface_symbols"].renderer().rootRule().children()[0].symbol().symbolLayer(0)
+prop = arrow.dataDefinedProperties().property(arrow.PropertyAngle)
+assert prop.isActive() and prop.field() == "bearing_deg", (prop.isActive(), prop.field())
+# The paint across the road and the arrows, close up (0.05 m a pixel) at a stop line: white paint.
+f = next(layers["transverse_markings"].getFeatures("\"kind\" = 'stop_line'"))
+c = f.geometry().centroid().asPoint()
+d = 20 / 111320.0
+ms2 = QgsMapSettings()
+ms2.setLayers([layers["surface_symbols"], layers["transverse_markings"]])
+ms2.setBackgroundColor(QColor(40, 44, 52))
+ms2.setOutputSize(QSize(600, 600))
+ms2.setDestinationCrs(layers["transverse_markings"].crs())
+ms2.setExtent(QgsRectangle(c.x() - d, c.y() - d / 1.5, c.x() + d, c.y() + d / 1.5))
+job2 = QgsMapRendererParallelJob(ms2)
+job2.start(); job2.waitForFinished()
+img2 = job2.renderedImage()
+img2.save(out.replace(".png", "-across.png"))
+paint = sum(1 for y in range(0, 600, 2) for x in range(0, 600, 2) if QColor(img2.pixel(x, y)).red() > 200 and QColor(img2.pixel(x, y)).blue() > 200)
+print("across white", paint)
+assert paint > 100, paint
 # A view of a stretch of road with both kinds of lines, about 0.1 m a pixel.
 ext = layers["markings"].extent()
 cx, cy = ext.center().x(), ext.center().y()
@@ -60,5 +84,5 @@ grep -q "QGIS CHECK PASSED" qgis.log
 rc=$?
 grep -v "^Warning\|^QStandardPaths\|QGIS CHECK" qgis.log | sed 's/^/  /'
 check "QGIS opens the layers with lanemap's styles and draws white and yellow lines" test "$rc" -eq 0
-[ -n "${LANEMAP_QGIS_SHOT:-}" ] && cp "$WORK/qgis.png" "$LANEMAP_QGIS_SHOT"
+[ -n "${LANEMAP_QGIS_SHOT:-}" ] && cp "$WORK/qgis.png" "$LANEMAP_QGIS_SHOT" && cp "$WORK/qgis-across.png" "${LANEMAP_QGIS_SHOT%.png}-across.png"
 finish
