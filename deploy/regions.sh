@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # deploy/regions.sh: a large extract generated region by region and merged (issue 18; deploy/README.md).
 #
-#   deploy/regions.sh plan INPUT.osm.pbf DIR [--grid COLSxROWS] [--margin-km KM]
+#   deploy/regions.sh plan INPUT.osm.pbf DIR [--grid COLSxROWS] [--margin-km KM] [--batch N]
 #       splits INPUT's bounds into a grid of core boxes and cuts one extract per region, its core plus
-#       the margin, in one pass of `osmium extract` (strategy complete_ways: every way with a node in
-#       the box comes whole). Writes DIR/regions.tsv (index, core, extract), DIR/osmium-extract.json
-#       and DIR/extracts/rN.osm.pbf.
+#       the margin, N regions a pass of `osmium extract` (default 4: osmium keeps about 2.2 GB of id
+#       sets per region it cuts; strategy complete_ways: every way with a node in the box comes
+#       whole). Writes DIR/regions.tsv (index, core, extract), DIR/osmium-extract-K.json and
+#       DIR/extracts/rN.osm.pbf.
 #   deploy/regions.sh region DIR INDEX
 #       generates region INDEX (0-based; a Kubernetes Indexed Job's JOB_COMPLETION_INDEX, a Slurm
 #       array's SLURM_ARRAY_TASK_ID, a GNU parallel argument) into DIR/maps/rINDEX.sqlite.
 #   deploy/regions.sh merge DIR -o ALL.sqlite [--overwrite] [-q] [--json]
 #       merges the regions' maps (lanemap merge).
-#   deploy/regions.sh run INPUT.osm.pbf ALL.sqlite [--grid COLSxROWS] [--margin-km KM] [--jobs N] [--dir DIR] [--overwrite]
+#   deploy/regions.sh run INPUT.osm.pbf ALL.sqlite [--grid COLSxROWS] [--margin-km KM] [--batch N] [--jobs N] [--dir DIR] [--overwrite]
 #       all three on one machine, the regions as GNU parallel jobs (xargs -P when parallel is missing).
 #
 # The margin must hold everything a road or junction in the core depends on: the junctions at both
@@ -27,15 +28,16 @@ LANEMAP=${LANEMAP:-$([ -x "$here/build/lanemap" ] && echo "$here/build/lanemap" 
 OSMIUM=${OSMIUM:-osmium}
 [ -n "$LANEMAP" ] && [ -x "$LANEMAP" ] || die "lanemap not found (build it, or set LANEMAP)"
 
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
+usage() { sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 
 # plan INPUT DIR [--grid CxR] [--margin-km KM]
 plan() {
     local input=$1 dir=$2; shift 2
-    local grid=2x2 margin=5
+    local grid=2x2 margin=5 batch=4
     while [ $# -gt 0 ]; do
         case $1 in
             --grid) grid=${2:?--grid needs COLSxROWS}; shift 2 ;;
+            --batch) batch=${2:?--batch needs N}; shift 2 ;;
             --margin-km) margin=${2:?--margin-km needs KM}; shift 2 ;;
             *) die "plan: unknown option '$1'" ;;
         esac
@@ -44,6 +46,7 @@ plan() {
     [[ $grid =~ ^([1-9][0-9]*)x([1-9][0-9]*)$ ]] || die "--grid '$grid' is not COLSxROWS (e.g. 4x2)"
     local cols=${BASH_REMATCH[1]} rows=${BASH_REMATCH[2]}
     awk -v m="$margin" 'BEGIN { exit !(m + 0 > 0) }' || die "--margin-km '$margin' is not a positive number"
+    [[ $batch =~ ^[1-9][0-9]*$ ]] || die "--batch '$batch' is not a positive whole number"
     command -v "$OSMIUM" >/dev/null || die "osmium-tool is not installed (scripts/install-deps.sh)"
     local box
     box=$("$OSMIUM" fileinfo -g header.boxes "$input" | head -1 | tr -d '()')
@@ -55,14 +58,14 @@ plan() {
     mkdir -p "$dir/extracts" "$dir/maps"
     # Cores tile the bounds; the outer ones reach to the world's edge, so that nothing the clip keeps
     # falls outside every core. Extracts are the cores within the bounds plus the margin.
-    awk -v box="$box" -v cols="$cols" -v rows="$rows" -v km="$margin" -v dir="$dir" -v input="$(cd "$(dirname "$input")" && pwd)/$(basename "$input")" '
+    rm -f "$dir"/osmium-extract-*.json
+    awk -v box="$box" -v cols="$cols" -v rows="$rows" -v km="$margin" -v batch="$batch" -v dir="$dir" -v input="$(cd "$(dirname "$input")" && pwd)/$(basename "$input")" '
     BEGIN {
         split(box, b, ",")
         pi = atan2(0, -1)
         dlat = km / 111.32
         dlon = km / (111.32 * cos((b[2] + b[4]) / 2 * pi / 180))
-        cfg = dir "/osmium-extract.json"; tsv = dir "/regions.tsv"
-        printf "{\n  \"directory\": \"%s/extracts\",\n  \"extracts\": [\n", dir > cfg
+        tsv = dir "/regions.tsv"
         print "index\tcore\textract\tbounds" > tsv
         n = 0
         for (r = 0; r < rows; r++) for (c = 0; c < cols; c++) {
@@ -71,13 +74,20 @@ plan() {
             cx0 = c == 0 ? -180 : x0; cx1 = c == cols - 1 ? 180 : x1
             cy0 = r == 0 ? -90 : y0;  cy1 = r == rows - 1 ? 90 : y1
             ex0 = x0 - dlon; ex1 = x1 + dlon; ey0 = y0 - dlat; ey1 = y1 + dlat
-            printf "%s    {\"output\": \"r%d.osm.pbf\", \"output_format\": \"pbf\", \"bbox\": [%.7f, %.7f, %.7f, %.7f]}", (n ? ",\n" : ""), n, ex0, ey0, ex1, ey1 > cfg
+            if (n % batch == 0) {
+                if (n) { print "\n  ]\n}" > cfg; close(cfg) }
+                cfg = sprintf("%s/osmium-extract-%d.json", dir, n / batch)
+                printf "{\n  \"directory\": \"%s/extracts\",\n  \"extracts\": [\n", dir > cfg
+            }
+            printf "%s    {\"output\": \"r%d.osm.pbf\", \"output_format\": \"pbf\", \"bbox\": [%.7f, %.7f, %.7f, %.7f]}", (n % batch ? ",\n" : ""), n, ex0, ey0, ex1, ey1 > cfg
             printf "%d\t%.9f,%.9f,%.9f,%.9f\t%s/extracts/r%d.osm.pbf\t%s\n", n, cx0, cy0, cx1, cy1, dir, n, box > tsv
             n++
         }
         print "\n  ]\n}" > cfg
     }'
-    "$OSMIUM" extract --config "$dir/osmium-extract.json" --strategy complete_ways --overwrite --no-progress "$input" >&2
+    for cfg in "$dir"/osmium-extract-*.json; do
+        "$OSMIUM" extract --config "$cfg" --strategy complete_ways --overwrite --no-progress "$input" >&2
+    done
     echo "$(($(wc -l <"$dir/regions.tsv") - 1)) regions in $dir/regions.tsv (bounds $box, margin $margin km)" >&2
 }
 
@@ -122,7 +132,7 @@ case $cmd in
                 --jobs) jobs=${2:?}; shift 2 ;;
                 --dir) dir=${2:?}; shift 2 ;;
                 --overwrite) mopts+=(--overwrite); shift ;;
-                --grid|--margin-km) popts+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+                --grid|--margin-km|--batch) popts+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
                 *) die "run: unknown option '$1'" ;;
             esac
         done

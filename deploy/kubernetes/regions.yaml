@@ -30,10 +30,11 @@ spec:
       containers:
         - name: plan
           image: lanemap:latest
-          args: [plan, /data/input.osm.pbf, /data/run, --grid, "8x4", --margin-km, "5"]
+          # --batch 4: osmium extract cuts four regions a pass (about 2.2 GB of id sets each).
+          args: [plan, /data/input.osm.pbf, /data/run, --grid, "8x4", --margin-km, "5", --batch, "4"]
           resources:
-            requests: {cpu: "2", memory: 16Gi}
-            limits: {memory: 32Gi}
+            requests: {cpu: "2", memory: 12Gi}
+            limits: {memory: 16Gi}
           volumeMounts: [{name: data, mountPath: /data}]
       volumes:
         - name: data

@@ -31,6 +31,12 @@ check "merged map: validate finds what it finds on the one-run map ($(counts one
 "$LANEMAP" tiles merged.sqlite -o merged.mbtiles -q
 check "tiles from the merged map" test "$(sql merged.mbtiles 'SELECT count(*) FROM tiles')" -gt 0
 
+# The sample town in two regions cut one a pass of osmium extract (--batch 1): the same map.
+"$SRC/deploy/regions.sh" run "$SRC/samples/town.osm" town-regions.sqlite --grid 2x1 --batch 1 --dir "$WORK/town" 2>/dev/null
+"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
+check "the town in two regions, one extract a pass: two osmium configs" test "$(ls town/osmium-extract-*.json | wc -l)" -eq 2
+check "  ... and the one-run map, row for row" cmp -s <("$ROWS" town.sqlite) <("$ROWS" town-regions.sqlite)
+
 # Without cores: the first map's rows, once.
 "$LANEMAP" merge one.sqlite one.sqlite -o twice.sqlite --json >twice.json
 check "a map merged with itself: its rows once" cmp -s one.txt <("$ROWS" twice.sqlite)
@@ -47,6 +53,7 @@ expect_error "output is an input" "$LANEMAP" merge one.sqlite -o one.sqlite --ov
 expect_error "maps for different driving sides" "$LANEMAP" merge one.sqlite left.sqlite -o out/x.sqlite
 expect_error "region 9 of four" "$SRC/deploy/regions.sh" region reg 9
 expect_error "a grid that is no grid" "$SRC/deploy/regions.sh" plan "$IN" out/p --grid 2by2
+expect_error "a batch that is no number" "$SRC/deploy/regions.sh" plan "$IN" out/p --batch 0
 check "bad input: nothing written" test -z "$(ls -A out)"
 check "the one-run map is unchanged by the failed merges" cmp -s one.txt <("$ROWS" one.sqlite)
 finish
