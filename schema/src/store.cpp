@@ -287,7 +287,9 @@ Store Store::open(const std::string& path, Mode mode) {
 int Store::schema_version() const { return impl_->user_version(); }
 
 void Store::set_bulk_mode() {
-    exec(impl_->db, "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA cache_size = -200000",
+    // A 100 MB page cache: 200 MB was no faster on 64 copies of Liechtenstein (farm-bench: 1.015x)
+    // and held 70 MB more at the peak.
+    exec(impl_->db, "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA cache_size = -100000",
          "bulk pragmas");
 }
 
