@@ -98,6 +98,16 @@ MergeInput MapMerge::add(const Store& in, const std::string& path) {
         r.core = parse_box(it->second);
         if (!r.core) throw InputError("'" + path + "' has a region_core '" + it->second + "' that is no box minlon,minlat,maxlon,maxlat");
     }
+    // Cores must not overlap: a road in two cores would be kept twice.
+    if (r.core) {
+        for (std::size_t i = 0; i < cores_.size(); ++i) {
+            const Box& o = cores_[i];
+            if (r.core->min_lon < o.max_lon && o.min_lon < r.core->max_lon && r.core->min_lat < o.max_lat && o.min_lat < r.core->max_lat)
+                throw InputError("the region cores of '" + paths_[core_of_[i]] + "' and '" + path + "' overlap: what lies in both would be kept twice");
+        }
+        cores_.push_back(*r.core);
+        core_of_.push_back(paths_.size());
+    }
     metas_.push_back(std::move(meta));
     paths_.push_back(path);
     sqlite3* src = in.handle();

@@ -200,3 +200,13 @@ TEST(Merge, ARoadInAJunctionNoCoreHoldsIsAnError) {
     write_region(tmp.file("odd.sqlite"), Box{9.5, -90, 9.5207, 90});
     EXPECT_THROW(merge(tmp.file("b.sqlite"), {tmp.file("odd.sqlite")}), InputError);
 }
+
+TEST(Merge, OverlappingCoresAreRefused) {
+    TempDir tmp;
+    write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
+    write_region(tmp.file("w2.sqlite"), Box{9.4, -90, 180, 90});
+    EXPECT_THROW(merge(tmp.file("all.sqlite"), {tmp.file("w.sqlite"), tmp.file("w2.sqlite")}), InputError);
+    // Cores that share an edge do not overlap.
+    write_region(tmp.file("e.sqlite"), Box{9.5, -90, 180, 90});
+    EXPECT_NO_THROW(merge(tmp.file("ok.sqlite"), {tmp.file("w.sqlite"), tmp.file("e.sqlite")}));
+}

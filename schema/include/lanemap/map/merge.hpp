@@ -46,7 +46,8 @@ struct MergeInput {
 class MapMerge {
 public:
     explicit MapMerge(Store& out);
-    /// Every input must be of this build's schema. Throws InputError naming the file otherwise.
+    /// Every input must be of this build's schema, and no two inputs' cores may overlap. Throws
+    /// InputError naming the file(s) otherwise.
     MergeInput add(const Store& in, const std::string& path);
     /// Roads' junctions, the spatial indexes, the lines' successors and the merged meta (sources,
     /// union of the clip boxes; the maps must agree on driving side, service roads and junction
@@ -57,6 +58,8 @@ private:
     Store& out_;
     std::vector<std::map<std::string, std::string>> metas_;
     std::vector<std::string> paths_;
+    std::vector<Box> cores_;          ///< the cores seen so far
+    std::vector<std::size_t> core_of_; ///< which input (index into paths_) each core is
     /// The merged junction with these osm_node_ids, or 0.
     std::int64_t junction_id(const std::string& nodes) const;
     std::vector<std::pair<std::int64_t, std::string>> road_junctions_; ///< merged road id, its junction's nodes
