@@ -142,11 +142,13 @@ case $cmd in
         [ ! -e "$out" ] || [[ " ${mopts[*]} " == *" --overwrite "* ]] || die "output '$out' exists (use --overwrite to replace it)"
         plan "$input" "$dir" "${popts[@]}"
         n=$(($(wc -l <"$dir/regions.tsv") - 1))
+        ok=1
         if command -v parallel >/dev/null; then
-            seq 0 $((n - 1)) | parallel --will-cite --halt now,fail=1 -j "$jobs" "$0" region "$dir" {}
+            seq 0 $((n - 1)) | parallel --will-cite --halt now,fail=1 -j "$jobs" "$0" region "$dir" {} || ok=0
         else
-            seq 0 $((n - 1)) | xargs -P "$jobs" -I{} "$0" region "$dir" {}
+            seq 0 $((n - 1)) | xargs -P "$jobs" -I{} "$0" region "$dir" {} || ok=0
         fi
+        [ "$ok" = 1 ] || die "a region's generate failed (its error is above); nothing was merged"
         merge "$dir" -o "$out" "${mopts[@]}"
         ;;
     -h|--help|help) usage 0 ;;

@@ -52,6 +52,9 @@ expect_error "output is an input" "$LANEMAP" merge one.sqlite -o one.sqlite --ov
 "$LANEMAP" generate "$SRC/samples/town.osm" -o left.sqlite -q --driving-side left
 expect_error "maps for different driving sides" "$LANEMAP" merge one.sqlite left.sqlite -o out/x.sqlite
 expect_error "a region given twice (its core overlaps itself)" "$LANEMAP" merge reg/maps/r0.sqlite reg/maps/r1.sqlite reg/maps/r0.sqlite -o out/x.sqlite
+LANEMAP=/bin/false "$SRC/deploy/regions.sh" run "$SRC/samples/town.osm" out/failed.sqlite --grid 2x1 >/dev/null 2>err2.txt
+check "a region that fails: exit 1, the last line says so, nothing merged" test $? -eq 1 -a ! -e out/failed.sqlite
+check "  ... (\"$(tail -1 err2.txt)\")" grep -q "^lanemap: error: a region's generate failed" <(tail -1 err2.txt)
 expect_error "region 9 of four" "$SRC/deploy/regions.sh" region reg 9
 expect_error "a grid that is no grid" "$SRC/deploy/regions.sh" plan "$IN" out/p --grid 2by2
 expect_error "a batch that is no number" "$SRC/deploy/regions.sh" plan "$IN" out/p --batch 0
