@@ -45,6 +45,7 @@ public:
                 {"service", 0, "", "include highway=service"},
                 {"no-junctions", 0, "", "draw every way on its own: no road graph, no junction areas"},
                 {"lines-only", 0, "", "the lane lines only: no stop lines, crossings, turn arrows or lane symbols"},
+                {"threads", 0, "N", "threads to use (decoding, junctions, lines; default: the machine's cores); the map is the same for any N"},
                 {"index", 0, "TYPE[,FILE]", "the node-location index: flex_mem (default, in memory), road_nodes (the roads' nodes only: the ways read first, then the file again), sparse_file_array (on disk, for an extract whose nodes do not fit), dense_file_array (the planet: sized by the largest node id), ... (libosmium's); FILE a new file, removed afterwards"},
                 {"keep-edits", 0, "FROM.sqlite", "re-apply the hand edits recorded in FROM (the editor's) onto the new map"},
                 {"field", 0, "FIELD=TAG[:V=W,...]", "GDAL vector input: an attribute field as a tag", true},
@@ -66,6 +67,7 @@ public:
         opt_.include_service = args.has("service");
         opt_.junctions = !args.has("no-junctions");
         opt_.surface = !args.has("lines-only");
+        if (const auto t = args.get("threads")) opt_.threads = static_cast<int>(parse_integer(*t, "--threads", 1, 256));
         if (const auto i = args.get("index")) opt_.index = *i;
         opt_.keep_edits = args.get("keep-edits").value_or("");
         for (const auto& f : args.all("field")) fields_.push_back(gen::parse_field_mapping(f));

@@ -18,6 +18,7 @@
 
 #include <osmium/index/map/all.hpp>
 #include <osmium/io/any_input.hpp>
+#include <osmium/thread/pool.hpp>
 #include <osmium/util/progress_bar.hpp>
 #include <osmium/visitor.hpp>
 
@@ -168,9 +169,16 @@ GenerateSummary generate(const GenerateOptions& opt) {
     bool reading = true;
     try {
         osmium::io::File file(opt.input);
+        // --threads: the reader decodes on a pool of that size (libosmium's default pool otherwise).
+        std::optional<osmium::thread::Pool> pool;
+        if (opt.threads > 0) pool.emplace(opt.threads);
         // No metadata (version, timestamp, user): lanemap never uses it, and skipping it halves decoding.
-        osmium::io::Reader reader(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way,
-                                  osmium::io::read_meta::no);
+        auto open_reader = [&] {
+            return pool ? std::make_unique<osmium::io::Reader>(file, *pool, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, osmium::io::read_meta::no)
+                        : std::make_unique<osmium::io::Reader>(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, osmium::io::read_meta::no);
+        };
+        const std::unique_ptr<osmium::io::Reader> reader_ptr = open_reader();
+        osmium::io::Reader& reader = *reader_ptr;
         const auto header = reader.header();
 
         std::optional<Box> clip;
@@ -188,7 +196,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         std::optional<Store> store;
         std::exception_ptr store_error;
         double create_ms = 0;
-        std::thread creator([&] {
+        auto create_store = [&] {
             try {
                 const auto c0 = std::chrono::steady_clock::now();
                 store.emplace(Store::create(out.temp_path()));
@@ -197,7 +205,11 @@ GenerateSummary generate(const GenerateOptions& opt) {
             } catch (...) {
                 store_error = std::current_exception();
             }
-        });
+        };
+        // Made on the other core while the file is read; with --threads 1, first, on this one.
+        std::thread creator;
+        if (opt.threads == 1) create_store();
+        else creator = std::thread(create_store);
         struct Joiner {
             std::thread& t;
             ~Joiner() {
@@ -221,7 +233,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
             };
             if (opt.index == kRoadNodesIndex) {
                 // Two passes: the roads' node ids first, then their locations only.
-                RoadNodeLocations locations(road_node_ids(opt.input, opt.include_service), opt.include_service);
+                RoadNodeLocations locations(road_node_ids(opt.input, opt.include_service, pool ? &*pool : nullptr), opt.include_service);
                 read_all(locations);
             } else if (opt.index.empty() || opt.index == "flex_mem") {
                 LocationIndex index; // the concrete type: no virtual call per node
@@ -247,6 +259,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         const long rss_read = resident_mb();
         NetworkOptions nopt;
         nopt.junctions = opt.junctions;
+        nopt.threads = opt.threads;
         BuiltNetwork net = build_network(ways, nopt, sum.warnings);
         sum.tapers = net.tapers;
         sum.smooth_joins = net.smooth_joins;
@@ -269,7 +282,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         }
         const auto t_net = std::chrono::steady_clock::now();
         const long rss_net = resident_mb();
-        creator.join();
+        if (creator.joinable()) creator.join();
         if (store_error) std::rethrow_exception(store_error);
         Transaction tx(*store);
         store->suspend_spatial_indexes();

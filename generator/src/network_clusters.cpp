@@ -63,7 +63,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
     auto internal = [&](std::size_t edge, int idx) { return inside_before[edge] >= 0 && root[inside_before[edge]] == root[idx]; };
     out.junctions.resize(members.size());
     std::vector<std::vector<std::pair<std::size_t, int>>> consumed(members.size());
-    parallel_for(members.size(), [&](std::size_t mi, std::size_t) {
+    parallel_for(members.size(), network_threads(g.opt), [&](std::size_t mi, std::size_t) {
         const auto& m = members[mi];
         Junction jn;
         int capped = 0, missing = 0;

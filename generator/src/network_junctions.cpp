@@ -55,7 +55,7 @@ void build_junction_areas(Graph& g) {
     // 4. Junction areas: thicken each road end to its carriageway, meet the neighbours' edges in
     //    angular order, trim each road back to its corners (the osm2streets idea).
     // Each junction writes only the trims of its own road ends: the nodes are independent.
-    parallel_for(jnodes.size(), [&](std::size_t ji, std::size_t) {
+    parallel_for(jnodes.size(), network_threads(g.opt), [&](std::size_t ji, std::size_t) {
         JNode& j = jnodes[ji];
         const LocalProjection proj(j.loc);
         std::vector<Arm> arms;

@@ -27,14 +27,14 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
     // largest allocation of a big extract's generate).
     std::vector<std::unique_ptr<BuiltRoad>> built_edges(edges.size());
     std::vector<int> junction_of_edge(edges.size(), -1);
-    std::vector<Warnings> thread_warnings(4);
+    std::vector<Warnings> thread_warnings(network_threads(opt));
     for (auto& e : edges) {
         if (e.junction >= 0) {
             auto it = clusters.cluster_index.find(clusters.root[e.junction]);
             e.junction = it == clusters.cluster_index.end() ? -1 : it->second; // now an index into out.junctions
         }
     }
-    parallel_for(edges.size(), [&](std::size_t ei, std::size_t thread) {
+    parallel_for(edges.size(), network_threads(opt), [&](std::size_t ei, std::size_t thread) {
         const Edge& e = edges[ei];
         const WayInput& w = ways[e.way];
         double lo0 = e.coords[0].lon, lo1 = lo0, la0 = e.coords[0].lat, la1 = la0;

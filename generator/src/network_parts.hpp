@@ -180,10 +180,16 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
 /// The length of an edge's line, metres.
 double edge_length(const Edge& e);
 
-/// Runs fn(i, thread) for i in [0, n) on the machine's cores (at most 4 threads), in interleaved chunks.
+/// The threads NetworkOptions::threads asks for: 0 the machine's cores, at most 4.
+inline std::size_t network_threads(const NetworkOptions& opt) {
+    if (opt.threads > 0) return static_cast<std::size_t>(opt.threads);
+    return std::min<std::size_t>(4, std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// Runs fn(i, thread) for i in [0, n) on `threads` threads (thread < threads), in interleaved chunks:
+/// each i's result lands in its own slot, so the outcome does not depend on the count.
 template <typename Fn>
-void parallel_for(std::size_t n, Fn&& fn) {
-    const std::size_t threads = std::min<std::size_t>(4, std::max(1u, std::thread::hardware_concurrency()));
+void parallel_for(std::size_t n, std::size_t threads, Fn&& fn) {
     if (threads == 1 || n < 64) {
         for (std::size_t i = 0; i < n; ++i) fn(i, 0);
         return;

@@ -9,6 +9,7 @@
 #include <osmium/memory/buffer.hpp>
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -22,16 +23,18 @@ bool is_road_way(const osmium::Way& way, bool include_service) {
     return !(area && std::string_view(area) == "yes");
 }
 
-std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service) {
-    osmium::io::Reader reader(file, osmium::osm_entity_bits::way, osmium::io::read_meta::no);
+std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service, osmium::thread::Pool* pool) {
+    const osmium::io::File input(file);
+    auto reader = pool ? std::make_unique<osmium::io::Reader>(input, *pool, osmium::osm_entity_bits::way, osmium::io::read_meta::no)
+                       : std::make_unique<osmium::io::Reader>(input, osmium::osm_entity_bits::way, osmium::io::read_meta::no);
     std::vector<osmium::object_id_type> ids;
-    while (osmium::memory::Buffer buffer = reader.read()) {
+    while (osmium::memory::Buffer buffer = reader->read()) {
         for (const auto& w : buffer.select<osmium::Way>()) {
             if (!is_road_way(w, include_service)) continue;
             for (const auto& n : w.nodes()) ids.push_back(n.ref());
         }
     }
-    reader.close();
+    reader->close();
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     ids.shrink_to_fit();

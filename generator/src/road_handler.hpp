@@ -9,6 +9,7 @@
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
 #include <osmium/osm/node.hpp>
+#include <osmium/thread/pool.hpp>
 #include <osmium/osm/way.hpp>
 
 #include <cstdint>
@@ -49,7 +50,8 @@ private:
 };
 
 /// The first pass of --index road_nodes: the sorted node ids of every road way in `file`.
-std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service);
+/// `pool`: the decoding threads (libosmium's default pool when null).
+std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service, osmium::thread::Pool* pool = nullptr);
 
 /// Collects the drivable ways with their node locations, cut to the bounds.
 class RoadHandler : public osmium::handler::Handler {

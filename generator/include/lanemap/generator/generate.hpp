@@ -25,6 +25,10 @@ struct GenerateOptions {
     bool junctions = true;     ///< false: each way on its own, no graph, no trims (the plain generator)
     /// false: the lane lines only, no paint across the road and no symbols in the lanes (--lines-only)
     bool surface = true;
+    /// Threads beside the main one (the reader's decoding pool, the network's per-node and per-piece
+    /// work, the empty map made while the file is read): 0 the machine's cores, 1 none beyond one
+    /// decoding thread and the main thread. The map is byte for byte the same for every count.
+    int threads = 0;
     bool progress = false;     ///< draw osmium's progress bar on stderr
     std::string keep_edits;    ///< a map whose recorded hand edits are re-applied (keep_edits.hpp)
     /// libosmium's node-location index: empty or "flex_mem" (in memory, sparse for extracts, dense for

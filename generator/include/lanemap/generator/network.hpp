@@ -33,6 +33,9 @@ struct NetworkOptions {
     /// false: every way on its own, as the seed work drew them (no graph, no trims): the baseline
     /// bench/generate compares against.
     bool junctions = true;
+    /// Threads for the per-node and per-piece work: 0 the machine's cores (at most 4), else that many
+    /// (1: all on the calling thread). The network is the same for any count.
+    int threads = 0;
     double miter_limit = 2.0;
     /// A junction trims each road end to where its carriageway edges meet its neighbours'. Roads meeting
     /// at a fine angle (a slip road merging) meet far out and the area then covers the gore, but never
