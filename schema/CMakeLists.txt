@@ -14,6 +14,7 @@ add_library(lanemap_map
   src/layout_json.cpp
   src/store.cpp
   src/merge.cpp
+  src/meta_values.cpp
   src/layer_styles.cpp
   src/geopackage.cpp
   src/atomic_file.cpp

@@ -1,14 +1,13 @@
 #include "lanemap/map/merge.hpp"
 
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/meta_values.hpp"
 #include "stmt.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <set>
-#include <sstream>
 #include <unordered_map>
 
 namespace lanemap {
@@ -42,20 +41,6 @@ LonLat junction_anchor(const std::vector<LonLat>& ring) {
 
 namespace {
 
-constexpr const char* kSpatial[] = {"roads", "markings", "junctions", "transverse_markings", "surface_symbols"};
-
-std::optional<Box> parse_box(const std::string& v) {
-    Box b;
-    char tail = 0;
-    if (std::sscanf(v.c_str(), "%lf,%lf,%lf,%lf%c", &b.min_lon, &b.min_lat, &b.max_lon, &b.max_lat, &tail) != 4 || !b.valid()) return std::nullopt;
-    return b;
-}
-
-/// As generate writes clip_bbox.
-std::string box_text(const Box& b) {
-    return std::to_string(b.min_lon) + "," + std::to_string(b.min_lat) + "," + std::to_string(b.max_lon) + "," + std::to_string(b.max_lat);
-}
-
 /// INSERT INTO table (cols) VALUES (?, ...), for copying a row column by column.
 Stmt inserter(sqlite3* db, const std::string& table, const std::vector<std::string>& cols) {
     std::string sql = "INSERT INTO " + table + " (", q;
@@ -72,6 +57,15 @@ std::string select_of(const std::string& table, const std::vector<std::string>& 
     return sql + " FROM " + table + " ORDER BY id";
 }
 
+/// The merged junction with these osm_node_ids (0: none), through `q`, prepared from kJunctionByNodes.
+constexpr const char* kJunctionByNodes = "SELECT id FROM junctions WHERE osm_node_ids = ?";
+std::int64_t junction_with(Stmt& q, const std::string& nodes) {
+    q.bind(1, nodes);
+    const std::int64_t id = q.step() ? q.col_int(0) : 0;
+    q.reset();
+    return id;
+}
+
 } // namespace
 
 // Lookups go to the output's own indexes, not to maps in memory: a merge of the planet's regions
@@ -81,11 +75,6 @@ MapMerge::MapMerge(Store& out) : out_(out) {
     exec(out_.handle(), "CREATE INDEX merge_junction_nodes ON junctions (osm_node_ids)", "merge index");
 }
 
-std::int64_t MapMerge::junction_id(const std::string& nodes) const {
-    Stmt q(out_.handle(), "SELECT id FROM junctions WHERE osm_node_ids = ?");
-    q.bind(1, nodes);
-    return q.step() ? q.col_int(0) : 0;
-}
 
 MergeInput MapMerge::add(const Store& in, const std::string& path) {
     if (in.schema_version() != latest_schema_version())
@@ -95,7 +84,7 @@ MergeInput MapMerge::add(const Store& in, const std::string& path) {
     r.path = path;
     auto meta = in.all_meta();
     if (const auto it = meta.find(kRegionCoreKey); it != meta.end()) {
-        r.core = parse_box(it->second);
+        r.core = parse_box_text(it->second);
         if (!r.core) throw InputError("'" + path + "' has a region_core '" + it->second + "' that is no box minlon,minlat,maxlon,maxlat");
     }
     // Cores must not overlap: a road in two cores would be kept twice.
@@ -120,12 +109,13 @@ MergeInput MapMerge::add(const Store& in, const std::string& path) {
     {
         Stmt s(src, select_of("junctions", jcols));
         Stmt ins = inserter(dst, "junctions", jcols);
+        Stmt kept(dst, kJunctionByNodes);
         while (s.step()) {
             const std::int64_t id = s.col_int(0);
             const std::string nodes = s.col_text(1);
             junction_nodes[id] = nodes;
             const bool owned = r.core ? core_owns(*r.core, junction_anchor(s.col_polygon(6, "junctions", id))) : true;
-            if (!owned || junction_id(nodes)) {
+            if (!owned || junction_with(kept, nodes)) {
                 ++r.junctions_elsewhere;
                 continue;
             }
@@ -220,17 +210,16 @@ std::vector<std::string> MapMerge::finish() {
     sqlite3* dst = out_.handle();
     {
         Stmt set(dst, "UPDATE roads SET junction_id = ? WHERE id = ?");
+        Stmt kept(dst, kJunctionByNodes);
         for (const auto& [road, nodes] : road_junctions_) {
-            const std::int64_t j = junction_id(nodes);
+            const std::int64_t j = junction_with(kept, nodes);
             if (!j) throw InputError("the junction at OSM nodes " + nodes + " that a road lies in is in no map's core (are the regions' cores a tiling?)");
             set.bind(1, j).bind(2, road).run();
         }
     }
     exec(dst, "DROP INDEX merge_junction_nodes", "merge index");
-    // The spatial indexes in one statement a table (the rows came in without SpatiaLite's triggers).
-    for (const char* t : kSpatial)
-        exec(dst, std::string("INSERT INTO \"idx_") + t + "_geom\" (pkid, xmin, xmax, ymin, ymax) SELECT id, MbrMinX(geom), MbrMaxX(geom), MbrMinY(geom), MbrMaxY(geom) FROM " + t,
-             std::string("index ") + t);
+    // The rows came in by SQL, without SpatiaLite's triggers: their boxes go in one statement a table.
+    out_.index_copied_rows();
     out_.restore_spatial_indexes();
     out_.rebuild_successors();
 
@@ -268,7 +257,7 @@ std::vector<std::string> MapMerge::finish() {
         if (const auto it = m.find("source_file"); it != m.end()) sources.insert(it->second);
         if (const auto it = m.find("source_timestamp"); it != m.end() && (oldest.empty() || it->second < oldest)) oldest = it->second;
         const auto it = m.find("clip_bbox");
-        const auto b = it == m.end() ? std::nullopt : parse_box(it->second);
+        const auto b = it == m.end() ? std::nullopt : parse_box_text(it->second);
         if (!b) {
             clipped_all = false;
             continue;
@@ -283,10 +272,7 @@ std::vector<std::string> MapMerge::finish() {
     if (!oldest.empty()) merged["source_timestamp"] = oldest;
     merged["generator"] = "lanemap merge";
     merged["generator_version"] = library_version();
-    char now[32];
-    const std::time_t t = std::time(nullptr);
-    std::strftime(now, sizeof now, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    merged["created_at"] = now;
+    merged["created_at"] = iso_utc(std::time(nullptr));
     if (clip && clipped_all) merged["clip_bbox"] = box_text(*clip);
     merged["merged_maps"] = std::to_string(metas_.size());
     for (const auto& [k, v] : merged) out_.set_meta(k, v);

@@ -317,6 +317,13 @@ void Store::suspend_spatial_indexes() {
     impl_->bulk = true;
 }
 
+void Store::index_copied_rows() {
+    if (!impl_->bulk) throw DatabaseError("index_copied_rows outside a bulk load (suspend_spatial_indexes first)");
+    for (const auto& t : kSpatialTables)
+        exec(impl_->db, std::string("INSERT INTO \"idx_") + t.name + "_geom\" (pkid, xmin, xmax, ymin, ymax) SELECT id, MbrMinX(geom), MbrMaxX(geom), MbrMinY(geom), MbrMaxY(geom) FROM " + t.name,
+             std::string("index ") + t.name);
+}
+
 void Store::restore_spatial_indexes() {
     for (const auto& [name, sql] : impl_->suspended_triggers) exec(impl_->db, sql, "restore trigger " + name);
     impl_->suspended_triggers.clear();

@@ -2,7 +2,10 @@
 // roads inside a junction pointing at the kept one, successors across the border, meta.
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/merge.hpp"
+#include "lanemap/map/meta_values.hpp"
 #include "lanemap/map/store.hpp"
+
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,15 +15,7 @@
 using namespace lanemap;
 
 namespace {
-struct TempDir {
-    std::filesystem::path dir;
-    TempDir() {
-        dir = std::filesystem::temp_directory_path() / ("lanemap-merge-test-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(dir);
-    }
-    ~TempDir() { std::filesystem::remove_all(dir); }
-    std::string file(const std::string& n) const { return (dir / n).string(); }
-};
+using test::TempDir;
 
 Road road(std::int64_t way, std::int64_t from, std::int64_t to, std::vector<LonLat> g) {
     Road r;
@@ -88,7 +83,7 @@ void write_region(const std::string& path, std::optional<Box> core, const std::s
     s.insert_edit(e);
     s.set_meta("driving_side", side);
     s.set_meta("source_file", "r.osm.pbf");
-    if (core) s.set_meta(kRegionCoreKey, std::to_string(core->min_lon) + "," + std::to_string(core->min_lat) + "," + std::to_string(core->max_lon) + "," + std::to_string(core->max_lat));
+    if (core) s.set_meta(kRegionCoreKey, exact_box_text(*core)); // as generate --region writes it
     s.rebuild_successors();
     tx.commit();
 }
@@ -132,7 +127,7 @@ TEST(Merge, AnchorsAreHalfwayAndTheRingsMean) {
 }
 
 TEST(Merge, EachRowOnceFromTheMapWhoseCoreOwnsIt) {
-    TempDir tmp;
+    TempDir tmp("merge-test");
     write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
     write_region(tmp.file("e.sqlite"), Box{9.5, -90, 180, 90});
     const auto m = merge(tmp.file("all.sqlite"), {tmp.file("w.sqlite"), tmp.file("e.sqlite")});
@@ -174,7 +169,7 @@ TEST(Merge, EachRowOnceFromTheMapWhoseCoreOwnsIt) {
 }
 
 TEST(Merge, AMapWithoutACoreGivesOnlyWhatIsNotThere) {
-    TempDir tmp;
+    TempDir tmp("merge-test");
     write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
     write_region(tmp.file("whole.sqlite"), std::nullopt);
     const auto m = merge(tmp.file("all.sqlite"), {tmp.file("w.sqlite"), tmp.file("whole.sqlite")});
@@ -184,14 +179,14 @@ TEST(Merge, AMapWithoutACoreGivesOnlyWhatIsNotThere) {
 }
 
 TEST(Merge, MapsForDifferentDrivingSidesAreRefused) {
-    TempDir tmp;
+    TempDir tmp("merge-test");
     write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
     write_region(tmp.file("e.sqlite"), Box{9.5, -90, 180, 90}, "left");
     EXPECT_THROW(merge(tmp.file("all.sqlite"), {tmp.file("w.sqlite"), tmp.file("e.sqlite")}), InputError);
 }
 
 TEST(Merge, ARoadInAJunctionNoCoreHoldsIsAnError) {
-    TempDir tmp;
+    TempDir tmp("merge-test");
     // Only the west region: the junction (east) is owned by nobody, the road inside it neither; the
     // east road is not kept. Nothing points at a missing junction, so this merges.
     write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
@@ -202,7 +197,7 @@ TEST(Merge, ARoadInAJunctionNoCoreHoldsIsAnError) {
 }
 
 TEST(Merge, OverlappingCoresAreRefused) {
-    TempDir tmp;
+    TempDir tmp("merge-test");
     write_region(tmp.file("w.sqlite"), Box{-180, -90, 9.5, 90});
     write_region(tmp.file("w2.sqlite"), Box{9.4, -90, 180, 90});
     EXPECT_THROW(merge(tmp.file("all.sqlite"), {tmp.file("w.sqlite"), tmp.file("w2.sqlite")}), InputError);

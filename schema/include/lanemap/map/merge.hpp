@@ -60,8 +60,6 @@ private:
     std::vector<std::string> paths_;
     std::vector<Box> cores_;          ///< the cores seen so far
     std::vector<std::size_t> core_of_; ///< which input (index into paths_) each core is
-    /// The merged junction with these osm_node_ids, or 0.
-    std::int64_t junction_id(const std::string& nodes) const;
     std::vector<std::pair<std::int64_t, std::string>> road_junctions_; ///< merged road id, its junction's nodes
     std::set<std::string> edit_keys_; ///< an edit's content, to keep it once
 };

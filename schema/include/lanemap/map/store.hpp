@@ -56,6 +56,10 @@ public:
     /// For bulk loads: SpatiaLite's per-row triggers (they prepare SQL on every insert) are suspended
     /// and the inserts fill the spatial indexes themselves ...
     void suspend_spatial_indexes();
+    /// During a bulk load into an empty map whose rows were copied by SQL of the caller's own (not
+    /// through the insert_* calls; lanemap merge): every row's box into its table's R*Tree, one
+    /// statement a table.
+    void index_copied_rows();
     /// ... until the triggers come back. Only rows inserted through this Store between the two calls.
     void restore_spatial_indexes();
 
