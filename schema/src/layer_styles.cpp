@@ -16,42 +16,35 @@ std::string option(const char* name, const std::string& value) {
     return "<Option type=\"QString\" name=\"" + std::string(name) + "\" value=\"" + value + "\"/>";
 }
 
-/// One SimpleLine symbol layer: width and offset in mm (QGIS: positive to the right of the line's
-/// direction, checked by rendering one), dashed or not.
-std::string line_layer(const char* color, double width_mm, bool dashed, double offset_mm = 0) {
+/// One SimpleLine symbol layer: width, offset and dashes (`dash` "on;off", used when `dashed`) in
+/// `unit` (QGIS's MM, or RenderMetersInMapUnits for metres on the ground); QGIS's offset is positive to
+/// the right of the line's direction (checked by rendering one).
+std::string simple_line(const char* color, double width, bool dashed, double offset, const char* unit, const char* join, const char* dash) {
     std::string s = "<layer class=\"SimpleLine\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">";
     s += option("line_color", color);
-    s += option("line_width", std::to_string(width_mm));
-    s += option("line_width_unit", "MM");
+    s += option("line_width", std::to_string(width));
+    s += option("line_width_unit", unit);
     s += option("line_style", "solid");
     s += option("capstyle", "flat");
-    s += option("joinstyle", "round");
-    s += option("offset", std::to_string(offset_mm));
-    s += option("offset_unit", "MM");
+    s += option("joinstyle", join);
+    s += option("offset", std::to_string(offset));
+    s += option("offset_unit", unit);
     s += option("use_custom_dash", dashed ? "1" : "0");
-    s += option("customdash", "2.5;2.5");
-    s += option("customdash_unit", "MM");
+    s += option("customdash", dash);
+    s += option("customdash_unit", unit);
     s += "</Option></layer>";
     return s;
 }
 
-/// A SimpleLine in metres on the ground (QGIS's "meters at scale", RenderMetersInMapUnits): paint of
-/// a known size, drawn at its size at every zoom. `dash`: "on;off" metres, or empty for solid.
+/// A line on the screen: width and offset in mm, 2.5 mm dashes or none.
+std::string line_layer(const char* color, double width_mm, bool dashed, double offset_mm = 0) {
+    return simple_line(color, width_mm, dashed, offset_mm, "MM", "round", "2.5;2.5");
+}
+
+/// Paint of a known size, drawn at its size at every zoom (QGIS's "meters at scale"): width, offset
+/// and `dash` ("on;off", or empty for solid) in metres on the ground.
 std::string ground_line_layer(const char* color, double width_m, const std::string& dash, double offset_m = 0) {
-    std::string s = "<layer class=\"SimpleLine\" enabled=\"1\" locked=\"0\" pass=\"0\"><Option type=\"Map\">";
-    s += option("line_color", color);
-    s += option("line_width", std::to_string(width_m));
-    s += option("line_width_unit", "RenderMetersInMapUnits");
-    s += option("line_style", "solid");
-    s += option("capstyle", "flat");
-    s += option("joinstyle", "miter");
-    s += option("offset", std::to_string(offset_m));
-    s += option("offset_unit", "RenderMetersInMapUnits");
-    s += option("use_custom_dash", dash.empty() ? "0" : "1");
-    s += option("customdash", dash.empty() ? "1;1" : dash);
-    s += option("customdash_unit", "RenderMetersInMapUnits");
-    s += "</Option></layer>";
-    return s;
+    return simple_line(color, width_m, !dash.empty(), offset_m, "RenderMetersInMapUnits", "miter", dash.empty() ? "1;1" : dash.c_str());
 }
 
 /// A SimpleMarker of `shape` (QGIS's names: arrow, circle, square, ...), rotated by the field
