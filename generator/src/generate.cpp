@@ -14,6 +14,7 @@
 #include "lanemap/map/geopackage.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/merge.hpp"
+#include "lanemap/map/meta_values.hpp"
 #include "lanemap/map/store.hpp"
 
 #include <osmium/index/map/all.hpp>
@@ -39,25 +40,6 @@
 
 namespace lanemap::gen {
 namespace {
-
-std::string iso_time(std::time_t t) {
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return buf;
-}
-
-std::string box_string(const Box& b) {
-    return std::to_string(b.min_lon) + "," + std::to_string(b.min_lat) + "," + std::to_string(b.max_lon) + "," +
-           std::to_string(b.max_lat);
-}
-
-/// Exact (shortest round-trip) degrees: a region's core edges must be the very numbers its
-/// neighbour's are.
-std::string region_string(const Box& b) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g", b.min_lon, b.min_lat, b.max_lon, b.max_lat);
-    return buf;
-}
 
 /// The process's resident memory (or, with "VmHWM:", its peak) in MB, from /proc; 0 where unknown.
 long resident_mb(const char* key = "VmRSS:") {
@@ -117,6 +99,8 @@ std::vector<std::string> node_location_indexes() {
 
 GenerateSummary generate(const GenerateOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
+    // LANEMAP_TIMING=1: phase times and resident memory on stderr (nothing is measured otherwise).
+    const bool timing = std::getenv("LANEMAP_TIMING") != nullptr;
 #if defined(__GLIBC__)
     // One malloc arena: the network's pieces are built on every core and freed on the main thread,
     // and with an arena per thread the freed memory stays resident in the workers' arenas (64 copies
@@ -172,12 +156,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         // --threads: the reader decodes on a pool of that size (libosmium's default pool otherwise).
         std::optional<osmium::thread::Pool> pool;
         if (opt.threads > 0) pool.emplace(opt.threads);
-        // No metadata (version, timestamp, user): lanemap never uses it, and skipping it halves decoding.
-        auto open_reader = [&] {
-            return pool ? std::make_unique<osmium::io::Reader>(file, *pool, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, osmium::io::read_meta::no)
-                        : std::make_unique<osmium::io::Reader>(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, osmium::io::read_meta::no);
-        };
-        const std::unique_ptr<osmium::io::Reader> reader_ptr = open_reader();
+        const auto reader_ptr = open_reader(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, pool ? &*pool : nullptr);
         osmium::io::Reader& reader = *reader_ptr;
         const auto header = reader.header();
 
@@ -256,7 +235,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         reading = false;
 
         const auto t_read = std::chrono::steady_clock::now();
-        const long rss_read = resident_mb();
+        const long rss_read = timing ? resident_mb() : 0;
         NetworkOptions nopt;
         nopt.junctions = opt.junctions;
         nopt.threads = opt.threads;
@@ -281,7 +260,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
             w.proto.layout = LaneLayout{};
         }
         const auto t_net = std::chrono::steady_clock::now();
-        const long rss_net = resident_mb();
+        const long rss_net = timing ? resident_mb() : 0;
         if (creator.joinable()) creator.join();
         if (store_error) std::rethrow_exception(store_error);
         Transaction tx(*store);
@@ -306,7 +285,6 @@ GenerateSummary generate(const GenerateOptions& opt) {
             // symbols name their road by it), so the rest goes as the map's pages come in.
             std::vector<Marking>().swap(b.markings);
             std::string().swap(b.road.tags_json);
-            std::string().swap(b.road.layout_json);
             std::vector<LonLat>().swap(b.road.geometry);
             b.road.layout = LaneLayout{};
         }
@@ -325,22 +303,22 @@ GenerateSummary generate(const GenerateOptions& opt) {
         if (stamp.empty()) {
             const auto mtime = fs::last_write_time(opt.input);
             const auto sys = std::chrono::file_clock::to_sys(mtime);
-            stamp = iso_time(std::chrono::system_clock::to_time_t(sys));
+            stamp = iso_utc(std::chrono::system_clock::to_time_t(sys));
         }
         store->set_meta("source_file", opt.source_name.empty() ? fs::path(opt.input).filename().string() : opt.source_name);
         store->set_meta("source_timestamp", stamp);
         store->set_meta("driving_side", std::string(to_string(opt.driving_side)));
         store->set_meta("generator", "lanemap generate");
         store->set_meta("generator_version", library_version());
-        store->set_meta("created_at", iso_time(std::time(nullptr)));
+        store->set_meta("created_at", iso_utc(std::time(nullptr)));
         write_credit(opt.credit, *store);
         write_accuracy(LineAccuracy::osm(), *store);
         store->set_meta("include_service", opt.include_service ? "yes" : "no");
         store->set_meta("junction_areas", opt.junctions ? "yes" : "no");
-        if (clip) store->set_meta("clip_bbox", box_string(*clip));
-        if (opt.region) store->set_meta(kRegionCoreKey, region_string(*opt.region));
+        if (clip) store->set_meta("clip_bbox", box_text(*clip));
+        if (opt.region) store->set_meta(kRegionCoreKey, exact_box_text(*opt.region));
         const auto t_rows = std::chrono::steady_clock::now();
-        const long rss_rows = resident_mb();
+        const long rss_rows = timing ? resident_mb() : 0;
         store->restore_spatial_indexes();
         sum.successor_links = store->rebuild_successors();
         tx.commit();
@@ -350,12 +328,12 @@ GenerateSummary generate(const GenerateOptions& opt) {
             sum.edits_applied = kept.applied;
             sum.edits_unplaced = kept.unplaced;
         }
-        if (std::getenv("LANEMAP_TIMING")) {
+        if (timing) {
             const auto t_end = std::chrono::steady_clock::now();
             auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
             std::fprintf(stderr, "timing: read %.0f ms, network %.0f ms (paint across %.0f ms, symbols %.0f ms), rows %.0f ms, index+commit %.0f ms\n",
                          ms(t0, t_read), ms(t_read, t_net), ms(t_graph, t_across), ms(t_across, t_symbols), ms(t_net, t_rows), ms(t_rows, t_end));
-            std::fprintf(stderr, "the empty map (made beside the read): %.0f ms\n", create_ms);
+            std::fprintf(stderr, "the empty map: %.0f ms (beside the read; before it with --threads 1)\n", create_ms);
             std::fprintf(stderr, "memory: resident after read %ld MB, network %ld MB, rows %ld MB, end %ld MB; peak %ld MB\n", rss_read, rss_net, rss_rows, resident_mb(),
                          resident_mb("VmHWM:"));
         }

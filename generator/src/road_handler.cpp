@@ -23,10 +23,13 @@ bool is_road_way(const osmium::Way& way, bool include_service) {
     return !(area && std::string_view(area) == "yes");
 }
 
+std::unique_ptr<osmium::io::Reader> open_reader(const osmium::io::File& file, osmium::osm_entity_bits::type entities, osmium::thread::Pool* pool) {
+    return pool ? std::make_unique<osmium::io::Reader>(file, *pool, entities, osmium::io::read_meta::no)
+                : std::make_unique<osmium::io::Reader>(file, entities, osmium::io::read_meta::no);
+}
+
 std::vector<osmium::object_id_type> road_node_ids(const std::string& file, bool include_service, osmium::thread::Pool* pool) {
-    const osmium::io::File input(file);
-    auto reader = pool ? std::make_unique<osmium::io::Reader>(input, *pool, osmium::osm_entity_bits::way, osmium::io::read_meta::no)
-                       : std::make_unique<osmium::io::Reader>(input, osmium::osm_entity_bits::way, osmium::io::read_meta::no);
+    const auto reader = open_reader(osmium::io::File(file), osmium::osm_entity_bits::way, pool);
     std::vector<osmium::object_id_type> ids;
     while (osmium::memory::Buffer buffer = reader->read()) {
         for (const auto& w : buffer.select<osmium::Way>()) {

@@ -8,11 +8,13 @@
 #include <osmium/handler.hpp>
 #include <osmium/handler/node_locations_for_ways.hpp>
 #include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/reader.hpp>
 #include <osmium/osm/node.hpp>
 #include <osmium/thread/pool.hpp>
 #include <osmium/osm/way.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +50,10 @@ private:
     std::size_t cursor_ = 0; ///< nodes come in id order: the next id to look at
     bool include_service_;
 };
+
+/// A reader of `file`'s `entities`, without metadata (lanemap never uses it, and skipping it halves
+/// decoding), decoding on `pool` (libosmium's default pool when null).
+std::unique_ptr<osmium::io::Reader> open_reader(const osmium::io::File& file, osmium::osm_entity_bits::type entities, osmium::thread::Pool* pool);
 
 /// The first pass of --index road_nodes: the sorted node ids of every road way in `file`.
 /// `pool`: the decoding threads (libosmium's default pool when null).
