@@ -126,8 +126,11 @@ struct Source {
     int type = 2;
     Props props;
     std::vector<LonLat> geometry;
-    double min_lon = 0, max_lon = 0; ///< of geometry (set before cutting)
+    double x0 = 0, x1 = 0; ///< its extent across, in tiles of zoom 0 (tile_coords; set before cutting)
 };
+
+/// Rings are clipped this far beyond a tile's edges (in tiles), so that filled areas show no seams.
+constexpr double kRingBuffer = 64.0 / 4096;
 
 /// How one zoom is cut: its extent, how much lines may be simplified and what is too small to keep.
 struct ZoomRule {
@@ -166,7 +169,7 @@ void cut(const Source& src, const ZoomRule& rule, std::map<TileId, std::vector<F
     }
     if (t.size() < (src.type == 3 ? 4u : 2u)) return;
     const double ext = rule.extent;
-    const double buffer = src.type == 3 ? 64.0 / 4096 : 0.0;
+    const double buffer = src.type == 3 ? kRingBuffer : 0.0;
     const int n = 1 << rule.z;
     for (int tx = std::max({0, tx_lo, static_cast<int>(std::floor(x0 - buffer))}); tx <= std::min({n - 1, tx_hi - 1, static_cast<int>(std::floor(x1 + buffer))}); ++tx) {
         for (int ty = std::max(0, static_cast<int>(std::floor(y0 - buffer))); ty <= std::min(n - 1, static_cast<int>(std::floor(y1 + buffer))); ++ty) {
@@ -286,18 +289,17 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     if (layers.empty()) throw InputError("no tile layers to write (--layers names markings, transverse, symbols, roads, junctions)");
 
     const int symbols_min_zoom = std::max(opt.min_zoom, std::min(opt.zoom, 14));
-    // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
-    // The column of a longitude at zoom z (clamped), and whether a source reaches into [lo, hi)
-    // (with the rings' buffer).
-    auto column = [](double lon, int z) {
+    // The column at zoom z (clamped) of an x in tiles of zoom 0, and whether a source reaches into
+    // columns [lo, hi) (with the rings' buffer).
+    auto column = [](double x, int z) {
         const int n = 1 << z;
-        return std::clamp(static_cast<int>(std::floor((lon + 180.0) / 360.0 * n)), 0, n - 1);
+        return std::clamp(static_cast<int>(std::floor(x * n)), 0, n - 1);
     };
     auto reaches = [](const Source& src, int z, int lo, int hi) {
-        const double n = static_cast<double>(1 << z), pad = 64.0 / 4096 + 1e-9;
-        const double x0 = (src.min_lon + 180.0) / 360.0 * n - pad, x1 = (src.max_lon + 180.0) / 360.0 * n + pad;
-        return x1 >= lo && x0 < hi;
+        const double n = static_cast<double>(1 << z), pad = kRingBuffer + 1e-9;
+        return src.x1 * n + pad >= lo && src.x0 * n - pad < hi;
     };
+    // One zoom's tiles (only `only` when given), gzipped, layers in a fixed order (markings first).
     auto build = [&](const ZoomRule& rule, const std::set<TileId>* only, int lo, int hi) {
         std::vector<std::map<TileId, std::vector<Feature>>> cut_layers(layers.size());
         for (std::size_t k = 0; k < layers.size(); ++k) {
@@ -325,15 +327,19 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
         return out;
     };
 
-    // Each zoom's tiles go into the file as that zoom is done: never every zoom's at once.
+    // Each band's tiles go into the file as that band is done: never every zoom's at once.
     AtomicFile out(opt.output);
     MbtilesWriter writer(out.temp_path());
-    double lon0 = 180, lon1 = -180;
+    double x_min = 1, x_max = 0; // the sources' extent across, in tiles of zoom 0 (none while x_min > x_max)
     for (auto* sources : {&markings, &roads, &junctions, &transverse, &symbols})
         for (auto& src : *sources) {
-            src.min_lon = 180, src.max_lon = -180;
-            for (const auto& p : src.geometry) src.min_lon = std::min(src.min_lon, p.lon), src.max_lon = std::max(src.max_lon, p.lon);
-            lon0 = std::min(lon0, src.min_lon), lon1 = std::max(lon1, src.max_lon);
+            src.x0 = 1, src.x1 = 0;
+            for (const auto& p : src.geometry) {
+                double x = 0, y = 0;
+                tile_coords(p, 0, x, y);
+                src.x0 = std::min(src.x0, x), src.x1 = std::max(src.x1, x);
+            }
+            x_min = std::min(x_min, src.x0), x_max = std::max(x_max, src.x1);
         }
     // A zoom is cut in bands of columns, so that only a band's features are held at a time, not the
     // whole zoom's (the full-precision zoom of a big map is most of the memory); every tile lies in
@@ -341,7 +347,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     constexpr int kBandColumns = 32;
     for (int z = opt.min_zoom; z <= opt.zoom; ++z) {
         auto& zs = sum.zooms[z];
-        const int c0 = lon0 <= lon1 ? column(lon0, z) - 1 : 0, c1 = lon0 <= lon1 ? column(lon1, z) + 1 : -1;
+        const int c0 = x_min <= x_max ? column(x_min, z) - 1 : 0, c1 = x_min <= x_max ? column(x_max, z) + 1 : -1;
         for (int lo = std::max(0, c0); lo <= c1; lo += kBandColumns) {
             const int hi = std::min(c1 + 1, lo + kBandColumns);
             // The full-precision zoom as it is; below it 4096 units a tile, lines simplified to half a
