@@ -2,6 +2,8 @@
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/store.hpp"
 
+#include "temp_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -13,15 +15,7 @@
 using namespace lanemap;
 
 namespace {
-struct TempDir {
-    std::filesystem::path dir;
-    TempDir() {
-        dir = std::filesystem::temp_directory_path() / ("lanemap-test-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(dir);
-    }
-    ~TempDir() { std::filesystem::remove_all(dir); }
-    std::string file(const std::string& n) const { return (dir / n).string(); }
-};
+using test::TempDir;
 
 Road sample_road() {
     Road r;
@@ -41,7 +35,7 @@ Road sample_road() {
 } // namespace
 
 TEST(Store, CreateWriteReadBack) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     {
         Store s = Store::create(path);
@@ -87,7 +81,7 @@ TEST(Store, CreateWriteReadBack) {
 }
 
 TEST(Store, RollbackLeavesNothing) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     Store s = Store::create(path);
     {
@@ -99,7 +93,7 @@ TEST(Store, RollbackLeavesNothing) {
 }
 
 TEST(Store, RejectsBadMarkingValues) {
-    TempDir tmp;
+    TempDir tmp("test");
     Store s = Store::create(tmp.file("map.sqlite"));
     char* err = nullptr;
     const int rc = sqlite3_exec(s.handle(), "INSERT INTO markings(road_id, osm_way_id, marking, style, position, offset_m) "
@@ -109,14 +103,14 @@ TEST(Store, RejectsBadMarkingValues) {
 }
 
 TEST(Store, CreateRefusesExistingFile) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     Store::create(path);
     EXPECT_THROW(Store::create(path), InputError);
 }
 
 TEST(Store, OpenRejectsNonMaps) {
-    TempDir tmp;
+    TempDir tmp("test");
     EXPECT_THROW(Store::open(tmp.file("missing.sqlite")), InputError);
     const auto text = tmp.file("text.sqlite");
     std::ofstream(text) << "this is not a database\n";
@@ -130,7 +124,7 @@ TEST(Store, OpenRejectsNonMaps) {
 }
 
 TEST(Store, RejectsNewerSchema) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     { Store::create(path); }
     sqlite3* db = nullptr;
@@ -143,7 +137,7 @@ TEST(Store, RejectsNewerSchema) {
 // A GeoPackage's user_version (10200 and up) is its own, not a newer lanemap schema: the error says
 // what the file is.
 TEST(Store, AGeoPackageIsNotANewerMap) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("other.gpkg");
     sqlite3* db = nullptr;
     sqlite3_open(path.c_str(), &db);
@@ -158,7 +152,7 @@ TEST(Store, AGeoPackageIsNotANewerMap) {
 }
 
 TEST(Store, JunctionsRoundTripAsRealPolygons) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     {
         Store s = Store::create(path);
@@ -199,7 +193,7 @@ TEST(Store, JunctionsRoundTripAsRealPolygons) {
 // centimetre), rebuilt from the geometry, gone with a deleted line, and filled in for an older map on
 // its first writable open.
 TEST(Store, SuccessorsFromTheGeometry) {
-    TempDir tmp;
+    TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
     const double m_lon = 1 / (111320.0 * std::cos(47.1 * 3.14159265358979 / 180)); // degrees of longitude a metre
     std::int64_t a = 0, b = 0, c = 0, d = 0;
