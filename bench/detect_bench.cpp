@@ -122,17 +122,31 @@ int main(int argc, char** argv) {
     const int levels = 2;
     std::vector<cv::Mat> mats;
     for (auto& f : frames) mats.emplace_back(f.height, f.width, CV_8UC3, f.pixels.data());
-    // Interleaved rounds, medians: the machines are noisy.
-    std::vector<double> ours, theirs;
-    std::size_t n_ours = 0, n_theirs = 0;
+    // Interleaved rounds, medians: the machines are noisy. The detector twice: as it runs (AVX2 loops
+    // where the CPU has them) and with the plain x86-64 loops.
+    std::vector<double> ours, plain, theirs;
+    std::size_t n_ours = 0, n_plain = 0, n_theirs = 0;
+    const bool vector = cpu_vector_available();
     for (int round = 0; round < 15; ++round) {
         double t0 = now_ms();
         for (auto& f : frames) n_ours += det.detect(f.pixels.data(), f.width, f.height, f.stride()).size();
         ours.push_back((now_ms() - t0) / static_cast<double>(frames.size()));
+        if (vector) {
+            set_cpu_vector(false);
+            t0 = now_ms();
+            for (auto& f : frames) n_plain += det.detect(f.pixels.data(), f.width, f.height, f.stride()).size();
+            plain.push_back((now_ms() - t0) / static_cast<double>(frames.size()));
+            set_cpu_vector(true);
+        }
         t0 = now_ms();
         for (auto& m : mats) n_theirs += opencv_detect(m, H, spec, params, levels).size();
         theirs.push_back((now_ms() - t0) / static_cast<double>(frames.size()));
     }
+    if (n_plain != 0 && n_plain != n_ours) {
+        std::fprintf(stderr, "bench_detect: the plain loops found %zu points, the AVX2 ones %zu\n", n_plain, n_ours);
+        return 1;
+    }
+    std::sort(plain.begin(), plain.end());
     std::sort(ours.begin(), ours.end());
     std::sort(theirs.begin(), theirs.end());
     const double a = ours[ours.size() / 2], b = theirs[theirs.size() / 2];
@@ -158,8 +172,13 @@ int main(int argc, char** argv) {
     std::printf("frames: %zu of %dx%d, bird's-eye %dx%d at %.2f m/px (%.0f-%.0f m ahead, +-%.0f m), one core\n", frames.size(),
                 frames[0].width, frames[0].height, spec.width(), spec.height(), spec.resolution, spec.x_min, spec.x_max, spec.half_width);
     std::printf("lanemap detector:  %7.2f ms/frame  (%zu points per frame, after chains)\n", a, n_ours / (15 * frames.size()));
+    if (vector)
+        std::printf("  plain loops:     %7.2f ms/frame  (x86-64 without AVX2, same points; AVX2 %.2fx faster)\n", plain[plain.size() / 2],
+                    plain[plain.size() / 2] / a);
+    else
+        std::printf("  (this CPU has no AVX2: the plain loops ran)\n");
     std::printf("OpenCV reference:  %7.2f ms/frame  (%zu points per frame, before chains)\n", b, n_theirs / (15 * frames.size()));
-    std::printf("speed-up: %.2fx  (goals: <= 4 ms per frame, >= 2x)\n", b / a);
+    std::printf("speed-up: %.2fx  (goals: <= 2 ms per frame, >= 2x)\n", b / a);
     if (c > 0) {
         std::printf("CUDA %s: %7.3f ms/frame incl. upload and download  (%zu points per frame)\n", gpu_name.c_str(), c,
                     n_gpu / (15 * frames.size()));

@@ -1,6 +1,11 @@
 #include "lanemap/localizer/birdseye.hpp"
 
+#include "ridge/cpu_vector.hpp"
 #include "ridge/ridge_impl.hpp"
+
+#if LANEMAP_HAVE_AVX2_PATH
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +33,136 @@ ridge::Band warp_band(const ridge::WarpParams& wp, int w, int h, int height) {
     return {std::clamp(vmin, 0, height - 1), std::clamp(vmax, 0, height - 1)};
 }
 
+namespace {
+
+// Pass 2 of a row, plain: fixed-point bilinear samples where seen.
+void sample_row(const float* us, const float* vs, int first, int n, const std::uint8_t* src, int width, const ridge::Band& band,
+                std::uint8_t* g, std::uint8_t* v) {
+    for (int c = first; c < n; ++c) {
+        const float u = us[c], vv = vs[c];
+        const bool seen = ridge::sample_seen(u, vv, width, band);
+        v[c] = seen;
+        g[c] = seen ? ridge::sample_fixed(src, width, ridge::fixed_coord(u), ridge::fixed_coord(vv)) : 0;
+    }
+}
+
+#if LANEMAP_HAVE_AVX2_PATH
+// The same, 8 pixels at a time with AVX2 gathers: sample_seen, fixed_coord and sample_fixed lane by
+// lane (the same float compares and roundings, the same integer products). The 2x2 neighbourhood is
+// one 32-bit load per row (the source has 4 bytes of padding). Returns the first pixel left undone.
+LANEMAP_TARGET_AVX2 int sample_row_avx2(const float* us, const float* vs, int n, const std::uint8_t* src, int width,
+                                        const ridge::Band& band, std::uint8_t* g, std::uint8_t* v) {
+    constexpr int one = 1 << ridge::kSubpixelBits, mask = one - 1;
+    const __m256 zero = _mm256_setzero_ps();
+    const __m256 umax = _mm256_set1_ps(static_cast<float>(width - 1) - 1e-3f);
+    const __m256 vmin = _mm256_set1_ps(static_cast<float>(band.vmin));
+    const __m256 vmax = _mm256_set1_ps(static_cast<float>(band.vmax) - 1e-3f);
+    const __m256 scale = _mm256_set1_ps(static_cast<float>(one)), half = _mm256_set1_ps(0.5f);
+    const __m256i m = _mm256_set1_epi32(mask), vone = _mm256_set1_epi32(one), bytes = _mm256_set1_epi32(0xff);
+    const __m256i stride = _mm256_set1_epi32(width), round = _mm256_set1_epi32(1 << (2 * ridge::kSubpixelBits - 1));
+    const int* base = reinterpret_cast<const int*>(src);
+    int c = 0;
+    for (; c + 8 <= n; c += 8) {
+        const __m256 u = _mm256_loadu_ps(us + c), vv = _mm256_loadu_ps(vs + c);
+        const __m256 seen_f = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(u, zero, _CMP_GE_OQ), _mm256_cmp_ps(u, umax, _CMP_LE_OQ)),
+                                            _mm256_and_ps(_mm256_cmp_ps(vv, vmin, _CMP_GE_OQ), _mm256_cmp_ps(vv, vmax, _CMP_LE_OQ)));
+        const __m256i seen = _mm256_castps_si256(seen_f);
+        // Unseen lanes sample pixel 0 (any address inside), then give 0.
+        const __m256i iu = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(u, scale), half)), seen);
+        const __m256i iv = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(vv, scale), half)), seen);
+        const __m256i fx = _mm256_and_si256(iu, m), fy = _mm256_and_si256(iv, m);
+        const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srai_epi32(iv, ridge::kSubpixelBits), stride),
+                                             _mm256_srai_epi32(iu, ridge::kSubpixelBits));
+        const __m256i t = _mm256_i32gather_epi32(base, idx, 1);
+        const __m256i b = _mm256_i32gather_epi32(base, _mm256_add_epi32(idx, stride), 1);
+        const __m256i gx = _mm256_sub_epi32(vone, fx), gy = _mm256_sub_epi32(vone, fy);
+        const __m256i top = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(t, bytes), gx),
+                                             _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(t, 8), bytes), fx));
+        const __m256i bottom = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(b, bytes), gx),
+                                                _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(b, 8), bytes), fx));
+        __m256i r = _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(top, gy), _mm256_mullo_epi32(bottom, fy)), round);
+        r = _mm256_and_si256(_mm256_srli_epi32(r, 2 * ridge::kSubpixelBits), seen);
+        const __m128i r16 = _mm_packus_epi32(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(g + c), _mm_packus_epi16(r16, r16));
+        const __m256i s1 = _mm256_and_si256(seen, _mm256_set1_epi32(1));
+        const __m128i s16 = _mm_packus_epi32(_mm256_castsi256_si128(s1), _mm256_extracti128_si256(s1, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(v + c), _mm_packus_epi16(s16, s16));
+    }
+    return c;
+}
+#endif
+
+// The warp's body, inlined into a plain and an AVX2 build (warp_birdseye picks one at run time), so
+// that the compiler vectorises the grey conversion and the span interpolation for each target.
+template <bool Avx2>
+[[gnu::always_inline]] inline void warp_rows(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& wp,
+                                             const ridge::Band& band, BirdsEye& out) {
+    using ridge::kWarpSpan;
+    const int w = out.grey.width, h = out.grey.height;
+    const int vmin = band.vmin, vmax = band.vmax;
+    // 4 bytes of padding: the AVX2 sampler reads a 2x2 neighbourhood as two 32-bit words.
+    out.source.resize(static_cast<std::size_t>(width) * height + 4);
+    for (int y = vmin; y <= vmax; ++y) {
+        const std::uint8_t* p = bgr + static_cast<long>(y) * stride;
+        std::uint8_t* o = out.source.data() + static_cast<std::size_t>(y) * width;
+        for (int x = 0; x < width; ++x) o[x] = static_cast<std::uint8_t>(ridge::paint_grey(p + 3 * x));
+    }
+    const std::uint8_t* src = out.source.data();
+    std::vector<float>& us = out.scratch_u;
+    std::vector<float>& vs = out.scratch_v;
+    const int spans = (w + kWarpSpan - 1) / kWarpSpan;
+    us.resize(static_cast<std::size_t>(spans) * kWarpSpan), vs.resize(us.size());
+    out.anchor_u.resize(static_cast<std::size_t>(spans) + 1), out.anchor_v.resize(out.anchor_u.size());
+    out.anchor_front.resize(out.anchor_u.size());
+    float* __restrict au = out.anchor_u.data();
+    float* __restrict av = out.anchor_v.data();
+    std::uint8_t* __restrict front = out.anchor_front.data();
+    for (int r = 0; r < h; ++r) {
+        std::uint8_t* g = out.grey.pixels.data() + static_cast<std::size_t>(r) * w;
+        std::uint8_t* v = out.valid.data() + static_cast<std::size_t>(r) * w;
+        const float fr = static_cast<float>(r);
+        // Pass 1: source coordinates of the row: the span anchors (as warp_coord computes them), then
+        // the interpolation between them, each a loop the compiler vectorises.
+        for (int k = 0; k <= spans; ++k) {
+            const float c = static_cast<float>(k * kWarpSpan);
+            ridge::ground_to_image_unchecked(wp, c, fr, &au[k], &av[k]);
+            front[k] = ridge::in_front(wp, c, fr);
+        }
+        for (int k = 0; k < spans; ++k) {
+            const bool ok = front[k] && front[k + 1];
+            float* __restrict uo = us.data() + static_cast<std::size_t>(k) * kWarpSpan;
+            float* __restrict vo = vs.data() + static_cast<std::size_t>(k) * kWarpSpan;
+            for (int i = 0; i < kWarpSpan; ++i) {
+                float u, vv;
+                ridge::lerp_source(au[k], av[k], au[k + 1], av[k + 1], i, &u, &vv);
+                // Unseen pixels get a coordinate that fails the bounds test below.
+                uo[i] = ok ? u : -1.0f;
+                vo[i] = vv;
+            }
+        }
+        // Pass 2: fixed-point bilinear samples.
+        int first = 0;
+#if LANEMAP_HAVE_AVX2_PATH
+        if constexpr (Avx2) first = sample_row_avx2(us.data(), vs.data(), w, src, width, band, g, v);
+#endif
+        sample_row(us.data(), vs.data(), first, w, src, width, band, g, v);
+    }
+}
+
+void warp_plain(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& wp, const ridge::Band& band,
+                BirdsEye& out) {
+    warp_rows<false>(bgr, width, height, stride, wp, band, out);
+}
+
+#if LANEMAP_HAVE_AVX2_PATH
+LANEMAP_TARGET_AVX2 void warp_avx2(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& wp,
+                                   const ridge::Band& band, BirdsEye& out) {
+    warp_rows<true>(bgr, width, height, stride, wp, band, out);
+}
+#endif
+
+} // namespace
+
 void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, const ridge::WarpParams& warp,
                    const BirdsEyeSpec& spec, BirdsEye& out) {
     const int w = spec.width(), h = spec.height();
@@ -37,46 +172,11 @@ void warp_birdseye(const std::uint8_t* bgr, int width, int height, int stride, c
     }
     ridge::WarpParams wp = warp;
     wp.src_width = width, wp.src_height = height;
-    using ridge::kWarpSpan;
     const ridge::Band band = warp_band(wp, w, h, height);
-    const int vmin = band.vmin, vmax = band.vmax;
-    out.source.resize(static_cast<std::size_t>(width) * height);
-    for (int y = vmin; y <= vmax; ++y) {
-        const std::uint8_t* p = bgr + static_cast<long>(y) * stride;
-        std::uint8_t* o = out.source.data() + static_cast<std::size_t>(y) * width;
-        for (int x = 0; x < width; ++x) o[x] = static_cast<std::uint8_t>(ridge::paint_grey(p + 3 * x));
-    }
-    const std::uint8_t* src = out.source.data();
-    std::vector<float>& us = out.scratch_u;
-    std::vector<float>& vs = out.scratch_v;
-    us.resize(static_cast<std::size_t>(w) + kWarpSpan), vs.resize(us.size());
-    for (int r = 0; r < h; ++r) {
-        std::uint8_t* g = out.grey.pixels.data() + static_cast<std::size_t>(r) * w;
-        std::uint8_t* v = out.valid.data() + static_cast<std::size_t>(r) * w;
-        const float fr = static_cast<float>(r);
-        // Pass 1: source coordinates of the row (anchors once per span, as warp_source computes them).
-        float u1 = 0, v1 = 0;
-        bool ok1 = ridge::ground_to_image_raw(wp, 0.0f, fr, &u1, &v1);
-        for (int c0 = 0; c0 < w; c0 += kWarpSpan) {
-            const float u0 = u1, v0 = v1;
-            const bool ok0 = ok1;
-            ok1 = ridge::ground_to_image_raw(wp, static_cast<float>(c0 + kWarpSpan), fr, &u1, &v1);
-            for (int i = 0; i < kWarpSpan; ++i) {
-                float u, vv;
-                ridge::lerp_source(u0, v0, u1, v1, i, &u, &vv);
-                // Unseen pixels get a coordinate that fails the bounds test below.
-                us[static_cast<std::size_t>(c0 + i)] = ok0 && ok1 ? u : -1.0f;
-                vs[static_cast<std::size_t>(c0 + i)] = vv;
-            }
-        }
-        // Pass 2: fixed-point bilinear samples.
-        for (int c = 0; c < w; ++c) {
-            const float u = us[static_cast<std::size_t>(c)], vv = vs[static_cast<std::size_t>(c)];
-            const bool seen = ridge::sample_seen(u, vv, width, band);
-            v[c] = seen;
-            g[c] = seen ? ridge::sample_fixed(src, width, ridge::fixed_coord(u), ridge::fixed_coord(vv)) : 0;
-        }
-    }
+#if LANEMAP_HAVE_AVX2_PATH
+    if (vector_path::avx2()) return warp_avx2(bgr, width, height, stride, wp, band, out);
+#endif
+    warp_plain(bgr, width, height, stride, wp, band, out);
 }
 
 GreyImage to_grey(const std::uint8_t* bgr, int width, int height, int stride) {

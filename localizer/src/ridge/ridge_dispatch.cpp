@@ -3,6 +3,8 @@
 #include "lanemap/localizer/birdseye.hpp"
 #include "lanemap/map/error.hpp"
 
+#include "cpu_vector.hpp"
+
 #if defined(LANEMAP_HAVE_CUDA)
 #include "ridge_cuda.hpp"
 #endif
@@ -73,6 +75,23 @@ private:
 #endif
 
 } // namespace
+
+namespace {
+bool cpu_has_avx2() {
+#if LANEMAP_HAVE_AVX2_PATH
+    return __builtin_cpu_supports("avx2");
+#else
+    return false;
+#endif
+}
+bool g_vector = cpu_has_avx2();
+} // namespace
+
+bool vector_path::avx2() { return g_vector; }
+
+bool cpu_vector_available() { return cpu_has_avx2(); }
+
+void set_cpu_vector(bool enabled) { g_vector = enabled && cpu_has_avx2(); }
 
 Device parse_device(const std::string& name) {
     if (name == "cpu") return Device::cpu;

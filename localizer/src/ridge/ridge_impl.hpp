@@ -40,7 +40,10 @@ LANEMAP_HD float deriv5(float a, float b, float /*c*/, float d, float e) { retur
 LANEMAP_HD float second5(float a, float /*b*/, float c, float /*d*/, float e) { return 0.25f * (a + e) + -0.5f * c; }
 
 /// The 9x9 derivatives at one pixel (p points at it; 4 pixels of margin on every side), using the
-/// kernels' symmetry: hxx, hxy, hyy of the Hessian and gx, gy of the gradient.
+/// kernels' symmetry: hxx, hxy, hyy of the Hessian and gx, gy of the gradient. Every sum here is of
+/// integers (grey levels times integer taps) below 2^24 in magnitude (at most 256 x 256 x 255), so
+/// each float operation is exact and any order of them gives these same floats: the CPU's AVX2
+/// version (hessian9_avx2 in ridge_cpu.cpp) sums in another order.
 LANEMAP_HD void hessian9(const std::uint8_t* p, int stride, float* hxx, float* hxy, float* hyy, float* gx, float* gy) {
     float s[9], d1[9], d2[9];
     for (int j = 0; j < 9; ++j) {
@@ -125,6 +128,20 @@ LANEMAP_HD void normal_step(float nx, float ny, int* dx, int* dy) {
 /// pixel on the minus side so a plateau of two keeps exactly one.
 LANEMAP_HD bool is_maximum_across(float r, float r_minus, float r_plus) { return r > r_minus && r >= r_plus; }
 
+/// Whether pixel (x, y) with ratio r could pass is_maximum_across whatever its normal: the normal
+/// rounds to one of the four neighbour axes, either way along it. A pixel that fails this fails the
+/// real test, so the Hessian need not be computed for it.
+LANEMAP_HD bool may_be_maximum_across(const float* ratio, int w, int x, int y, float r) {
+    const float* c = ratio + static_cast<long>(y) * w + x;
+    const int steps[4] = {1, w, w + 1, w - 1};
+    for (int k = 0; k < 4; ++k) {
+        const float a = c[-steps[k]], b = c[steps[k]];
+        const float hi = a > b ? a : b, lo = a > b ? b : a;
+        if (r >= hi && r > lo) return true;
+    }
+    return false;
+}
+
 /// The 5x5 pass at one pixel at least 2 px inside: horizontal taps on rows y-2..y+2, then the vertical
 /// ones, in the order the CPU's row-buffered pass (ratio_map) computes them.
 /// @return ratio_response of the pixel
@@ -166,21 +183,26 @@ LANEMAP_HD void flanks_at(const std::uint8_t* img, int stride, int x, int y, flo
     *minus = 0.5f * m, *plus = 0.5f * q;
 }
 
-/// The whole candidate test at pixel (x, y), 5 px or more inside a w x h level: the ratio (already
-/// computed for every pixel, row stride w), the 9x9 window inside the mask (valid: optional, row stride
-/// w, convex, so its four corners decide), the eigen and Steger tests, and the maximum across the ridge.
-/// @param img the level's grey pixels, row stride `stride`
-LANEMAP_HD bool candidate_at(const std::uint8_t* img, int stride, const std::uint8_t* valid, const float* ratio, int w, int x, int y,
-                             const Params& p, Candidate* out) {
+/// The tests before the Hessian at pixel (x, y), 5 px or more inside a w x h level: the ratio (already
+/// computed for every pixel, row stride w), a possible maximum across, and the 9x9 window inside the
+/// mask (valid: optional, row stride w, convex, so its four corners decide).
+/// @return the pixel's ratio when it passes, else 0
+LANEMAP_HD float candidate_ratio(const std::uint8_t* valid, const float* ratio, int w, int x, int y) {
     const float rc = ratio[static_cast<long>(y) * w + x];
-    if (rc <= 0.0f) return false;
+    if (rc <= 0.0f || !may_be_maximum_across(ratio, w, x, y, rc)) return 0.0f;
     if (valid) {
         const std::uint8_t* a = valid + static_cast<long>(y - 4) * w + x;
         const std::uint8_t* b = valid + static_cast<long>(y + 4) * w + x;
-        if (!(a[-4] && a[4] && b[-4] && b[4])) return false;
+        if (!(a[-4] && a[4] && b[-4] && b[4])) return 0.0f;
     }
-    float hxx, hxy, hyy, gx, gy, nx, ny, strength, t;
-    hessian9(img + static_cast<long>(y) * stride + x, stride, &hxx, &hxy, &hyy, &gx, &gy);
+    return rc;
+}
+
+/// The tests after the Hessian (hessian9's outputs): eigen and Steger, the maximum across the
+/// ridge, and the flanks. @param img the level's grey pixels, row stride `stride`
+LANEMAP_HD bool candidate_finish(const std::uint8_t* img, int stride, const float* ratio, int w, int x, int y, float rc, float hxx,
+                                 float hxy, float hyy, float gx, float gy, const Params& p, Candidate* out) {
+    float nx, ny, strength, t;
     if (!ridge_eigen(gx, gy, hxx, hxy, hyy, p, &nx, &ny, &strength, &t)) return false;
     int dx, dy;
     normal_step(nx, ny, &dx, &dy);
@@ -191,6 +213,17 @@ LANEMAP_HD bool candidate_at(const std::uint8_t* img, int stride, const std::uin
     flanks_at(img, stride, x, y, nx, ny, &minus, &plus);
     *out = Candidate{nx, ny, t, strength, rc, static_cast<float>(img[static_cast<long>(y) * stride + x]), minus, plus};
     return true;
+}
+
+/// The whole candidate test at pixel (x, y), 5 px or more inside a w x h level: candidate_ratio, the
+/// 9x9 Hessian, candidate_finish. @param img the level's grey pixels, row stride `stride`
+LANEMAP_HD bool candidate_at(const std::uint8_t* img, int stride, const std::uint8_t* valid, const float* ratio, int w, int x, int y,
+                             const Params& p, Candidate* out) {
+    const float rc = candidate_ratio(valid, ratio, w, x, y);
+    if (rc <= 0.0f) return false;
+    float hxx, hxy, hyy, gx, gy;
+    hessian9(img + static_cast<long>(y) * stride + x, stride, &hxx, &hxy, &hyy, &gx, &gy);
+    return candidate_finish(img, stride, ratio, w, x, y, rc, hxx, hxy, hyy, gx, gy, p, out);
 }
 
 /// The pyramid's step at pixel (x, y) of the half-size level: the rounded mean of the 2x2 block.
@@ -206,11 +239,10 @@ LANEMAP_HD std::uint8_t downsample_mask_at(const std::uint8_t* in, int stride_in
     return static_cast<std::uint8_t>(a[0] && a[1] && a[stride_in] && a[stride_in + 1]);
 }
 
-/// Where the ground under bird's-eye pixel (c, r) appears in the camera image, exactly.
-/// @return false when the point is behind the camera
-LANEMAP_HD bool ground_to_image_raw(const WarpParams& w, float c, float r, float* u, float* v) {
+/// Where the ground under bird's-eye pixel (c, r) appears in the camera image, exactly, for any point
+/// (the value means nothing behind the camera, where in_front is false).
+LANEMAP_HD void ground_to_image_unchecked(const WarpParams& w, float c, float r, float* u, float* v) {
     const float pz = w.az * c + w.bz * r + w.dz;
-    if (pz < 0.1f) return false;
     const float xn = (w.ax * c + w.bx * r + w.dx) / pz;
     const float yn = (w.ay * c + w.by * r + w.dy) / pz;
     const float r2 = xn * xn + yn * yn;
@@ -219,6 +251,16 @@ LANEMAP_HD bool ground_to_image_raw(const WarpParams& w, float c, float r, float
     const float yd = yn * radial + w.p1 * (r2 + 2.0f * yn * yn) + 2.0f * w.p2 * xn * yn;
     *u = w.fx * xd + w.cx;
     *v = w.fy * yd + w.cy;
+}
+
+/// Whether the ground under bird's-eye pixel (c, r) is in front of the camera.
+LANEMAP_HD bool in_front(const WarpParams& w, float c, float r) { return w.az * c + w.bz * r + w.dz >= 0.1f; }
+
+/// ground_to_image_unchecked where the point is in front of the camera.
+/// @return false when the point is behind the camera
+LANEMAP_HD bool ground_to_image_raw(const WarpParams& w, float c, float r, float* u, float* v) {
+    if (!in_front(w, c, r)) return false;
+    ground_to_image_unchecked(w, c, r, u, v);
     return true;
 }
 

@@ -46,6 +46,14 @@ void require_device(Device device);
 /// Whether a CUDA engine can be made; when not, `why` says why.
 bool cuda_available(std::string* why = nullptr);
 
+/// Whether this CPU can take the CPU engine's AVX2 loops (x86-64 with AVX2).
+bool cpu_vector_available();
+
+/// Turn the CPU engine's AVX2 loops on (the default, where available) or off. Results are the same
+/// either way (tests/unit/test_device_parity.cpp checks it); tests and benchmarks compare the two.
+/// Process-wide; not to be called while a detector runs.
+void set_cpu_vector(bool enabled);
+
 /// The CPU engine's level loop, shared by detect_ridges.
 void cpu_detect_levels(const GreyView& img, const std::uint8_t* valid, const ridge::Params& params, int levels, RidgeWorkspace& ws,
                        std::vector<RidgePoint>& out);
