@@ -17,7 +17,8 @@ add_library(lanemap_localizer
   src/map_source.cpp
   src/drive_log.cpp
   src/localizer.cpp
-  src/map_findings.cpp)
+  src/map_findings.cpp
+  src/unmapped_lines.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts)

@@ -367,6 +367,14 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     row.points = static_cast<int>(dets.size()), row.matched = best.matched, row.iterations = best.iterations;
     row.residual_rms = best.residual_rms, row.range = best.range, row.weak_ratio = best.weak_ratio, row.weak_direction = best.weak_direction;
     row.gnss_lat = ox.lat(), row.gnss_lon = ox.lon();
+    // Paint inside the road that the map lacks, seen from where the car now is (not where the map is
+    // known to lie off the paint: its lines' offset explains what is seen there).
+    if (!segs.empty() && !dets.empty() && row.fallback != Fallback::map_disagrees) {
+        std::vector<Eigen::Vector3d> seen;
+        seen.reserve(dets.size());
+        for (const auto& d : dets) seen.emplace_back(d.x, d.y, d.angle);
+        row.unmapped_line = unmapped_line(seen, segs, pose_);
+    }
     return row;
 }
 
@@ -388,7 +396,7 @@ const char* to_string(Fallback f) {
 
 std::string traj_header() {
     return "frame,time,lat,lon,heading,x,y,cov_xx,cov_xy,cov_yy,cov_tt,points,matched,residual_rms,iterations,range,weak_dir_x,"
-           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used,fallback,gnss_fix,gnss_rejected,map_offset";
+           "weak_dir_y,weak_ratio,hypothesis,map_error,gnss_lat,gnss_lon,icp_used,fallback,gnss_fix,gnss_rejected,map_offset,unmapped_line";
 }
 
 std::string traj_line(const TrajRow& r) {
@@ -401,6 +409,11 @@ std::string traj_line(const TrajRow& r) {
     std::string line = buf;
     if (std::isfinite(r.map_offset)) {
         std::snprintf(buf, sizeof buf, "%.3f", r.map_offset);
+        line += buf;
+    }
+    line += ',';
+    if (std::isfinite(r.unmapped_line)) {
+        std::snprintf(buf, sizeof buf, "%.3f", r.unmapped_line);
         line += buf;
     }
     return line;

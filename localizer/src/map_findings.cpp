@@ -6,14 +6,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace lanemap::loc {
 
-std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_frames, int gap) {
-    std::vector<MapFinding> out;
+namespace {
+
+// The stretches of consecutive frames where value(row) is finite (gaps of up to `gap` frames
+// bridged, `min_frames` at least), each with the median of the values.
+template <typename Value>
+void stretches(const std::vector<TrajRow>& rows, int min_frames, int gap, const char* kind, Value value, std::vector<MapFinding>& out) {
     std::vector<double> offsets;
     MapFinding cur;
-    int last = -1000000; // index in rows of the stretch's last disagreeing frame
+    int last = -1000000; // index in rows of the stretch's last frame
     auto close = [&]() {
         if (cur.frames >= min_frames) {
             std::nth_element(offsets.begin(), offsets.begin() + static_cast<long>(offsets.size() / 2), offsets.end());
@@ -25,11 +30,11 @@ std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_f
     };
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const TrajRow& r = rows[i];
-        const bool off = r.fallback == Fallback::map_disagrees && std::isfinite(r.map_offset);
-        if (!off) continue;
+        const double v = value(r);
+        if (!std::isfinite(v)) continue;
         if (cur.frames > 0 && static_cast<int>(i) - last > gap + 1) close();
         if (cur.frames == 0) {
-            cur.kind = "map_offset";
+            cur.kind = kind;
             cur.from_frame = r.frame, cur.from_time = r.time;
         } else {
             // The drive between the last frame and this one (frames in a gap included).
@@ -39,10 +44,20 @@ std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_f
         for (auto j = cur.frames == 0 ? i : static_cast<std::size_t>(last) + 1; j <= i; ++j) cur.path.push_back({rows[j].lon, rows[j].lat});
         cur.to_frame = r.frame, cur.to_time = r.time;
         ++cur.frames;
-        offsets.push_back(r.map_offset);
+        offsets.push_back(v);
         last = static_cast<int>(i);
     }
     if (cur.frames > 0) close();
+}
+
+} // namespace
+
+std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_frames, int gap) {
+    std::vector<MapFinding> out;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    stretches(rows, min_frames, gap, "map_offset", [&](const TrajRow& r) { return r.fallback == Fallback::map_disagrees ? r.map_offset : nan; }, out);
+    stretches(rows, min_frames, gap, "line_not_in_map", [](const TrajRow& r) { return r.unmapped_line; }, out);
+    std::stable_sort(out.begin(), out.end(), [](const MapFinding& a, const MapFinding& b) { return a.from_frame < b.from_frame; });
     return out;
 }
 
@@ -55,8 +70,12 @@ std::string findings_geojson(const std::vector<MapFinding>& findings, const std:
         nlohmann::ordered_json props{{"kind", f.kind}, {"from_frame", f.from_frame}, {"to_frame", f.to_frame}, {"frames", f.frames},
                                      {"from_time_s", f.from_time}, {"to_time_s", f.to_time}, {"length_m", std::round(f.length_m * 10) / 10},
                                      {"offset_m", std::round(f.offset_m * 1000) / 1000},
-                                     {"note", "the map's lines lie " + std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " +
-                                                  (f.offset_m > 0 ? "left" : "right") + " of the paint seen"}};
+                                     {"note", f.kind == "line_not_in_map"
+                                                  ? "a line of paint " + std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " +
+                                                        (f.offset_m > 0 ? "left" : "right") +
+                                                        " of the car that the map does not have (restriped, or a line missing)"
+                                                  : "the map's lines lie " + std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " +
+                                                        (f.offset_m > 0 ? "left" : "right") + " of the paint seen"}};
         fc["features"].push_back({{"type", "Feature"}, {"properties", props}, {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
     }
     return fc.dump(1) + "\n";

@@ -103,12 +103,27 @@ print(f"lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']
 sys.exit(0 if e["lateral_m"]["rms"] <= 0.35 and e["right_lane"] >= 0.99 else 1)
 PY
 
+# A road restriped with a lane more than the map says (the world's centre line, the map without it):
+# the right lane as seen, and the report finds the line the map lacks. Measured 2026-12-20 (seed 1):
+# lateral RMS in the stretch 0.006 m, right lane 100 %, found on 78 % of the stretch's frames.
+run restriped restriped=1 --frames-from base
+check "restriped: right lane as seen >= 99 % over the stretch, lateral RMS there <= 0.15 m, the line the map lacks found on half of it" \
+  python3 - restriped.json restriped.geojson <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))["faults"]["restriped"]
+g = [x["properties"] for x in json.load(open(sys.argv[2]))["features"] if x["properties"]["kind"] == "line_not_in_map"]
+print(f, len(g), "findings of a line not in the map;", g[0]["note"] if g else "")
+sys.exit(0 if f["right_lane"] >= 0.99 and f["lateral_rms_m"] <= 0.15 and f["stretch_share_found"] >= 0.5 and g else 1)
+PY
+check "no line reported missing on the fault-free drive" python3 -c "
+import json,sys; e=json.load(open('base.json')); k=[f for f in e.get('map_findings', []) if f['kind'] == 'line_not_in_map']; print(len(k)); sys.exit(0 if not k else 1)"
+
 # Every fault at once, on a short drive: the replay reaches the end, a row per frame of the log.
 "$LANEMAP" simulate town.sqlite -o all --frames 120 --seed $SEED -q --fault gnss_outage=2:5 --fault gnss_jump=6:10 --fault gnss_bias=1 \
   --fault paint=0.5 --fault occlusion=0.3 --fault map_shift=0.8 --fault map_missing=0.3 --fault frames_dropped=0.2 --fault frame_jitter=20 \
-  --fault imu_bias=0.003 || fail "simulate with every fault"
+  --fault imu_bias=0.003 --fault restriped=-1 || fail "simulate with every fault"
 "$LANEMAP" localize all/given_map.sqlite --log all -o all.csv -q && check "every fault at once: a row for every frame" \
   test "$(($(wc -l <all.csv) - 1))" -eq "$(ls all/image_02/data | wc -l)"
 check "every fault at once: the log says what was done" python3 -c "
-import json,sys; f=json.load(open('all/lanemap-log.json'))['faults']; print(sorted(f)); sys.exit(0 if len(f['given']) == 10 and 'map_shift' in f and f['occlusion']['hidden'] > 0.1 else 1)"
+import json,sys; f=json.load(open('all/lanemap-log.json'))['faults']; print(sorted(f)); sys.exit(0 if len(f['given']) == 11 and 'map_shift' in f and 'restriped' in f and f['occlusion']['hidden'] > 0.1 else 1)"
 finish

@@ -63,14 +63,20 @@ Drive drive(int frames, const std::function<std::optional<Point2>(int)>& fix, do
 TEST(Faults, SpecsParseAndBadOnesAreRefused) {
     SimFaults f;
     for (const char* s : {"gnss_outage=10:40", "gnss_jump=20:15", "gnss_bias=2", "paint=0.3", "occlusion=0.2", "map_shift=-1", "map_missing=0.2",
-                          "frames_dropped=0.3", "frame_jitter=20", "imu_bias=0.001"})
+                          "frames_dropped=0.3", "frame_jitter=20", "imu_bias=0.001", "restriped=-1"})
         add_fault(f, s);
-    EXPECT_EQ(f.specs.size(), 10u);
+    EXPECT_EQ(f.specs.size(), 11u);
+    EXPECT_EQ(f.restriped_lanes, -1);
+    SimFaults r;
+    add_fault(r, "restriped");
+    EXPECT_EQ(r.restriped_lanes, 1);
+    EXPECT_TRUE(r.map_faults());
     EXPECT_TRUE(f.no_fix_at(10.0) && f.no_fix_at(39.9) && !f.no_fix_at(40.0) && !f.no_fix_at(9.9));
     EXPECT_DOUBLE_EQ(f.gnss_jumps.at(0).metres, 15.0);
     EXPECT_DOUBLE_EQ(f.map_shift_m, -1.0);
     EXPECT_TRUE(f.map_faults());
-    for (const char* bad : {"gnss_outage=40:10", "gnss_outage=10", "paint=1.5", "paint=x", "tunnel=1", "imu_bias=1", "occlusion=0.9", "map_shift", "restriped"}) {
+    for (const char* bad : {"gnss_outage=40:10", "gnss_outage=10", "paint=1.5", "paint=x", "tunnel=1", "imu_bias=1", "occlusion=0.9", "map_shift", "restriped=2", "restriped=0",
+                            "restriped=0.5"}) {
         SimFaults g;
         EXPECT_THROW(add_fault(g, bad), InputError) << bad;
     }
@@ -122,4 +128,34 @@ TEST(Faults, FindingsAreStretchesOfAMapThatDisagrees) {
     const std::string g = findings_geojson(f, "© OpenStreetMap contributors");
     EXPECT_NE(g.find("\"map_offset\""), std::string::npos);
     EXPECT_NE(g.find("OpenStreetMap"), std::string::npos);
+}
+
+// A line the map lacks: the map draws a road's two borders 7 m apart, the camera sees them and a
+// dashed line between them. The dashes are found with their offset; a kerb line outside the borders,
+// a line the map has, a few stray points and lines across the heading are not.
+TEST(Faults, ALineInsideTheRoadThatTheMapLacksIsFound) {
+    const Pose2 pose{100, 50, 0.3};
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    auto local = [&](double x, double y) { return Eigen::Vector2d(pose.x + c * x - s * y, pose.y + s * x + c * y); };
+    // Borders at y = -1.7 and +5.3 in the vehicle frame, as the map's segments in the local frame.
+    std::vector<IcpSegment> map{{local(-10, -1.7), local(40, -1.7)}, {local(-10, 5.3), local(40, 5.3)}};
+    auto line = [](std::vector<Eigen::Vector3d>& pts, double y, double from, double to, double dash, double gap, double angle = 0.0) {
+        for (double x = from; x < to; x += 0.1)
+            if (std::fmod(x - from, dash + gap) < dash) pts.emplace_back(x, y + 0.02 * std::sin(7 * x), angle);
+    };
+    std::vector<Eigen::Vector3d> pts;
+    line(pts, -1.7, 4, 30, 100, 0);     // the right border: on the map
+    line(pts, 5.3, 4, 30, 100, 0);      // the left border: on the map
+    line(pts, -3.2, 4, 30, 100, 0);     // a kerb outside the road
+    EXPECT_TRUE(std::isnan(unmapped_line(pts, map, pose))) << "kerb or borders taken for a missing line";
+    line(pts, 1.8, 4, 30, 3, 6);        // the centre line's dashes, which the map lacks
+    EXPECT_NEAR(unmapped_line(pts, map, pose), 1.8, 0.05);
+    // Without the dashes: stray points and a stop line across the heading are no line.
+    std::vector<Eigen::Vector3d> other;
+    line(other, 1.0, 10, 11, 100, 0);                   // 10 points
+    for (double y = -1.5; y < 5.0; y += 0.1) other.emplace_back(12.0, y, 1.5708); // across
+    EXPECT_TRUE(std::isnan(unmapped_line(other, map, pose)));
+    // The map with the centre line: nothing missing.
+    map.push_back({local(-10, 1.8), local(40, 1.8)});
+    EXPECT_TRUE(std::isnan(unmapped_line(pts, map, pose)));
 }

@@ -29,6 +29,7 @@ struct TrajIn {
     double time = 0, x = 0, y = 0;
     bool gnss_fix = true, gnss_rejected = false; ///< absent in older trajectories: a fix, used
     double map_offset = std::numeric_limits<double>::quiet_NaN();
+    double unmapped_line = std::numeric_limits<double>::quiet_NaN();
 };
 
 std::map<int, TrajIn> read_traj(const std::string& path) {
@@ -41,7 +42,8 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
     const std::size_t cf = col("frame"), clat = col("lat"), clon = col("lon"), ch = col("heading"), cw = col("weak_ratio"), cgl = col("gnss_lat"),
                       cgo = col("gnss_lon");
     const auto cu = t.column("icp_used"), cfb = t.column("fallback"), ct = t.column("time"), cx = t.column("x"), cy = t.column("y");
-    const auto cfix = t.column("gnss_fix"), crej = t.column("gnss_rejected"), coff = t.column("map_offset");
+    const auto cfix = t.column("gnss_fix"), crej = t.column("gnss_rejected"), coff = t.column("map_offset"),
+               cun = t.column("unmapped_line");
     std::map<int, TrajIn> out;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (t.rows[r].size() < t.header.size()) throw InputError("'" + path + "' line " + std::to_string(t.lines[r]) + " is short");
@@ -56,6 +58,7 @@ std::map<int, TrajIn> read_traj(const std::string& path) {
         if (cfix) in.gnss_fix = t.number(r, *cfix, 1) != 0;
         if (crej) in.gnss_rejected = t.number(r, *crej, 1) != 0;
         if (coff && !t.rows[r][*coff].empty()) in.map_offset = t.number(r, *coff, 1e3);
+        if (cun && !t.rows[r][*cun].empty()) in.unmapped_line = t.number(r, *cun, 1e3);
         out[static_cast<int>(frame)] = in;
     }
     return out;
@@ -117,6 +120,7 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
         e.gnss_without_fix += !r.gnss_fix, e.gnss_rejected_frames += r.gnss_rejected, e.map_disagrees += r.fallback == "map_disagrees";
         TrajRow row;
         row.frame = t.frame, row.time = r.time, row.lat = r.lat, row.lon = r.lon, row.x = r.x, row.y = r.y, row.map_offset = r.map_offset;
+        row.unmapped_line = r.unmapped_line;
         row.fallback = r.fallback == "map_disagrees" ? Fallback::map_disagrees : Fallback::none;
         rows.push_back(row);
     }
@@ -209,6 +213,7 @@ nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordere
         double best = 0;
         const MapFinding* found = nullptr;
         for (const auto& f : e.findings) {
+            if (f.kind != "map_offset") continue;
             double cover = 0;
             for (std::size_t i = 0; i < n; ++i)
                 cover += e.frame[i] >= f.from_frame && e.frame[i] <= f.to_frame && e.s[i] >= from && e.s[i] < to;
@@ -218,6 +223,28 @@ nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordere
         j["stretch_share_found"] = j["frames"].get<int>() ? best / j["frames"].get<int>() : 0.0;
         if (found) j["offset_m"] = found->offset_m, j["offset_error_m"] = found->offset_m - shift;
         out["map_shift"] = j;
+    }
+    if (faults.contains("restriped")) {
+        // Right lane as seen: the truth is the world's, so the figures over the stretch are the
+        // lateral error against where the car is, whatever lines the map draws there.
+        const auto& m = faults["restriped"];
+        const double from = m.value("from_m", 0.0), to = m.value("to_m", 0.0);
+        auto j = lateral_in([&](std::size_t i) { return e.s[i] >= from && e.s[i] < to; });
+        int disagrees = 0, used = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (e.s[i] >= from && e.s[i] < to) disagrees += e.fallback[i] == "map_disagrees", used += e.fallback[i].empty();
+        j["lanes"] = m.value("lanes", 0), j["from_m"] = from, j["to_m"] = to;
+        j["registered_frames"] = used, j["map_disagrees_frames"] = disagrees;
+        // The report's findings of lines the map lacks over the stretch.
+        int covered = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (e.s[i] < from || e.s[i] >= to) continue;
+            bool in = false;
+            for (const auto& f : e.findings) in = in || (f.kind == "line_not_in_map" && e.frame[i] >= f.from_frame && e.frame[i] <= f.to_frame);
+            covered += in;
+        }
+        j["stretch_share_found"] = j["frames"].get<int>() ? static_cast<double>(covered) / j["frames"].get<int>() : 0.0;
+        out["restriped"] = j;
     }
     return out;
 }

@@ -37,10 +37,12 @@ void add_fault(SimFaults& f, const std::string& spec) {
     const auto eq = spec.find('=');
     const std::string kind = spec.substr(0, eq), args = eq == std::string::npos ? std::string() : spec.substr(eq + 1);
     if (kind == "restriped") {
-        throw InputError("--fault 'restriped': a world with a lane more or fewer than the map is not simulated yet");
+        const double lanes = eq == std::string::npos ? 1.0 : number(spec, args, -1, 1);
+        if (lanes != 1 && lanes != -1) throw InputError("--fault '" + printable(spec) + "': LANES must be 1 or -1");
+        f.restriped_lanes = static_cast<int>(lanes);
     } else if (eq == std::string::npos) {
         throw InputError("--fault '" + printable(spec) + "' is not KIND=ARGS (gnss_outage, gnss_jump, gnss_bias, paint, occlusion, map_shift, "
-                         "map_missing, frames_dropped, frame_jitter, imu_bias)");
+                         "map_missing, restriped, frames_dropped, frame_jitter, imu_bias)");
     } else if (kind == "gnss_outage") {
         const auto [a, b] = two(spec, args, "FROM:TO in seconds");
         const SimFaults::Window w{number(spec, a, 0, 1e6), number(spec, b, 0, 1e6)};
@@ -67,7 +69,8 @@ void add_fault(SimFaults& f, const std::string& spec) {
         f.imu_bias = number(spec, args, -0.1, 0.1);
     } else {
         throw InputError("--fault '" + printable(spec) + "': unknown kind '" + printable(kind) +
-                         "' (gnss_outage, gnss_jump, gnss_bias, paint, occlusion, map_shift, map_missing, frames_dropped, frame_jitter, imu_bias)");
+                         "' (gnss_outage, gnss_jump, gnss_bias, paint, occlusion, map_shift, map_missing, restriped, frames_dropped, frame_jitter, "
+                         "imu_bias)");
     }
     f.specs.push_back(spec);
 }

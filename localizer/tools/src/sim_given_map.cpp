@@ -37,6 +37,38 @@ private:
     SegmentCells cells_;
 };
 
+constexpr double kLaneGap = 5.0;   ///< lines of one carriageway lie closer than this across the road
+constexpr double kInnerTol = 0.3;  ///< a point this close to an inner line's offset belongs to it
+
+// The road's lines across the drive at one metre of the restriped stretch: the outer lines of the
+// carriageway the car is on (the lines around it, each within kLaneGap of the next) and the ones
+// between them, as offsets from the car's lane centre (left positive).
+struct CrossSection {
+    double right = 0, left = 0;
+    std::vector<double> inner; ///< the world's (and the map's before) inner lines
+    int lanes = 0;             ///< the given map's lanes here; 0 where it is not restriped
+};
+
+CrossSection cross_section(std::vector<double> d, int delta) {
+    CrossSection c;
+    std::sort(d.begin(), d.end());
+    std::vector<double> lines; // one offset per line: points of a line in one metre lie together
+    for (double v : d)
+        if (lines.empty() || v - lines.back() > 0.2) lines.push_back(v);
+    const auto up = std::upper_bound(lines.begin(), lines.end(), 0.0);
+    if (up == lines.begin() || up == lines.end()) return c; // no line on one side
+    auto lo = up - 1, hi = up;
+    if (*hi - *lo > kLaneGap) return c;
+    while (lo != lines.begin() && *lo - *(lo - 1) <= kLaneGap) --lo;
+    while (hi + 1 != lines.end() && *(hi + 1) - *hi <= kLaneGap) ++hi;
+    const int world_lanes = static_cast<int>(hi - lo);
+    if (world_lanes - delta < 1) return c;
+    c.right = *lo, c.left = *hi;
+    c.inner.assign(lo + 1, hi);
+    c.lanes = world_lanes - delta;
+    return c;
+}
+
 nlohmann::ordered_json stretch_json(const Stretch& s, const LocalProjection& proj, const std::vector<RouteSample>& route) {
     const LonLat a = proj.reverse(route_at(route, s.from).p), b = proj.reverse(route_at(route, s.to).p);
     return {{"from_m", s.from}, {"to_m", s.to}, {"from", {a.lon, a.lat}}, {"to", {b.lon, b.lat}}};
@@ -79,23 +111,95 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
     const RouteIndex index(route);
     const Stretch shift = shift_stretch(route, drive_m);
     const auto missing = missing_stretches(drive_m, faults.map_missing_share);
-    int shifted = 0, cut = 0;
-    Transaction tx(store);
-    for (Marking& m : markings) {
-        bool moved = false;
-        std::vector<std::vector<LonLat>> runs(1);
-        // Vertices every metre at most, so that the fault starts and ends where its stretch does (a
-        // long straight line has two vertices, and moving one would tilt it all).
+    // Vertices every metre at most, so that the fault starts and ends where its stretch does (a
+    // long straight line has two vertices, and moving one would tilt it all).
+    auto densify = [&](const Marking& m, double step) {
         std::vector<Point2> dense;
         for (std::size_t i = 0; i < m.geometry.size(); ++i) {
             const Point2 q = proj.forward(m.geometry[i]);
             if (i > 0) {
                 const Point2 a = dense.back();
-                const int steps = static_cast<int>(std::ceil(std::hypot(q.x - a.x, q.y - a.y) / 1.0));
+                const int steps = static_cast<int>(std::ceil(std::hypot(q.x - a.x, q.y - a.y) / step));
                 for (int k = 1; k < steps; ++k) dense.push_back({a.x + (q.x - a.x) * k / steps, a.y + (q.y - a.y) * k / steps});
             }
             dense.push_back(q);
         }
+        return dense;
+    };
+    auto across = [](const RouteSample& r, Point2 p) { return -std::sin(r.heading) * (p.x - r.p.x) + std::cos(r.heading) * (p.y - r.p.y); };
+    // Restriped: the road's cross-section at every metre of the drive, from where the normal of the
+    // drive crosses the map's lines (those along it, within 12 m); the stretch is the longest run of
+    // metres with a carriageway of the same lanes (gaps of 3 m bridged), at most 30 % of the drive.
+    Stretch restripe;
+    std::vector<CrossSection> sections;
+    std::vector<RouteSample> stretch_route;
+    if (faults.restriped_lanes != 0) {
+        SegmentCells segments(10.0, 12.0);
+        std::vector<std::pair<Point2, Point2>> segs;
+        for (const Marking& m : markings)
+            for (std::size_t i = 0; i + 1 < m.geometry.size(); ++i) {
+                const Point2 a = proj.forward(m.geometry[i]), b = proj.forward(m.geometry[i + 1]);
+                segments.insert(a.x, a.y, b.x, b.y, static_cast<int>(segs.size()));
+                segs.emplace_back(a, b);
+            }
+        const int metres = static_cast<int>(drive_m);
+        std::vector<CrossSection> all(static_cast<std::size_t>(std::max(0, metres)));
+        for (int k = 0; k < metres; ++k) {
+            const RouteSample r = route_at(route, k + 0.5);
+            const double nx = -std::sin(r.heading), ny = std::cos(r.heading);
+            std::vector<double> d;
+            if (const std::vector<int>* ids = segments.at(r.p.x, r.p.y))
+                for (int id : *ids) {
+                    const auto& [a, b] = segs[static_cast<std::size_t>(id)];
+                    const double ex = b.x - a.x, ey = b.y - a.y, len = std::hypot(ex, ey);
+                    // Lines along the drive only (within 45 degrees): not a side road's.
+                    if (len <= 0 || std::fabs(ex * ny - ey * nx) < len * std::cos(3.141592653589793 / 4)) continue;
+                    // r.p + t n = a + u e
+                    const double den = nx * ey - ny * ex;
+                    const double t = ((a.x - r.p.x) * ey - (a.y - r.p.y) * ex) / den;
+                    const double u = ((a.x - r.p.x) * ny - (a.y - r.p.y) * nx) / den;
+                    if (u >= 0 && u <= 1 && std::fabs(t) <= 12.0) d.push_back(t);
+                }
+            all[static_cast<std::size_t>(k)] = cross_section(std::move(d), faults.restriped_lanes);
+        }
+        int best_from = 0, best_len = 0;
+        for (int k = std::max(0, metres / 10); k < metres;) {
+            if (all[static_cast<std::size_t>(k)].lanes <= 0) {
+                ++k;
+                continue;
+            }
+            const int lanes = all[static_cast<std::size_t>(k)].lanes;
+            int end = k + 1, last = k;
+            for (; end < metres && end - last <= 3; ++end) {
+                const int l = all[static_cast<std::size_t>(end)].lanes;
+                if (l > 0 && l != lanes) break;
+                if (l > 0) last = end;
+            }
+            if (last + 1 - k > best_len) best_len = last + 1 - k, best_from = k;
+            k = last + 1;
+        }
+        best_len = std::min(best_len, static_cast<int>(0.3 * drive_m));
+        restripe = {static_cast<double>(best_from), static_cast<double>(best_from + best_len)};
+        if (best_len >= 20) sections.assign(all.begin() + best_from, all.begin() + best_from + best_len);
+        for (const RouteSample& r : route)
+            if (r.s >= restripe.from - 1 && r.s <= restripe.to + 1) stretch_route.push_back(r);
+    }
+    // A marking's point belongs to the stretch's nearest sample (not the whole drive's: a road driven
+    // twice, the other way too, is the same paint).
+    const RouteIndex stretch_index(stretch_route);
+    auto section_at = [&](double s) -> const CrossSection* {
+        if (sections.empty() || s < restripe.from || s >= restripe.to) return nullptr;
+        const CrossSection& c = sections[std::min(sections.size() - 1, static_cast<std::size_t>(s - restripe.from))];
+        return c.lanes > 0 ? &c : nullptr;
+    };
+    int shifted = 0, cut = 0, restriped_cut = 0;
+    const Marking* inner_template = nullptr;
+    Transaction tx(store);
+    for (Marking& m : markings) {
+        bool moved = false;
+        std::vector<std::vector<LonLat>> runs(1);
+        const std::vector<Point2> dense = densify(m, sections.empty() ? 1.0 : 0.5);
+        bool restriped = false;
         for (Point2 p : dense) {
             const LonLat ll = proj.reverse(p);
             const RouteSample* r = index.nearest(p);
@@ -110,6 +214,13 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
                 }
                 for (const auto& g : missing) gone = gone || (r->s >= g.from && r->s < g.to);
             }
+            if (const RouteSample* q = sections.empty() ? nullptr : stretch_index.nearest(p)) {
+                if (const CrossSection* c = section_at(q->s)) {
+                    const double d = across(*q, p);
+                    for (double o : c->inner)
+                        if (std::fabs(d - o) < kInnerTol) gone = restriped = true;
+                }
+            }
             if (gone) {
                 if (!runs.back().empty()) runs.emplace_back();
                 continue;
@@ -118,7 +229,12 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
         }
         std::erase_if(runs, [](const auto& run) { return run.size() < 2; });
         const bool split = runs.size() != 1 || runs[0].size() != dense.size();
-        if (split) ++cut;
+        if (restriped) {
+            ++restriped_cut;
+            if (!inner_template) inner_template = &m;
+        } else if (split) {
+            ++cut;
+        }
         if (moved) ++shifted;
         if (!split && !moved) continue;
         if (runs.empty()) {
@@ -133,8 +249,49 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
             store.insert_marking(extra);
         }
     }
+    // The given map's inner lines on the restriped stretch: evenly between the outer ones, one line a
+    // metre of the drive, a run wherever the number of lanes stays the same.
+    int restriped_added = 0, restriped_m = 0, lanes_before = 0, lanes_after = 0;
+    if (!sections.empty()) {
+        Marking line;
+        if (inner_template) line = *inner_template;
+        line.kind = MarkingKind::middle, line.style = MarkingStyle::dashed;
+        std::vector<std::vector<LonLat>> open;
+        auto flush = [&] {
+            for (auto& g : open)
+                if (g.size() >= 2) {
+                    Marking extra = line;
+                    extra.id = 0, extra.geometry = std::move(g);
+                    store.insert_marking(extra);
+                    ++restriped_added;
+                }
+            open.clear();
+        };
+        for (std::size_t k = 0; k < sections.size(); ++k) {
+            const CrossSection& c = sections[k];
+            if (c.lanes <= 0 || static_cast<int>(open.size()) != c.lanes - 1) flush();
+            if (c.lanes <= 0) continue;
+            ++restriped_m;
+            lanes_before = static_cast<int>(c.inner.size()) + 1, lanes_after = c.lanes;
+            const RouteSample r = route_at(route, restripe.from + static_cast<double>(k) + 0.5);
+            if (!line.road_id) line.road_id = r.road_id;
+            open.resize(static_cast<std::size_t>(c.lanes - 1));
+            for (int i = 1; i < c.lanes; ++i) {
+                const double o = c.right + (c.left - c.right) * i / c.lanes;
+                open[static_cast<std::size_t>(i - 1)].push_back(proj.reverse({r.p.x - std::sin(r.heading) * o, r.p.y + std::cos(r.heading) * o}));
+            }
+        }
+        flush();
+    }
     tx.commit();
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    if (faults.restriped_lanes != 0) {
+        j["restriped"] = stretch_json(restripe, proj, route);
+        j["restriped"]["lanes"] = faults.restriped_lanes;
+        j["restriped"]["restriped_m"] = restriped_m;
+        j["restriped"]["world_lanes"] = lanes_before, j["restriped"]["map_lanes"] = lanes_after;
+        j["restriped"]["lines_cut"] = restriped_cut, j["restriped"]["lines_added"] = restriped_added;
+    }
     if (faults.map_shift_m != 0) {
         j["map_shift"] = stretch_json(shift, proj, route);
         j["map_shift"]["metres"] = faults.map_shift_m;

@@ -1,7 +1,8 @@
 #pragma once
 // The map the localizer is given when the simulator's faults say it is wrong (sim_faults.hpp): the
-// world's map with its lines shifted across the road on a stretch of the drive, or with stretches
-// of lines missing. The world (what the camera sees) stays the map it was simulated on.
+// world's map with its lines shifted across the road on a stretch of the drive, with stretches of
+// lines missing, or restriped for a lane fewer or more on a stretch. The world (what the camera sees)
+// stays the map it was simulated on.
 #include "lanemap/localizer/route.hpp"
 #include "lanemap/localizer/sim_faults.hpp"
 #include "lanemap/map/projection.hpp"
@@ -24,7 +25,8 @@ std::vector<Stretch> missing_stretches(double drive_m, double share);
 
 /// Copies `world` to `out` and applies the map faults of `faults` to the copy's markings near the
 /// route (within 25 m of it). Returns what was done, for the log's metadata: per fault its stretches
-/// (route metres and their end points in degrees), the shift, the lines touched.
+/// (route metres and their end points in degrees), the shift, the lines touched; for `restriped` the
+/// metres restriped, the world's and the map's lanes there, the lines cut and added.
 nlohmann::ordered_json write_given_map(const std::string& world, const std::string& out, const LocalProjection& proj,
                                        const std::vector<RouteSample>& route, double drive_m, const SimFaults& faults);
 

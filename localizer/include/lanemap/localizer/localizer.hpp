@@ -140,7 +140,30 @@ struct TrajRow {
     /// Where the map disagrees (Fallback::map_disagrees): how far the map's lines lie to the left of
     /// the paint across the road, metres (the move the registration asked for); NaN elsewhere.
     double map_offset = std::numeric_limits<double>::quiet_NaN();
+    /// A line of paint seen inside the carriageway that no map line explains (unmapped_line): its
+    /// offset across the car, metres, left positive; NaN where there is none.
+    double unmapped_line = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// What counts as a line the map lacks (unmapped_line).
+struct UnmappedLineOptions {
+    double near_m = 3.0, far_m = 30.0;  ///< the stretch ahead looked at, metres (vehicle frame x)
+    double half_width_m = 8.0;          ///< ... and across, metres each side
+    double max_angle_rad = 0.26;        ///< points along the heading only (15 degrees)
+    double min_distance_m = 0.8;        ///< farther than this from every map line
+    double line_width_m = 0.15;         ///< points of one line lie this close across (sorted by offset)
+    int min_points = 25;                ///< a line has this many points ...
+    double min_length_m = 5.0;          ///< ... over this many metres ahead (a dash and a gap)
+};
+
+/// A line of paint inside the carriageway that the map does not have: among `points` (vehicle frame
+/// x ahead, y left, metres; z the line's direction, radians), those along the heading that lie farther
+/// than min_distance from every segment (local frame) seen from `pose`, and lie together across the
+/// road over min_length ahead, with map lines both to their left and right (so not a kerb, a rail or
+/// parked cars beside the road). @return its offset across, metres (left positive; the nearest of
+/// several), NaN when there is none
+double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vector<IcpSegment>& segments, const Pose2& pose,
+                     const UnmappedLineOptions& options = {});
 
 class Localizer {
 public:
@@ -182,7 +205,8 @@ private:
 
 /// A place where the map and what the camera saw disagree, from consecutive frames of a trajectory:
 /// `map_offset` (the lines fit, but off to one side: offset_m, the median of the frames) or
-/// `no_lines` (the detector saw paint, the map had no line to match it).
+/// `line_not_in_map` (a line of paint inside the road where the map has none: offset_m, its median
+/// offset across the car, left positive).
 struct MapFinding {
     std::string kind;
     int from_frame = 0, to_frame = 0, frames = 0;

@@ -8,7 +8,9 @@
 //   occlusion=SHARE       vehicles ahead hide that share of the road the camera would see
 //   map_shift=METRES      the given map's lines shifted across the road on a stretch of the drive
 //   map_missing=SHARE     stretches of the given map's lines missing, that share of the drive
-// (`restriped`, a world with a lane more or fewer than the map, is refused: not simulated yet.)
+//   restriped[=LANES]     on a stretch of the drive the world has LANES (1 or -1; default 1) lanes more
+//                         than the given map: the map's lines between the carriageway's outer lines
+//                         are drawn for that many lanes fewer (or more), evenly over the same width
 //   frames_dropped=SHARE  that share of frames (image and record) missing from the log
 //   frame_jitter=MS       frames taken up to MS milliseconds off their timestamps
 //   imu_bias=RAD_S        a gyro bias added to the yaw rate
@@ -38,13 +40,14 @@ struct SimFaults {
     double occlusion_share = 0.0;   ///< 0..0.8
     double map_shift_m = 0.0;       ///< -5..5, positive to the left of the drive
     double map_missing_share = 0.0; ///< 0..0.8
+    int restriped_lanes = 0;        ///< -1, 0 or 1: lanes the world has more than the given map on a stretch
     double frames_dropped = 0.0;    ///< 0..0.9
     double frame_jitter_ms = 0.0;   ///< 0..200
     double imu_bias = 0.0;          ///< rad/s, |b| <= 0.1
     std::vector<std::string> specs; ///< as given, in order
 
     bool any() const { return !specs.empty(); }
-    bool map_faults() const { return map_shift_m != 0 || map_missing_share > 0; }
+    bool map_faults() const { return map_shift_m != 0 || map_missing_share > 0 || restriped_lanes != 0; }
     bool no_fix_at(double t) const;
 };
 
