@@ -238,7 +238,8 @@ std::vector<Detection> Detector::detect(const std::uint8_t* bgr, int width, int 
     const int lane_levels = levels_for(options_.max_width_m / spec.resolution);
     ro.levels = std::max(lane_levels, options_.max_across_width_m > 0 ? levels_for(options_.max_across_width_m / spec.resolution) : 1);
     ro.min_chain_length = static_cast<float>(options_.min_length_m / spec.resolution);
-    std::vector<RidgePoint> pts;
+    std::vector<RidgePoint>& pts = points_;
+    pts.clear();
     engine_->warp_detect_levels(bgr, width, height, stride, ground.warp(spec), spec, ro.params, ro.levels, birdseye_, pts);
     if (ro.levels > lane_levels) {
         // The wide levels are for paint across the road: in the bird's-eye image (rows ahead, columns

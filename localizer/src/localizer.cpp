@@ -283,6 +283,24 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
     }
+    // A road restriped (or a line the map lacks): seen from the prior, some lines lie on the map's and
+    // another inside the road on none. The map's lines then fit a pose off across the road as well as
+    // the right one (a lane of the map wider than the paint's pulls the car off its lane, a lane over
+    // on the surveyed map): the car stays where odometry and GNSS have it, and the lane is the one
+    // seen. (A prior off the lines altogether leaves no line on the map's: not this.)
+    // Once seen, it holds for restriped_hold_m of road wherever a line the map lacks is in view: the
+    // map's lines there may fit a pose a lane over with few of them on the paint.
+    if (restriped_since_m_ >= 0 && (restriped_since_m_ += step_m) > o_.restriped_hold_m) restriped_since_m_ = -1;
+    if (row.icp_used && std::fabs(move_across) > o_.map_disagree_m && !dets.empty()) {
+        std::vector<Eigen::Vector3d> seen;
+        seen.reserve(dets.size());
+        for (const auto& d : dets) seen.emplace_back(d.x, d.y, d.angle);
+        int on_lines = 0;
+        if (std::isfinite(unmapped_line(seen, segs, prior, {}, &on_lines))) {
+            if (on_lines >= o_.restriped_on_lines) restriped_since_m_ = 0;
+            if (restriped_since_m_ >= 0) row.icp_used = false, row.fallback = Fallback::restriped;
+        }
+    }
     // A move of half a lane or more across the road (the registration settled in a neighbouring
     // lane) is taken only when it fits on several frames in a row: one frame's alias (rails beside the
     // road, a map drawn off the paint) must not move the car a lane over.
@@ -390,6 +408,7 @@ const char* to_string(Fallback f) {
     case Fallback::map_disagrees: return "map_disagrees";
     case Fallback::no_fix: return "no_fix";
     case Fallback::lane_from_gnss: return "lane_from_gnss";
+    case Fallback::restriped: return "restriped";
     }
     return "";
 }

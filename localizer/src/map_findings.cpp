@@ -56,7 +56,8 @@ std::vector<MapFinding> map_findings(const std::vector<TrajRow>& rows, int min_f
     std::vector<MapFinding> out;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     stretches(rows, min_frames, gap, "map_offset", [&](const TrajRow& r) { return r.fallback == Fallback::map_disagrees ? r.map_offset : nan; }, out);
-    stretches(rows, min_frames, gap, "line_not_in_map", [](const TrajRow& r) { return r.unmapped_line; }, out);
+    // A dashed line is out of view for up to a second between its dashes: bridge 10 frames.
+    stretches(rows, min_frames, std::max(gap, 10), "line_not_in_map", [](const TrajRow& r) { return r.unmapped_line; }, out);
     std::stable_sort(out.begin(), out.end(), [](const MapFinding& a, const MapFinding& b) { return a.from_frame < b.from_frame; });
     return out;
 }

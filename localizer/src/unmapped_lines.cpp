@@ -20,8 +20,9 @@ double distance_to(const Eigen::Vector2d& p, const IcpSegment& s) {
 } // namespace
 
 double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vector<IcpSegment>& segments, const Pose2& pose,
-                     const UnmappedLineOptions& o) {
+                     const UnmappedLineOptions& o, int* on_lines) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (on_lines) *on_lines = 0;
     const double c = std::cos(pose.theta), s = std::sin(pose.theta);
     // The map's lines near the car, in the vehicle frame, for the test that a line lies inside the road.
     std::vector<IcpSegment> near;
@@ -41,9 +42,10 @@ double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vect
         if (p.x() < o.near_m || p.x() > o.far_m || std::fabs(p.y()) > o.half_width_m) continue;
         if (std::fabs(std::remainder(p.z(), 3.141592653589793)) > o.max_angle_rad) continue;
         const Eigen::Vector2d q(p.x(), p.y());
-        bool close = false;
-        for (const auto& g : near) close = close || distance_to(q, g) <= o.min_distance_m;
-        if (!close) off.push_back(q);
+        double nearest = 1e9;
+        for (const auto& g : near) nearest = std::min(nearest, distance_to(q, g));
+        if (nearest > o.min_distance_m) off.push_back(q);
+        if (on_lines && nearest <= o.on_line_m) ++*on_lines;
     }
     std::sort(off.begin(), off.end(), [](const auto& a, const auto& b) { return a.y() < b.y(); });
     double best = nan;

@@ -82,8 +82,18 @@ template <bool Avx2>
 LANEMAP_BODY void ratio_map_body(const GreyView& img, const ridge::Params& params, RidgeWorkspace& ws) {
     const int w = img.width, h = img.height;
     std::vector<float>& out = ws.ratio;
-    out.assign(static_cast<std::size_t>(w) * h, 0.0f);
-    if (w < 9 || h < 9) return;
+    if (w < 9 || h < 9) {
+        out.assign(static_cast<std::size_t>(w) * h, 0.0f);
+        return;
+    }
+    // Every pixel is written below but the 2 px border, which is zeroed here (not the whole map).
+    out.resize(static_cast<std::size_t>(w) * h);
+    std::fill(out.begin(), out.begin() + 2 * w, 0.0f);
+    std::fill(out.end() - 2 * w, out.end(), 0.0f);
+    for (int y = 2; y < h - 2; ++y) {
+        float* o = out.data() + static_cast<std::size_t>(y) * w;
+        o[0] = o[1] = o[w - 2] = o[w - 1] = 0.0f;
+    }
     // Ring of five horizontally filtered rows: the vertical pass needs rows y-2..y+2.
     std::vector<float>& ring = ws.ring;
     ring.resize(static_cast<std::size_t>(16) * w);

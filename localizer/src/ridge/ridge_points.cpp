@@ -10,6 +10,27 @@
 #include <numeric>
 
 namespace lanemap::loc {
+namespace {
+
+struct Acc {
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+};
+struct Shape {
+    double mx = 0, my = 0, ax = 1, ay = 0, lo = 1e30, hi = -1e30, align = 0, across = 0;
+};
+// Buffers of the finish, kept from frame to frame (per thread): a frame's thousands of points need
+// half a megabyte of them, which fresh allocations would take from the kernel page by page.
+struct Scratch {
+    std::vector<int> head, next, root, chain_id;
+    std::vector<Acc> acc;
+    std::vector<Shape> shape;
+    std::vector<char> drop;
+    std::vector<RidgePoint> kept;
+};
+thread_local Scratch scratch;
+
+} // namespace
+
 void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& options) {
     const std::size_t n = points.size();
     if (n == 0) return;
@@ -20,7 +41,9 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
     float minx = points[0].x, miny = points[0].y, maxx = minx, maxy = miny;
     for (const auto& p : points) minx = std::min(minx, p.x), miny = std::min(miny, p.y), maxx = std::max(maxx, p.x), maxy = std::max(maxy, p.y);
     const int gw = static_cast<int>((maxx - minx) / cell) + 1, gh = static_cast<int>((maxy - miny) / cell) + 1;
-    std::vector<int> head(static_cast<std::size_t>(gw) * gh, -1), next(n, -1);
+    std::vector<int>& head = scratch.head;
+    std::vector<int>& next = scratch.next;
+    head.assign(static_cast<std::size_t>(gw) * gh, -1), next.assign(n, -1);
     auto cell_of = [&](const RidgePoint& p) {
         return std::pair<int, int>{static_cast<int>((p.x - minx) / cell), static_cast<int>((p.y - miny) / cell)};
     };
@@ -51,21 +74,18 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
                 }
     }
     // Per chain: principal axis, extent along it, RMS across it, alignment of the point directions.
-    std::vector<int> root(n);
+    std::vector<int>& root = scratch.root;
+    root.resize(n);
     for (std::size_t i = 0; i < n; ++i) root[i] = uf.find(static_cast<int>(i));
-    struct Acc {
-        double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-    };
-    std::vector<Acc> acc(n);
+    std::vector<Acc>& acc = scratch.acc;
+    acc.assign(n, Acc{});
     for (std::size_t i = 0; i < n; ++i) {
         auto& c = acc[static_cast<std::size_t>(root[i])];
         const double x = points[i].x, y = points[i].y;
         c.n += 1, c.sx += x, c.sy += y, c.sxx += x * x, c.sxy += x * y, c.syy += y * y;
     }
-    struct Shape {
-        double mx = 0, my = 0, ax = 1, ay = 0, lo = 1e30, hi = -1e30, align = 0, across = 0;
-    };
-    std::vector<Shape> shape(n);
+    std::vector<Shape>& shape = scratch.shape;
+    shape.assign(n, Shape{});
     for (std::size_t i = 0; i < n; ++i) {
         if (root[i] != static_cast<int>(i)) continue;
         const auto& c = acc[i];
@@ -83,7 +103,8 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
         s.across += across * across;
         s.align += std::fabs(std::cos(points[i].angle) * s.ax + std::sin(points[i].angle) * s.ay);
     }
-    std::vector<int> chain_id(n, -1);
+    std::vector<int>& chain_id = scratch.chain_id;
+    chain_id.assign(n, -1);
     int chains = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (root[i] != static_cast<int>(i)) continue;
@@ -96,7 +117,8 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
         if (s.align / count < options.min_alignment) continue;
         chain_id[i] = chains++;
     }
-    std::vector<RidgePoint> kept;
+    std::vector<RidgePoint>& kept = scratch.kept;
+    kept.clear();
     kept.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
         const int id = chain_id[static_cast<std::size_t>(root[i])];
@@ -104,7 +126,7 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
         kept.push_back(points[i]);
         kept.back().chain = id;
     }
-    points = std::move(kept);
+    points.swap(kept); // the old buffer stays for the next frame
 }
 
 void suppress_across_levels(std::vector<RidgePoint>& points) {
@@ -121,7 +143,9 @@ void suppress_across_levels(std::vector<RidgePoint>& points) {
     if (max_level == 0) return;
     const float cell = static_cast<float>(1 << max_level);
     const int gw = static_cast<int>((maxx - minx) / cell) + 1, gh = static_cast<int>((maxy - miny) / cell) + 1;
-    std::vector<int> head(static_cast<std::size_t>(gw) * gh, -1), next(points.size(), -1);
+    std::vector<int>& head = scratch.head;
+    std::vector<int>& next = scratch.next;
+    head.assign(static_cast<std::size_t>(gw) * gh, -1), next.assign(points.size(), -1);
     auto cx_of = [&](const RidgePoint& p) { return static_cast<int>((p.x - minx) / cell); };
     auto cy_of = [&](const RidgePoint& p) { return static_cast<int>((p.y - miny) / cell); };
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -129,7 +153,8 @@ void suppress_across_levels(std::vector<RidgePoint>& points) {
         next[i] = h;
         h = static_cast<int>(i);
     }
-    std::vector<char> drop(points.size(), 0);
+    std::vector<char>& drop = scratch.drop;
+    drop.assign(points.size(), 0);
     for (std::size_t i = 0; i < points.size(); ++i) {
         const auto& a = points[i];
         const int cx = cx_of(a), cy = cy_of(a);

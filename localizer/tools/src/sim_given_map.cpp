@@ -179,8 +179,11 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
             k = last + 1;
         }
         best_len = std::min(best_len, static_cast<int>(0.3 * drive_m));
-        restripe = {static_cast<double>(best_from), static_cast<double>(best_from + best_len)};
-        if (best_len >= 20) sections.assign(all.begin() + best_from, all.begin() + best_from + best_len);
+        // Under 20 m of one painted carriageway (a road drawn with kerbs only): nothing is restriped.
+        if (best_len >= 20) {
+            restripe = {static_cast<double>(best_from), static_cast<double>(best_from + best_len)};
+            sections.assign(all.begin() + best_from, all.begin() + best_from + best_len);
+        }
         for (const RouteSample& r : route)
             if (r.s >= restripe.from - 1 && r.s <= restripe.to + 1) stretch_route.push_back(r);
     }

@@ -110,6 +110,7 @@ private:
     DetectorOptions options_;
     std::optional<CameraModel> camera_;
     BirdsEye birdseye_;
+    std::vector<RidgePoint> points_; ///< a frame's points, the buffer kept from frame to frame
     std::unique_ptr<RidgeEngine> engine_;
     int last_horizon_ = -1;
 };

@@ -83,6 +83,10 @@ struct LocalizeOptions {
     /// not. It agrees again when the move falls below map_agree_m. A few points, or moves that do not
     /// repeat, are a registration gone wrong (worn paint, one line matched to another), not a map.
     double map_disagree_m = 0.4, map_disagree_sigmas = 3.0, map_agree_m = 0.2, map_consistent_m = 0.2;
+    /// A restriped road (Fallback::restriped): seen from the prior, a line inside the road on no map
+    /// line while at least this many points lie on the map's lines.
+    int restriped_on_lines = 25;
+    double restriped_hold_m = 50.0; ///< ... and for this much road after, wherever such a line is in view
     int map_disagree_matches = 150, map_disagree_frames = 3;
     double map_disagree_turn = 0.17; ///< radians (10 deg) of turn from where the offset was seen: a turn, no registration used
     double map_unconfirmed_m = 100.0; ///< the offset ends after this much road without lines that confirm it
@@ -115,6 +119,8 @@ enum class Fallback {
     map_disagrees,    ///< the lines fit, but lie off where odometry and the prior put the car (map_offset)
     no_fix,           ///< no GNSS fix yet to start from: the row holds the record's position
     lane_from_gnss,   ///< the fixes lay more than lane_watch_share of a lane to one side for lane_watch_s: the pose moved a lane over
+    restriped,        ///< seen from the prior, some lines lie on the map's and another inside the road on none (a road
+                      ///< restriped, a line the map lacks): a registration that moves the car across is not used
 };
 const char* to_string(Fallback f);
 
@@ -153,7 +159,8 @@ struct UnmappedLineOptions {
     double min_distance_m = 0.8;        ///< farther than this from every map line
     double line_width_m = 0.15;         ///< points of one line lie this close across (sorted by offset)
     int min_points = 25;                ///< a line has this many points ...
-    double min_length_m = 5.0;          ///< ... over this many metres ahead (a dash and a gap)
+    double min_length_m = 3.0;          ///< ... over this many metres ahead (a dash)
+    double on_line_m = 0.3;             ///< a point this close to a map line lies on it (on_lines)
 };
 
 /// A line of paint inside the carriageway that the map does not have: among `points` (vehicle frame
@@ -162,8 +169,10 @@ struct UnmappedLineOptions {
 /// road over min_length ahead, with map lines both to their left and right (so not a kerb, a rail or
 /// parked cars beside the road). @return its offset across, metres (left positive; the nearest of
 /// several), NaN when there is none
+/// @param[out] on_lines optional: how many of the points along the heading lie within on_line_m of a
+///             map line (the lines the map does have, seen from `pose`)
 double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vector<IcpSegment>& segments, const Pose2& pose,
-                     const UnmappedLineOptions& options = {});
+                     const UnmappedLineOptions& options = {}, int* on_lines = nullptr);
 
 class Localizer {
 public:
@@ -201,6 +210,7 @@ private:
     double since_strong_m_ = -1; ///< metres driven since a registration on map_disagree_matches points or more; -1 before one
     double weak_moves_m_ = 0;    ///< how far registrations on fewer points moved the pose across since, metres
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
+    double restriped_since_m_ = -1; ///< metres driven since a restriped road was seen (Fallback::restriped); -1: none within restriped_hold_m
 };
 
 /// A place where the map and what the camera saw disagree, from consecutive frames of a trajectory:
