@@ -19,8 +19,14 @@ ridge::Band warp_band(const ridge::WarpParams& wp, int w, int h, int height) {
     int vmin = height, vmax = -1;
     auto extend = [&](int c, int r) {
         float u, vv;
-        if (!ridge::ground_to_image_raw(wp, static_cast<float>(c), static_cast<float>(r), &u, &vv)) {
+        if (!ridge::in_front(wp, static_cast<float>(c), static_cast<float>(r))) {
             vmin = 0, vmax = height - 1; // part of the grid is behind the camera: take every row
+            return;
+        }
+        if (!ridge::ground_to_image_unchecked(wp, static_cast<float>(c), static_cast<float>(r), &u, &vv)) {
+            // Beyond the lens's field: not seen. What is seen near it lies towards the image's edge,
+            // the bottom for the grid's near row, the top for its far one.
+            (r == 0 ? vmin : vmax) = r == 0 ? 0 : height - 1;
             return;
         }
         vmin = std::min(vmin, static_cast<int>(std::floor(vv)) - 1);
@@ -125,8 +131,8 @@ template <bool Avx2>
         // the interpolation between them, each a loop the compiler vectorises.
         for (int k = 0; k <= spans; ++k) {
             const float c = static_cast<float>(k * kWarpSpan);
-            ridge::ground_to_image_unchecked(wp, c, fr, &au[k], &av[k]);
-            front[k] = ridge::in_front(wp, c, fr);
+            const bool field = ridge::ground_to_image_unchecked(wp, c, fr, &au[k], &av[k]);
+            front[k] = ridge::in_front(wp, c, fr) && field;
         }
         for (int k = 0; k < spans; ++k) {
             const bool ok = front[k] && front[k + 1];

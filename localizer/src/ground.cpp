@@ -3,6 +3,7 @@
 #include "lanemap/map/error.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace lanemap::loc {
@@ -110,6 +111,16 @@ ridge::WarpParams GroundHomography::warp(const BirdsEyeSpec& spec) const {
     w.k1 = static_cast<float>(d[0]), w.k2 = static_cast<float>(d[1]), w.p1 = static_cast<float>(d[2]);
     w.p2 = static_cast<float>(d[3]), w.k3 = static_cast<float>(d[4]);
     w.src_width = camera_.image_width, w.src_height = camera_.image_height;
+    // Where r (1 + k1 r^2 + k2 r^4 + k3 r^6) stops growing: beyond it the model folds back (a
+    // barrel lens, k1 < 0, at r = 1.18 for k1 = -0.24), and the ground there is not in the image.
+    w.max_r2 = std::numeric_limits<float>::infinity();
+    for (double r = 0.01; r <= 3.0; r += 0.01) {
+        const double r2 = r * r, slope = 1 + 3 * d[0] * r2 + 5 * d[1] * r2 * r2 + 7 * d[4] * r2 * r2 * r2;
+        if (slope <= 0.05) {
+            w.max_r2 = static_cast<float>((r - 0.01) * (r - 0.01));
+            break;
+        }
+    }
     return w;
 }
 

@@ -236,12 +236,14 @@ LANEMAP_HD std::uint8_t downsample_at(const std::uint8_t* in, int stride_in, int
 /// The mask's step: usable when all four pixels of the 2x2 block are.
 LANEMAP_HD std::uint8_t downsample_mask_at(const std::uint8_t* in, int stride_in, int x, int y) {
     const std::uint8_t* a = in + static_cast<long>(2 * y) * stride_in + 2 * x;
-    return static_cast<std::uint8_t>(a[0] && a[1] && a[stride_in] && a[stride_in + 1]);
+    // Branch-free (the same value as a chain of &&), so that the CPU loop vectorises.
+    return static_cast<std::uint8_t>((a[0] != 0) & (a[1] != 0) & (a[stride_in] != 0) & (a[stride_in + 1] != 0));
 }
 
 /// Where the ground under bird's-eye pixel (c, r) appears in the camera image, exactly, for any point
 /// (the value means nothing behind the camera, where in_front is false).
-LANEMAP_HD void ground_to_image_unchecked(const WarpParams& w, float c, float r, float* u, float* v) {
+/// @return whether the point is within the lens model's field (max_r2)
+LANEMAP_HD bool ground_to_image_unchecked(const WarpParams& w, float c, float r, float* u, float* v) {
     const float pz = w.az * c + w.bz * r + w.dz;
     const float xn = (w.ax * c + w.bx * r + w.dx) / pz;
     const float yn = (w.ay * c + w.by * r + w.dy) / pz;
@@ -251,17 +253,17 @@ LANEMAP_HD void ground_to_image_unchecked(const WarpParams& w, float c, float r,
     const float yd = yn * radial + w.p1 * (r2 + 2.0f * yn * yn) + 2.0f * w.p2 * xn * yn;
     *u = w.fx * xd + w.cx;
     *v = w.fy * yd + w.cy;
+    return r2 <= w.max_r2;
 }
 
 /// Whether the ground under bird's-eye pixel (c, r) is in front of the camera.
 LANEMAP_HD bool in_front(const WarpParams& w, float c, float r) { return w.az * c + w.bz * r + w.dz >= 0.1f; }
 
-/// ground_to_image_unchecked where the point is in front of the camera.
-/// @return false when the point is behind the camera
+/// ground_to_image_unchecked where the point is in front of the camera and within the lens's field.
+/// @return false when the point is behind the camera or beyond the field
 LANEMAP_HD bool ground_to_image_raw(const WarpParams& w, float c, float r, float* u, float* v) {
     if (!in_front(w, c, r)) return false;
-    ground_to_image_unchecked(w, c, r, u, v);
-    return true;
+    return ground_to_image_unchecked(w, c, r, u, v);
 }
 
 /// Inside the camera image, so that bilinear sampling has its four neighbours.

@@ -25,6 +25,7 @@ struct Scratch {
     std::vector<Acc> acc;
     std::vector<Shape> shape;
     std::vector<char> drop;
+    std::vector<float> sin_a, cos_a;
     std::vector<RidgePoint> kept;
 };
 thread_local Scratch scratch;
@@ -54,6 +55,11 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
         h = static_cast<int>(i);
     }
     UnionFind uf(n);
+    // Each point's direction once, not once a neighbour (the same floats).
+    std::vector<float>& sin_a = scratch.sin_a;
+    std::vector<float>& cos_a = scratch.cos_a;
+    sin_a.resize(n), cos_a.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sin_a[i] = std::sin(points[i].angle), cos_a[i] = std::cos(points[i].angle);
     for (std::size_t i = 0; i < n; ++i) {
         const auto& a = points[i];
         const auto [cx, cy] = cell_of(a);
@@ -68,7 +74,7 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
                     // Directions must agree within 30 degrees, and b must lie along a's line, not
                     // beside it: side by side points are a cloud of texture or two lines.
                     if (std::fabs(std::sin(a.angle - b.angle)) > 0.5f) continue;
-                    const float lateral = std::fabs(-dx * std::sin(a.angle) + dy * std::cos(a.angle));
+                    const float lateral = std::fabs(-dx * sin_a[i] + dy * cos_a[i]);
                     if (lateral > 0.5f * static_cast<float>(1 << std::max(a.level, b.level)) + 0.5f) continue;
                     uf.unite(static_cast<int>(i), j);
                 }
@@ -101,7 +107,7 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
         const double along = dx * s.ax + dy * s.ay, across = -dx * s.ay + dy * s.ax;
         s.lo = std::min(s.lo, along), s.hi = std::max(s.hi, along);
         s.across += across * across;
-        s.align += std::fabs(std::cos(points[i].angle) * s.ax + std::sin(points[i].angle) * s.ay);
+        s.align += std::fabs(cos_a[i] * s.ax + sin_a[i] * s.ay);
     }
     std::vector<int>& chain_id = scratch.chain_id;
     chain_id.assign(n, -1);

@@ -32,6 +32,9 @@ struct WarpParams {
     float fx, fy, cx, cy;       ///< intrinsics, pixels
     float k1, k2, p1, p2, k3;   ///< OpenCV plumb-bob distortion
     int src_width, src_height;  ///< the camera image, pixels
+    /// The lens model holds within this squared radius of the undistorted normalised image (where the
+    /// radial polynomial stops growing, it folds back: points beyond map into the image, wrongly).
+    float max_r2;
 };
 
 /// The camera rows the warp converts to grey, [vmin, vmax] (see warp_band in birdseye.hpp).
