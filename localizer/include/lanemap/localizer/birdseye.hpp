@@ -14,7 +14,7 @@ struct BirdsEye {
     std::vector<std::uint8_t> source; ///< scratch: the camera rows the grid sees, in grey
     std::vector<float> scratch_u, scratch_v; ///< scratch: a row's source coordinates
     std::vector<float> anchor_u, anchor_v;   ///< scratch: a row's span anchors
-    std::vector<std::uint8_t> anchor_front;  ///< scratch: whether each anchor is in front of the camera
+    std::vector<std::uint8_t> anchor_front;  ///< scratch: whether each anchor is in view (in front, within the lens field)
 };
 
 /// The camera rows a grid of w x h pixels sees (the warp converts only those to grey), for a camera
