@@ -292,11 +292,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // map's lines there may fit a pose a lane over with few of them on the paint.
     if (restriped_since_m_ >= 0 && (restriped_since_m_ += step_m) > o_.restriped_hold_m) restriped_since_m_ = -1;
     if (row.icp_used && std::fabs(move_across) > o_.map_disagree_m && !dets.empty()) {
-        std::vector<Eigen::Vector3d> seen;
-        seen.reserve(dets.size());
-        for (const auto& d : dets) seen.emplace_back(d.x, d.y, d.angle);
         int on_lines = 0;
-        if (std::isfinite(unmapped_line(seen, segs, prior, {}, &on_lines))) {
+        if (std::isfinite(unmapped_line(dets, segs, prior, {}, &on_lines))) {
             if (on_lines >= o_.restriped_on_lines) restriped_since_m_ = 0;
             if (restriped_since_m_ >= 0) row.icp_used = false, row.fallback = Fallback::restriped;
         }
@@ -387,12 +384,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     row.gnss_lat = ox.lat(), row.gnss_lon = ox.lon();
     // Paint inside the road that the map lacks, seen from where the car now is (not where the map is
     // known to lie off the paint: its lines' offset explains what is seen there).
-    if (!segs.empty() && !dets.empty() && row.fallback != Fallback::map_disagrees) {
-        std::vector<Eigen::Vector3d> seen;
-        seen.reserve(dets.size());
-        for (const auto& d : dets) seen.emplace_back(d.x, d.y, d.angle);
-        row.unmapped_line = unmapped_line(seen, segs, pose_);
-    }
+    if (!segs.empty() && !dets.empty() && row.fallback != Fallback::map_disagrees) row.unmapped_line = unmapped_line(dets, segs, pose_);
     return row;
 }
 

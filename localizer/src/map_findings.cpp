@@ -68,15 +68,13 @@ std::string findings_geojson(const std::vector<MapFinding>& findings, const std:
         nlohmann::ordered_json coords = nlohmann::ordered_json::array();
         for (const auto& p : f.path) coords.push_back({std::round(p[0] * 1e8) / 1e8, std::round(p[1] * 1e8) / 1e8});
         if (coords.size() == 1) coords.push_back(coords[0]);
+        const std::string where = std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " + (f.offset_m > 0 ? "left" : "right");
         nlohmann::ordered_json props{{"kind", f.kind}, {"from_frame", f.from_frame}, {"to_frame", f.to_frame}, {"frames", f.frames},
                                      {"from_time_s", f.from_time}, {"to_time_s", f.to_time}, {"length_m", std::round(f.length_m * 10) / 10},
                                      {"offset_m", std::round(f.offset_m * 1000) / 1000},
                                      {"note", f.kind == "line_not_in_map"
-                                                  ? "a line of paint " + std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " +
-                                                        (f.offset_m > 0 ? "left" : "right") +
-                                                        " of the car that the map does not have (restriped, or a line missing)"
-                                                  : "the map's lines lie " + std::to_string(std::lround(std::fabs(f.offset_m) * 100)) + " cm " +
-                                                        (f.offset_m > 0 ? "left" : "right") + " of the paint seen"}};
+                                                  ? "a line of paint " + where + " of the car that the map does not have (restriped, or a line missing)"
+                                                  : "the map's lines lie " + where + " of the paint seen"}};
         fc["features"].push_back({{"type", "Feature"}, {"properties", props}, {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
     }
     return fc.dump(1) + "\n";

@@ -3,23 +3,16 @@
 // report's `line_not_in_map` findings. Pure geometry over the frame's detections and the map's lines.
 #include "lanemap/localizer/localizer.hpp"
 
+#include "lanemap/localizer/angles.hpp"
+#include "lanemap/map/geometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace lanemap::loc {
-namespace {
 
-double distance_to(const Eigen::Vector2d& p, const IcpSegment& s) {
-    const Eigen::Vector2d d = s.b - s.a;
-    const double l2 = d.squaredNorm();
-    const double t = l2 > 0 ? std::clamp((p - s.a).dot(d) / l2, 0.0, 1.0) : 0.0;
-    return (s.a + t * d - p).norm();
-}
-
-} // namespace
-
-double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vector<IcpSegment>& segments, const Pose2& pose,
+double unmapped_line(const std::vector<Detection>& detections, const std::vector<IcpSegment>& segments, const Pose2& pose,
                      const UnmappedLineOptions& o, int* on_lines) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     if (on_lines) *on_lines = 0;
@@ -38,12 +31,12 @@ double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vect
     }
     // Points along the heading in the near field, farther than min_distance from every map line.
     std::vector<Eigen::Vector2d> off;
-    for (const auto& p : points) {
-        if (p.x() < o.near_m || p.x() > o.far_m || std::fabs(p.y()) > o.half_width_m) continue;
-        if (std::fabs(std::remainder(p.z(), 3.141592653589793)) > o.max_angle_rad) continue;
-        const Eigen::Vector2d q(p.x(), p.y());
+    for (const auto& d : detections) {
+        if (d.x < o.near_m || d.x > o.far_m || std::fabs(d.y) > o.half_width_m) continue;
+        if (std::fabs(wrap_half_turn(static_cast<double>(d.angle))) > o.max_angle_rad) continue;
+        const Eigen::Vector2d q(d.x, d.y);
         double nearest = 1e9;
-        for (const auto& g : near) nearest = std::min(nearest, distance_to(q, g));
+        for (const auto& g : near) nearest = std::min(nearest, distance_to_segment({q.x(), q.y()}, {g.a.x(), g.a.y()}, {g.b.x(), g.b.y()}));
         if (nearest > o.min_distance_m) off.push_back(q);
         if (on_lines && nearest <= o.on_line_m) ++*on_lines;
     }

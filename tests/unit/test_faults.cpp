@@ -139,11 +139,16 @@ TEST(Faults, ALineInsideTheRoadThatTheMapLacksIsFound) {
     auto local = [&](double x, double y) { return Eigen::Vector2d(pose.x + c * x - s * y, pose.y + s * x + c * y); };
     // Borders at y = -1.7 and +5.3 in the vehicle frame, as the map's segments in the local frame.
     std::vector<IcpSegment> map{{local(-10, -1.7), local(40, -1.7)}, {local(-10, 5.3), local(40, 5.3)}};
-    auto line = [](std::vector<Eigen::Vector3d>& pts, double y, double from, double to, double dash, double gap, double angle = 0.0) {
-        for (double x = from; x < to; x += 0.1)
-            if (std::fmod(x - from, dash + gap) < dash) pts.emplace_back(x, y + 0.02 * std::sin(7 * x), angle);
+    auto at = [](double x, double y, double angle) {
+        Detection d;
+        d.x = static_cast<float>(x), d.y = static_cast<float>(y), d.angle = static_cast<float>(angle);
+        return d;
     };
-    std::vector<Eigen::Vector3d> pts;
+    auto line = [&](std::vector<Detection>& pts, double y, double from, double to, double dash, double gap, double angle = 0.0) {
+        for (double x = from; x < to; x += 0.1)
+            if (std::fmod(x - from, dash + gap) < dash) pts.push_back(at(x, y + 0.02 * std::sin(7 * x), angle));
+    };
+    std::vector<Detection> pts;
     line(pts, -1.7, 4, 30, 100, 0);     // the right border: on the map
     line(pts, 5.3, 4, 30, 100, 0);      // the left border: on the map
     line(pts, -3.2, 4, 30, 100, 0);     // a kerb outside the road
@@ -151,9 +156,9 @@ TEST(Faults, ALineInsideTheRoadThatTheMapLacksIsFound) {
     line(pts, 1.8, 4, 30, 3, 6);        // the centre line's dashes, which the map lacks
     EXPECT_NEAR(unmapped_line(pts, map, pose), 1.8, 0.05);
     // Without the dashes: stray points and a stop line across the heading are no line.
-    std::vector<Eigen::Vector3d> other;
+    std::vector<Detection> other;
     line(other, 1.0, 10, 11, 100, 0);                   // 10 points
-    for (double y = -1.5; y < 5.0; y += 0.1) other.emplace_back(12.0, y, 1.5708); // across
+    for (double y = -1.5; y < 5.0; y += 0.1) other.push_back(at(12.0, y, 1.5708)); // across
     EXPECT_TRUE(std::isnan(unmapped_line(other, map, pose)));
     // The map with the centre line: nothing missing.
     map.push_back({local(-10, 1.8), local(40, 1.8)});

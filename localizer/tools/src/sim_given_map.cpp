@@ -1,11 +1,13 @@
 #include "sim_given_map.hpp"
 
+#include "lanemap/map/geometry.hpp"
 #include "lanemap/map/grid_cells.hpp"
 #include "lanemap/map/store.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 namespace lanemap::loc::sim {
 namespace {
@@ -86,7 +88,7 @@ Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m) {
         bool straight = true;
         for (double b = std::max(0.0, s - 40); b <= s + 10 && straight; b += 2.0) {
             const RouteSample r = route_at(route, b);
-            straight = r.road_id == here.road_id && std::fabs(std::remainder(r.heading - here.heading, 2 * 3.141592653589793)) < 5.0 * 3.141592653589793 / 180;
+            straight = r.road_id == here.road_id && std::fabs(std::remainder(r.heading - here.heading, 2 * std::numbers::pi)) < 5.0 * std::numbers::pi / 180;
         }
         if (straight) return {s, s + length};
     }
@@ -147,18 +149,16 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
         for (int k = 0; k < metres; ++k) {
             const RouteSample r = route_at(route, k + 0.5);
             const double nx = -std::sin(r.heading), ny = std::cos(r.heading);
+            // The drive's normal here, 12 m each side.
+            const Point2 from{r.p.x - 12.0 * nx, r.p.y - 12.0 * ny}, to{r.p.x + 12.0 * nx, r.p.y + 12.0 * ny};
             std::vector<double> d;
             if (const std::vector<int>* ids = segments.at(r.p.x, r.p.y))
                 for (int id : *ids) {
                     const auto& [a, b] = segs[static_cast<std::size_t>(id)];
                     const double ex = b.x - a.x, ey = b.y - a.y, len = std::hypot(ex, ey);
                     // Lines along the drive only (within 45 degrees): not a side road's.
-                    if (len <= 0 || std::fabs(ex * ny - ey * nx) < len * std::cos(3.141592653589793 / 4)) continue;
-                    // r.p + t n = a + u e
-                    const double den = nx * ey - ny * ex;
-                    const double t = ((a.x - r.p.x) * ey - (a.y - r.p.y) * ex) / den;
-                    const double u = ((a.x - r.p.x) * ny - (a.y - r.p.y) * nx) / den;
-                    if (u >= 0 && u <= 1 && std::fabs(t) <= 12.0) d.push_back(t);
+                    if (len <= 0 || std::fabs(ex * ny - ey * nx) < len * std::cos(std::numbers::pi / 4)) continue;
+                    if (const auto hit = segment_intersection(from, to, a, b)) d.push_back((hit->x - r.p.x) * nx + (hit->y - r.p.y) * ny);
                 }
             all[static_cast<std::size_t>(k)] = cross_section(std::move(d), faults.restriped_lanes);
         }

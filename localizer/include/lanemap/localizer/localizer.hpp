@@ -163,15 +163,15 @@ struct UnmappedLineOptions {
     double on_line_m = 0.3;             ///< a point this close to a map line lies on it (on_lines)
 };
 
-/// A line of paint inside the carriageway that the map does not have: among `points` (vehicle frame
-/// x ahead, y left, metres; z the line's direction, radians), those along the heading that lie farther
+/// A line of paint inside the carriageway that the map does not have: among a frame's detections
+/// (their vehicle-frame x, y and angle), those along the heading that lie farther
 /// than min_distance from every segment (local frame) seen from `pose`, and lie together across the
 /// road over min_length ahead, with map lines both to their left and right (so not a kerb, a rail or
 /// parked cars beside the road). @return its offset across, metres (left positive; the nearest of
 /// several), NaN when there is none
 /// @param[out] on_lines optional: how many of the points along the heading lie within on_line_m of a
 ///             map line (the lines the map does have, seen from `pose`)
-double unmapped_line(const std::vector<Eigen::Vector3d>& points, const std::vector<IcpSegment>& segments, const Pose2& pose,
+double unmapped_line(const std::vector<Detection>& detections, const std::vector<IcpSegment>& segments, const Pose2& pose,
                      const UnmappedLineOptions& options = {}, int* on_lines = nullptr);
 
 class Localizer {
