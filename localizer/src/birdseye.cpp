@@ -26,7 +26,10 @@ ridge::Band warp_band(const ridge::WarpParams& wp, int w, int h, int height) {
         if (!ridge::ground_to_image_unchecked(wp, static_cast<float>(c), static_cast<float>(r), &u, &vv)) {
             // Beyond the lens's field: not seen. What is seen near it lies towards the image's edge,
             // the bottom for the grid's near row, the top for its far one.
-            (r == 0 ? vmin : vmax) = r == 0 ? 0 : height - 1;
+            if (r == 0)
+                vmin = 0;
+            else
+                vmax = height - 1;
             return;
         }
         vmin = std::min(vmin, static_cast<int>(std::floor(vv)) - 1);
