@@ -171,6 +171,7 @@ public:
                 {"device", 0, "cpu|cuda|auto", "where the detector runs (default auto)"},
                 {"no-hypotheses", 0, "", "do not try the neighbouring lanes"},
                 {"no-across", 0, "", "register to the lane lines only, not to stop lines and crossings"},
+                {"gnss-bias", 0, "", "carry the receiver's slow bias as a state, learnt where the lines hold the car"},
                 {"report", 0, "REPORT.geojson", "where the map disagrees with the paint seen (GeoJSON, for the editor's review)"},
                 overwrite_option("TRAJ.csv"),
                 quiet_option(),
@@ -187,6 +188,7 @@ public:
         loc::require_device(opt_.detector.device);
         opt_.hypotheses = !args.has("no-hypotheses");
         opt_.across_lines = !args.has("no-across");
+        if (args.has("gnss-bias")) opt_.gnss_slow_share = 0.87, opt_.gnss_rest_share = 0.15;
         if (const auto r = args.get("report")) {
             report_ = *r;
             check_output(report_, args, {map_, log_dir_});

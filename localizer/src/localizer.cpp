@@ -65,6 +65,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     }
     const Point2 g = proj_->forward({ox.lon(), ox.lat()});
     const double sg = o_.gnss_sigma > 0 ? o_.gnss_sigma : std::clamp(ox.pos_accuracy(), 0.3, 20.0);
+    // The GNSS's error split: a slow bias, a state of its own, and the rest (see LocalizeOptions).
+    const double s_slow = o_.gnss_slow_share * sg, s_rest = o_.gnss_rest_share * sg;
     // Prediction from odometry (speed and yaw rate), or the first fix.
     Pose2 pred;
     Eigen::Matrix3d P;
@@ -72,6 +74,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (!started_) {
         pred = {g.x, g.y, ox.yaw()};
         P = Eigen::Vector3d(sg * sg, sg * sg, o_.heading_sigma * o_.heading_sigma).asDiagonal();
+        // The first fix is the position less a bias of the prior's size: the two are anticorrelated.
+        bias_.setZero();
+        bias_cov_ = Eigen::Matrix2d::Identity() * (s_slow * s_slow);
+        bias_pose_cov_.setZero();
+        bias_pose_cov_.leftCols<2>() = -bias_cov_;
     } else {
         const double dt = std::max(0.0, time - last_time_);
         const double v = last_oxts_.vf(), w = last_oxts_.wu();
@@ -96,13 +103,18 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         P = J * cov_ * J.transpose();
         P.topLeftCorner<2, 2>() += R * Eigen::Vector2d(s_along * s_along, s_across * s_across).asDiagonal() * R.transpose();
         P(2, 2) += s_head * s_head;
+        // The bias wanders back towards zero (first-order Gauss-Markov) and follows the pose's Jacobian.
+        const double phi = std::exp(-dt / std::max(o_.gnss_slow_tau_s, 1e-3));
+        bias_ *= phi;
+        bias_cov_ = phi * phi * bias_cov_ + Eigen::Matrix2d::Identity() * ((1 - phi * phi) * s_slow * s_slow);
+        bias_pose_cov_ = phi * bias_pose_cov_ * J.transpose();
     }
-    // The prior: prediction and GNSS (position) and the OXTS heading, by information.
-    // GNSS errors are a slowly wandering bias, not independent from frame to frame: each fix counts
-    // as 1 / (correlation time / frame interval) of an independent one, so a run of fixes does not
-    // pull harder than one fix per correlation time can.
+    // The prior: prediction, GNSS (position less the bias) and the OXTS heading, one Kalman update of
+    // pose and bias together. The rest of the GNSS error wanders too, not independent from frame to
+    // frame: each fix counts as 1 / (correlation time / frame interval) of an independent one, so a
+    // run of fixes does not pull harder than one fix per correlation time can.
     const double dt_fix = started_ ? std::max(time - last_time_, 1e-3) : o_.gnss_correlation_s;
-    const double sg_eff2 = sg * sg * std::max(1.0, o_.gnss_correlation_s / dt_fix);
+    const double sg_eff2 = s_rest * s_rest * std::max(1.0, o_.gnss_correlation_s / dt_fix);
     TrajRow row;
     row.gnss_fix = ox.has_fix();
     // A multipath jump: the fix leaps away from where odometry takes the car, by more than any fix
@@ -126,33 +138,48 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             fix_offset_ = off, has_fix_offset_ = true;
         }
     }
-    // The OXTS heading is the INS's own fusion: taken as it is, frame by frame (also without a fix).
-    const double w_fix = use_fix ? 1 / sg_eff2 : 0.0;
-    const Eigen::Matrix3d info_fix = Eigen::Vector3d(w_fix, w_fix, 0).asDiagonal();
-    const Eigen::Matrix3d info_heading = Eigen::Vector3d(0, 0, 1 / (o_.heading_sigma * o_.heading_sigma)).asDiagonal();
-    const Eigen::Matrix3d info_pred = P.inverse();
-    const Eigen::Vector3d xp(pred.x, pred.y, pred.theta);
-    const Eigen::Vector3d z(g.x, g.y, pred.theta + wrap_pi(ox.yaw() - pred.theta));
-    auto fuse = [&](double a, Eigen::Matrix3d& inf) {
-        inf = info_pred + a * info_fix + info_heading;
-        return Eigen::Vector3d(inf.ldlt().solve(info_pred * xp + (a * info_fix + info_heading) * z));
+    // With the bias a state, the first fix is the prediction already (without, it is fused once more,
+    // as it always was). The OXTS heading is the INS's own fusion: taken as it is, frame by frame
+    // (also without a fix).
+    using Vec5 = Eigen::Matrix<double, 5, 1>;
+    using Mat5 = Eigen::Matrix<double, 5, 5>;
+    Mat5 S0;
+    S0 << P, bias_pose_cov_.transpose(), bias_pose_cov_, bias_cov_;
+    const Vec5 s0 = (Vec5() << pred.x, pred.y, pred.theta, bias_.x(), bias_.y()).finished();
+    const bool fuse_fix = use_fix && (started_ || o_.gnss_slow_share <= 0);
+    auto fuse = [&](double a, Mat5& S) {
+        const int m = fuse_fix && a > 0 ? 3 : 1;
+        Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 5), R = Eigen::MatrixXd::Zero(m, m);
+        Eigen::VectorXd innov(m);
+        H(0, 2) = 1, R(0, 0) = o_.heading_sigma * o_.heading_sigma, innov(0) = wrap_pi(ox.yaw() - pred.theta);
+        if (m == 3) {
+            H(1, 0) = H(1, 3) = H(2, 1) = H(2, 4) = 1;
+            R(1, 1) = R(2, 2) = sg_eff2 / a;
+            innov(1) = g.x - (pred.x + bias_.x()), innov(2) = g.y - (pred.y + bias_.y());
+        }
+        const Eigen::MatrixXd K = S0 * H.transpose() * (H * S0 * H.transpose() + R).inverse();
+        const Mat5 IKH = Mat5::Identity() - K * H;
+        S = IKH * S0 * IKH.transpose() + K * R * K.transpose(); // Joseph form: stays symmetric
+        return Vec5(s0 + K * innov);
     };
-    Eigen::Matrix3d info;
-    Eigen::Vector3d mu = fuse(1.0, info);
+    Mat5 S;
+    Vec5 mu = fuse(1.0, S);
     // GNSS moves the pose at most gnss_max_rate beyond the prediction: after an outage the drift the
     // odometry gathered comes back over seconds, not in one jump. The fix then counts for less (its
     // information scaled down until the move fits), so the covariance stays honest.
     const double max_step = o_.gnss_max_rate * dt_fix;
-    if (started_ && use_fix && std::hypot(mu.x() - xp.x(), mu.y() - xp.y()) > max_step) {
+    if (started_ && fuse_fix && std::hypot(mu(0) - pred.x, mu(1) - pred.y) > max_step) {
         double lo = 0, hi = 1;
         for (int it = 0; it < 30; ++it) {
             const double a = 0.5 * (lo + hi);
-            const Eigen::Vector3d m = fuse(a, info);
-            (std::hypot(m.x() - xp.x(), m.y() - xp.y()) > max_step ? hi : lo) = a;
+            const Vec5 m = fuse(a, S);
+            (std::hypot(m(0) - pred.x, m(1) - pred.y) > max_step ? hi : lo) = a;
         }
-        mu = fuse(lo, info);
+        mu = fuse(lo, S);
     }
-    const Pose2 prior{mu.x(), mu.y(), wrap_pi(mu.z())};
+    const Pose2 prior{mu(0), mu(1), wrap_pi(mu(2))};
+    const Eigen::Matrix3d prior_cov = S.topLeftCorner<3, 3>();
+    const Eigen::Matrix3d info = prior_cov.inverse();
     // Detect and register.
     const auto dets = detector_.detect(frame.pixels.data(), frame.width, frame.height, frame.stride(), ox.roll(), ox.pitch());
     std::vector<IcpPoint> pts;
@@ -207,7 +234,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     else if (best.residual_rms > residual_gate) row.fallback = Fallback::residual;
     // Along the road the map says little, and what it says can alias (two stop lines, a crossing's
     // stripes): a jump along the heading well beyond what the prior allows is such an alias, not a fix.
-    const Eigen::Matrix3d prior_cov = info.inverse();
     const Eigen::Vector2d along(std::cos(prior.theta), std::sin(prior.theta));
     const double jump = along.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     const double s_along = std::sqrt(std::max(0.0, along.dot(prior_cov.topLeftCorner<2, 2>() * along)));
@@ -372,6 +398,32 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (row.icp_used) {
         cov_(0, 0) += o_.model_sigma * o_.model_sigma, cov_(1, 1) += o_.model_sigma * o_.model_sigma;
         cov_(2, 2) += o_.model_heading_sigma * o_.model_heading_sigma;
+    }
+    // The bias follows what the frame did to the pose (the update of a joint Gaussian from a new
+    // marginal of the pose), where that was evidence of where the car is: a strong registration on
+    // a map not found off the paint, or a lane moved to the fixes; and across the road only. Along it
+    // the paint aliases (two stop lines, a crossing's stripes) and a wrong slide learnt as the bias
+    // would stay for minutes: the fixes must keep their say there. Elsewhere (weak or doubted
+    // registrations) the bias is kept as the fixes had it: the map must not teach the GNSS its own
+    // errors, or the fixes could no longer show them.
+    {
+        const Eigen::Matrix<double, 2, 3> G = S.bottomLeftCorner<2, 3>() * info;
+        const bool learn = row.fallback == Fallback::lane_from_gnss ||
+                           (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
+        Eigen::Matrix2d B = S.bottomRightCorner<2, 2>();
+        bias_ = mu.tail<2>();
+        if (learn) {
+            const Eigen::Vector2d u(-std::sin(pose_.theta), std::cos(pose_.theta));
+            const Eigen::Matrix2d A = u * u.transpose();
+            const Eigen::Vector3d d(pose_.x - prior.x, pose_.y - prior.y, wrap_pi(pose_.theta - prior.theta));
+            bias_ += A * (G * d);
+            B -= A * (G * (prior_cov - cov_) * G.transpose()) * A;
+        }
+        // Only as much correlation with the new pose as keeps the pair a covariance.
+        const Eigen::Matrix2d C = G * cov_ * G.transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * ((B - C) + (B - C).transpose()));
+        bias_cov_ = C + es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
+        bias_pose_cov_ = G * cov_;
     }
     started_ = true;
     last_time_ = time;

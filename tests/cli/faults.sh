@@ -52,6 +52,17 @@ f = json.load(open(sys.argv[1]))["faults"]["gnss_outage"][0]
 print(f)
 sys.exit(0 if f["lateral_rms_m"] <= 0.25 and f["lateral_max_m"] <= 1.8 and f["right_lane"] == 1.0 else 1)
 PY
+# The same with the GNSS's slow bias a state (--gnss-bias), learnt before the outage: the fixes that
+# return pull less. Measured 2026-12-21: lateral RMS 0.147 m, max 1.11 m, step 0.32 m (0.206, 1.57, 0.44 without).
+"$LANEMAP" localize town.sqlite --log outage2 -o outage2b.csv -q --gnss-bias || fail "localize --gnss-bias"
+"$LANEMAP" evaluate outage2b.csv --truth outage2/ground_truth.csv --json >outage2b.json || fail "evaluate --gnss-bias"
+check "gnss_outage=10:40 with --gnss-bias: lateral RMS <= 0.18 m and below the run without, max <= 1.3 m, step <= 0.38 m, right lane 100 %" python3 - outage2b.json outage2.json <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))["faults"]["gnss_outage"][0]; g = json.load(open(sys.argv[2]))["faults"]["gnss_outage"][0]
+print(f, "without:", g["lateral_rms_m"])
+sys.exit(0 if f["lateral_rms_m"] <= 0.18 and f["lateral_rms_m"] < g["lateral_rms_m"] and f["lateral_max_m"] <= 1.3
+         and f["return_step_max_m"] <= 0.38 and f["right_lane"] == 1.0 else 1)
+PY
 
 run shift map_shift=1.0 --frames-from base
 check "map_shift=1.0: the given map is in the log" test -f shift/given_map.sqlite

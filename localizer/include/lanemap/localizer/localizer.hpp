@@ -31,6 +31,16 @@ struct LocalizeOptions {
     /// How long GNSS errors stay alike, seconds (the fast bias of the fit to the comma2k19 drive:
     /// 5.8 s); 0: every fix independent.
     double gnss_correlation_s = 5.0;
+    /// Most of a receiver's error is a slow bias (the comma2k19 fit: 1.02 m of a stated 1.17 m, over
+    /// 300 s or more; a fast part of 0.15 m over 5.8 s and 0.08 m of white noise). With a slow share
+    /// above 0 it is a state of its own, learnt across the road where a strong registration holds the
+    /// pose, so that where nothing does (paint gone, an outage's end) the fixes count less the bias.
+    /// Its stationary sigma and the rest's, as shares of the stated accuracy (`lanemap localize
+    /// --gnss-bias`: 0.87 and 0.15, from the fit), and its correlation time, seconds (> 0). Off by
+    /// default (0 and 1: every fix taken whole, its error counted as correlated over
+    /// gnss_correlation_s): on the fault table it helps the town's drives and costs the surveyed
+    /// map's a little (localizer/README.md).
+    double gnss_slow_share = 0.0, gnss_rest_share = 1.0, gnss_slow_tau_s = 300.0;
     /// Odometry: speed scale error (fraction of the distance), speed noise (m/s), yaw-rate noise and
     /// gyro bias (rad/s), yaw-rate error (fraction), and how long the scale error and the bias stay
     /// alike (seconds). None lower than the real drive's fit (odometry_model.hpp: 0.8 %, 0.05 m/s,
@@ -190,6 +200,9 @@ private:
     bool started_ = false;
     Pose2 pose_;
     Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
+    Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();          ///< the GNSS's slow bias (fix minus position), metres east and north
+    Eigen::Matrix2d bias_cov_ = Eigen::Matrix2d::Zero();      ///< ... its covariance
+    Eigen::Matrix<double, 2, 3> bias_pose_cov_ = Eigen::Matrix<double, 2, 3>::Zero(); ///< ... and its covariance with the pose
     double last_time_ = 0;
     double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
