@@ -58,7 +58,10 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
         built.road.name = w.proto.name;
         built.road.layout = w.proto.layout;
         built.way = e.way;
+        // Every vector at its size: held for the whole extract until written (push_back's doubling
+        // left a third of a big extract's network as slack).
         built.road.geometry.clear();
+        built.road.geometry.reserve(local.size());
         for (const auto& p : local) built.road.geometry.push_back(proj.reverse(p));
         built.road.from_node = e.from;
         built.road.to_node = e.to;
@@ -136,6 +139,7 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
                 after = window(e.after, kept(e.after_edge, e.after_at_start), local.back());
             }
             const auto& lines = w.proto.layout.markings;
+            built.markings.reserve(lines.size());
             for (std::size_t k = 0; k < lines.size(); ++k) {
                 Marking m;
                 m.osm_way_id = w.proto.osm_way_id;
@@ -148,6 +152,7 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
                                  : offset_through(piece, before, after, lines[k].offset, oo, e.own_start, e.own_end);
                 // A fold cut across the whole piece leaves nothing of it: then the piece on its own.
                 if (g.size() < 2) g = offset_polyline(piece, lines[k].offset, oo);
+                m.geometry.reserve(g.size());
                 for (const auto& p : g) m.geometry.push_back(proj.reverse(p));
                 built.markings.push_back(std::move(m));
             }

@@ -108,35 +108,59 @@ template <bool Avx2>
                                              const ridge::Band& band, BirdsEye& out) {
     using ridge::kWarpSpan;
     const int w = out.grey.width, h = out.grey.height;
-    const int vmin = band.vmin, vmax = band.vmax;
     // 4 bytes of padding: the AVX2 sampler reads a 2x2 neighbourhood as two 32-bit words.
     out.source.resize(static_cast<std::size_t>(width) * height + 4);
-    for (int y = vmin; y <= vmax; ++y) {
-        const std::uint8_t* p = bgr + static_cast<long>(y) * stride;
-        std::uint8_t* o = out.source.data() + static_cast<std::size_t>(y) * width;
-        for (int x = 0; x < width; ++x) o[x] = static_cast<std::uint8_t>(ridge::paint_grey(p + 3 * x));
-    }
-    const std::uint8_t* src = out.source.data();
-    std::vector<float>& us = out.scratch_u;
-    std::vector<float>& vs = out.scratch_v;
-    const int spans = (w + kWarpSpan - 1) / kWarpSpan;
-    us.resize(static_cast<std::size_t>(spans) * kWarpSpan), vs.resize(us.size());
-    out.anchor_u.resize(static_cast<std::size_t>(spans) + 1), out.anchor_v.resize(out.anchor_u.size());
+    const int spans = (w + kWarpSpan - 1) / kWarpSpan, stride_a = spans + 1;
+    out.anchor_u.resize(static_cast<std::size_t>(stride_a) * h), out.anchor_v.resize(out.anchor_u.size());
     out.anchor_front.resize(out.anchor_u.size());
-    float* __restrict au = out.anchor_u.data();
-    float* __restrict av = out.anchor_v.data();
-    std::uint8_t* __restrict front = out.anchor_front.data();
+    // Pass 0: every row's span anchors (as warp_coord computes them), and from them the columns of
+    // each camera row that some sample may read: a grid row maps to a curve across the image, so the
+    // far rows see only the middle of theirs. Only those pixels are converted to grey (the samples
+    // interpolate between anchors, inside their box; a pixel's margin covers the rounding).
+    out.row_lo.assign(static_cast<std::size_t>(height), width), out.row_hi.assign(static_cast<std::size_t>(height), -1);
+    int* __restrict lo = out.row_lo.data();
+    int* __restrict hi = out.row_hi.data();
     for (int r = 0; r < h; ++r) {
-        std::uint8_t* g = out.grey.pixels.data() + static_cast<std::size_t>(r) * w;
-        std::uint8_t* v = out.valid.data() + static_cast<std::size_t>(r) * w;
+        float* __restrict au = out.anchor_u.data() + static_cast<std::size_t>(r) * stride_a;
+        float* __restrict av = out.anchor_v.data() + static_cast<std::size_t>(r) * stride_a;
+        std::uint8_t* __restrict front = out.anchor_front.data() + static_cast<std::size_t>(r) * stride_a;
         const float fr = static_cast<float>(r);
-        // Pass 1: source coordinates of the row: the span anchors (as warp_coord computes them), then
-        // the interpolation between them, each a loop the compiler vectorises.
         for (int k = 0; k <= spans; ++k) {
             const float c = static_cast<float>(k * kWarpSpan);
             const bool field = ridge::ground_to_image_unchecked(wp, c, fr, &au[k], &av[k]);
             front[k] = ridge::in_front(wp, c, fr) && field;
         }
+        float umin = 1e30f, umax = -1e30f, vlo = 1e30f, vhi = -1e30f;
+        for (int k = 0; k < spans; ++k) {
+            if (!(front[k] && front[k + 1])) continue;
+            umin = std::min({umin, au[k], au[k + 1]}), umax = std::max({umax, au[k], au[k + 1]});
+            vlo = std::min({vlo, av[k], av[k + 1]}), vhi = std::max({vhi, av[k], av[k + 1]});
+        }
+        if (umin > umax) continue;
+        const int c0 = static_cast<int>(std::clamp(std::floor(umin) - 1.0f, 0.0f, static_cast<float>(width - 1)));
+        const int c1 = static_cast<int>(std::clamp(std::floor(umax) + 2.0f, 0.0f, static_cast<float>(width - 1)));
+        const int y0 = static_cast<int>(std::clamp(std::floor(vlo) - 1.0f, static_cast<float>(band.vmin), static_cast<float>(band.vmax)));
+        const int y1 = static_cast<int>(std::clamp(std::floor(vhi) + 2.0f, static_cast<float>(band.vmin), static_cast<float>(band.vmax)));
+        for (int y = y0; y <= y1; ++y) lo[y] = std::min(lo[y], c0), hi[y] = std::max(hi[y], c1);
+    }
+    for (int y = band.vmin; y <= band.vmax; ++y) {
+        const int x0 = lo[y], n = hi[y] - x0 + 1; // locals: the loop below vectorises
+        const std::uint8_t* __restrict p = bgr + static_cast<long>(y) * stride + 3L * x0;
+        std::uint8_t* __restrict o = out.source.data() + static_cast<std::size_t>(y) * width + x0;
+        for (int x = 0; x < n; ++x) o[x] = static_cast<std::uint8_t>(ridge::paint_grey(p + 3 * x));
+    }
+    const std::uint8_t* src = out.source.data();
+    std::vector<float>& us = out.scratch_u;
+    std::vector<float>& vs = out.scratch_v;
+    us.resize(static_cast<std::size_t>(spans) * kWarpSpan), vs.resize(us.size());
+    for (int r = 0; r < h; ++r) {
+        std::uint8_t* g = out.grey.pixels.data() + static_cast<std::size_t>(r) * w;
+        std::uint8_t* v = out.valid.data() + static_cast<std::size_t>(r) * w;
+        const float* __restrict au = out.anchor_u.data() + static_cast<std::size_t>(r) * stride_a;
+        const float* __restrict av = out.anchor_v.data() + static_cast<std::size_t>(r) * stride_a;
+        const std::uint8_t* __restrict front = out.anchor_front.data() + static_cast<std::size_t>(r) * stride_a;
+        // Pass 1: source coordinates of the row: the interpolation between its anchors, a loop the
+        // compiler vectorises.
         for (int k = 0; k < spans; ++k) {
             const bool ok = front[k] && front[k + 1];
             float* __restrict uo = us.data() + static_cast<std::size_t>(k) * kWarpSpan;

@@ -13,8 +13,9 @@ struct BirdsEye {
     std::vector<std::uint8_t> valid; ///< 1 where the ground pixel is seen by the camera
     std::vector<std::uint8_t> source; ///< scratch: the camera rows the grid sees, in grey
     std::vector<float> scratch_u, scratch_v; ///< scratch: a row's source coordinates
-    std::vector<float> anchor_u, anchor_v;   ///< scratch: a row's span anchors
+    std::vector<float> anchor_u, anchor_v;   ///< scratch: every row's span anchors
     std::vector<std::uint8_t> anchor_front;  ///< scratch: whether each anchor is in view (in front, within the lens field)
+    std::vector<int> row_lo, row_hi;         ///< scratch: per camera row, the columns some sample may read
 };
 
 /// The camera rows a grid of w x h pixels sees (the warp converts only those to grey), for a camera
