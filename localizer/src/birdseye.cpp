@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace lanemap::loc {
 
@@ -56,48 +57,78 @@ void sample_row(const float* us, const float* vs, int first, int n, const std::u
 }
 
 #if LANEMAP_HAVE_AVX2_PATH
-// The same, 8 pixels at a time with AVX2 gathers: sample_seen, fixed_coord and sample_fixed lane by
-// lane (the same float compares and roundings, the same integer products). The 2x2 neighbourhood is
-// one 32-bit load per row (the source has 4 bytes of padding). Returns the first pixel left undone.
-LANEMAP_TARGET_AVX2 int sample_row_avx2(const float* us, const float* vs, int n, const std::uint8_t* src, int width,
-                                        const ridge::Band& band, std::uint8_t* g, std::uint8_t* v) {
+// The same for 8 pixels with AVX2 gathers: sample_seen, fixed_coord and sample_fixed lane by lane (the
+// same float compares and roundings, the same integer products). The 2x2 neighbourhood is one 32-bit
+// load per row (the source has 4 bytes of padding).
+struct Sampler8 {
+    __m256 zero, umax, vmin, vmax, scale, half;
+    __m256i m, vone, bytes, stride, round;
+    const int* base;
+};
+
+LANEMAP_TARGET_AVX2 inline Sampler8 make_sampler8(const std::uint8_t* src, int width, const ridge::Band& band) {
     constexpr int one = 1 << ridge::kSubpixelBits, mask = one - 1;
-    const __m256 zero = _mm256_setzero_ps();
-    const __m256 umax = _mm256_set1_ps(static_cast<float>(width - 1) - 1e-3f);
-    const __m256 vmin = _mm256_set1_ps(static_cast<float>(band.vmin));
-    const __m256 vmax = _mm256_set1_ps(static_cast<float>(band.vmax) - 1e-3f);
-    const __m256 scale = _mm256_set1_ps(static_cast<float>(one)), half = _mm256_set1_ps(0.5f);
-    const __m256i m = _mm256_set1_epi32(mask), vone = _mm256_set1_epi32(one), bytes = _mm256_set1_epi32(0xff);
-    const __m256i stride = _mm256_set1_epi32(width), round = _mm256_set1_epi32(1 << (2 * ridge::kSubpixelBits - 1));
-    const int* base = reinterpret_cast<const int*>(src);
-    int c = 0;
-    for (; c + 8 <= n; c += 8) {
-        const __m256 u = _mm256_loadu_ps(us + c), vv = _mm256_loadu_ps(vs + c);
-        const __m256 seen_f = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(u, zero, _CMP_GE_OQ), _mm256_cmp_ps(u, umax, _CMP_LE_OQ)),
-                                            _mm256_and_ps(_mm256_cmp_ps(vv, vmin, _CMP_GE_OQ), _mm256_cmp_ps(vv, vmax, _CMP_LE_OQ)));
-        const __m256i seen = _mm256_castps_si256(seen_f);
-        // Unseen lanes sample pixel 0 (any address inside), then give 0.
-        const __m256i iu = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(u, scale), half)), seen);
-        const __m256i iv = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(vv, scale), half)), seen);
-        const __m256i fx = _mm256_and_si256(iu, m), fy = _mm256_and_si256(iv, m);
-        const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srai_epi32(iv, ridge::kSubpixelBits), stride),
-                                             _mm256_srai_epi32(iu, ridge::kSubpixelBits));
-        const __m256i t = _mm256_i32gather_epi32(base, idx, 1);
-        const __m256i b = _mm256_i32gather_epi32(base, _mm256_add_epi32(idx, stride), 1);
-        const __m256i gx = _mm256_sub_epi32(vone, fx), gy = _mm256_sub_epi32(vone, fy);
-        const __m256i top = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(t, bytes), gx),
-                                             _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(t, 8), bytes), fx));
-        const __m256i bottom = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(b, bytes), gx),
-                                                _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(b, 8), bytes), fx));
-        __m256i r = _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(top, gy), _mm256_mullo_epi32(bottom, fy)), round);
-        r = _mm256_and_si256(_mm256_srli_epi32(r, 2 * ridge::kSubpixelBits), seen);
-        const __m128i r16 = _mm_packus_epi32(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(g + c), _mm_packus_epi16(r16, r16));
-        const __m256i s1 = _mm256_and_si256(seen, _mm256_set1_epi32(1));
-        const __m128i s16 = _mm_packus_epi32(_mm256_castsi256_si128(s1), _mm256_extracti128_si256(s1, 1));
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(v + c), _mm_packus_epi16(s16, s16));
+    return {_mm256_setzero_ps(),
+            _mm256_set1_ps(static_cast<float>(width - 1) - 1e-3f),
+            _mm256_set1_ps(static_cast<float>(band.vmin)),
+            _mm256_set1_ps(static_cast<float>(band.vmax) - 1e-3f),
+            _mm256_set1_ps(static_cast<float>(one)),
+            _mm256_set1_ps(0.5f),
+            _mm256_set1_epi32(mask),
+            _mm256_set1_epi32(one),
+            _mm256_set1_epi32(0xff),
+            _mm256_set1_epi32(width),
+            _mm256_set1_epi32(1 << (2 * ridge::kSubpixelBits - 1)),
+            reinterpret_cast<const int*>(src)};
+}
+
+LANEMAP_TARGET_AVX2 inline void sample8(const Sampler8& s, __m256 u, __m256 vv, std::uint8_t* g, std::uint8_t* v) {
+    const __m256 seen_f = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(u, s.zero, _CMP_GE_OQ), _mm256_cmp_ps(u, s.umax, _CMP_LE_OQ)),
+                                        _mm256_and_ps(_mm256_cmp_ps(vv, s.vmin, _CMP_GE_OQ), _mm256_cmp_ps(vv, s.vmax, _CMP_LE_OQ)));
+    const __m256i seen = _mm256_castps_si256(seen_f);
+    // Unseen lanes sample pixel 0 (any address inside), then give 0.
+    const __m256i iu = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(u, s.scale), s.half)), seen);
+    const __m256i iv = _mm256_and_si256(_mm256_cvttps_epi32(_mm256_add_ps(_mm256_mul_ps(vv, s.scale), s.half)), seen);
+    const __m256i fx = _mm256_and_si256(iu, s.m), fy = _mm256_and_si256(iv, s.m);
+    const __m256i idx = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_srai_epi32(iv, ridge::kSubpixelBits), s.stride),
+                                         _mm256_srai_epi32(iu, ridge::kSubpixelBits));
+    const __m256i t = _mm256_i32gather_epi32(s.base, idx, 1);
+    const __m256i b = _mm256_i32gather_epi32(s.base, _mm256_add_epi32(idx, s.stride), 1);
+    const __m256i gx = _mm256_sub_epi32(s.vone, fx), gy = _mm256_sub_epi32(s.vone, fy);
+    const __m256i top = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(t, s.bytes), gx),
+                                         _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(t, 8), s.bytes), fx));
+    const __m256i bottom = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(b, s.bytes), gx),
+                                            _mm256_mullo_epi32(_mm256_and_si256(_mm256_srli_epi32(b, 8), s.bytes), fx));
+    __m256i r = _mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(top, gy), _mm256_mullo_epi32(bottom, fy)), s.round);
+    r = _mm256_and_si256(_mm256_srli_epi32(r, 2 * ridge::kSubpixelBits), seen);
+    const __m128i r16 = _mm_packus_epi32(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(g), _mm_packus_epi16(r16, r16));
+    const __m256i s1 = _mm256_and_si256(seen, _mm256_set1_epi32(1));
+    const __m128i s16 = _mm_packus_epi32(_mm256_castsi256_si128(s1), _mm256_extracti128_si256(s1, 1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(v), _mm_packus_epi16(s16, s16));
+}
+
+// A row's spans, one 8-lane vector each (kWarpSpan is 8): lerp_source's t * (u1 - u0) + u0 lane by
+// lane (no FMA on this target: the same roundings), sampled at once. Returns the first pixel left
+// undone (the last, partial span).
+LANEMAP_TARGET_AVX2 int warp_row_avx2(const float* au, const float* av, const std::uint8_t* front, int w, const Sampler8& s,
+                                      std::uint8_t* g, std::uint8_t* v) {
+    static_assert(ridge::kWarpSpan == 8, "one vector a span");
+    const __m256 steps = _mm256_mul_ps(_mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_ps(1.0f / ridge::kWarpSpan));
+    const int full = w / ridge::kWarpSpan;
+    for (int k = 0; k < full; ++k) {
+        std::uint8_t* gk = g + k * ridge::kWarpSpan;
+        std::uint8_t* vk = v + k * ridge::kWarpSpan;
+        if (!(front[k] && front[k + 1])) {
+            std::memset(gk, 0, ridge::kWarpSpan), std::memset(vk, 0, ridge::kWarpSpan);
+            continue;
+        }
+        const __m256 u0 = _mm256_set1_ps(au[k]), v0 = _mm256_set1_ps(av[k]);
+        const __m256 u = _mm256_add_ps(u0, _mm256_mul_ps(steps, _mm256_sub_ps(_mm256_set1_ps(au[k + 1]), u0)));
+        const __m256 vv = _mm256_add_ps(v0, _mm256_mul_ps(steps, _mm256_sub_ps(_mm256_set1_ps(av[k + 1]), v0)));
+        sample8(s, u, vv, gk, vk);
     }
-    return c;
+    return full * ridge::kWarpSpan;
 }
 #endif
 
@@ -153,15 +184,24 @@ template <bool Avx2>
     std::vector<float>& us = out.scratch_u;
     std::vector<float>& vs = out.scratch_v;
     us.resize(static_cast<std::size_t>(spans) * kWarpSpan), vs.resize(us.size());
+#if LANEMAP_HAVE_AVX2_PATH
+    [[maybe_unused]] Sampler8 sampler;
+    if constexpr (Avx2) sampler = make_sampler8(src, width, band);
+#endif
     for (int r = 0; r < h; ++r) {
         std::uint8_t* g = out.grey.pixels.data() + static_cast<std::size_t>(r) * w;
         std::uint8_t* v = out.valid.data() + static_cast<std::size_t>(r) * w;
         const float* __restrict au = out.anchor_u.data() + static_cast<std::size_t>(r) * stride_a;
         const float* __restrict av = out.anchor_v.data() + static_cast<std::size_t>(r) * stride_a;
         const std::uint8_t* __restrict front = out.anchor_front.data() + static_cast<std::size_t>(r) * stride_a;
-        // Pass 1: source coordinates of the row: the interpolation between its anchors, a loop the
-        // compiler vectorises.
-        for (int k = 0; k < spans; ++k) {
+        int first = 0;
+#if LANEMAP_HAVE_AVX2_PATH
+        // AVX2: each span interpolated and sampled in registers.
+        if constexpr (Avx2) first = warp_row_avx2(au, av, front, w, sampler, g, v);
+#endif
+        // Pass 1: source coordinates of the row (what is left of it): the interpolation between its
+        // anchors, a loop the compiler vectorises.
+        for (int k = first / kWarpSpan; k < spans; ++k) {
             const bool ok = front[k] && front[k + 1];
             float* __restrict uo = us.data() + static_cast<std::size_t>(k) * kWarpSpan;
             float* __restrict vo = vs.data() + static_cast<std::size_t>(k) * kWarpSpan;
@@ -174,10 +214,6 @@ template <bool Avx2>
             }
         }
         // Pass 2: fixed-point bilinear samples.
-        int first = 0;
-#if LANEMAP_HAVE_AVX2_PATH
-        if constexpr (Avx2) first = sample_row_avx2(us.data(), vs.data(), w, src, width, band, g, v);
-#endif
         sample_row(us.data(), vs.data(), first, w, src, width, band, g, v);
     }
 }
