@@ -73,7 +73,8 @@ void link_and_filter(std::vector<RidgePoint>& points, const RidgeOptions& option
                     if (dx * dx + dy * dy > reach * reach) continue;
                     // Directions must agree within 30 degrees, and b must lie along a's line, not
                     // beside it: side by side points are a cloud of texture or two lines.
-                    if (std::fabs(std::sin(a.angle - b.angle)) > 0.5f) continue;
+                    // (sin(a - b) from the directions computed once: no sine a pair.)
+                    if (std::fabs(sin_a[i] * cos_a[static_cast<std::size_t>(j)] - cos_a[i] * sin_a[static_cast<std::size_t>(j)]) > 0.5f) continue;
                     const float lateral = std::fabs(-dx * sin_a[i] + dy * cos_a[i]);
                     if (lateral > 0.5f * static_cast<float>(1 << std::max(a.level, b.level)) + 0.5f) continue;
                     uf.unite(static_cast<int>(i), j);
