@@ -17,6 +17,7 @@ add_library(lanemap_localizer
   src/map_source.cpp
   src/drive_log.cpp
   src/localizer.cpp
+  src/pose_bias.cpp
   src/map_findings.cpp
   src/unmapped_lines.cpp)
 add_library(lanemap::localizer ALIAS lanemap_localizer)

@@ -74,11 +74,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (!started_) {
         pred = {g.x, g.y, ox.yaw()};
         P = Eigen::Vector3d(sg * sg, sg * sg, o_.heading_sigma * o_.heading_sigma).asDiagonal();
-        // The first fix is the position less a bias of the prior's size: the two are anticorrelated.
-        bias_.setZero();
-        bias_cov_ = Eigen::Matrix2d::Identity() * (s_slow * s_slow);
-        bias_pose_cov_.setZero();
-        bias_pose_cov_.leftCols<2>() = -bias_cov_;
+        bias_ = GnssBias::at_first_fix(s_slow);
     } else {
         const double dt = std::max(0.0, time - last_time_);
         const double v = last_oxts_.vf(), w = last_oxts_.wu();
@@ -103,11 +99,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         P = J * cov_ * J.transpose();
         P.topLeftCorner<2, 2>() += R * Eigen::Vector2d(s_along * s_along, s_across * s_across).asDiagonal() * R.transpose();
         P(2, 2) += s_head * s_head;
-        // The bias wanders back towards zero (first-order Gauss-Markov) and follows the pose's Jacobian.
-        const double phi = std::exp(-dt / std::max(o_.gnss_slow_tau_s, 1e-3));
-        bias_ *= phi;
-        bias_cov_ = phi * phi * bias_cov_ + Eigen::Matrix2d::Identity() * ((1 - phi * phi) * s_slow * s_slow);
-        bias_pose_cov_ = phi * bias_pose_cov_ * J.transpose();
+        bias_.predict(J, dt, o_.gnss_slow_tau_s, s_slow);
     }
     // The prior: prediction, GNSS (position less the bias) and the OXTS heading, one Kalman update of
     // pose and bias together. The rest of the GNSS error wanders too, not independent from frame to
@@ -141,26 +133,14 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // With the bias a state, the first fix is the prediction already (without, it is fused once more,
     // as it always was). The OXTS heading is the INS's own fusion: taken as it is, frame by frame
     // (also without a fix).
-    using Vec5 = Eigen::Matrix<double, 5, 1>;
-    using Mat5 = Eigen::Matrix<double, 5, 5>;
-    Mat5 S0;
-    S0 << P, bias_pose_cov_.transpose(), bias_pose_cov_, bias_cov_;
-    const Vec5 s0 = (Vec5() << pred.x, pred.y, pred.theta, bias_.x(), bias_.y()).finished();
+    const Mat5 S0 = bias_.joint_cov(P);
+    const Vec5 s0 = bias_.joint_mean({pred.x, pred.y, pred.theta});
     const bool fuse_fix = use_fix && (started_ || o_.gnss_slow_share <= 0);
+    const double heading_innovation = wrap_pi(ox.yaw() - pred.theta);
+    const Eigen::Vector2d fix_innovation(g.x - (pred.x + bias_.mean.x()), g.y - (pred.y + bias_.mean.y()));
     auto fuse = [&](double a, Mat5& S) {
-        const int m = fuse_fix && a > 0 ? 3 : 1;
-        Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, 5), R = Eigen::MatrixXd::Zero(m, m);
-        Eigen::VectorXd innov(m);
-        H(0, 2) = 1, R(0, 0) = o_.heading_sigma * o_.heading_sigma, innov(0) = wrap_pi(ox.yaw() - pred.theta);
-        if (m == 3) {
-            H(1, 0) = H(1, 3) = H(2, 1) = H(2, 4) = 1;
-            R(1, 1) = R(2, 2) = sg_eff2 / a;
-            innov(1) = g.x - (pred.x + bias_.x()), innov(2) = g.y - (pred.y + bias_.y());
-        }
-        const Eigen::MatrixXd K = S0 * H.transpose() * (H * S0 * H.transpose() + R).inverse();
-        const Mat5 IKH = Mat5::Identity() - K * H;
-        S = IKH * S0 * IKH.transpose() + K * R * K.transpose(); // Joseph form: stays symmetric
-        return Vec5(s0 + K * innov);
+        return update_pose_bias(s0, S0, heading_innovation, o_.heading_sigma * o_.heading_sigma, fuse_fix && a > 0, fix_innovation,
+                                sg_eff2 / a, S);
     };
     Mat5 S;
     Vec5 mu = fuse(1.0, S);
@@ -399,32 +379,16 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         cov_(0, 0) += o_.model_sigma * o_.model_sigma, cov_(1, 1) += o_.model_sigma * o_.model_sigma;
         cov_(2, 2) += o_.model_heading_sigma * o_.model_heading_sigma;
     }
-    // The bias follows what the frame did to the pose (the update of a joint Gaussian from a new
-    // marginal of the pose), where that was evidence of where the car is: a strong registration on
-    // a map not found off the paint, or a lane moved to the fixes; and across the road only. Along it
-    // the paint aliases (two stop lines, a crossing's stripes) and a wrong slide learnt as the bias
-    // would stay for minutes: the fixes must keep their say there. Elsewhere (weak or doubted
-    // registrations) the bias is kept as the fixes had it: the map must not teach the GNSS its own
-    // errors, or the fixes could no longer show them.
-    {
-        const Eigen::Matrix<double, 2, 3> G = S.bottomLeftCorner<2, 3>() * info;
-        const bool learn = row.fallback == Fallback::lane_from_gnss ||
-                           (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
-        Eigen::Matrix2d B = S.bottomRightCorner<2, 2>();
-        bias_ = mu.tail<2>();
-        if (learn) {
-            const Eigen::Vector2d u(-std::sin(pose_.theta), std::cos(pose_.theta));
-            const Eigen::Matrix2d A = u * u.transpose();
-            const Eigen::Vector3d d(pose_.x - prior.x, pose_.y - prior.y, wrap_pi(pose_.theta - prior.theta));
-            bias_ += A * (G * d);
-            B -= A * (G * (prior_cov - cov_) * G.transpose()) * A;
-        }
-        // Only as much correlation with the new pose as keeps the pair a covariance.
-        const Eigen::Matrix2d C = G * cov_ * G.transpose();
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * ((B - C) + (B - C).transpose()));
-        bias_cov_ = C + es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
-        bias_pose_cov_ = G * cov_;
-    }
+    // The bias follows what the frame did to the pose where that was evidence of where the car is: a
+    // strong registration on a map not found off the paint, or a lane moved to the fixes; and across
+    // the road only. Along it the paint aliases (two stop lines, a crossing's stripes) and a wrong
+    // slide learnt as the bias would stay for minutes: the fixes must keep their say there. Elsewhere
+    // (weak or doubted registrations) the frame does not move the bias: the map must not teach the
+    // GNSS its own errors, or the fixes could no longer show them. (The next fixes still credit to the
+    // bias what a well-held pose leaves of them, as the joint Gaussian says.)
+    const bool learn = row.fallback == Fallback::lane_from_gnss ||
+                       (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
+    bias_.after_frame(mu, S, {prior.x, prior.y, prior.theta}, {pose_.x, pose_.y, pose_.theta}, cov_, learn);
     started_ = true;
     last_time_ = time;
     last_oxts_ = ox;

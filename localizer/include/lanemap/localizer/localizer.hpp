@@ -9,6 +9,7 @@
 #include "lanemap/localizer/icp.hpp"
 #include "lanemap/localizer/image_io.hpp"
 #include "lanemap/localizer/map_source.hpp"
+#include "lanemap/localizer/pose_bias.hpp"
 
 #include <Eigen/Core>
 
@@ -200,9 +201,7 @@ private:
     bool started_ = false;
     Pose2 pose_;
     Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
-    Eigen::Vector2d bias_ = Eigen::Vector2d::Zero();          ///< the GNSS's slow bias (fix minus position), metres east and north
-    Eigen::Matrix2d bias_cov_ = Eigen::Matrix2d::Zero();      ///< ... its covariance
-    Eigen::Matrix<double, 2, 3> bias_pose_cov_ = Eigen::Matrix<double, 2, 3>::Zero(); ///< ... and its covariance with the pose
+    GnssBias bias_; ///< the GNSS's slow bias beside the pose (all zero unless LocalizeOptions::gnss_slow_share > 0)
     double last_time_ = 0;
     double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
