@@ -188,7 +188,7 @@ public:
         loc::require_device(opt_.detector.device);
         opt_.hypotheses = !args.has("no-hypotheses");
         opt_.across_lines = !args.has("no-across");
-        if (args.has("gnss-bias")) opt_.gnss_slow_share = 0.87, opt_.gnss_rest_share = 0.15;
+        if (args.has("gnss-bias")) opt_.use_gnss_bias();
         if (const auto r = args.get("report")) {
             report_ = *r;
             check_output(report_, args, {map_, log_dir_});

@@ -135,7 +135,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // (also without a fix).
     const Mat5 S0 = bias_.joint_cov(P);
     const Vec5 s0 = bias_.joint_mean({pred.x, pred.y, pred.theta});
-    const bool fuse_fix = use_fix && (started_ || o_.gnss_slow_share <= 0);
+    const bool fuse_fix = use_fix && (started_ || !o_.gnss_bias_state());
     const double heading_innovation = wrap_pi(ox.yaw() - pred.theta);
     const Eigen::Vector2d fix_innovation(g.x - (pred.x + bias_.mean.x()), g.y - (pred.y + bias_.mean.y()));
     auto fuse = [&](double a, Mat5& S) {
@@ -386,9 +386,12 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // (weak or doubted registrations) the frame does not move the bias: the map must not teach the
     // GNSS its own errors, or the fixes could no longer show them. (The next fixes still credit to the
     // bias what a well-held pose leaves of them, as the joint Gaussian says.)
-    const bool learn = row.fallback == Fallback::lane_from_gnss ||
-                       (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
-    bias_.after_frame(mu, S, {prior.x, prior.y, prior.theta}, {pose_.x, pose_.y, pose_.theta}, cov_, learn);
+    // (Without the state the bias stays zero: nothing to update.)
+    if (o_.gnss_bias_state()) {
+        const bool learn = row.fallback == Fallback::lane_from_gnss ||
+                           (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
+        bias_.after_frame(mu, S, {prior.x, prior.y, prior.theta}, {pose_.x, pose_.y, pose_.theta}, cov_, learn);
+    }
     started_ = true;
     last_time_ = time;
     last_oxts_ = ox;

@@ -42,6 +42,9 @@ struct LocalizeOptions {
     /// gnss_correlation_s): on the fault table it helps the town's drives and costs the surveyed
     /// map's a little (localizer/README.md).
     double gnss_slow_share = 0.0, gnss_rest_share = 1.0, gnss_slow_tau_s = 300.0;
+    /// The bias state on, with the fit's shares (`lanemap localize --gnss-bias`).
+    void use_gnss_bias() { gnss_slow_share = 0.87, gnss_rest_share = 0.15; }
+    bool gnss_bias_state() const { return gnss_slow_share > 0; }
     /// Odometry: speed scale error (fraction of the distance), speed noise (m/s), yaw-rate noise and
     /// gyro bias (rad/s), yaw-rate error (fraction), and how long the scale error and the bias stay
     /// alike (seconds). None lower than the real drive's fit (odometry_model.hpp: 0.8 %, 0.05 m/s,
