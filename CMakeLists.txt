@@ -46,6 +46,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GDAL REQUIRED)
 
 include(LanemapWarnings)
+include(LanemapSoname)
 
 add_subdirectory(schema)
 add_subdirectory(generator)

@@ -1,6 +1,6 @@
 # cmake --install: the programs, the JOSM paint style and a manual page per command (written from the
 # programs' --help texts at build time) where Debian expects them; CPack builds a .deb whose
-# dependencies dpkg-shlibdeps reads off the binaries.
+# dependencies dpkg-shlibdeps reads off the binaries (and the libraries opened on first use).
 include(GNUInstallDirs)
 # Installing (and cpack) takes what the build made, never builds: a package made beside a running
 # test suite must not replace the binaries the tests run.
@@ -39,6 +39,16 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# GDAL and OpenCV's image codecs are opened on first use (dlopen), so dpkg-shlibdeps does not see them
+# in the binaries: their packages are named here (CPack adds what it reads off the binaries).
+set(lanemap_dlopen_packages "")
+foreach(lib "${GDAL_LIBRARY}" "${OpenCVParts_imgcodecs_LIBRARY}")
+  lanemap_debian_package(pkg "${lib}")
+  if(pkg)
+    list(APPEND lanemap_dlopen_packages "${pkg}")
+  endif()
+endforeach()
+list(JOIN lanemap_dlopen_packages ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 include(CPack)

@@ -31,5 +31,5 @@ add_library(lanemap::generator ALIAS lanemap_generator)
 target_include_directories(lanemap_generator PUBLIC include)
 target_link_libraries(lanemap_generator
   PUBLIC lanemap::map
-  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS ZLIB::ZLIB GDAL::GDAL)
+  PRIVATE Osmium::Osmium nlohmann_json::nlohmann_json PkgConfig::GEOS ZLIB::ZLIB)
 lanemap_warnings(lanemap_generator)

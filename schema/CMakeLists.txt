@@ -21,6 +21,8 @@ add_library(lanemap_map
   src/output_guard.cpp
   src/temp_registry.cpp
   src/tiles.cpp
+  src/gdal_api.cpp
+  src/lazy_library.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
 add_library(lanemap::map ALIAS lanemap_map)
 target_include_directories(lanemap_map
@@ -28,8 +30,20 @@ target_include_directories(lanemap_map
   PRIVATE src)
 target_link_libraries(lanemap_map
   PUBLIC ${GeographicLib_LIBRARIES}
-  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB GDAL::GDAL)
+  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_include_directories(lanemap_map PRIVATE ${Protozero_INCLUDE_DIR})
 target_include_directories(lanemap_map PUBLIC ${GeographicLib_INCLUDE_DIRS})
+# GDAL's headers only: the library is opened on first use (src/gdal_api.cpp), not linked.
+target_include_directories(lanemap_map PUBLIC $<TARGET_PROPERTY:GDAL::GDAL,INTERFACE_INCLUDE_DIRECTORIES>)
+set(_gdal_lib "${GDAL_LIBRARY}")
+if(NOT _gdal_lib)
+  get_target_property(_gdal_lib GDAL::GDAL LOCATION)
+endif()
+lanemap_soname(LANEMAP_GDAL_SONAME "${_gdal_lib}")
+lanemap_debian_package(_gdal_pkg "${_gdal_lib}")
+if(NOT _gdal_pkg)
+  set(_gdal_pkg "GDAL")
+endif()
+set_source_files_properties(src/gdal_api.cpp PROPERTIES COMPILE_DEFINITIONS "LANEMAP_GDAL_SONAME=\"${LANEMAP_GDAL_SONAME}\";LANEMAP_GDAL_PACKAGE=\"${_gdal_pkg}\"")
 target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")
 lanemap_warnings(lanemap_map)

@@ -1,12 +1,10 @@
 #include "lanemap/generator/vector_import.hpp"
 
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/gdal_api.hpp"
 
 #include "xml_text.hpp"
 
-#include <gdal.h>
-#include <ogr_api.h>
-#include <ogr_srs_api.h>
 
 #include <cmath>
 #include <cstdio>
@@ -45,54 +43,54 @@ bool is_osm_file(const std::string& p) {
 
 long vector_to_osm(const std::string& source, const std::vector<FieldMapping>& fields, const std::map<std::string, std::string>& tags,
                    const std::string& osm_path) {
-    GDALAllRegister();
-    CPLSetErrorHandler(CPLQuietErrorHandler); // its last message goes into ours (one stderr line)
-    std::unique_ptr<void, void (*)(void*)> ds(GDALOpenEx(source.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr),
-                                              [](void* p) { if (p) GDALClose(p); });
-    if (!ds) throw InputError("cannot open '" + source + "' as an OSM file or a GDAL vector source: " + CPLGetLastErrorMsg());
-    OGRSpatialReferenceH wgs84 = OSRNewSpatialReference(nullptr);
-    OSRImportFromEPSG(wgs84, 4326);
-    OSRSetAxisMappingStrategy(wgs84, OAMS_TRADITIONAL_GIS_ORDER);
+    gdal::GDALAllRegister();
+    gdal::CPLSetErrorHandler(gdal::api().CPLQuietErrorHandler); // its last message goes into ours (one stderr line)
+    std::unique_ptr<void, void (*)(void*)> ds(gdal::GDALOpenEx(source.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr),
+                                              [](void* p) { if (p) gdal::GDALClose(p); });
+    if (!ds) throw InputError("cannot open '" + source + "' as an OSM file or a GDAL vector source: " + gdal::CPLGetLastErrorMsg());
+    OGRSpatialReferenceH wgs84 = gdal::OSRNewSpatialReference(nullptr);
+    gdal::OSRImportFromEPSG(wgs84, 4326);
+    gdal::OSRSetAxisMappingStrategy(wgs84, OAMS_TRADITIONAL_GIS_ORDER);
     std::map<std::pair<long long, long long>, long> node_ids;
     std::vector<std::pair<double, double>> nodes;
     std::ostringstream ways;
     long way_id = 0;
-    for (int li = 0; li < GDALDatasetGetLayerCount(ds.get()); ++li) {
-        OGRLayerH layer = GDALDatasetGetLayer(ds.get(), li);
-        OGRSpatialReferenceH srs = OGR_L_GetSpatialRef(layer);
+    for (int li = 0; li < gdal::GDALDatasetGetLayerCount(ds.get()); ++li) {
+        OGRLayerH layer = gdal::GDALDatasetGetLayer(ds.get(), li);
+        OGRSpatialReferenceH srs = gdal::OGR_L_GetSpatialRef(layer);
         OGRCoordinateTransformationH ct = nullptr;
-        if (srs && !OSRIsSame(srs, wgs84)) {
-            OGRSpatialReferenceH src = OSRClone(srs);
-            OSRSetAxisMappingStrategy(src, OAMS_TRADITIONAL_GIS_ORDER);
-            ct = OCTNewCoordinateTransformation(src, wgs84);
-            OSRDestroySpatialReference(src);
+        if (srs && !gdal::OSRIsSame(srs, wgs84)) {
+            OGRSpatialReferenceH src = gdal::OSRClone(srs);
+            gdal::OSRSetAxisMappingStrategy(src, OAMS_TRADITIONAL_GIS_ORDER);
+            ct = gdal::OCTNewCoordinateTransformation(src, wgs84);
+            gdal::OSRDestroySpatialReference(src);
         }
-        OGR_L_ResetReading(layer);
-        while (OGRFeatureH f = OGR_L_GetNextFeature(layer)) {
-            OGRGeometryH g = OGR_F_GetGeometryRef(f);
+        gdal::OGR_L_ResetReading(layer);
+        while (OGRFeatureH f = gdal::OGR_L_GetNextFeature(layer)) {
+            OGRGeometryH g = gdal::OGR_F_GetGeometryRef(f);
             std::vector<OGRGeometryH> lines;
             if (g) {
-                const auto type = wkbFlatten(OGR_G_GetGeometryType(g));
+                const auto type = gdal::flatten(gdal::OGR_G_GetGeometryType(g));
                 if (type == wkbLineString) lines.push_back(g);
                 else if (type == wkbMultiLineString)
-                    for (int k = 0; k < OGR_G_GetGeometryCount(g); ++k) lines.push_back(OGR_G_GetGeometryRef(g, k));
+                    for (int k = 0; k < gdal::OGR_G_GetGeometryCount(g); ++k) lines.push_back(gdal::OGR_G_GetGeometryRef(g, k));
             }
             std::map<std::string, std::string> t = tags;
             for (const auto& m : fields) {
-                const int idx = OGR_F_GetFieldIndex(f, m.field.c_str());
-                if (idx < 0 || !OGR_F_IsFieldSetAndNotNull(f, idx)) continue;
-                const std::string v = OGR_F_GetFieldAsString(f, idx);
+                const int idx = gdal::OGR_F_GetFieldIndex(f, m.field.c_str());
+                if (idx < 0 || !gdal::OGR_F_IsFieldSetAndNotNull(f, idx)) continue;
+                const std::string v = gdal::OGR_F_GetFieldAsString(f, idx);
                 if (m.values.empty()) t[m.tag] = v;
                 else if (const auto it = m.values.find(v); it != m.values.end()) t[m.tag] = it->second;
             }
             for (OGRGeometryH l : lines) {
-                OGRGeometryH c = OGR_G_Clone(l);
-                if (ct) OGR_G_Transform(c, ct);
-                const int n = OGR_G_GetPointCount(c);
+                OGRGeometryH c = gdal::OGR_G_Clone(l);
+                if (ct) gdal::OGR_G_Transform(c, ct);
+                const int n = gdal::OGR_G_GetPointCount(c);
                 if (n >= 2) {
                     ways << "  <way id='" << ++way_id << "' version='1'>\n";
                     for (int k = 0; k < n; ++k) {
-                        const double lon = OGR_G_GetX(c, k), lat = OGR_G_GetY(c, k);
+                        const double lon = gdal::OGR_G_GetX(c, k), lat = gdal::OGR_G_GetY(c, k);
                         const auto key = std::pair{std::llround(lon * 1e7), std::llround(lat * 1e7)};
                         auto it = node_ids.find(key);
                         if (it == node_ids.end()) {
@@ -104,13 +102,13 @@ long vector_to_osm(const std::string& source, const std::vector<FieldMapping>& f
                     for (const auto& [k, v] : t) ways << "    <tag k='" << xml_escape(k) << "' v='" << xml_escape(v) << "'/>\n";
                     ways << "  </way>\n";
                 }
-                OGR_G_DestroyGeometry(c);
+                gdal::OGR_G_DestroyGeometry(c);
             }
-            OGR_F_Destroy(f);
+            gdal::OGR_F_Destroy(f);
         }
-        if (ct) OCTDestroyCoordinateTransformation(ct);
+        if (ct) gdal::OCTDestroyCoordinateTransformation(ct);
     }
-    OSRDestroySpatialReference(wgs84);
+    gdal::OSRDestroySpatialReference(wgs84);
     if (way_id == 0) throw InputError("'" + source + "' has no line features");
     std::ofstream os(osm_path);
     os << "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6' generator='lanemap (GDAL vector import)'>\n";

@@ -1,5 +1,7 @@
 #include "lanemap/localizer/image_io.hpp"
 
+#include "lanemap/localizer/image_codecs.hpp"
+
 #include "lanemap/map/atomic_file.hpp"
 #include "lanemap/map/error.hpp"
 
@@ -70,7 +72,7 @@ RasterImage load(const std::string& path, int flags, int channels) {
                          std::to_string(kMaxImagePixels / 1000000) + " megapixels, " + std::to_string(kMaxImageSide) + " px a side)");
     cv::Mat m;
     try {
-        m = quietly([&] { return cv::imdecode(bytes, flags); });
+        m = quietly([&] { return codecs::decode(bytes, flags); });
     } catch (const cv::Exception& e) {
         throw InputError("cannot decode image '" + path + "': " + e.err);
     }
@@ -91,7 +93,7 @@ void save_png(const std::string& path, const RasterImage& image) {
     const cv::Mat m(image.height, image.width, image.channels == 3 ? CV_8UC3 : CV_8UC1,
                     const_cast<std::uint8_t*>(image.pixels.data()), static_cast<std::size_t>(image.stride()));
     std::vector<std::uint8_t> bytes;
-    if (!cv::imencode(".png", m, bytes)) throw Error("cannot encode PNG for '" + path + "'");
+    if (!codecs::encode(".png", m, bytes)) throw Error("cannot encode PNG for '" + path + "'");
     AtomicFile out(path);
     {
         std::ofstream f(out.temp_path(), std::ios::binary);

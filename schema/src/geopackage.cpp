@@ -1,13 +1,10 @@
 #include "lanemap/map/geopackage.hpp"
 
 #include "lanemap/map/error.hpp"
+#include "lanemap/map/gdal_api.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/store.hpp"
 
-#include <cpl_string.h>
-#include <gdal.h>
-#include <ogr_api.h>
-#include <ogr_srs_api.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -22,7 +19,7 @@ namespace {
 
 /// GDAL's last message, for an error line.
 std::string gdal_error() {
-    const char* m = CPLGetLastErrorMsg();
+    const char* m = gdal::CPLGetLastErrorMsg();
     return m && *m ? m : "unknown GDAL error";
 }
 
@@ -35,37 +32,37 @@ struct Field {
 class Writer {
 public:
     explicit Writer(const std::string& path) : path_(path) {
-        GDALAllRegister();
-        GDALDriverH drv = GDALGetDriverByName("GPKG");
+        gdal::GDALAllRegister();
+        GDALDriverH drv = gdal::GDALGetDriverByName("GPKG");
         if (!drv) throw Error("GDAL has no GeoPackage driver");
-        ds_ = GDALCreate(drv, path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+        ds_ = gdal::GDALCreate(drv, path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
         if (!ds_) throw Error("cannot create GeoPackage '" + path + "': " + gdal_error());
-        srs_ = OSRNewSpatialReference(nullptr);
-        OSRImportFromEPSG(srs_, 4326);
-        OSRSetAxisMappingStrategy(srs_, OAMS_TRADITIONAL_GIS_ORDER);
-        GDALDatasetStartTransaction(ds_, TRUE);
+        srs_ = gdal::OSRNewSpatialReference(nullptr);
+        gdal::OSRImportFromEPSG(srs_, 4326);
+        gdal::OSRSetAxisMappingStrategy(srs_, OAMS_TRADITIONAL_GIS_ORDER);
+        gdal::GDALDatasetStartTransaction(ds_, TRUE);
     }
     ~Writer() {
-        if (srs_) OSRDestroySpatialReference(srs_);
-        if (ds_) GDALClose(ds_);
+        if (srs_) gdal::OSRDestroySpatialReference(srs_);
+        if (ds_) gdal::GDALClose(ds_);
     }
     OGRLayerH layer(const char* name, OGRwkbGeometryType type, const std::vector<Field>& fields) {
         char** opts = nullptr;
-        opts = CSLSetNameValue(opts, "FID", "id");
-        if (type != wkbNone) opts = CSLSetNameValue(opts, "GEOMETRY_NAME", "geom");
-        OGRLayerH l = GDALDatasetCreateLayer(ds_, name, type == wkbNone ? nullptr : srs_, type, opts);
-        CSLDestroy(opts);
+        opts = gdal::CSLSetNameValue(opts, "FID", "id");
+        if (type != wkbNone) opts = gdal::CSLSetNameValue(opts, "GEOMETRY_NAME", "geom");
+        OGRLayerH l = gdal::GDALDatasetCreateLayer(ds_, name, type == wkbNone ? nullptr : srs_, type, opts);
+        gdal::CSLDestroy(opts);
         if (!l) throw Error("cannot create layer " + std::string(name) + " in '" + path_ + "': " + gdal_error());
         for (const auto& f : fields) {
-            OGRFieldDefnH d = OGR_Fld_Create(f.name, f.type);
-            OGR_L_CreateField(l, d, TRUE);
-            OGR_Fld_Destroy(d);
+            OGRFieldDefnH d = gdal::OGR_Fld_Create(f.name, f.type);
+            gdal::OGR_L_CreateField(l, d, TRUE);
+            gdal::OGR_Fld_Destroy(d);
         }
         return l;
     }
     void finish() {
-        if (GDALDatasetCommitTransaction(ds_) != OGRERR_NONE) throw Error("cannot write GeoPackage '" + path_ + "': " + gdal_error());
-        GDALClose(ds_);
+        if (gdal::GDALDatasetCommitTransaction(ds_) != OGRERR_NONE) throw Error("cannot write GeoPackage '" + path_ + "': " + gdal_error());
+        gdal::GDALClose(ds_);
         ds_ = nullptr;
     }
 
@@ -78,33 +75,33 @@ private:
 /// One feature to be written: fields by name, a FID, an optional geometry.
 class Out {
 public:
-    explicit Out(OGRLayerH l) : l_(l), f_(OGR_F_Create(OGR_L_GetLayerDefn(l))) {}
-    ~Out() { OGR_F_Destroy(f_); }
-    Out& fid(std::int64_t id) { return OGR_F_SetFID(f_, id), *this; }
-    Out& set(const char* k, const std::string& v) { return OGR_F_SetFieldString(f_, idx(k), v.c_str()), *this; }
-    Out& set(const char* k, std::int64_t v) { return OGR_F_SetFieldInteger64(f_, idx(k), v), *this; }
-    Out& set(const char* k, double v) { return OGR_F_SetFieldDouble(f_, idx(k), v), *this; }
+    explicit Out(OGRLayerH l) : l_(l), f_(gdal::OGR_F_Create(gdal::OGR_L_GetLayerDefn(l))) {}
+    ~Out() { gdal::OGR_F_Destroy(f_); }
+    Out& fid(std::int64_t id) { return gdal::OGR_F_SetFID(f_, id), *this; }
+    Out& set(const char* k, const std::string& v) { return gdal::OGR_F_SetFieldString(f_, idx(k), v.c_str()), *this; }
+    Out& set(const char* k, std::int64_t v) { return gdal::OGR_F_SetFieldInteger64(f_, idx(k), v), *this; }
+    Out& set(const char* k, double v) { return gdal::OGR_F_SetFieldDouble(f_, idx(k), v), *this; }
     Out& line(const std::vector<LonLat>& g, bool ring) {
-        OGRGeometryH geom = OGR_G_CreateGeometry(ring ? wkbPolygon : wkbLineString);
+        OGRGeometryH geom = gdal::OGR_G_CreateGeometry(ring ? wkbPolygon : wkbLineString);
         OGRGeometryH target = geom;
-        if (ring) target = OGR_G_CreateGeometry(wkbLinearRing);
-        for (const auto& p : g) OGR_G_AddPoint_2D(target, p.lon, p.lat);
-        if (ring) OGR_G_AddGeometryDirectly(geom, target);
-        OGR_F_SetGeometryDirectly(f_, geom);
+        if (ring) target = gdal::OGR_G_CreateGeometry(wkbLinearRing);
+        for (const auto& p : g) gdal::OGR_G_AddPoint_2D(target, p.lon, p.lat);
+        if (ring) gdal::OGR_G_AddGeometryDirectly(geom, target);
+        gdal::OGR_F_SetGeometryDirectly(f_, geom);
         return *this;
     }
     Out& point(LonLat p) {
-        OGRGeometryH geom = OGR_G_CreateGeometry(wkbPoint);
-        OGR_G_SetPoint_2D(geom, 0, p.lon, p.lat);
-        OGR_F_SetGeometryDirectly(f_, geom);
+        OGRGeometryH geom = gdal::OGR_G_CreateGeometry(wkbPoint);
+        gdal::OGR_G_SetPoint_2D(geom, 0, p.lon, p.lat);
+        gdal::OGR_F_SetGeometryDirectly(f_, geom);
         return *this;
     }
     void write(const std::string& what) {
-        if (OGR_L_CreateFeature(l_, f_) != OGRERR_NONE) throw Error("cannot write " + what + ": " + gdal_error());
+        if (gdal::OGR_L_CreateFeature(l_, f_) != OGRERR_NONE) throw Error("cannot write " + what + ": " + gdal_error());
     }
 
 private:
-    int idx(const char* k) const { return OGR_F_GetFieldIndex(f_, k); }
+    int idx(const char* k) const { return gdal::OGR_F_GetFieldIndex(f_, k); }
     OGRLayerH l_;
     OGRFeatureH f_;
 };
@@ -113,26 +110,26 @@ private:
 class Reader {
 public:
     explicit Reader(const std::string& path) : path_(path) {
-        GDALAllRegister();
+        gdal::GDALAllRegister();
         const char* drivers[] = {"GPKG", nullptr};
-        ds_ = GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers, nullptr, nullptr);
+        ds_ = gdal::GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, drivers, nullptr, nullptr);
         // GDAL cannot read it as a GeoPackage, so it holds no lanemap map either.
         if (!ds_) throw InputError("'" + path + "' is not a lanemap map (a GeoPackage without lanemap's meta)");
     }
     ~Reader() {
-        if (ds_) GDALClose(ds_);
+        if (ds_) gdal::GDALClose(ds_);
     }
-    OGRLayerH layer(const char* name) const { return GDALDatasetGetLayerByName(ds_, name); }
+    OGRLayerH layer(const char* name) const { return gdal::GDALDatasetGetLayerByName(ds_, name); }
     /// Each feature of layer `name`; throws when the layer is missing.
     template <class Fn>
     void each(const char* name, Fn fn) const {
         OGRLayerH l = layer(name);
         if (!l) throw InputError("GeoPackage '" + path_ + "' has no layer " + name + " (not a lanemap map?)");
-        OGR_L_ResetReading(l);
-        while (OGRFeatureH f = OGR_L_GetNextFeature(l)) {
+        gdal::OGR_L_ResetReading(l);
+        while (OGRFeatureH f = gdal::OGR_L_GetNextFeature(l)) {
             struct Keep {
                 OGRFeatureH f;
-                ~Keep() { OGR_F_Destroy(f); }
+                ~Keep() { gdal::OGR_F_Destroy(f); }
             } keep{f};
             fn(f);
         }
@@ -145,25 +142,25 @@ private:
 };
 
 std::string text(OGRFeatureH f, const char* k) {
-    const int i = OGR_F_GetFieldIndex(f, k);
-    return i >= 0 && OGR_F_IsFieldSetAndNotNull(f, i) ? OGR_F_GetFieldAsString(f, i) : "";
+    const int i = gdal::OGR_F_GetFieldIndex(f, k);
+    return i >= 0 && gdal::OGR_F_IsFieldSetAndNotNull(f, i) ? gdal::OGR_F_GetFieldAsString(f, i) : "";
 }
 std::int64_t integer(OGRFeatureH f, const char* k) {
-    const int i = OGR_F_GetFieldIndex(f, k);
-    return i >= 0 && OGR_F_IsFieldSetAndNotNull(f, i) ? OGR_F_GetFieldAsInteger64(f, i) : 0;
+    const int i = gdal::OGR_F_GetFieldIndex(f, k);
+    return i >= 0 && gdal::OGR_F_IsFieldSetAndNotNull(f, i) ? gdal::OGR_F_GetFieldAsInteger64(f, i) : 0;
 }
 double real(OGRFeatureH f, const char* k) {
-    const int i = OGR_F_GetFieldIndex(f, k);
-    return i >= 0 && OGR_F_IsFieldSetAndNotNull(f, i) ? OGR_F_GetFieldAsDouble(f, i) : 0.0;
+    const int i = gdal::OGR_F_GetFieldIndex(f, k);
+    return i >= 0 && gdal::OGR_F_IsFieldSetAndNotNull(f, i) ? gdal::OGR_F_GetFieldAsDouble(f, i) : 0.0;
 }
 /// The points of a feature's line, or of its polygon's outer ring.
 std::vector<LonLat> points(OGRFeatureH f) {
     std::vector<LonLat> out;
-    OGRGeometryH g = OGR_F_GetGeometryRef(f);
+    OGRGeometryH g = gdal::OGR_F_GetGeometryRef(f);
     if (!g) return out;
-    if (wkbFlatten(OGR_G_GetGeometryType(g)) == wkbPolygon) g = OGR_G_GetGeometryRef(g, 0);
+    if (gdal::flatten(gdal::OGR_G_GetGeometryType(g)) == wkbPolygon) g = gdal::OGR_G_GetGeometryRef(g, 0);
     if (!g) return out;
-    for (int i = 0; i < OGR_G_GetPointCount(g); ++i) out.push_back({OGR_G_GetX(g, i), OGR_G_GetY(g, i)});
+    for (int i = 0; i < gdal::OGR_G_GetPointCount(g); ++i) out.push_back({gdal::OGR_G_GetX(g, i), gdal::OGR_G_GetY(g, i)});
     return out;
 }
 
@@ -179,7 +176,7 @@ bool is_geopackage(const std::string& path) {
 
 void write_geopackage(const Store& store, const std::string& path) {
     // GDAL's warnings (a temporary's name without .gpkg, say) are not lanemap's messages.
-    CPLSetErrorHandler(CPLQuietErrorHandler);
+    gdal::CPLSetErrorHandler(gdal::api().CPLQuietErrorHandler);
     Writer w(path);
     OGRLayerH roads = w.layer("roads", wkbLineString,
                               {{"osm_way_id", OFTInteger64}, {"highway", OFTString}, {"name", OFTString}, {"layout", OFTString},
@@ -285,7 +282,7 @@ void write_geopackage(const Store& store, const std::string& path) {
 }
 
 void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
-    CPLSetErrorHandler(CPLQuietErrorHandler);
+    gdal::CPLSetErrorHandler(gdal::api().CPLQuietErrorHandler);
     const Reader r(gpkg);
     std::map<std::string, std::string> meta;
     if (r.layer("meta"))
@@ -311,7 +308,7 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
             j.review_status = review_status_from(text(f, "review_status")).value_or(ReviewStatus::unreviewed);
             j.review_reason = text(f, "review_reason");
             j.polygon = points(f);
-            junction_of[OGR_F_GetFID(f)] = store.insert_junction(j);
+            junction_of[gdal::OGR_F_GetFID(f)] = store.insert_junction(j);
         });
     }
     r.each("roads", [&](OGRFeatureH f) {
@@ -323,27 +320,27 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
         try {
             road.layout = layout_from_json(text(f, "layout"));
         } catch (const std::exception& e) {
-            throw InputError("'" + gpkg + "': road " + std::to_string(OGR_F_GetFID(f)) + " has no lane layout lanemap reads: " + e.what());
+            throw InputError("'" + gpkg + "': road " + std::to_string(gdal::OGR_F_GetFID(f)) + " has no lane layout lanemap reads: " + e.what());
         }
         road.from_node = integer(f, "from_node"), road.to_node = integer(f, "to_node");
         if (const auto j = integer(f, "junction_id"); j && junction_of.count(j)) road.junction_id = junction_of[j];
         road.geometry = points(f);
-        road_of[OGR_F_GetFID(f)] = store.insert_road(road);
+        road_of[gdal::OGR_F_GetFID(f)] = store.insert_road(road);
     });
     r.each("markings", [&](OGRFeatureH f) {
         Marking m;
         const auto road = road_of.find(integer(f, "road_id"));
-        if (road == road_of.end()) throw InputError("'" + gpkg + "': marking " + std::to_string(OGR_F_GetFID(f)) + " names no road of the map");
+        if (road == road_of.end()) throw InputError("'" + gpkg + "': marking " + std::to_string(gdal::OGR_F_GetFID(f)) + " names no road of the map");
         m.road_id = road->second;
         m.osm_way_id = integer(f, "osm_way_id");
         const auto kind = marking_kind_from(text(f, "marking"));
         const auto style = marking_style_from(text(f, "style"));
-        if (!kind || !style) throw InputError("'" + gpkg + "': marking " + std::to_string(OGR_F_GetFID(f)) + " has an unknown marking or style");
+        if (!kind || !style) throw InputError("'" + gpkg + "': marking " + std::to_string(gdal::OGR_F_GetFID(f)) + " has an unknown marking or style");
         m.kind = *kind, m.style = *style;
         m.position = static_cast<int>(integer(f, "position"));
         m.offset = real(f, "offset_m");
         m.geometry = points(f);
-        marking_of[OGR_F_GetFID(f)] = store.insert_marking(m);
+        marking_of[gdal::OGR_F_GetFID(f)] = store.insert_marking(m);
     });
     if (r.layer("transverse_markings")) {
         r.each("transverse_markings", [&](OGRFeatureH f) {
@@ -352,7 +349,7 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
             const auto kind = transverse_kind_from(text(f, "kind"));
             const auto style = transverse_style_from(text(f, "style"));
             const auto dir = direction_from(text(f, "direction"));
-            const std::string what = "'" + gpkg + "': transverse marking " + std::to_string(OGR_F_GetFID(f));
+            const std::string what = "'" + gpkg + "': transverse marking " + std::to_string(gdal::OGR_F_GetFID(f));
             if (road == road_of.end()) throw InputError(what + " names no road of the map");
             if (!kind || !style || !dir || !(real(f, "depth_m") > 0)) throw InputError(what + " has an unknown kind, style, direction or depth");
             t.road_id = road->second;
@@ -372,7 +369,7 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
             const auto dir = direction_from(text(f, "direction"));
             const auto at = points(f);
             const double bearing = real(f, "bearing_deg"), len = real(f, "length_m");
-            const std::string what = "'" + gpkg + "': surface symbol " + std::to_string(OGR_F_GetFID(f));
+            const std::string what = "'" + gpkg + "': surface symbol " + std::to_string(gdal::OGR_F_GetFID(f));
             if (road == road_of.end()) throw InputError(what + " names no road of the map");
             if (!kind || !dir || *dir == Direction::both || !(bearing >= 0 && bearing < 360) || !(len > 0) || at.size() != 1 || integer(f, "lane") < 0)
                 throw InputError(what + " has an unknown kind or direction, or a bad lane, bearing, length or point");

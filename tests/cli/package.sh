@@ -14,8 +14,8 @@ check "cpack builds lanemap_VERSION_ARCH.deb ($(basename "${DEB:-none}"))" test 
 [ -s "$DEB" ] || finish
 DEPENDS=$(dpkg-deb -f "$DEB" Depends)
 echo "  Depends: $DEPENDS"
-check "its dependencies are declared (SpatiaLite, GDAL, GEOS, SQLite, zlib, Qt 6 where the editor is built)" bash -c "
-  for lib in libspatialite libgdal libgeos libsqlite3 zlib1g libstdc++6; do grep -q \"\$lib\" <<<'$DEPENDS' || { echo missing \$lib; exit 1; }; done
+check "its dependencies are declared (SpatiaLite, GDAL, GEOS, SQLite, zlib, OpenCV imgcodecs, Qt 6 where the editor is built)" bash -c "
+  for lib in libspatialite libgdal libgeos libsqlite3 zlib1g libstdc++6 libopencv-imgcodecs; do grep -q \"\$lib\" <<<'$DEPENDS' || { echo missing \$lib; exit 1; }; done
   if [ -x '$BUILD/lanemap-editor' ]; then grep -q libqt6 <<<'$DEPENDS'; fi"
 if command -v apt-get >/dev/null && ls /var/lib/apt/lists/*_Packages* >/dev/null 2>&1; then
   check "apt-get can install it with its dependencies (simulated: apt-get install -s ./$(basename "$DEB"))" bash -c "apt-get install -s -q '$DEB' >apt.log 2>&1 && grep -q '^Inst lanemap\\|lanemap is already' apt.log"

@@ -22,5 +22,13 @@ expect_error "info on a missing map" "$LANEMAP" info "$WORK/none.sqlite"
 echo "not a database" >"$WORK/text.sqlite"
 expect_error "info on a text file" "$LANEMAP" info "$WORK/text.sqlite"
 expect_error "export to an unknown format" "$LANEMAP" export "$WORK/text.sqlite" -o "$WORK/out.shp"
+# GDAL and OpenCV's image codecs (with the 140 libraries they pull in) are opened by the commands that
+# read or write a GeoPackage, a vector file or an image, not by every start (about 0.1 s a run).
+check "--help loads neither GDAL nor OpenCV's image codecs" bash -c "! LD_DEBUG=libs '$LANEMAP' --help 2>&1 >/dev/null | grep -E 'calling (init|fini): .*lib(gdal|opencv_imgcodecs)\\.so'"
+check "generate to SpatiaLite loads neither" bash -c "! LD_DEBUG=libs '$LANEMAP' generate '$SRC/samples/town.osm' -o '$WORK/lazy.sqlite' -q 2>&1 >/dev/null | grep -E 'calling (init|fini): .*lib(gdal|opencv_imgcodecs)\\.so'"
+check "... and the map is made" test -s "$WORK/lazy.sqlite"
+# (the check sees them where they are loaded: a GeoPackage written)
+check "generate to a GeoPackage loads GDAL" bash -c "LD_DEBUG=libs '$LANEMAP' generate '$SRC/samples/town.osm' -o '$WORK/lazy.gpkg' -q 2>&1 >/dev/null | grep -qE 'calling (init|fini): .*libgdal\\.so' && test -s '$WORK/lazy.gpkg'"
+rm -f "$WORK/lazy.sqlite" "$WORK/lazy.gpkg"
 check "no output left by failed runs" test ! -e "$WORK/x.sqlite"
 finish

@@ -1,5 +1,7 @@
 #include "lanemap/localizer/calibration.hpp"
 
+#include "lanemap/localizer/image_codecs.hpp"
+
 #include "lanemap/map/error.hpp"
 
 #include <opencv2/calib3d.hpp>
@@ -27,7 +29,7 @@ CalibrationResult calibrate_chessboard(const std::vector<std::string>& images, i
     std::map<std::pair<int, int>, int> sizes;
     for (const auto& path : images) {
         if (!std::filesystem::is_regular_file(path)) throw InputError("image '" + path + "' does not exist");
-        cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+        cv::Mat img = codecs::read(path, cv::IMREAD_GRAYSCALE);
         if (img.empty()) throw InputError("cannot read image '" + path + "'");
         ++sizes[{img.cols, img.rows}];
         loaded.push_back(std::move(img));

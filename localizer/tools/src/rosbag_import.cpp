@@ -2,6 +2,7 @@
 
 #include "lanemap/localizer/angles.hpp"
 #include "lanemap/localizer/drive_log.hpp"
+#include "lanemap/localizer/image_codecs.hpp"
 #include "lanemap/localizer/ros_messages.hpp"
 #include "lanemap/map/error.hpp"
 #include "lanemap/map/output_guard.hpp"
@@ -277,7 +278,7 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
                     const auto ci = ros::parse_compressed_image(b, what);
                     st = stamp_of(ci.header, m);
                     if (n == 0) res.encoding = ci.format;
-                    pic = cv::imdecode(ci.data, cv::IMREAD_UNCHANGED);
+                    pic = codecs::decode(ci.data, cv::IMREAD_UNCHANGED);
                     if (pic.empty()) throw InputError(what + ": cannot decode the compressed image (format '" + ci.format + "')");
                 }
                 const double t = st.t();
@@ -290,7 +291,7 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
                 last = t;
                 char name[32];
                 std::snprintf(name, sizeof name, "%010d", n);
-                if (!cv::imwrite((tmp / "image_02" / "data" / (std::string(name) + ".png")).string(), pic)) out.fail_write(errno);
+                if (!codecs::write((tmp / "image_02" / "data" / (std::string(name) + ".png")).string(), pic)) out.fail_write(errno);
 
                 // The OXTS record of the frame's time.
                 Oxts ox;
