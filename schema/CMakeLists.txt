@@ -23,6 +23,7 @@ add_library(lanemap_map
   src/tiles.cpp
   src/gdal_api.cpp
   src/lazy_library.cpp
+  src/rtree_bulk.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
 add_library(lanemap::map ALIAS lanemap_map)
 target_include_directories(lanemap_map

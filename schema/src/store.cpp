@@ -8,6 +8,7 @@
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/output_guard.hpp"
 #include "migrations.hpp"
+#include "rtree_bulk.hpp"
 #include "sqlite_failure.hpp"
 #include "stmt.hpp"
 #include "wkb.hpp"
@@ -50,10 +51,10 @@ struct Store::Impl {
     Stmt near;
     Stmt near_across;
     std::vector<std::pair<std::string, std::string>> suspended_triggers; ///< name, CREATE statement
-    std::map<std::string, Stmt> index_insert; ///< per spatial table, while bulk
+    std::map<std::string, std::vector<detail::RtreeBox>> index_pending; ///< per spatial table, while bulk
     bool bulk = false;
 
-    /// During a bulk load: the row's box into the table's R*Tree.
+    /// During a bulk load: the row's box, for the table's R*Tree when the load ends.
     void index_row(const char* table, std::int64_t id, const std::vector<LonLat>& g) {
         if (!bulk || g.empty()) return;
         double x0 = g[0].lon, x1 = x0, y0 = g[0].lat, y1 = y0;
@@ -61,11 +62,10 @@ struct Store::Impl {
             x0 = std::min(x0, p.lon), x1 = std::max(x1, p.lon);
             y0 = std::min(y0, p.lat), y1 = std::max(y1, p.lat);
         }
-        index_insert.at(table).bind(1, id).bind(2, x0).bind(3, x1).bind(4, y0).bind(5, y1).run();
+        index_pending.at(table).push_back({id, x0, x1, y0, y1});
     }
 
     ~Impl() {
-        index_insert.clear();
         insert_road = Stmt{};
         insert_marking = Stmt{};
         insert_junction = Stmt{};
@@ -303,31 +303,32 @@ constexpr SpatialTable kSpatialTables[] = {{"roads"}, {"markings"}, {"junctions"
 void Store::suspend_spatial_indexes() {
     // SpatiaLite's per-row triggers (the R*Tree update, geometry type checks, and an UPDATE of
     // geometry_columns_time on every insert) prepare and run SQL for each row. During a bulk load the
-    // inserts fill the R*Trees themselves; the triggers come back as they were afterwards.
+    // inserts keep their rows' boxes and the R*Trees are filled once at the end (packed, where empty:
+    // rtree_bulk.hpp); the triggers come back as they were afterwards.
     Stmt q(impl_->db, "SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name IN "
                       "('roads', 'markings', 'junctions', 'transverse_markings', 'surface_symbols')");
     while (q.step()) impl_->suspended_triggers.emplace_back(q.col_text(0), q.col_text(1));
     for (const auto& [name, sql] : impl_->suspended_triggers) {
         exec(impl_->db, "DROP TRIGGER \"" + name + "\"", "suspend trigger");
     }
-    for (const auto& t : kSpatialTables) {
-        impl_->index_insert[t.name] =
-            Stmt(impl_->db, std::string("INSERT INTO \"idx_") + t.name + "_geom\" (pkid, xmin, xmax, ymin, ymax) VALUES (?,?,?,?,?)");
-    }
+    for (const auto& t : kSpatialTables) impl_->index_pending[t.name].clear();
     impl_->bulk = true;
 }
 
 void Store::index_copied_rows() {
     if (!impl_->bulk) throw DatabaseError("index_copied_rows outside a bulk load (suspend_spatial_indexes first)");
-    for (const auto& t : kSpatialTables)
-        exec(impl_->db, std::string("INSERT INTO \"idx_") + t.name + "_geom\" (pkid, xmin, xmax, ymin, ymax) SELECT id, MbrMinX(geom), MbrMaxX(geom), MbrMinY(geom), MbrMaxY(geom) FROM " + t.name,
-             std::string("index ") + t.name);
+    for (const auto& t : kSpatialTables) {
+        Stmt q(impl_->db, std::string("SELECT id, MbrMinX(geom), MbrMaxX(geom), MbrMinY(geom), MbrMaxY(geom) FROM ") + t.name + " WHERE MbrMinX(geom) IS NOT NULL ORDER BY id");
+        auto& pending = impl_->index_pending.at(t.name);
+        while (q.step()) pending.push_back({q.col_int(0), q.col_double(1), q.col_double(2), q.col_double(3), q.col_double(4)});
+    }
 }
 
 void Store::restore_spatial_indexes() {
+    for (auto& [table, boxes] : impl_->index_pending) detail::rtree_fill(impl_->db, "idx_" + table + "_geom", std::move(boxes));
+    impl_->index_pending.clear();
     for (const auto& [name, sql] : impl_->suspended_triggers) exec(impl_->db, sql, "restore trigger " + name);
     impl_->suspended_triggers.clear();
-    impl_->index_insert.clear();
     impl_->bulk = false;
 }
 
