@@ -100,7 +100,8 @@ struct Store::Impl {
     /// SpatiaLite's metadata with only the WGS84 reference systems. SpatiaLite prints its own
     /// failures to stderr (several lines on a full disk) whatever the verbosity, so stderr is held
     /// back for the call and the failure becomes one error here.
-    void init_spatial_metadata() {
+    /// `own_transaction`: SpatiaLite wraps it in a transaction of its own (else the caller's holds it).
+    void init_spatial_metadata(bool own_transaction) {
         static std::mutex stderr_mutex;
         std::int64_t ok = 0;
         {
@@ -109,7 +110,7 @@ struct Store::Impl {
             const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
             if (saved >= 0 && null >= 0) ::dup2(null, 2);
             try {
-                Stmt init(db, "SELECT InitSpatialMetadata(1, 'WGS84')");
+                Stmt init(db, own_transaction ? "SELECT InitSpatialMetadata(1, 'WGS84')" : "SELECT InitSpatialMetadata(0, 'WGS84')");
                 init.step();
                 ok = init.col_int(0);
             } catch (...) {
@@ -135,18 +136,20 @@ struct Store::Impl {
         return static_cast<int>(s.col_int(0));
     }
 
-    void migrate() {
+    /// Brings the file to the latest schema, a transaction a migration; `in_transaction`: the caller's
+    /// transaction holds them all (a new map).
+    void migrate(bool in_transaction = false) {
         int version = user_version();
         if (version == 0) {
             // A fresh file: SpatiaLite's metadata with only the WGS84 reference systems (fast; the full
             // EPSG table adds seconds and megabytes we do not use).
             Stmt check(db, "SELECT CheckSpatialMetaData()");
             check.step();
-            if (check.col_int(0) == 0) init_spatial_metadata();
+            if (check.col_int(0) == 0) init_spatial_metadata(!in_transaction);
         }
         for (const auto& m : detail::kMigrations) {
             if (m.version <= version) continue;
-            exec(db, "BEGIN", "begin migration");
+            if (!in_transaction) exec(db, "BEGIN", "begin migration");
             try {
                 exec(db, m.sql, std::string("migration ") + m.name);
                 exec(db, "PRAGMA user_version = " + std::to_string(m.version), "set version");
@@ -154,9 +157,9 @@ struct Store::Impl {
                      "INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', '" +
                          std::to_string(m.version) + "')",
                      "record version");
-                exec(db, "COMMIT", "commit migration");
+                if (!in_transaction) exec(db, "COMMIT", "commit migration");
             } catch (...) {
-                sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+                if (!in_transaction) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
                 throw;
             }
             version = m.version;
@@ -195,10 +198,20 @@ Store Store::create(const std::string& path) {
     if (std::filesystem::exists(path)) throw InputError("'" + path + "' already exists");
     auto impl = std::make_unique<Impl>();
     impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
-    impl->migrate();
-    Store store(std::move(impl));
-    write_default_layer_styles(store);
-    return store;
+    // The empty map in one transaction: SpatiaLite's metadata, every migration and the layer styles
+    // land together or not at all, with one commit's syncs instead of a commit each (a sixth of the
+    // time generate spent on Liechtenstein, on the core the reader decodes on).
+    exec(impl->db, "BEGIN", "begin the empty map");
+    try {
+        impl->migrate(true);
+        Store store(std::move(impl));
+        write_default_layer_styles(store);
+        store.commit();
+        return store;
+    } catch (...) {
+        if (impl) sqlite3_exec(impl->db, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw;
+    }
 }
 
 namespace {
