@@ -302,7 +302,10 @@ int Store::schema_version() const { return impl_->user_version(); }
 void Store::set_bulk_mode() {
     // A 100 MB page cache: 200 MB was no faster on 64 copies of Liechtenstein (farm-bench: 1.015x)
     // and held 70 MB more at the peak.
-    exec(impl_->db, "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA cache_size = -100000",
+    // The schema's CHECKs (a style among six names, a position >= 0) test values the store binds from
+    // its own enums and counts, or copies from maps that passed them: in bulk they only cost (SQLite
+    // builds a table of an IN list's values for every row).
+    exec(impl_->db, "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF; PRAGMA cache_size = -100000; PRAGMA ignore_check_constraints = ON",
          "bulk pragmas");
 }
 

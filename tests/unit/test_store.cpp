@@ -151,6 +151,31 @@ TEST(Store, AGeoPackageIsNotANewerMap) {
     }
 }
 
+// Bulk mode skips the schema's CHECKs on its own connection only (the values it binds come from the
+// store's enums): the map, opened again, refuses a line style the schema does not name.
+TEST(Store, BulkModeLeavesTheMapsChecksInForce) {
+    TempDir tmp("test");
+    const auto path = tmp.file("map.sqlite");
+    {
+        Store s = Store::create(path);
+        s.set_bulk_mode();
+        Transaction tx(s);
+        s.suspend_spatial_indexes();
+        Road r = sample_road();
+        s.insert_road(r);
+        s.restore_spatial_indexes();
+        tx.commit();
+    }
+    Store s = Store::open(path, Store::Mode::read_write);
+    try {
+        s.query_int("INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom) "
+                    "SELECT id, osm_way_id, 'border', 'wiggly', 0, 0, geom FROM roads LIMIT 1 RETURNING id");
+        ADD_FAILURE() << "a style the schema does not name was stored";
+    } catch (const DatabaseError& e) {
+        EXPECT_NE(std::string(e.what()).find("CHECK constraint failed"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Store, JunctionsRoundTripAsRealPolygons) {
     TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
