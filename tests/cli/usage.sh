@@ -30,5 +30,24 @@ check "... and the map is made" test -s "$WORK/lazy.sqlite"
 # (the check sees them where they are loaded: a GeoPackage written)
 check "generate to a GeoPackage loads GDAL" bash -c "LD_DEBUG=libs '$LANEMAP' generate '$SRC/samples/town.osm' -o '$WORK/lazy.gpkg' -q 2>&1 >/dev/null | grep -qE 'calling (init|fini): .*libgdal\\.so' && test -s '$WORK/lazy.gpkg'"
 rm -f "$WORK/lazy.sqlite" "$WORK/lazy.gpkg"
+# Where they cannot be loaded (a broken install: empty files of their names first on the search path),
+# the commands that need them say so in one line and leave nothing; the others run.
+mkdir -p "$WORK/broken"
+: >"$WORK/broken/libgdal.so.32"
+: >"$WORK/broken/libopencv_imgcodecs.so.406"
+expect_error "GeoPackage without a loadable GDAL" env LD_LIBRARY_PATH="$WORK/broken" "$LANEMAP" generate "$SRC/samples/town.osm" -o "$WORK/lazy.gpkg" -q
+check "... names the library" grep -q "cannot load libgdal" "$WORK/err.txt"
+check "... and leaves no GeoPackage" test ! -e "$WORK/lazy.gpkg"
+python3 -c "
+import struct, zlib
+row = b'\\x00' + bytes(8)
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d))
+open('$WORK/grey.png', 'wb').write(b'\\x89PNG\\r\\n\\x1a\\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 8, 8, 8, 0, 0, 0, 0)) + chunk(b'IDAT', zlib.compress(row * 8)) + chunk(b'IEND', b''))"
+check "a grey PNG for the detector" "$LANEMAP" detect "$WORK/grey.png" -o "$WORK/grey.csv"
+expect_error "an image without loadable codecs" env LD_LIBRARY_PATH="$WORK/broken" "$LANEMAP" detect "$WORK/grey.png" -o "$WORK/lazy.csv"
+check "... names the library" grep -q "cannot load libopencv_imgcodecs" "$WORK/err.txt"
+check "... and leaves no points" test ! -e "$WORK/lazy.csv"
+check "generate to SpatiaLite still runs" env LD_LIBRARY_PATH="$WORK/broken" "$LANEMAP" generate "$SRC/samples/town.osm" -o "$WORK/lazy.sqlite" -q
+rm -rf "$WORK/broken" "$WORK/lazy.sqlite"
 check "no output left by failed runs" test ! -e "$WORK/x.sqlite"
 finish
