@@ -36,5 +36,10 @@ L="$WORK/root/usr/bin/lanemap"
   "$L" localize town.sqlite --log log -o trajectory.csv -q &&
   "$L" evaluate trajectory.csv --truth log/ground_truth.csv --json >eval.json
 check "the packaged lanemap runs the sample loop (generate, simulate, localize, evaluate)" python3 -c "import json; d = json.load(open('eval.json')); assert d['frames'] == 60, d"
+# GDAL and the image codecs are opened on first use: the packaged lanemap finds them too.
+"$L" generate "$SRC/samples/town.osm" -o town.gpkg -q
+check "the packaged lanemap writes a GeoPackage (GDAL, opened on first use)" test -s town.gpkg
+"$L" detect log/image_02/data/0000000000.png -o points.csv
+check "... and reads a frame (OpenCV's image codecs, opened on first use)" test -s points.csv
 check "its manual page reads (man -l)" bash -c "man -l '$WORK/root/usr/share/man/man1/lanemap-generate.1.gz' 2>/dev/null | grep -q 'Generate lane markings' || zcat '$WORK/root/usr/share/man/man1/lanemap-generate.1.gz' | grep -q 'Generate lane markings'"
 finish
