@@ -31,3 +31,19 @@ function(lanemap_debian_package var lib)
   endif()
   set(${var} "${pkg}" PARENT_SCOPE)
 endfunction()
+
+# lanemap_lazy_library(<PREFIX> <library> <name>): for a library opened on first use, <PREFIX>_SONAME
+# (what dlopen is given), <PREFIX>_DEBIAN_PACKAGE (its Debian package, "" off Debian: for the .deb's
+# Depends) and <PREFIX>_PACKAGE (what the error tells the user to install: the Debian package, else
+# <name>), in the caller's scope.
+function(lanemap_lazy_library prefix lib name)
+  lanemap_soname(soname "${lib}")
+  lanemap_debian_package(pkg "${lib}")
+  set(${prefix}_SONAME "${soname}" PARENT_SCOPE)
+  set(${prefix}_DEBIAN_PACKAGE "${pkg}" PARENT_SCOPE)
+  if(pkg)
+    set(${prefix}_PACKAGE "${pkg}" PARENT_SCOPE)
+  else()
+    set(${prefix}_PACKAGE "${name}" PARENT_SCOPE)
+  endif()
+endfunction()

@@ -25,13 +25,8 @@ add_library(lanemap::localizer ALIAS lanemap_localizer)
 target_include_directories(lanemap_localizer PUBLIC include)
 target_link_libraries(lanemap_localizer PUBLIC lanemap::map Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenCVParts::OpenCVParts)
 # OpenCV's image codecs are opened on first use (src/image_codecs.cpp), not linked.
-lanemap_soname(LANEMAP_IMGCODECS_SONAME "${OpenCVParts_imgcodecs_LIBRARY}")
-lanemap_debian_package(_imgcodecs_pkg "${OpenCVParts_imgcodecs_LIBRARY}")
-if(NOT _imgcodecs_pkg)
-  set(_imgcodecs_pkg "OpenCV's imgcodecs")
-endif()
 set_source_files_properties(src/image_codecs.cpp PROPERTIES COMPILE_DEFINITIONS
-  "LANEMAP_IMGCODECS_SONAME=\"${LANEMAP_IMGCODECS_SONAME}\";LANEMAP_IMGCODECS_PACKAGE=\"${_imgcodecs_pkg}\"")
+  "LANEMAP_IMGCODECS_SONAME=\"${LANEMAP_IMGCODECS_SONAME}\";LANEMAP_IMGCODECS_PACKAGE=\"${LANEMAP_IMGCODECS_PACKAGE}\"")
 lanemap_warnings(lanemap_localizer)
 # sqrtf must not set errno, or the detector's per-pixel loops stay scalar.
 target_compile_options(lanemap_localizer PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)

@@ -10,8 +10,6 @@
 
 namespace lanemap::loc::codecs {
 
-const char* library_name() { return LANEMAP_IMGCODECS_SONAME; }
-
 namespace {
 // The types of the overloads called, from OpenCV's declarations (decltype does not use the symbols).
 using Decode = decltype(static_cast<cv::Mat (*)(cv::InputArray, int)>(&cv::imdecode));

@@ -8,8 +8,6 @@
 
 namespace lanemap::gdal {
 
-const char* library_name() { return LANEMAP_GDAL_SONAME; }
-
 namespace {
 Api load() {
     void* h = open_library(LANEMAP_GDAL_SONAME, "GeoPackages and vector files", LANEMAP_GDAL_PACKAGE);

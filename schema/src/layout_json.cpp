@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <string_view>
 
 namespace lanemap {
 namespace {
@@ -61,82 +62,56 @@ void put_key(std::string& out, const char* key) {
 }
 
 /// A string as nlohmann writes it (escapes; invalid UTF-8 refused as it refuses it).
-void put_string(std::string& out, const std::string& s) {
+void put_string(std::string& out, std::string_view s) {
     bool plain = true;
     for (const unsigned char c : s) plain = plain && c >= 0x20 && c < 0x80 && c != '"' && c != '\\';
     if (plain) out += '"', out += s, out += '"';
-    else out += nlohmann::json(s).dump();
+    else out += nlohmann::json(std::string(s)).dump();
 }
 
 } // namespace
 
 std::string layout_to_json(const LaneLayout& layout, int indent) {
-    if (indent < 0) {
-        // Written directly: the same bytes as the nlohmann::ordered_json below dumps, at a sixth of the
-        // time (generate writes one a road, on the one thread that writes the map).
-        std::string out;
-        out.reserve(96 + 80 * layout.lanes.size() + 64 * layout.markings.size());
-        out += "{\"lanes\":[";
-        for (std::size_t i = 0; i < layout.lanes.size(); ++i) {
-            const auto& lane = layout.lanes[i];
-            if (i) out += ',';
-            out += '{';
-            put_key(out, "type"), put_string(out, std::string(to_string(lane.type))), out += ',';
-            put_key(out, "direction"), put_string(out, std::string(to_string(lane.direction))), out += ',';
-            put_key(out, "width"), put_number(out, cm(lane.width));
-            if (!lane.turn.empty()) out += ',', put_key(out, "turn"), put_string(out, lane.turn);
-            out += '}';
-        }
-        out += "],\"markings\":[";
-        for (std::size_t i = 0; i < layout.markings.size(); ++i) {
-            const auto& m = layout.markings[i];
-            if (i) out += ',';
-            out += '{';
-            put_key(out, "marking"), put_string(out, std::string(to_string(m.kind))), out += ',';
-            put_key(out, "style"), put_string(out, std::string(to_string(m.style))), out += ',';
-            put_key(out, "offset"), put_number(out, cm(m.offset));
-            out += '}';
-        }
-        out += "],";
-        put_key(out, "oneway"), out += std::to_string(layout.oneway), out += ',';
-        put_key(out, "forward"), out += std::to_string(layout.forward), out += ',';
-        put_key(out, "backward"), out += std::to_string(layout.backward), out += ',';
-        put_key(out, "both_ways"), out += std::to_string(layout.both_ways), out += ',';
-        put_key(out, "width"), put_number(out, cm(layout.width)), out += ',';
-        put_key(out, "centre_offset"), put_number(out, cm(layout.centre_offset)), out += ',';
-        put_key(out, "placement"), put_string(out, layout.placement);
-        if (layout.centre_offset_start != layout.centre_offset || layout.centre_offset_end != layout.centre_offset) {
-            out += ',', put_key(out, "centre_offset_start"), put_number(out, cm(layout.centre_offset_start));
-            out += ',', put_key(out, "centre_offset_end"), put_number(out, cm(layout.centre_offset_end));
-        }
+    // Written directly (generate writes one a road, on the one thread that writes the map: a sixth of
+    // the time nlohmann::ordered_json took to build and dump the same bytes); the pretty form is that,
+    // read back and dumped with the indent (its numbers read back exactly).
+    std::string out;
+    out.reserve(96 + 80 * layout.lanes.size() + 64 * layout.markings.size());
+    out += "{\"lanes\":[";
+    for (std::size_t i = 0; i < layout.lanes.size(); ++i) {
+        const auto& lane = layout.lanes[i];
+        if (i) out += ',';
+        out += '{';
+        put_key(out, "type"), put_string(out, to_string(lane.type)), out += ',';
+        put_key(out, "direction"), put_string(out, to_string(lane.direction)), out += ',';
+        put_key(out, "width"), put_number(out, cm(lane.width));
+        if (!lane.turn.empty()) out += ',', put_key(out, "turn"), put_string(out, lane.turn);
         out += '}';
-        return out;
     }
-    nlohmann::ordered_json j;
-    j["lanes"] = nlohmann::ordered_json::array();
-    for (const auto& lane : layout.lanes) {
-        j["lanes"].push_back({{"type", to_string(lane.type)},
-                              {"direction", to_string(lane.direction)},
-                              {"width", cm(lane.width)}});
-        if (!lane.turn.empty()) j["lanes"].back()["turn"] = lane.turn;
+    out += "],\"markings\":[";
+    for (std::size_t i = 0; i < layout.markings.size(); ++i) {
+        const auto& m = layout.markings[i];
+        if (i) out += ',';
+        out += '{';
+        put_key(out, "marking"), put_string(out, to_string(m.kind)), out += ',';
+        put_key(out, "style"), put_string(out, to_string(m.style)), out += ',';
+        put_key(out, "offset"), put_number(out, cm(m.offset));
+        out += '}';
     }
-    j["markings"] = nlohmann::ordered_json::array();
-    for (const auto& m : layout.markings) {
-        j["markings"].push_back(
-            {{"marking", to_string(m.kind)}, {"style", to_string(m.style)}, {"offset", cm(m.offset)}});
-    }
-    j["oneway"] = layout.oneway;
-    j["forward"] = layout.forward;
-    j["backward"] = layout.backward;
-    j["both_ways"] = layout.both_ways;
-    j["width"] = cm(layout.width);
-    j["centre_offset"] = cm(layout.centre_offset);
-    j["placement"] = layout.placement;
+    out += "],";
+    put_key(out, "oneway"), out += std::to_string(layout.oneway), out += ',';
+    put_key(out, "forward"), out += std::to_string(layout.forward), out += ',';
+    put_key(out, "backward"), out += std::to_string(layout.backward), out += ',';
+    put_key(out, "both_ways"), out += std::to_string(layout.both_ways), out += ',';
+    put_key(out, "width"), put_number(out, cm(layout.width)), out += ',';
+    put_key(out, "centre_offset"), put_number(out, cm(layout.centre_offset)), out += ',';
+    put_key(out, "placement"), put_string(out, layout.placement);
     if (layout.centre_offset_start != layout.centre_offset || layout.centre_offset_end != layout.centre_offset) {
-        j["centre_offset_start"] = cm(layout.centre_offset_start);
-        j["centre_offset_end"] = cm(layout.centre_offset_end);
+        out += ',', put_key(out, "centre_offset_start"), put_number(out, cm(layout.centre_offset_start));
+        out += ',', put_key(out, "centre_offset_end"), put_number(out, cm(layout.centre_offset_end));
     }
-    return j.dump(indent);
+    out += '}';
+    return indent < 0 ? out : nlohmann::ordered_json::parse(out).dump(indent);
 }
 
 LaneLayout layout_from_json(const std::string& text) {

@@ -1,19 +1,47 @@
-// The lane layout's compact JSON (the roads.layout column, written once a road) against what
+// The lane layout's JSON (the roads.layout column, written once a road; pretty for people) against what
 // nlohmann::ordered_json dumps for the same layout: the same bytes, numbers, escapes and all.
 #include "lanemap/map/layout_json.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <random>
 
 using namespace lanemap;
 
 namespace {
 
-/// The reference: nlohmann::ordered_json's dump of the same layout (the pretty form is built as an
-/// ordered_json and dumped by nlohmann; read back and dumped compact, its numbers read back exactly).
-std::string reference(const LaneLayout& layout) { return nlohmann::ordered_json::parse(layout_to_json(layout, 2)).dump(); }
+double cm(double v) {
+    const double r = std::round(v * 100.0) / 100.0;
+    return r == 0.0 ? 0.0 : r;
+}
+
+/// The reference, independent of the writer: the layout built as an nlohmann::ordered_json and dumped
+/// (how layout_to_json wrote it before it wrote the bytes itself).
+nlohmann::ordered_json reference_json(const LaneLayout& layout) {
+    nlohmann::ordered_json j;
+    j["lanes"] = nlohmann::ordered_json::array();
+    for (const auto& lane : layout.lanes) {
+        j["lanes"].push_back({{"type", to_string(lane.type)}, {"direction", to_string(lane.direction)}, {"width", cm(lane.width)}});
+        if (!lane.turn.empty()) j["lanes"].back()["turn"] = lane.turn;
+    }
+    j["markings"] = nlohmann::ordered_json::array();
+    for (const auto& m : layout.markings) j["markings"].push_back({{"marking", to_string(m.kind)}, {"style", to_string(m.style)}, {"offset", cm(m.offset)}});
+    j["oneway"] = layout.oneway;
+    j["forward"] = layout.forward;
+    j["backward"] = layout.backward;
+    j["both_ways"] = layout.both_ways;
+    j["width"] = cm(layout.width);
+    j["centre_offset"] = cm(layout.centre_offset);
+    j["placement"] = layout.placement;
+    if (layout.centre_offset_start != layout.centre_offset || layout.centre_offset_end != layout.centre_offset) {
+        j["centre_offset_start"] = cm(layout.centre_offset_start);
+        j["centre_offset_end"] = cm(layout.centre_offset_end);
+    }
+    return j;
+}
+std::string reference(const LaneLayout& layout) { return reference_json(layout).dump(); }
 
 } // namespace
 
@@ -48,6 +76,7 @@ TEST(LayoutJson, CompactFormIsNlohmannsDumpByteForByte) {
         if (n % 4 == 0) l.centre_offset_start = l.centre_offset + u(rng), l.centre_offset_end = l.centre_offset - u(rng);
         l.placement = n % 6 == 0 ? "right_of:2" : "";
         ASSERT_EQ(layout_to_json(l), reference(l)) << "layout " << n;
+        ASSERT_EQ(layout_to_json(l, 2), reference_json(l).dump(2)) << "layout " << n << ", pretty";
     }
 }
 
@@ -56,8 +85,9 @@ TEST(LayoutJson, InvalidUtf8IsRefusedAsBefore) {
     Lane lane;
     lane.turn = "\xff\xfe";
     l.lanes.push_back(lane);
-    EXPECT_THROW(layout_to_json(l, 2), nlohmann::json::exception);
+    EXPECT_THROW(reference(l), nlohmann::json::exception);
     EXPECT_THROW(layout_to_json(l), nlohmann::json::exception);
+    EXPECT_THROW(layout_to_json(l, 2), nlohmann::json::exception);
 }
 
 TEST(LayoutJson, RoundTrip) {

@@ -24,7 +24,4 @@ cv::Mat read(const std::string& path, int flags);
 /// cv::imwrite.
 bool write(const std::string& path, const cv::Mat& image);
 
-/// The library's file name given to dlopen (its SONAME, e.g. "libopencv_imgcodecs.so.406").
-const char* library_name();
-
 } // namespace lanemap::loc::codecs

@@ -45,9 +45,6 @@ struct Api {
 /// the loader's message where it cannot be loaded or lacks a function.
 const Api& api();
 
-/// The library's file name given to dlopen (its SONAME, e.g. "libgdal.so.32").
-const char* library_name();
-
 // gdal::F(args...) calls GDAL's F.
 #define LANEMAP_GDAL_FORWARD(f)                                                                                                     \
     template <typename... A>                                                                                                        \
