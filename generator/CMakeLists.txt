@@ -10,6 +10,7 @@ add_library(lanemap_generator
   src/network_splits.cpp
   src/network_carriageways.cpp
   src/network_junctions.cpp
+  src/network_forks.cpp
   src/network_clusters.cpp
   src/network_markings.cpp
   src/network_geometry.cpp

@@ -78,6 +78,7 @@ lanemap_cli_test(baltimore extract.sh osm/baltimore.osm.pbf)
 lanemap_cli_test(bad_input bad_input.sh)
 lanemap_cli_test(export export.sh)
 lanemap_cli_test(transverse transverse.sh)
+lanemap_cli_test(forks forks.sh)
 lanemap_cli_test(symbols symbols.sh)
 lanemap_cli_test(index index.sh)
 # Regions: Liechtenstein in four regions (deploy/regions.sh, lanemap merge) equals the map of one run.

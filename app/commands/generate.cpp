@@ -115,7 +115,8 @@ public:
                                      {"successor_links", s.successor_links},
                                      {"outside_bounds", s.outside_bounds}, {"junctions", s.junctions},
                                      {"tapers", s.tapers}, {"smooth_joins", s.smooth_joins},
-                                     {"through_borders", s.through_borders}, {"gores", s.gores}, {"carriageway_splits", s.carriageway_splits}, {"seconds", s.seconds}};
+                                     {"through_borders", s.through_borders}, {"gores", s.gores}, {"carriageway_splits", s.carriageway_splits},
+                                     {"lane_splits", s.lane_splits}, {"seconds", s.seconds}};
             const auto& t = s.transverse;
             j["transverse"] = {{"stop_lines", t.stop_lines}, {"give_way_lines", t.give_way_lines}, {"crossings", t.crossings},
                                {"unmarked_crossings", t.unmarked_crossings}, {"off_road", t.off_road},
@@ -132,10 +133,10 @@ public:
                          opt_.output.c_str(), static_cast<long long>(s.ways_read), static_cast<long long>(s.highways),
                          static_cast<long long>(s.roads_used), static_cast<long long>(s.roads_written),
                          static_cast<long long>(s.markings_written), s.seconds);
-            std::fprintf(stderr, "lanemap: %lld junctions, %lld way splits joined, %lld tapers, %lld far borders kept, %lld gores, %lld carriageway splits\n",
+            std::fprintf(stderr, "lanemap: %lld junctions, %lld way splits joined, %lld tapers, %lld far borders kept, %lld gores, %lld carriageway splits, %lld lane splits\n",
                          static_cast<long long>(s.junctions), static_cast<long long>(s.smooth_joins),
                          static_cast<long long>(s.tapers), static_cast<long long>(s.through_borders), static_cast<long long>(s.gores),
-                         static_cast<long long>(s.carriageway_splits));
+                         static_cast<long long>(s.carriageway_splits), static_cast<long long>(s.lane_splits));
             if (const auto& t = s.transverse; t.stop_lines + t.give_way_lines + t.crossings + t.unmarked_crossings > 0) {
                 std::fprintf(stderr, "lanemap: %lld stop lines, %lld give-way lines, %lld crossings (%lld unmarked crossings left out)\n",
                              static_cast<long long>(t.stop_lines), static_cast<long long>(t.give_way_lines),

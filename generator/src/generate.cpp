@@ -245,6 +245,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         sum.through_borders = net.through_borders;
         sum.gores = net.gores;
         sum.carriageway_splits = net.carriageway_splits;
+        sum.lane_splits = net.lane_splits;
         const auto t_graph = std::chrono::steady_clock::now();
         auto transverse = opt.junctions && opt.surface ? place_transverse(ways, net, features.take(ways), TransverseOptions{}, sum.transverse)
                                         : std::vector<PlacedTransverse>{};

@@ -46,7 +46,9 @@ struct Parting {
     int inner_line[2] = {0, 0}; ///< index of the inner line in each layout's markings
 };
 
-Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& proj) {
+// `split_at`: where across the stem (left positive, looking along it into the node) the two parts'
+// inner lines start (0: on the stem's way, as where a two-way road splits).
+Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& proj, double split_at) {
     Parting p;
     for (int k = 0; k < 2; ++k) {
         p.line[k] = outward_line(g.edges[ends[k].edge], ends[k].at_start, proj, 1e9);
@@ -64,6 +66,7 @@ Parting parting_of(const Graph& g, const End ends[2], const LocalProjection& pro
         p.inner[k] = std::max(0.0, most);
     }
     p.apart = p.inner[0] + p.inner[1];
+    for (int k = 0; k < 2; ++k) p.inner[k] -= split_at * p.other_left[k];
     return p;
 }
 
@@ -98,6 +101,25 @@ void remove_loops(std::vector<Point2>& l) {
             l.insert(l.begin() + static_cast<long>(i) + 1, *x);
             break;
         }
+}
+
+// The two parts of a split leave each other cleanly: apart enough to move, and back in place where
+// they run on into another way (a way split); at a junction or a dead end they stop anyway.
+// `whole`: both parts have parted 30 m before their far end where that is no way split (a lane split:
+// the junction there trims lines that do not move, and a short part would still be moving).
+bool parts_cleanly(const Graph& g, const CarriagewaySplit& s, const LocalProjection& at, bool whole) {
+    const End parts[2] = {s.away, s.towards};
+    const Parting pt = parting_of(g, parts, at, s.split_at);
+    if (pt.apart < 0.5) return false;
+    for (int k = 0; k < 2; ++k) {
+        if (pt.line[k].size() < 2) return false;
+        const Edge& e = g.edges[parts[k].edge];
+        const auto far = g.at_node.find(parts[k].at_start ? e.to : e.from);
+        const bool runs_on = far != g.at_node.end() && far->second.size() == 2;
+        if (runs_on && separation(pt, k, pt.line[k].back()) < pt.apart + 0.5) return false;
+        if (whole && !runs_on && separation(pt, k, point_at(pt.line[k], std::max(0.0, length(pt.line[k]) - 30.0))) < pt.apart + 0.5) return false;
+    }
+    return true;
 }
 
 } // namespace
@@ -143,20 +165,51 @@ std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t n
     const double right_of_travel = (side / n) * (t.at_start ? -1.0 : 1.0); // > 0: on the right
     const bool away_is_right = cross(travel, d_out) < cross(travel, d_in);
     if ((right_of_travel > 0) != away_is_right) return std::nullopt;
-    // The lines move only along these two roads.
-    const End parts[2] = {s.away, s.towards};
-    const Parting pt = parting_of(g, parts, at);
-    if (pt.apart < 0.5) return std::nullopt;
-    for (int k = 0; k < 2; ++k) {
-        if (pt.line[k].size() < 2) return std::nullopt;
-        // Where a carriageway runs on into another way (a way split) its lines must be back in place
-        // there; at a junction or a dead end they stop anyway.
-        const Edge& e = g.edges[parts[k].edge];
-        const auto far = g.at_node.find(parts[k].at_start ? e.to : e.from);
-        const bool runs_on = far != g.at_node.end() && far->second.size() == 2;
-        if (runs_on && separation(pt, k, pt.line[k].back()) < pt.apart + 0.5) return std::nullopt;
+    return parts_cleanly(g, s, at, false) ? std::optional(s) : std::nullopt;
+}
+
+std::optional<CarriagewaySplit> lane_split(const Graph& g, std::int64_t node, const std::vector<End>& ends) {
+    if (ends.size() != 3) return std::nullopt;
+    bool leaving[3];
+    for (int k = 0; k < 3; ++k) {
+        const End& e = ends[static_cast<std::size_t>(k)];
+        if (g.ways[g.edges[e.edge].way].roundabout || g.layout_of(e.edge).oneway == 0) return std::nullopt;
+        leaving[k] = leaves(g, e);
     }
-    return s;
+    // The stem: the end whose traffic flows the other way from the two parts' (in where they leave).
+    int stem = -1;
+    for (int k = 0; k < 3; ++k)
+        if (leaving[k] != leaving[(k + 1) % 3] && leaving[k] != leaving[(k + 2) % 3]) stem = k;
+    if (stem < 0) return std::nullopt;
+    const End& t = ends[static_cast<std::size_t>(stem)];
+    const End& a = ends[static_cast<std::size_t>((stem + 1) % 3)];
+    const End& b = ends[static_cast<std::size_t>((stem + 2) % 3)];
+    const LaneLayout& tl = g.layout_of(t.edge);
+    const LaneLayout& al = g.layout_of(a.edge);
+    const LaneLayout& bl = g.layout_of(b.edge);
+    // The lanes run on: the parts' lanes side by side are the stem's.
+    if (al.lanes.empty() || bl.lanes.empty() || al.lanes.size() + bl.lanes.size() != tl.lanes.size()) return std::nullopt;
+    if (tl.markings.size() != tl.lanes.size() + 1) return std::nullopt;
+    // Lines placed off the way (placement=*) are not moved here: such a node stays a junction.
+    for (const End* e : {&t, &a, &b}) {
+        const Edge& ed = g.edges[e->edge];
+        if (std::fabs(placement_shift(g.layout_of(e->edge), e->at_start ? ed.way_s0 : ed.way_s1, g.way_length[ed.way])) > 0.01) return std::nullopt;
+    }
+    const Edge& te = g.edges[t.edge];
+    const LocalProjection at(t.at_start ? te.coords.front() : te.coords.back());
+    const Point2 dt = direction(g, t, at), da = direction(g, a, at), db = direction(g, b, at);
+    const Point2 travel{-dt.x, -dt.y}; // through the node, coming from the stem
+    if (degrees(travel, da) > 45.0 || degrees(travel, db) > 45.0 || degrees(da, db) > 45.0) return std::nullopt;
+    const bool a_left = cross(travel, da) > cross(travel, db);
+    const End& left = a_left ? a : b;
+    const End& right = a_left ? b : a;
+    // The left part takes the stem's left lanes: its inner line starts on the stem's line after them.
+    std::vector<double> lateral; // the stem's lines, left positive looking into the node, left first
+    for (const auto& m : tl.markings) lateral.push_back(t.at_start ? m.offset : -m.offset);
+    std::sort(lateral.rbegin(), lateral.rend());
+    const std::size_t n_left = g.layout_of(left.edge).lanes.size();
+    CarriagewaySplit s{node, t, left, right, lateral[n_left], false};
+    return parts_cleanly(g, s, at, true) ? std::optional(s) : std::nullopt;
 }
 
 void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, BuiltNetwork& out) {
@@ -165,7 +218,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
         const LocalProjection proj(s.two_way.at_start ? te.coords.front() : te.coords.back());
         const End ends[2] = {s.away, s.towards};
         if (built_of[ends[0].edge] < 0 || built_of[ends[1].edge] < 0) continue;
-        const Parting pt = parting_of(g, ends, proj);
+        const Parting pt = parting_of(g, ends, proj, s.split_at);
         for (int k = 0; k < 2; ++k) {
             const Polyline& own = pt.line[k];
             auto& marks = out.roads[static_cast<std::size_t>(built_of[ends[k].edge])].markings;
@@ -250,7 +303,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                 for (const Point2& q : bl) m.geometry.push_back(proj.reverse(q));
             }
         }
-        ++out.carriageway_splits;
+        ++(s.two_way_stem ? out.carriageway_splits : out.lane_splits);
     }
 }
 

@@ -140,9 +140,12 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
             double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
             for (const auto& p : area) bx0 = std::min(bx0, p.x), bx1 = std::max(bx1, p.x), by0 = std::min(by0, p.y), by1 = std::max(by1, p.y);
             for (int idx : m) {
+                const auto& fork = jnodes[idx].fork;
                 for (const End& end : jnodes[idx].ends) {
                     Edge& e = edges[end.edge];
                     if (internal(end.edge, idx)) continue;
+                    // At a fork of its own the through road runs on beside the area.
+                    if (fork && m.size() == 1 && !(end.edge == fork->slip.edge && end.at_start == fork->slip.at_start)) continue;
                     // Nothing beyond the area's farthest point from this node can leave it.
                     const Point2 at = proj.forward(end.at_start ? e.coords.front() : e.coords.back());
                     double reach = 0.0;

@@ -15,14 +15,6 @@
 namespace lanemap::gen::net {
 namespace {
 
-struct Arm {
-    End end;
-    Polyline out; ///< from the node outward, local metres
-    double left = 0, right = 0; ///< carriageway edges, seen outward
-    double angle = 0;
-    double width() const { return right - left; }
-};
-
 /// A node of more than kMaxJunctionArms road ends: a regular 32-gon around it, wide enough for the
 /// ends' carriageways to lie side by side on its rim (capped at `cap` metres), each end trimmed there.
 void crowded_area(JNode& j, const std::vector<Arm>& arms, std::vector<Edge>& edges, const LocalProjection& proj,
@@ -132,6 +124,7 @@ void build_junction_areas(Graph& g) {
             trim[k] = std::max(trim[k], overlap_until(arms[k], arms[k].left, arms[q], trim[k]));
             trim[q] = std::max(trim[q], overlap_until(arms[q], arms[q].right, arms[k], trim[q]));
         }
+        if (fork_area(g, j, proj, arms, trim)) return;
         Polyline ring;
         for (std::size_t k = 0; k < n; ++k) {
             if (trim[k] > cap) trim[k] = cap, ++j.capped;

@@ -43,6 +43,16 @@ struct End {
     bool at_start;
 };
 
+/// A merge or diverge where the slip road runs beside one through end at a fine angle and the through
+/// road goes on with the same lines (network_forks.cpp): the through road's lines run on across the
+/// node, the slip road's stop at the gore's nose, and the area is the nose's few metres.
+struct Fork {
+    End near, far, slip;       ///< the through end the slip road runs beside, the other, the slip road
+    int slip_outer_line = 0;   ///< the slip road's outer border: its index in the layout's markings
+    std::vector<LonLat> outer_run; ///< that border's run on from the nose until it meets the through road's edge
+    bool taper = false;        ///< the through road gains or drops a lane at the node: a taper joins it
+};
+
 /// A junction node while it is being built.
 struct JNode {
     std::int64_t node;
@@ -53,6 +63,17 @@ struct JNode {
     bool fallback = false;
     double min_angle = 360.0;
     bool crowded = false; ///< more road ends than kMaxJunctionArms: a plain area, flagged for review
+    std::optional<Fork> fork;
+};
+
+/// A road end at a junction node in the node's frame (step 4): its line outward, its carriageway's
+/// edges (negative left, looking outward) and its direction.
+struct Arm {
+    End end;
+    Polyline out; ///< from the node outward, local metres
+    double left = 0, right = 0; ///< carriageway edges, seen outward
+    double angle = 0;
+    double width() const { return right - left; }
 };
 
 /// More road ends at one node than any real junction has (a mapping fault, or a hub drawn as a star
@@ -119,11 +140,16 @@ struct Taper {
 
 /// A two-way road that splits into two one-way carriageways at a node (a dual carriageway begins):
 /// no junction, the lanes run on (network_carriageways.cpp).
+/// Also a one-way road whose lanes part into two one-way roads (lane_split): then `two_way` is that
+/// stem, `away` and `towards` the left and the right part, and the parts' inner lines start on the
+/// stem's line between their lanes.
 struct CarriagewaySplit {
     std::int64_t node = 0;
     End two_way;
     End away;    ///< the carriageway whose traffic leaves the node (the two-way road's lanes towards it)
     End towards; ///< the one whose traffic comes to the node
+    double split_at = 0.0;    ///< where across the stem the parts' inner lines start (left positive, into the node)
+    bool two_way_stem = true; ///< false at a lane split
 };
 
 /// The graph the steps work on: edges (ways cut at graph nodes), their ends at each node, the ways'
@@ -156,6 +182,12 @@ Graph build_graph(const std::vector<WayInput>& ways, const NetworkOptions& opt);
 void join_way_splits(Graph& g, BuiltNetwork& out);
 /// Step 4: each junction node's area and the trims of its road ends.
 void build_junction_areas(Graph& g);
+/// Step 4 at a fork (see Fork): where the node's three arms (sorted by angle, with the trims the
+/// corners gave) are one, sets the trims, joins the through road smoothly across the node and gives
+/// the node its area at the nose; false, with nothing changed, where they are not.
+bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vector<Arm>& arms, const std::vector<double>& trim);
+/// The lines of a and b (the same offsets) joined across their node as at a way split.
+void join_smoothly(Graph& g, const End& a, const End& b);
 /// Step 5: roads too short to keep markings lie inside the junction; the junctions they join become
 /// one area; roads leave the area where their last line does.
 JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out);
@@ -164,6 +196,8 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out);
 std::vector<int> build_markings(Graph& g, const JunctionClusters& c, BuiltNetwork& out, Warnings& warnings);
 /// Step 7: at each taper the lines of one road run on to the nearest of the other's.
 void join_tapers(const Graph& g, const std::vector<int>& built_of, BuiltNetwork& out);
+/// One taper of step 7 (also a fork's, step 8); counted in out.tapers.
+void join_taper(const Taper& t, const std::vector<int>& built_of, BuiltNetwork& out);
 /// Step 8: lines that run on through one-node T junctions, merges and diverges (far borders, a slip
 /// road's outer border, gore noses); counts them in `out`.
 void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionClusters& c, const std::vector<int>& built_of);
@@ -172,6 +206,10 @@ void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionCluster
 /// one leaving and one arriving, both carrying the road on (within 45 degrees of it, within 60 of each
 /// other), the leaving one on the side where the two-way road's lanes towards the node are.
 std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t node, const std::vector<End>& ends);
+/// The node's three road ends as a lane split: a one-way road whose lanes go on side by side as two
+/// one-way roads (a motorway whose lanes part, an exit lane that leaves, a slip road's lane that joins
+/// as a lane of its own), the parts within 45 degrees of the stem and of each other.
+std::optional<CarriagewaySplit> lane_split(const Graph& g, std::int64_t node, const std::vector<End>& ends);
 /// Step 7b: at each carriageway split, each carriageway's lines move out by their inner line's
 /// distance from the way at the node, less as the ways part, until they lie that far apart: the
 /// inner lines start on the two-way road's centre line and run together until the ways have parted.

@@ -6,6 +6,27 @@
 
 namespace lanemap::gen::net {
 
+namespace {
+
+// At a fork the slip road's outer border runs on from the nose to the through road's edge, as the
+// carriageway's edge does where a lane joins or leaves; its facing border ends at the nose, on the
+// through road's edge, which runs on.
+void run_on_at_fork(BuiltNetwork& out, const Fork& f, const std::vector<int>& built_of) {
+    for (const End& e : {f.near, f.far, f.slip}) {
+        const int bi = built_of[e.edge];
+        if (bi < 0 || out.road_junction[bi] >= 0) return;
+    }
+    if (f.taper) join_taper({f.near, f.far}, built_of, out);
+    for (Marking& m : out.roads[built_of[f.slip.edge]].markings) {
+        if (m.position != f.slip_outer_line || m.geometry.size() < 2) continue;
+        if (f.slip.at_start) m.geometry.insert(m.geometry.begin(), f.outer_run.rbegin(), f.outer_run.rend());
+        else m.geometry.insert(m.geometry.end(), f.outer_run.begin(), f.outer_run.end());
+        ++out.gores;
+    }
+}
+
+} // namespace
+
 void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionClusters& clusters, const std::vector<int>& built_of) {
     const auto& members = clusters.members;
     const auto& jnodes = g.jnodes;
@@ -23,6 +44,10 @@ void keep_lines_through(BuiltNetwork& out, const Graph& g, const JunctionCluster
         if (members[mi].size() != 1 || (kind != JunctionKind::T && kind != JunctionKind::merge && kind != JunctionKind::diverge)) continue;
         const JNode& j = jnodes[members[mi][0]];
         if (j.ends.size() != 3) continue;
+        if (j.fork) {
+            run_on_at_fork(out, *j.fork, built_of);
+            continue;
+        }
         const LocalProjection proj(j.loc);
         Point2 dir[3];
         bool ok = true;

@@ -140,18 +140,27 @@ TEST(Network, TJunctionAndMerge) {
                                way(2, {10, 3}, {{0, 0}, {0, -80}}, {{"highway", "residential"}})};
     EXPECT_EQ(build_network(bend, {}, w).through_borders, 0);
 
+    // A slip road joining a two-lane motorway that goes on with three lanes: its lane is the new one,
+    // the lines run on (a lane split), no junction.
     std::vector<WayInput> m{way(1, {1, 10}, {{-200, 0}, {0, 0}}, {{"highway", "motorway"}}),
                             way(2, {3, 10}, {{-200, -40}, {-60, -8}, {0, 0}}, {{"highway", "motorway_link"}}),
                             way(3, {10, 4}, {{0, 0}, {200, 0}}, {{"highway", "motorway"}, {"lanes", "3"}})};
     net = build_network(m, {}, w);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.lane_splits, 1);
+    // Joining at a wide angle (45 degrees) it stays a merge.
+    m[1] = way(2, {3, 10}, {{-100, -100}, {0, 0}}, {{"highway", "motorway_link"}});
+    net = build_network(m, {}, w);
     ASSERT_EQ(net.junctions.size(), 1u);
     EXPECT_EQ(net.junctions[0].kind, JunctionKind::merge);
+    EXPECT_EQ(net.lane_splits, 0);
 }
 
-TEST(Network, SlipRoadMergeKeepsTheCarriagewayEdges) {
-    // A one-lane slip road merges into a two-lane motorway from the right at about 13 degrees. The
-    // motorway's left border runs on across the area; the slip road's outer (right) border runs on
-    // into the motorway's right border beyond the merge; the facing borders meet at the gore's nose.
+TEST(Network, SlipRoadMergeIsAShortAreaAtTheNose) {
+    // A one-lane slip road merges into a two-lane motorway that goes on with two lanes, from the right
+    // at about 13 degrees. The motorway's lines run on across the node; the slip road's lines stop at
+    // the gore's nose, on the motorway's right border, where the area is: a few metres, not the
+    // taper back to the node. Its outer border runs on beside the motorway until it meets its edge.
     const Tags mw{{"highway", "motorway"}, {"lanes", "2"}};
     std::vector<WayInput> ways{way(1, {1, 10}, {{-200, 0}, {0, 0}}, mw),
                                way(2, {3, 10}, {{-200, -46}, {0, 0}}, {{"highway", "motorway_link"}}),
@@ -160,17 +169,100 @@ TEST(Network, SlipRoadMergeKeepsTheCarriagewayEdges) {
     const auto net = build_network(ways, {}, w);
     ASSERT_EQ(net.junctions.size(), 1u);
     EXPECT_EQ(net.junctions[0].kind, JunctionKind::merge);
-    EXPECT_EQ(net.through_borders, 2);
     EXPECT_EQ(net.gores, 1);
+    EXPECT_EQ(net.lane_splits, 0);
     const auto& before = road_of(net, 1).markings;
     const auto& after = road_of(net, 3).markings;
     const auto& slip = road_of(net, 2).markings;
-    // Left border (offset -3.75, y = +3.75): continuous from before to after.
-    EXPECT_LT(dist(local(before.front().geometry.back()), local(after.front().geometry.front())), 0.01);
-    // The slip road's right border ends where the motorway's right border begins after the merge.
-    EXPECT_LT(dist(local(slip.back().geometry.back()), local(after.back().geometry.front())), 0.01);
-    // The slip road's left border and the motorway's right border before the merge share the nose.
-    EXPECT_LT(dist(local(slip.front().geometry.back()), local(before.back().geometry.back())), 0.05);
+    ASSERT_EQ(before.size(), 3u);
+    ASSERT_EQ(after.size(), 3u);
+    ASSERT_EQ(slip.size(), 2u);
+    // Every motorway line runs on across the node.
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_LT(dist(local(before[k].geometry.back()), {0, before[k].offset > 0 ? -3.75 : before[k].offset < 0 ? 3.75 : 0.0}), 0.01);
+        EXPECT_LT(dist(local(before[k].geometry.back()), local(after[k].geometry.front())), 0.01);
+    }
+    Polyline right_border;
+    for (const auto& p : before.back().geometry) right_border.push_back(local(p));
+    // The slip road's left border ends at the nose, on the motorway's right border, far from the node
+    // (the facing edges meet where the ways are 3.75 + 1.75 m apart: about 24 m out).
+    const Point2 nose = local(slip.front().geometry.back());
+    EXPECT_LT(distance_to_polyline(right_border, nose), 0.05);
+    EXPECT_LT(nose.x, -15.0);
+    // Its right border runs on to the motorway's edge, between the nose and the node, without crossing it.
+    const Point2 meet = local(slip.back().geometry.back());
+    EXPECT_GT(meet.x, nose.x + 5.0);
+    EXPECT_LT(meet.x, 0.0);
+    EXPECT_NEAR(distance_to_polyline(right_border, meet), 0.02, 0.02);
+    for (std::size_t i = 0; i + 1 < slip.back().geometry.size(); ++i)
+        for (std::size_t k = 0; k + 1 < right_border.size(); ++k) {
+            const auto x = segment_intersection(local(slip.back().geometry[i]), local(slip.back().geometry[i + 1]), right_border[k], right_border[k + 1]);
+            EXPECT_FALSE(x.has_value()) << "crosses at " << x->x << ", " << x->y;
+        }
+    // The area: the slip road's carriageway beside the motorway for the nose's few metres, south of its
+    // right border and clear of the node.
+    Polyline area;
+    for (const auto& p : net.junctions[0].polygon) area.push_back(local(p));
+    double perimeter = 0;
+    for (std::size_t i = 0; i + 1 < area.size(); ++i) perimeter += dist(area[i], area[i + 1]);
+    EXPECT_LT(perimeter, 30.0);
+    EXPECT_GT(perimeter, 5.0);
+    for (const auto& p : area) {
+        EXPECT_LT(p.y, -3.7);
+        EXPECT_LT(p.x, nose.x + 11.0);
+        EXPECT_GT(p.x, nose.x - 1.0);
+    }
+}
+
+TEST(Network, MotorwayLanesPartingAreALaneSplit) {
+    // A four-lane motorway whose lanes part two and two, the ways 3 degrees apart, drawn inside each
+    // other's width for 150 m: no junction; each part's lines start on the motorway's, its inner line on
+    // the motorway's middle line (drawn once: the second part's inner line starts where the ways
+    // have parted), and beyond the parting they lie where their layouts put them.
+    const Tags two{{"highway", "motorway"}, {"lanes", "2"}};
+    std::vector<WayInput> ways{way(1, {1, 10}, {{-200, 0}, {0, 0}}, {{"highway", "motorway"}, {"lanes", "4"}}),
+                               way(2, {10, 2}, {{0, 0}, {300, 16}}, two), way(3, {10, 3}, {{0, 0}, {300, -16}}, two)};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.lane_splits, 1);
+    const auto& stem = road_of(net, 1).markings;
+    ASSERT_EQ(stem.size(), 5u);
+    int starting_on_stem = 0;
+    for (std::int64_t id : {2, 3}) {
+        const auto& part = road_of(net, id).markings;
+        ASSERT_EQ(part.size(), 3u);
+        for (const auto& m : part) {
+            double best = 1e9;
+            for (const auto& sm : stem) best = std::min(best, dist(local(m.geometry.front()), local(sm.geometry.back())));
+            starting_on_stem += best < 0.001;
+            // At the far end the lines lie where the layout puts them.
+            const Point2 end = local(m.geometry.back());
+            EXPECT_NEAR(dist(end, {300, id == 2 ? 16.0 : -16.0}), std::fabs(m.offset), 0.05);
+        }
+    }
+    EXPECT_EQ(starting_on_stem, 5);
+}
+
+TEST(Network, AnExitLaneLeavingIsALaneSplit) {
+    // Three lanes: two go on, the right one leaves as an exit at 4 degrees. The parts' inner lines start
+    // on the motorway's line between its second and third lane (1.875 m right of its way).
+    std::vector<WayInput> ways{way(1, {1, 10}, {{-200, 0}, {0, 0}}, {{"highway", "motorway"}, {"lanes", "3"}}),
+                               way(2, {10, 2}, {{0, 0}, {300, 0}}, {{"highway", "motorway"}, {"lanes", "2"}}),
+                               way(3, {10, 3}, {{0, 0}, {300, -21}}, {{"highway", "motorway_link"}})};
+    Warnings w;
+    const auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.lane_splits, 1);
+    const auto& stem = road_of(net, 1).markings;
+    const auto& go_on = road_of(net, 2).markings;
+    ASSERT_EQ(go_on.size(), 3u);
+    for (const auto& m : go_on) {
+        double best = 1e9;
+        for (const auto& sm : stem) best = std::min(best, dist(local(m.geometry.front()), local(sm.geometry.back())));
+        EXPECT_LT(best, 0.001) << "line at " << m.offset;
+    }
+    EXPECT_NEAR(local(go_on.back().geometry.front()).y, -stem[2].offset, 0.001);
 }
 
 TEST(Network, RoundaboutEntries) {

@@ -55,6 +55,7 @@ struct GenerateSummary {
     std::int64_t through_borders = 0; ///< T junctions, merges and diverges whose through road keeps its far border
     std::int64_t gores = 0;           ///< merges and diverges whose facing borders meet at a gore nose
     std::int64_t carriageway_splits = 0; ///< two-way roads going on as two one-way carriageways
+    std::int64_t lane_splits = 0;        ///< one-way roads whose lanes go on as two one-way roads
     TransverseSummary transverse;        ///< stop lines, give-way lines, crossings (transverse.hpp)
     SymbolSummary symbols;               ///< turn arrows, bus and cycle lane symbols (symbols.hpp)
     Warnings warnings;

@@ -56,6 +56,7 @@ struct BuiltNetwork {
     std::int64_t through_borders = 0; ///< T junctions, merges and diverges whose through road keeps its far border
     std::int64_t gores = 0;          ///< merges and diverges whose facing borders meet at a gore nose
     std::int64_t carriageway_splits = 0; ///< two-way roads going on as two one-way carriageways, without a junction
+    std::int64_t lane_splits = 0; ///< one-way roads whose lanes go on as two one-way roads, without a junction
 };
 
 BuiltNetwork build_network(const std::vector<WayInput>& ways, const NetworkOptions& options, Warnings& warnings);
