@@ -3,6 +3,7 @@ add_library(lanemap_generator
   src/tags.cpp
   src/highway_defaults.cpp
   src/lanes.cpp
+  src/paint_rules.cpp
   src/clip.cpp
   src/way_repeats.cpp
   src/network.cpp

@@ -91,6 +91,21 @@ void check_output(const std::string& path, const Args& args, const std::vector<s
 OptionSpec driving_side_option() {
     return {"driving-side", 0, "left|right", "which side traffic keeps to (default: right)"};
 }
+OptionSpec country_option() {
+    return {"country", 0, "CC", "ISO 3166-1 country code whose marking rules colour and size the lines (US, CA, DE, CH, LI, GB written down; others: white lines) and whose side traffic keeps to"};
+}
+
+std::optional<gen::PaintRules> parse_country(const Args& args, DrivingSide& side) {
+    std::optional<gen::PaintRules> rules;
+    if (const auto c = args.get("country")) {
+        rules = gen::paint_rules(*c);
+        if (!rules) throw UsageError("--country must be an ISO 3166-1 alpha-2 code such as DE or US, not '" + *c + "'");
+        side = rules->side;
+    }
+    if (const auto s = args.get("driving-side")) side = parse_driving_side(*s);
+    return rules;
+}
+
 OptionSpec quiet_option() { return {"quiet", 'q', "", "no progress bar and no summary"}; }
 OptionSpec json_option(const std::string& what) { return {"json", 0, "", "print " + what + " as JSON"}; }
 

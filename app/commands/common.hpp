@@ -1,11 +1,13 @@
 #pragma once
 // Option values several commands share.
 #include "../cli.hpp"
+#include "lanemap/generator/paint_rules.hpp"
 #include "lanemap/map/model.hpp"
 
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,11 @@ void check_output(const std::string& path, const Args& args, const std::vector<s
 OptionSpec output_option(const std::string& metavar, const std::string& help);
 OptionSpec overwrite_option(const std::string& what);
 OptionSpec driving_side_option();
+OptionSpec country_option();
+/// --country CC and --driving-side: the country's marking rules (none without --country) and, into
+/// `side`, the side traffic keeps to (--driving-side, else the country's, else right). UsageError for a
+/// country that is not two letters.
+std::optional<gen::PaintRules> parse_country(const Args& args, DrivingSide& side);
 OptionSpec quiet_option();
 OptionSpec json_option(const std::string& what);
 

@@ -39,6 +39,7 @@ public:
     std::vector<OptionSpec> options() const override {
         return {output_option("MAP.sqlite", "the map to write (required; .gpkg for a GeoPackage)"),
                 driving_side_option(),
+                country_option(),
                 {"bbox", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "cut the map to this box instead of the header bounds"},
                 {"region", 0, "MINLON,MINLAT,MAXLON,MAXLAT", "this map is one region of a larger run: its core box, recorded for lanemap merge (deploy/README.md)"},
                 {"no-clip", 0, "", "keep whole ways, also beyond the bounds"},
@@ -59,7 +60,7 @@ public:
     void setup(const Args& args) override {
         opt_.input = one_positional(args, "INPUT");
         opt_.output = required_output(args, "MAP.sqlite");
-        if (auto s = args.get("driving-side")) opt_.driving_side = parse_driving_side(*s);
+        opt_.paint = parse_country(args, opt_.driving_side);
         if (auto b = args.get("bbox")) opt_.bbox = parse_bbox(*b);
         if (auto b = args.get("region")) opt_.region = parse_bbox(*b, "--region");
         if (args.has("no-clip") && opt_.bbox) throw UsageError("--bbox and --no-clip exclude each other");

@@ -21,7 +21,7 @@ public:
                "OSM centreline, negative to the left. Warnings about malformed values are listed too.";
     }
     std::vector<OptionSpec> options() const override {
-        return {{"tag", 't', "KEY=VALUE", "one tag of the way", true}, driving_side_option()};
+        return {{"tag", 't', "KEY=VALUE", "one tag of the way", true}, driving_side_option(), country_option()};
     }
     void setup(const Args& args) override {
         if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional()[0] + "'");
@@ -32,14 +32,16 @@ public:
             if (eq == std::string::npos || eq == 0) throw UsageError("--tag '" + kv + "' is not KEY=VALUE");
             tags_.set(kv.substr(0, eq), kv.substr(eq + 1));
         }
-        if (auto s = args.get("driving-side")) side_ = parse_driving_side(*s);
+        paint_ = parse_country(args, side_);
     }
     int run() override {
         gen::Warnings w;
         w.keep_messages = true;
-        const auto layout = gen::interpret_lanes(tags_, side_, w);
+        auto layout = gen::interpret_lanes(tags_, side_, w);
+        if (paint_) gen::apply_paint_rules(layout, *paint_, tags_.get("highway").value_or(""));
         auto j = nlohmann::ordered_json::parse(layout_to_json(layout));
         j["driving_side"] = to_string(side_);
+        if (paint_) j["country"] = paint_->country;
         if (layout.lanes.empty()) {
             const std::string hw(tags_.get("highway").value_or(""));
             j["note"] = "highway=" + hw + " has no carriageway: no lanes, no lines";
@@ -52,6 +54,7 @@ public:
 private:
     gen::Tags tags_;
     DrivingSide side_ = DrivingSide::right;
+    std::optional<gen::PaintRules> paint_;
 };
 
 } // namespace

@@ -59,11 +59,12 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
         p.setOpacity(layers.markings.opacity);
         p.setRenderHint(QPainter::Antialiasing, false);
         const QRectF screen(QPointF(-10, -10), QSizeF(v.size.width() + 20, v.size.height() + 20));
-        std::vector<QLineF> batch[3]; // border solid, middle solid, dashed (either)
+        std::vector<QLineF> batch[4]; // border solid, middle solid, dashed (either), yellow paint
         std::vector<QLineF> selected;
         for (const auto& [id, l] : doc.lines()) {
             if (l.style == MarkingStyle::none) continue;
-            auto& out = doc.selection.contains(id) ? selected
+            auto& out = doc.selection.contains(id)            ? selected
+                        : l.colour == PaintColour::yellow     ? batch[3]
                         : (l.style == MarkingStyle::dashed)   ? batch[2]
                         : l.kind == MarkingKind::middle       ? batch[1]
                                                               : batch[0];
@@ -74,8 +75,8 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
                 a = b;
             }
         }
-        const QColor colours[3] = {QColor(250, 250, 250), QColor(255, 215, 0), QColor(220, 220, 220)};
-        for (int k = 0; k < 3; ++k) {
+        const QColor colours[4] = {QColor(250, 250, 250), QColor(200, 200, 200), QColor(220, 220, 220), QColor(255, 200, 0)};
+        for (int k = 0; k < 4; ++k) {
             QPen pen(colours[k], 1); // one pixel: paint is narrower than a pixel at these scales
             if (k == 2 && 3.0 / v.metres_per_px >= 4) pen.setDashPattern({3.0 / v.metres_per_px, 9.0 / v.metres_per_px});
             p.setPen(pen);
@@ -87,13 +88,17 @@ void render(QPainter& p, const Document& doc, const ViewState& v, const Layers& 
         p.setOpacity(1.0);
     } else if (layers.markings.visible) {
         p.setOpacity(layers.markings.opacity);
-        // Paint is 0.1-0.2 m wide: at least 2 px so lines stay visible zoomed out.
-        const double w = std::max(2.0, 0.15 / v.metres_per_px);
         for (const auto& [id, l] : doc.lines()) {
             const bool sel = doc.selection.contains(id);
             // Paint across the road is drawn at its true size below; here only when selected.
             if (l.across && !sel) continue;
-            const QColor c = sel ? QColor(0, 200, 255) : l.kind == MarkingKind::middle ? QColor(255, 215, 0) : QColor(250, 250, 250);
+            // In its colour, at its width (0.1-0.3 m; at least 2 px so lines stay visible zoomed out);
+            // white lane lines (middle) a shade greyer than edges to tell them apart.
+            const double w = std::max(2.0, l.width / v.metres_per_px);
+            const QColor c = sel                                 ? QColor(0, 200, 255)
+                             : l.colour == PaintColour::yellow   ? QColor(255, 200, 0)
+                             : l.kind == MarkingKind::middle     ? QColor(215, 215, 215)
+                                                                 : QColor(250, 250, 250);
             const QPainterPath path = path_of(l.points);
             auto stroke = [&](Qt::PenStyle style, double offset_px) {
                 QPen pen(c, w, style, Qt::FlatCap);

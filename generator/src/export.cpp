@@ -97,6 +97,8 @@ ExportSummary write_geojson(const Store& store, const ExportOptions& opt, std::o
             feature({{"layer", "marking"},
                      {"marking", to_string(m.kind)},
                      {"style", to_string(m.style)},
+                     {"colour", to_string(m.colour)},
+                     {"width", m.width},
                      {"position", m.position},
                      {"offset", m.offset},
                      {"road_id", m.road_id},
@@ -208,11 +210,14 @@ ExportSummary write_osm_xml(const Store& store, const ExportOptions& opt, std::o
         });
     }
     for (const Marking& m : markings) {
-        char off[32];
+        char off[32], width[32];
         std::snprintf(off, sizeof off, "%.2f", m.offset);
+        std::snprintf(width, sizeof width, "%.2f", m.width);
         way(m.geometry,
             {{"marking", std::string(to_string(m.kind))},
              {"style", std::string(to_string(m.style))},
+             {"colour", std::string(to_string(m.colour))},
+             {"width", width},
              {"lanemap:position", std::to_string(m.position)},
              {"lanemap:offset", off},
              {"lanemap:road_id", std::to_string(m.road_id)},

@@ -309,6 +309,7 @@ GenerateSummary generate(const GenerateOptions& opt) {
         store->set_meta("source_file", opt.source_name.empty() ? fs::path(opt.input).filename().string() : opt.source_name);
         store->set_meta("source_timestamp", stamp);
         store->set_meta("driving_side", std::string(to_string(opt.driving_side)));
+        if (opt.paint) store->set_meta("country", opt.paint->country);
         store->set_meta("generator", "lanemap generate");
         store->set_meta("generator_version", library_version());
         store->set_meta("created_at", iso_utc(std::time(nullptr)));

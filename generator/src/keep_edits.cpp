@@ -19,6 +19,8 @@ struct State {
     std::vector<LonLat> geometry;
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
+    PaintColour colour = PaintColour::white;
+    double width = kDefaultLineWidth;
     TransverseMarking across; ///< a line across the road's own (its "across" object); geometry as above
 };
 
@@ -28,6 +30,9 @@ State parse_state(const std::string& json) {
     for (const auto& p : j.at("geometry")) s.geometry.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
     s.kind = marking_kind_from(j.value("marking", "border")).value_or(MarkingKind::border);
     s.style = marking_style_from(j.value("style", "solid")).value_or(MarkingStyle::solid);
+    s.colour = paint_colour_from(j.value("colour", "white")).value_or(PaintColour::white);
+    s.width = j.value("width", kDefaultLineWidth);
+    if (!(s.width > 0.0 && s.width <= 1.0)) s.width = kDefaultLineWidth;
     if (j.contains("across")) {
         const auto& a = j.at("across");
         s.across.kind = transverse_kind_from(a.value("kind", "stop_line")).value_or(TransverseKind::stop_line);
@@ -156,6 +161,7 @@ KeptEdits apply_kept_edits(Store& to, const Store& from) {
                 to.insert_road(road);
                 Marking m;
                 m.road_id = road.id, m.osm_way_id = e.osm_way_id, m.position = std::max(e.position, 0), m.kind = after.kind, m.style = after.style;
+                m.colour = after.colour, m.width = after.width;
                 m.geometry = after.geometry;
                 to.insert_marking(m);
             } else {

@@ -40,6 +40,7 @@ void Collect::way(const osmium::Way& w) {
     LineString l;
     l.type = w.tags().get_value_by_key("type", "");
     l.subtype = w.tags().get_value_by_key("subtype", "");
+    l.color = w.tags().get_value_by_key("color", "");
     if (const char* wd = w.tags().get_value_by_key("width")) {
         if (const auto m = parse_width(wd)) l.width = *m;
     }
@@ -253,6 +254,10 @@ Lanelet2ImportSummary import_lanelet2(const std::string& input, const std::strin
             m.kind = bounds_of(c, id) >= 2 ? MarkingKind::middle : MarkingKind::border;
             m.style = *style;
             m.geometry = l.geometry;
+            // The paint: its tagged width, else a thick line's 0.2 m or a thin one's default; yellow
+            // where the survey says so.
+            m.width = l.width > 0.0 && l.width <= 1.0 ? l.width : l.type == "line_thick" ? kThickLineWidth : kDefaultLineWidth;
+            m.colour = l.color == "yellow" ? PaintColour::yellow : PaintColour::white;
             store.insert_marking(m);
             ++sum.markings;
         }
@@ -325,7 +330,12 @@ Lanelet2ExportSummary export_lanelet2(const Store& store, const std::string& out
                 if (m.style == MarkingStyle::none) {
                     ways += "    <tag k='type' v='virtual' />\n";
                 } else {
-                    ways += "    <tag k='type' v='line_thin' />\n    <tag k='subtype' v='" + std::string(lanelet_subtype(m.style)) + "' />\n";
+                    // Lanelet2's line_thick for a wide line (a bus or cycle lane's), its width and colour as tags.
+                    char width[32];
+                    std::snprintf(width, sizeof width, "%.2f", m.width);
+                    ways += std::string("    <tag k='type' v='") + (m.width >= kThickLineWidth - 1e-9 ? "line_thick" : "line_thin") + "' />\n    <tag k='subtype' v='" +
+                            std::string(lanelet_subtype(m.style)) + "' />\n    <tag k='width' v='" + width + "' />\n";
+                    if (m.colour != PaintColour::white) ways += "    <tag k='color' v='" + std::string(to_string(m.colour)) + "' />\n";
                 }
                 ways += "  </way>\n";
                 ++sum.ways;

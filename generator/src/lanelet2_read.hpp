@@ -18,6 +18,7 @@ namespace lanemap::gen::lanelet2 {
 struct LineString {
     std::string type, subtype;
     double width = 0; ///< its `width` tag, metres; 0 when untagged or not a number
+    std::string color; ///< its `color` tag (Lanelet2's, e.g. white, yellow); empty when untagged
     std::vector<LonLat> geometry;
     std::int64_t first = 0, last = 0; ///< end node ids
 };

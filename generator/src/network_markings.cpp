@@ -147,6 +147,8 @@ std::vector<int> build_markings(Graph& graph, const JunctionClusters& clusters, 
                 m.style = lines[k].style;
                 m.position = static_cast<int>(k);
                 m.offset = lines[k].offset;
+                m.colour = lines[k].colour;
+                m.width = lines[k].width;
                 Polyline g = before.empty() && after.empty()
                                  ? offset_polyline(piece, lines[k].offset, oo)
                                  : offset_through(piece, before, after, lines[k].offset, oo, e.own_start, e.own_end);

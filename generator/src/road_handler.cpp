@@ -85,6 +85,7 @@ void RoadHandler::way(const osmium::Way& way) {
     if (const char* name = way.tags()["name"]) in.proto.name = name;
     in.proto.tags_json = tags.to_json();
     in.proto.layout = interpret_lanes(tags, opt_.driving_side, sum_.warnings);
+    if (opt_.paint) apply_paint_rules(in.proto.layout, *opt_.paint, highway);
     in.roundabout = tags.is("junction", "roundabout") || tags.is("junction", "circular");
     if (coords_.size() < 2) {
         sum_.warnings.add("way: degenerate geometry", "way " + std::to_string(way.id()) + " has fewer than 2 nodes");

@@ -248,6 +248,8 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
             markings.push_back({static_cast<std::uint64_t>(m.id), 2,
                                 {{"marking", text(std::string(to_string(m.kind)))},
                                  {"style", text(std::string(to_string(m.style)))},
+                                 {"colour", text(std::string(to_string(m.colour)))},
+                                 {"width_cm", integer(std::llround(m.width * 100.0))},
                                  {"position", integer(m.position)},
                                  {"osm_way_id", integer(m.osm_way_id)},
                                  {"road_id", integer(m.road_id)}},
@@ -386,7 +388,7 @@ TilesSummary export_tiles(const Store& store, const TilesOptions& opt) {
     nlohmann::ordered_json vector_layers;
     vector_layers["vector_layers"] = nlohmann::ordered_json::array();
     if (opt.markings)
-        vector_layers["vector_layers"].push_back(layer_json("markings", "lane marking lines", {{"marking", "String"}, {"style", "String"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
+        vector_layers["vector_layers"].push_back(layer_json("markings", "lane marking lines", {{"marking", "String"}, {"style", "String"}, {"colour", "String"}, {"width_cm", "Number"}, {"position", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
     if (opt.roads)
         vector_layers["vector_layers"].push_back(layer_json("roads", "the source's road centrelines", {{"highway", "String"}, {"name", "String"}, {"lanes", "Number"}, {"oneway", "Number"}, {"osm_way_id", "Number"}, {"road_id", "Number"}}));
     if (opt.transverse && !transverse.empty())

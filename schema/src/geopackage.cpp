@@ -197,7 +197,7 @@ void write_geopackage(const Store& store, const std::string& path) {
     });
     OGRLayerH markings = w.layer("markings", wkbLineString,
                                  {{"road_id", OFTInteger64}, {"osm_way_id", OFTInteger64}, {"marking", OFTString}, {"style", OFTString},
-                                  {"position", OFTInteger64}, {"offset_m", OFTReal}});
+                                  {"position", OFTInteger64}, {"offset_m", OFTReal}, {"colour", OFTString}, {"width_m", OFTReal}});
     store.for_each_marking([&](const Marking& m) {
         Out(markings)
             .fid(m.id)
@@ -207,6 +207,8 @@ void write_geopackage(const Store& store, const std::string& path) {
             .set("style", std::string(to_string(m.style)))
             .set("position", static_cast<std::int64_t>(m.position))
             .set("offset_m", m.offset)
+            .set("colour", std::string(to_string(m.colour)))
+            .set("width_m", m.width)
             .line(m.geometry, false)
             .write("marking " + std::to_string(m.id));
     });
@@ -339,6 +341,13 @@ void read_geopackage(const std::string& gpkg, const std::string& sqlite_path) {
         m.kind = *kind, m.style = *style;
         m.position = static_cast<int>(integer(f, "position"));
         m.offset = real(f, "offset_m");
+        // A GeoPackage written before lanes had paint colours and widths: white lines of the default width.
+        const std::string colour = text(f, "colour");
+        const auto c = colour.empty() ? std::optional(PaintColour::white) : paint_colour_from(colour);
+        m.width = gdal::OGR_F_GetFieldIndex(f, "width_m") >= 0 ? real(f, "width_m") : kDefaultLineWidth;
+        if (!c || !(m.width > 0.0 && m.width <= 1.0))
+            throw InputError("'" + gpkg + "': marking " + std::to_string(gdal::OGR_F_GetFID(f)) + " has an unknown colour or a width outside (0, 1] m");
+        m.colour = *c;
         m.geometry = points(f);
         marking_of[gdal::OGR_F_GetFID(f)] = store.insert_marking(m);
     });

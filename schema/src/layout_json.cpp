@@ -96,6 +96,9 @@ std::string layout_to_json(const LaneLayout& layout, int indent) {
         put_key(out, "marking"), put_string(out, to_string(m.kind)), out += ',';
         put_key(out, "style"), put_string(out, to_string(m.style)), out += ',';
         put_key(out, "offset"), put_number(out, cm(m.offset));
+        // Paint other than a white line of the default width (a country's rules; see generator/README.md).
+        if (m.colour != PaintColour::white) out += ',', put_key(out, "colour"), put_string(out, to_string(m.colour));
+        if (m.width != kDefaultLineWidth) out += ',', put_key(out, "line_width"), put_number(out, cm(m.width));
         out += '}';
     }
     out += "],";
@@ -135,6 +138,10 @@ LaneLayout layout_from_json(const std::string& text) {
             line.kind = parse_enum(marking_kind_from(k), "marking", k);
             line.style = parse_enum(marking_style_from(s), "style", s);
             line.offset = m.at("offset").get<double>();
+            const auto c = m.value("colour", std::string("white"));
+            line.colour = parse_enum(paint_colour_from(c), "colour", c);
+            line.width = m.value("line_width", kDefaultLineWidth);
+            if (!(line.width > 0.0 && line.width <= 1.0)) throw InputError("layout JSON: a line_width of " + std::to_string(line.width) + " m");
             out.markings.push_back(line);
         }
         out.oneway = j.value("oneway", 0);

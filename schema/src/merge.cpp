@@ -179,7 +179,7 @@ MergeInput MapMerge::add(const Store& in, const std::string& path) {
         return n;
     };
     std::unordered_map<std::int64_t, std::int64_t> marking_ids, transverse_ids;
-    r.markings = copy_on_roads("markings", {"road_id", "osm_way_id", "marking", "style", "position", "offset_m", "geom"}, &marking_ids);
+    r.markings = copy_on_roads("markings", {"road_id", "osm_way_id", "marking", "style", "position", "offset_m", "geom", "colour", "width_m"}, &marking_ids);
     r.transverse = copy_on_roads("transverse_markings", {"road_id", "osm_node_id", "kind", "style", "direction", "depth_m", "source", "geom"}, &transverse_ids);
     r.symbols = copy_on_roads("surface_symbols", {"road_id", "osm_way_id", "lane", "kind", "value", "direction", "bearing_deg", "length_m", "geom"}, nullptr);
 

@@ -37,6 +37,8 @@ constexpr std::array<std::pair<MarkingStyle, std::string_view>, 6> kStyles{{
     {MarkingStyle::dashed_solid, "dashed_solid"}, {MarkingStyle::none, "none"}}};
 constexpr std::array<std::pair<DrivingSide, std::string_view>, 2> kSides{{
     {DrivingSide::right, "right"}, {DrivingSide::left, "left"}}};
+constexpr std::array<std::pair<PaintColour, std::string_view>, 2> kColours{{
+    {PaintColour::white, "white"}, {PaintColour::yellow, "yellow"}}};
 
 constexpr std::array<std::pair<TransverseKind, std::string_view>, 3> kTransverseKinds{{
     {TransverseKind::stop_line, "stop_line"}, {TransverseKind::give_way_line, "give_way_line"},
@@ -78,6 +80,8 @@ std::optional<Direction> direction_from(std::string_view s) { return lookup(kDir
 std::optional<MarkingKind> marking_kind_from(std::string_view s) { return lookup(kKinds, s); }
 std::optional<MarkingStyle> marking_style_from(std::string_view s) { return lookup(kStyles, s); }
 std::optional<DrivingSide> driving_side_from(std::string_view s) { return lookup(kSides, s); }
+std::string_view to_string(PaintColour v) { return name_of(kColours, v); }
+std::optional<PaintColour> paint_colour_from(std::string_view s) { return lookup(kColours, s); }
 
 double LaneLayout::max_abs_offset() const {
     double m = 0.0;

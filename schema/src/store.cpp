@@ -420,12 +420,13 @@ std::int64_t Store::insert_marking(Marking& m) {
     auto& s = impl_->insert_marking;
     if (!s.prepared()) {
         s = Stmt(impl_->db,
-                 "INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom) "
-                 "VALUES (?,?,?,?,?,?,?)");
+                 "INSERT INTO markings (road_id, osm_way_id, marking, style, position, offset_m, geom, colour, width_m) "
+                 "VALUES (?,?,?,?,?,?,?,?,?)");
     }
     s.bind(1, m.road_id).bind(2, m.osm_way_id).bind(3, std::string(to_string(m.kind)));
     s.bind(4, std::string(to_string(m.style))).bind(5, m.position).bind(6, m.offset);
     s.bind_blob(7, detail::spatialite_linestring(m.geometry, 4326));
+    s.bind(8, std::string(to_string(m.colour))).bind(9, m.width);
     s.run();
     m.id = sqlite3_last_insert_rowid(impl_->db);
     impl_->index_row("markings", m.id, m.geometry);
@@ -433,9 +434,10 @@ std::int64_t Store::insert_marking(Marking& m) {
 }
 
 void Store::update_marking(const Marking& m) {
-    Stmt s(impl_->db, "UPDATE markings SET marking = ?, style = ?, geom = ? WHERE id = ?");
+    Stmt s(impl_->db, "UPDATE markings SET marking = ?, style = ?, geom = ?, colour = ?, width_m = ? WHERE id = ?");
     s.bind(1, std::string(to_string(m.kind))).bind(2, std::string(to_string(m.style)));
-    s.bind_blob(3, detail::spatialite_linestring(m.geometry, 4326)).bind(4, m.id);
+    s.bind_blob(3, detail::spatialite_linestring(m.geometry, 4326));
+    s.bind(4, std::string(to_string(m.colour))).bind(5, m.width).bind(6, m.id);
     s.run();
     if (sqlite3_changes(impl_->db) != 1) throw DatabaseError("no marking " + std::to_string(m.id) + " to update");
 }
@@ -699,9 +701,9 @@ std::vector<std::pair<std::int64_t, std::int64_t>> Store::successors() const {
 }
 
 void Store::for_each_marking(const std::function<void(const Marking&)>& fn) const {
-    Stmt s(impl_->db,
-           "SELECT id, road_id, osm_way_id, marking, style, position, offset_m, geom "
-           "FROM markings ORDER BY id");
+    // Maps before migration 010 (opened read-only) have white lines of the default width.
+    Stmt s(impl_->db, std::string("SELECT id, road_id, osm_way_id, marking, style, position, offset_m, geom, ") +
+                          (impl_->user_version() >= 10 ? "colour, width_m" : "'white', 0.12") + " FROM markings ORDER BY id");
     while (s.step()) {
         Marking m;
         m.id = s.col_int(0);
@@ -718,6 +720,12 @@ void Store::for_each_marking(const std::function<void(const Marking&)>& fn) cons
         m.position = static_cast<int>(s.col_int(5));
         m.offset = s.col_double(6);
         m.geometry = s.col_linestring(7, "markings", m.id);
+        const auto colour = s.col_text(8);
+        const auto c = paint_colour_from(colour);
+        m.width = s.col_double(9);
+        if (!c || !(m.width > 0.0 && m.width <= 1.0))
+            throw DatabaseError("marking " + std::to_string(m.id) + " has an unknown colour '" + colour + "' or a width of " + std::to_string(m.width) + " m");
+        m.colour = *c;
         fn(m);
     }
 }

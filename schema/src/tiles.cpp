@@ -171,6 +171,8 @@ std::vector<TileLine> decode_tile(const std::string& pbf, TileId id) {
                     if (key == "marking") line.kind = marking_kind_from(val).value_or(MarkingKind::border);
                     else if (key == "style") line.style = marking_style_from(val).value_or(MarkingStyle::solid);
                     else if (key == "position") line.position = std::stoi(val);
+                    else if (key == "colour") line.colour = paint_colour_from(val).value_or(PaintColour::white);
+                    else if (key == "width_cm") line.width = std::stoll(val) / 100.0;
                     else if (key == "osm_way_id") line.osm_way_id = std::stoll(val);
                 }
                 if (!known) continue;

@@ -29,7 +29,7 @@ for z, zs in d.items():
     if "symbols" in L: assert set(L["symbols"]["types"]) == {"1"} and int(z) >= 14, (z, L["symbols"])
     if "symbols" in L: assert L["symbols"]["props"] == {"marking": "string", "value": "string", "direction": "string", "bearing": "number", "length_dm": "number", "lane": "number", "road_id": "number"}, L["symbols"]["props"]
     assert L["markings"]["extent"] == (131072 if z == "15" else 4096), (z, L["markings"]["extent"])
-    assert L["markings"]["props"] == {"marking": "string", "style": "string", "position": "number", "osm_way_id": "number", "road_id": "number"}, L["markings"]["props"]
+    assert L["markings"]["props"] == {"marking": "string", "style": "string", "colour": "string", "width_cm": "number", "position": "number", "osm_way_id": "number", "road_id": "number"}, L["markings"]["props"]
     assert summary["zooms"][z]["largest_tile_bytes"] <= 500 * 1024 and summary["zooms"][z]["over_limit"] == 0, summary["zooms"][z]
 symbols = summary.get("symbols", 0)
 # Fewer pieces where the view is wider: the low zooms drop what is under a pixel.

@@ -27,7 +27,12 @@ nlohmann::ordered_json reference_json(const LaneLayout& layout) {
         if (!lane.turn.empty()) j["lanes"].back()["turn"] = lane.turn;
     }
     j["markings"] = nlohmann::ordered_json::array();
-    for (const auto& m : layout.markings) j["markings"].push_back({{"marking", to_string(m.kind)}, {"style", to_string(m.style)}, {"offset", cm(m.offset)}});
+    for (const auto& m : layout.markings) {
+        nlohmann::ordered_json line{{"marking", to_string(m.kind)}, {"style", to_string(m.style)}, {"offset", cm(m.offset)}};
+        if (m.colour != PaintColour::white) line["colour"] = to_string(m.colour);
+        if (m.width != kDefaultLineWidth) line["line_width"] = cm(m.width);
+        j["markings"].push_back(line);
+    }
     j["oneway"] = layout.oneway;
     j["forward"] = layout.forward;
     j["backward"] = layout.backward;
@@ -66,6 +71,8 @@ TEST(LayoutJson, CompactFormIsNlohmannsDumpByteForByte) {
             m.kind = static_cast<MarkingKind>(static_cast<int>(u(rng) * 2));
             m.style = static_cast<MarkingStyle>(static_cast<int>(u(rng) * 6));
             m.offset = n % 7 == 0 ? odd[static_cast<std::size_t>(u(rng) * static_cast<double>(odd.size()))] : -10.0 + 20.0 * u(rng);
+            if (u(rng) < 0.3) m.colour = PaintColour::yellow;
+            if (u(rng) < 0.3) m.width = 0.05 + 0.5 * u(rng);
             l.markings.push_back(m);
         }
         l.oneway = static_cast<int>(u(rng) * 3) - 1;

@@ -80,6 +80,44 @@ TEST(Store, CreateWriteReadBack) {
     EXPECT_DOUBLE_EQ(b.min_lon, 9.5);
 }
 
+TEST(Store, PaintColourAndWidthRoundTrip) {
+    // A yellow line of 0.25 m comes back as it went in, an update keeps it, and the schema refuses an
+    // unknown colour and a width outside (0, 1] m.
+    TempDir tmp("test");
+    const auto path = tmp.file("map.sqlite");
+    {
+        Store s = Store::create(path);
+        Transaction tx(s);
+        Road r = sample_road();
+        s.insert_road(r);
+        Marking m;
+        m.road_id = r.id, m.osm_way_id = 42, m.geometry = r.geometry;
+        m.colour = PaintColour::yellow, m.width = 0.25;
+        s.insert_marking(m);
+        Marking plain = m;
+        plain.colour = PaintColour::white, plain.width = kDefaultLineWidth, plain.position = 1;
+        s.insert_marking(plain);
+        tx.commit();
+    }
+    Store s = Store::open(path, Store::Mode::read_write);
+    std::vector<Marking> back;
+    s.for_each_marking([&](const Marking& m) { back.push_back(m); });
+    ASSERT_EQ(back.size(), 2u);
+    EXPECT_EQ(back[0].colour, PaintColour::yellow);
+    EXPECT_DOUBLE_EQ(back[0].width, 0.25);
+    EXPECT_EQ(back[1].colour, PaintColour::white);
+    EXPECT_DOUBLE_EQ(back[1].width, kDefaultLineWidth);
+    // Updating a line's geometry keeps its paint.
+    back[0].geometry.back().lon += 1e-5;
+    s.update_marking(back[0]);
+    EXPECT_EQ(s.query_int("SELECT count(*) FROM markings WHERE colour = 'yellow' AND width_m = 0.25"), 1);
+    char* err = nullptr;
+    EXPECT_NE(sqlite3_exec(s.handle(), "UPDATE markings SET width_m = 0 WHERE id = 1", nullptr, nullptr, &err), SQLITE_OK);
+    sqlite3_free(err);
+    EXPECT_NE(sqlite3_exec(s.handle(), "UPDATE markings SET colour = 'red' WHERE id = 1", nullptr, nullptr, &err), SQLITE_OK);
+    sqlite3_free(err);
+}
+
 TEST(Store, RollbackLeavesNothing) {
     TempDir tmp("test");
     const auto path = tmp.file("map.sqlite");
@@ -257,7 +295,7 @@ TEST(Store, SuccessorsFromTheGeometry) {
     }
     sqlite3* db = nullptr;
     sqlite3_open(path.c_str(), &db);
-    sqlite3_exec(db, "DROP TABLE marking_successors; DROP TABLE layer_styles; PRAGMA user_version = 4", nullptr, nullptr, nullptr);
+    sqlite3_exec(db, "DROP TABLE marking_successors; DROP TABLE layer_styles; ALTER TABLE markings DROP COLUMN colour; ALTER TABLE markings DROP COLUMN width_m; PRAGMA user_version = 4", nullptr, nullptr, nullptr);
     sqlite3_close(db);
     EXPECT_TRUE(Store::open(path).successors().empty());
     { Store::open(path, Store::Mode::read_write); }

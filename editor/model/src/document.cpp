@@ -100,6 +100,7 @@ QJsonObject line_json(const Line& l, const LocalProjection& proj) {
     QJsonObject o{{"id", static_cast<qint64>(l.id)}, {"road_id", static_cast<qint64>(l.road_id)}, {"osm_way_id", static_cast<qint64>(l.osm_way_id)},
                   {"position", l.position}, {"marking", QString::fromStdString(std::string(to_string(l.kind)))},
                   {"style", QString::fromStdString(std::string(to_string(l.style)))}, {"geometry", g}};
+    if (!l.across) o["colour"] = QString::fromStdString(std::string(to_string(l.colour))), o["width"] = l.width;
     if (l.across) {
         const Across& a = *l.across;
         o["across"] = QJsonObject{{"kind", QString::fromStdString(std::string(to_string(a.kind)))},
@@ -116,6 +117,10 @@ Line line_from_json(const QJsonObject& o, const LocalProjection& proj) {
     l.position = o["position"].toInt();
     l.kind = marking_kind_from(o["marking"].toString().toStdString()).value_or(MarkingKind::border);
     l.style = marking_style_from(o["style"].toString().toStdString()).value_or(MarkingStyle::solid);
+    // Edits recorded before lines had paint colours and widths: a white line of the default width.
+    l.colour = paint_colour_from(o["colour"].toString("white").toStdString()).value_or(PaintColour::white);
+    l.width = o["width"].toDouble(kDefaultLineWidth);
+    if (!(l.width > 0.0 && l.width <= 1.0)) l.width = kDefaultLineWidth;
     for (const auto& v : o["geometry"].toArray()) {
         const auto a = v.toArray();
         const auto p = proj.forward({a[0].toDouble(), a[1].toDouble()});
@@ -148,6 +153,7 @@ Document::Document(const QString& path, QObject* parent) : QObject(parent), path
     store.for_each_marking([&](const Marking& m) {
         Line l;
         l.id = m.id, l.road_id = m.road_id, l.osm_way_id = m.osm_way_id, l.position = m.position, l.kind = m.kind, l.style = m.style;
+        l.colour = m.colour, l.width = m.width;
         for (const auto& p : m.geometry) {
             const auto q = proj_->forward(p);
             l.points.push_back({q.x, q.y});
@@ -406,6 +412,7 @@ void Document::save() {
         auto to_marking = [&](const Line& l) {
             Marking m;
             m.id = l.id, m.road_id = l.road_id, m.osm_way_id = l.osm_way_id, m.position = l.position, m.kind = l.kind, m.style = l.style;
+            m.colour = l.colour, m.width = l.width;
             for (const auto& p : l.points) m.geometry.push_back(proj_->reverse({p.x(), p.y()}));
             return m;
         };

@@ -2,6 +2,7 @@
 // `lanemap generate`: an OSM extract in, a SpatiaLite lane-marking map out, atomically.
 #include "lanemap/map/credit.hpp"
 #include "lanemap/generator/tags.hpp"
+#include "lanemap/generator/paint_rules.hpp"
 #include "lanemap/generator/symbols.hpp"
 #include "lanemap/generator/transverse.hpp"
 #include "lanemap/map/model.hpp"
@@ -16,6 +17,9 @@ struct GenerateOptions {
     std::string input;  ///< any file libosmium reads (.osm, .osm.pbf, .osm.bz2, .osm.gz, .opl)
     std::string output; ///< the .sqlite map to write
     DrivingSide driving_side = DrivingSide::right;
+    /// The country whose marking rules colour and size the lines (paint_rules.hpp); none: white lines
+    /// of kDefaultLineWidth. Recorded as meta country.
+    std::optional<PaintRules> paint;
     std::optional<Box> bbox;   ///< clip box; default: the file header's bounds
     /// The core box of a region (`lanemap merge` keeps what it owns); recorded as meta region_core.
     std::optional<Box> region;

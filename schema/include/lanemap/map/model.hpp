@@ -18,6 +18,12 @@ enum class MarkingKind { middle, border };
 /// its left half and dashed on its right (traffic on the right may cross it).
 enum class MarkingStyle { solid, dashed, double_solid, solid_dashed, dashed_solid, none };
 enum class DrivingSide { right, left };
+/// The colour of a line's paint.
+enum class PaintColour { white, yellow };
+/// A line's width where nothing says otherwise, metres (the narrow line of most European rules).
+constexpr double kDefaultLineWidth = 0.12;
+/// The narrowest line counted as wide (Lanelet2's line_thick): a bus or cycle lane's broad line.
+constexpr double kThickLineWidth = 0.2;
 /// Paint across the road (table transverse_markings).
 enum class TransverseKind { stop_line, give_way_line, crossing };
 /// solid/dashed: one line (a give-way line is dashed); zebra: stripes along the road over the band;
@@ -32,6 +38,8 @@ std::string_view to_string(Direction v);
 std::string_view to_string(MarkingKind v);
 std::string_view to_string(MarkingStyle v);
 std::string_view to_string(DrivingSide v);
+std::string_view to_string(PaintColour v);
+std::optional<PaintColour> paint_colour_from(std::string_view s);
 std::string_view to_string(TransverseKind v);
 std::string_view to_string(TransverseStyle v);
 std::optional<TransverseKind> transverse_kind_from(std::string_view s);
@@ -60,6 +68,8 @@ struct MarkingLine {
     MarkingKind kind = MarkingKind::middle;
     MarkingStyle style = MarkingStyle::solid;
     double offset = 0.0; ///< metres, negative left
+    PaintColour colour = PaintColour::white;
+    double width = kDefaultLineWidth; ///< metres of paint across the line, (0, 1]
 };
 
 /// The interpreted cross-section of a road: lanes left to right looking along the way, and the
@@ -125,6 +135,8 @@ struct Marking {
     int position = 0; ///< 0 = leftmost line of the carriageway
     double offset = 0.0;
     std::vector<LonLat> geometry;
+    PaintColour colour = PaintColour::white;
+    double width = kDefaultLineWidth; ///< metres of paint across the line, (0, 1]
 };
 
 /// A line across the road: a stop line, a give-way line or a pedestrian crossing.

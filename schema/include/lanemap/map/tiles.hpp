@@ -54,6 +54,8 @@ struct TileLine {
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
     int position = 0;
+    PaintColour colour = PaintColour::white;
+    double width = kDefaultLineWidth; ///< metres (the tile carries whole centimetres)
     bool across = false; ///< a line seen of paint across the road (layer "transverse"; marking_id its id)
     std::vector<LonLat> geometry;
     Box box; ///< of geometry

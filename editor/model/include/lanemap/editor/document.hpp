@@ -41,10 +41,13 @@ struct Line {
     int position = 0;
     MarkingKind kind = MarkingKind::border;
     MarkingStyle style = MarkingStyle::solid;
+    PaintColour colour = PaintColour::white; ///< the paint's colour and width, kept through edits
+    double width = kDefaultLineWidth;
     QVector<QPointF> points;     ///< local metres (x east, y north)
     std::optional<Across> across; ///< set for a line across the road (kind and style then unused)
     bool operator==(const Line& o) const {
-        return id == o.id && kind == o.kind && style == o.style && points == o.points && across == o.across;
+        return id == o.id && kind == o.kind && style == o.style && colour == o.colour && width == o.width && points == o.points &&
+               across == o.across;
     }
 };
 
