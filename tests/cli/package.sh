@@ -41,5 +41,15 @@ check "the packaged lanemap runs the sample loop (generate, simulate, localize, 
 check "the packaged lanemap writes a GeoPackage (GDAL, opened on first use)" test -s town.gpkg
 "$L" detect log/image_02/data/0000000000.png -o points.csv
 check "... and reads a frame (OpenCV's image codecs, opened on first use)" test -s points.csv
+# ROS's bag reader is a plugin the package installs in LIBDIR/lanemap: the packaged lanemap finds it
+# (a file that is no bag is then ROS's reader's error, not a missing plugin), and the package depends
+# on ROS's library for it.
+if [ -e "$BUILD/liblanemap_rosbag.so" ]; then
+  check "the package holds the ROS bag plugin" grep -q '/lanemap/liblanemap_rosbag.so$' files.txt
+  check "... and depends on ROS's bag library" grep -q librosbag-storage <<<"$DEPENDS"
+  : >nobag.bag
+  "$L" import-rosbag nobag.bag -o rosout --image-topic a --navsat-topic b --camera log/camera.yaml 2>rosbag.err
+  check "the packaged lanemap opens its ROS bag plugin" grep -q "cannot read bag 'nobag.bag'" rosbag.err
+fi
 check "its manual page reads (man -l)" bash -c "man -l '$WORK/root/usr/share/man/man1/lanemap-generate.1.gz' 2>/dev/null | grep -q 'Generate lane markings' || zcat '$WORK/root/usr/share/man/man1/lanemap-generate.1.gz' | grep -q 'Generate lane markings'"
 finish

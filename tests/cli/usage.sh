@@ -49,5 +49,24 @@ check "... names the library" grep -q "cannot load libopencv_imgcodecs" "$WORK/e
 check "... and leaves no points" test ! -e "$WORK/lazy.csv"
 check "generate to SpatiaLite still runs" env LD_LIBRARY_PATH="$WORK/broken" "$LANEMAP" generate "$SRC/samples/town.osm" -o "$WORK/lazy.sqlite" -q
 rm -rf "$WORK/broken" "$WORK/lazy.sqlite"
+# ROS's bag reader is a plugin import-rosbag opens (liblanemap_rosbag.so beside the binary, or in
+# LIBDIR/lanemap installed): no start loads ROS's libraries; a binary without the plugin, or with a
+# broken one, says so in one line.
+check "--help loads no ROS library" bash -c "! LD_DEBUG=libs '$LANEMAP' --help 2>&1 >/dev/null | grep -E 'calling init: .*lib(rosbag_storage|roscpp_serialization|rostime)'"
+if [ -e "$(dirname "$LANEMAP")/liblanemap_rosbag.so" ]; then
+  mkdir -p "$WORK/alone"
+  cp "$LANEMAP" "$WORK/alone/lanemap"
+  : >"$WORK/alone/x.bag"
+  "$LANEMAP" import-kitti "$DATA/kitti/2011_09_26/2011_09_26_drive_0001_sync" -o "$WORK/alone/klog" -q 2>/dev/null
+  if [ -f "$WORK/alone/klog/camera.yaml" ]; then
+    expect_error "import-rosbag without its plugin" "$WORK/alone/lanemap" import-rosbag "$WORK/alone/x.bag" -o "$WORK/alone/out" --image-topic a --navsat-topic b --camera "$WORK/alone/klog/camera.yaml"
+    check "... names the plugin" grep -q "liblanemap_rosbag.so is neither beside" "$WORK/err.txt"
+    : >"$WORK/alone/liblanemap_rosbag.so"
+    expect_error "import-rosbag with a broken plugin" "$WORK/alone/lanemap" import-rosbag "$WORK/alone/x.bag" -o "$WORK/alone/out" --image-topic a --navsat-topic b --camera "$WORK/alone/klog/camera.yaml"
+    check "... names it" grep -q "cannot load .*liblanemap_rosbag.so" "$WORK/err.txt"
+    check "... and no log left" test ! -e "$WORK/alone/out"
+  fi
+  rm -rf "$WORK/alone"
+fi
 check "no output left by failed runs" test ! -e "$WORK/x.sqlite"
 finish

@@ -23,8 +23,11 @@
 #include <optional>
 
 #if LANEMAP_HAVE_ROSBAG
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
+#include "lanemap/map/lazy_library.hpp"
+#include "rosbag_api.hpp"
+
+#include <exception>
+#include <unistd.h>
 #endif
 
 namespace lanemap::loc {
@@ -44,34 +47,110 @@ bool rosbag_supported() { return true; }
 
 namespace {
 
-/// What readMessageDataIntoStream writes into: the message's serialized bytes.
-struct ByteSink {
-    std::vector<std::uint8_t>* bytes;
-    std::uint8_t* advance(std::uint32_t n) {
-        const std::size_t at = bytes->size();
-        bytes->resize(at + n);
-        return bytes->data() + at;
-    }
+/// ROS's bag reader, through lanemap's plugin (rosbag_api.hpp), opened when the first bag is read.
+const LanemapBagApi& bag_api() {
+    static const LanemapBagApi* api = [] {
+        // Beside the binary (a build tree), else where the install puts it.
+        std::error_code ec;
+        const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+        std::vector<fs::path> where;
+        if (!ec) where = {exe.parent_path() / kLanemapBagPlugin, exe.parent_path() / LANEMAP_ROSBAG_PLUGIN_RELDIR / kLanemapBagPlugin};
+        for (const auto& p : where) {
+            if (!fs::exists(p, ec)) continue;
+            void* lib = open_library(p.c_str(), "ROS bags (import-rosbag)", LANEMAP_ROSBAG_PACKAGE);
+            const auto entry = reinterpret_cast<const LanemapBagApi* (*)()>(library_symbol(lib, kLanemapBagPlugin, "lanemap_rosbag_api", "the ROS bag reader"));
+            const LanemapBagApi* a = entry();
+            if (!a || a->version != kLanemapBagApiVersion) throw Error(p.string() + " is another lanemap's ROS bag plugin (version " + std::to_string(a ? a->version : 0) + ")");
+            return a;
+        }
+        throw Error(std::string("lanemap's ROS bag plugin ") + kLanemapBagPlugin + " is neither beside " + (ec ? "the binary" : exe.string()) +
+                    " nor in " + (exe.parent_path() / LANEMAP_ROSBAG_PLUGIN_RELDIR).lexically_normal().string() + " (a broken install)");
+    }();
+    return *api;
+}
+
+/// One message as the reader hands it over.
+struct BagMessage {
+    std::string topic;
+    std::uint32_t sec = 0, nsec = 0; ///< when it was recorded
+    std::vector<std::uint8_t> bytes;  ///< serialized
 };
 
-std::vector<std::uint8_t> bytes_of(const rosbag::MessageInstance& m) {
-    std::vector<std::uint8_t> b;
-    b.reserve(m.size());
-    ByteSink sink{&b};
-    m.write(sink);
-    return b;
-}
+/// A bag open for reading; every failure of ROS's reader an InputError naming the bag.
+class BagFile {
+public:
+    explicit BagFile(const std::string& path) : path_(path) {
+        char err[512] = "";
+        bag_ = bag_api().open(path.c_str(), err, sizeof err);
+        if (!bag_) throw InputError("cannot read bag '" + path + "': " + err);
+    }
+    ~BagFile() { bag_api().close(bag_); }
+    BagFile(const BagFile&) = delete;
+    BagFile& operator=(const BagFile&) = delete;
+
+    /// Topic -> message type.
+    std::map<std::string, std::string> topics() const {
+        std::map<std::string, std::string> out;
+        char err[512] = "";
+        auto add = [](void* user, const char* t, const char* d) { (*static_cast<std::map<std::string, std::string>*>(user))[t] = d; };
+        if (bag_api().topics(bag_, add, &out, err, sizeof err) != 0) fail(err);
+        return out;
+    }
+    long long count(const std::vector<std::string>& topics) const {
+        const auto names = c_names(topics);
+        char err[512] = "";
+        const long long n = bag_api().count(bag_, names.data(), static_cast<int>(names.size()), err, sizeof err);
+        if (n < 0) fail(err);
+        return n;
+    }
+    /// fn(const BagMessage&) for each message of the topics, in time order; what fn throws comes out here.
+    template <class Fn>
+    void each(const std::vector<std::string>& topics, Fn&& fn) const {
+        struct Ctx {
+            Fn* fn;
+            BagMessage m;
+            std::exception_ptr error;
+        } ctx{&fn, {}, nullptr};
+        auto on = [](void* user, const char* topic, std::uint32_t sec, std::uint32_t nsec, const std::uint8_t* data, std::size_t size) -> int {
+            auto& c = *static_cast<Ctx*>(user);
+            try {
+                c.m.topic = topic, c.m.sec = sec, c.m.nsec = nsec;
+                c.m.bytes.assign(data, data + size);
+                (*c.fn)(static_cast<const BagMessage&>(c.m));
+                return 0;
+            } catch (...) {
+                c.error = std::current_exception();
+                return 1;
+            }
+        };
+        const auto names = c_names(topics);
+        char err[512] = "";
+        const int rc = bag_api().read(bag_, names.data(), static_cast<int>(names.size()), on, &ctx, err, sizeof err);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        if (rc < 0) fail(err);
+    }
+
+private:
+    static std::vector<const char*> c_names(const std::vector<std::string>& topics) {
+        std::vector<const char*> out;
+        for (const auto& t : topics) out.push_back(t.c_str());
+        return out;
+    }
+    [[noreturn]] void fail(const char* why) const { throw InputError("cannot read bag '" + path_ + "': " + why); }
+    std::string path_;
+    void* bag_ = nullptr;
+};
 
 /// A message's time: its header's stamp, or the time it was recorded when the sender left it unset.
 struct Stamp {
     std::uint32_t sec = 0, nsec = 0;
     double t() const { return sec + nsec * 1e-9; }
 };
-Stamp stamp_of(const ros::Header& h, const rosbag::MessageInstance& m) {
+Stamp stamp_of(const ros::Header& h, const BagMessage& m) {
     if (h.sec != 0 || h.nsec != 0) return {h.sec, h.nsec};
-    return {m.getTime().sec, m.getTime().nsec};
+    return {m.sec, m.nsec};
 }
-double time_of(const ros::Header& h, const rosbag::MessageInstance& m) { return stamp_of(h, m).t(); }
+double time_of(const ros::Header& h, const BagMessage& m) { return stamp_of(h, m).t(); }
 
 /// Linear interpolation of a time series at t (clamped at its ends); `lerp(a, b, f)` mixes two values.
 template <class T, class Lerp>
@@ -165,19 +244,10 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
     if (o.camera.empty()) throw InputError("import-rosbag needs --camera CAM.yaml (the camera's mounting on the car; a bag does not hold it)");
     RosbagImportResult res;
     res.camera = CameraModel::load(o.camera);
-    rosbag::Bag bag;
-    try {
-        bag.open(bag_path, rosbag::bagmode::Read);
-    } catch (const std::exception& e) {
-        throw InputError("cannot read bag '" + bag_path + "': " + e.what());
-    }
-    try {
+    const BagFile bag(bag_path);
+    {
         // The topics asked for, each there with the type it must have.
-        std::map<std::string, std::string> types;
-        {
-            rosbag::View all(bag);
-            for (const auto* c : all.getConnections()) types[c->topic] = c->datatype;
-        }
+        const std::map<std::string, std::string> types = bag.topics();
         auto need = [&](const std::string& topic, std::initializer_list<const char*> allowed, const char* option) {
             if (topic.empty()) return std::string();
             const auto it = types.find(topic);
@@ -205,28 +275,28 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
         for (const auto* t : {&o.imu_topic, &o.twist_topic, &o.camera_info_topic})
             if (!t->empty()) slow.push_back(*t);
         std::map<std::string, int> count;
-        for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(slow))) {
-            const std::string what = "bag '" + bag_path + "', " + m.getTopic() + " message " + std::to_string(++count[m.getTopic()]);
-            const auto b = bytes_of(m);
-            if (m.getTopic() == o.navsat_topic) {
+        bag.each(slow, [&](const BagMessage& m) {
+            const std::string what = "bag '" + bag_path + "', " + m.topic + " message " + std::to_string(++count[m.topic]);
+            const auto& b = m.bytes;
+            if (m.topic == o.navsat_topic) {
                 const auto f = ros::parse_navsat_fix(b, what);
                 if (!std::isfinite(f.latitude) || !std::isfinite(f.longitude) || std::abs(f.latitude) > 90 || std::abs(f.longitude) > 180) {
                     if (f.status >= 0) throw InputError(what + ": position " + std::to_string(f.latitude) + ", " + std::to_string(f.longitude) + " is not a place on Earth");
-                    continue; // no fix, no position: as a gap
+                    return; // no fix, no position: as a gap
                 }
                 Fix x{f.latitude, f.longitude, std::isfinite(f.altitude) ? f.altitude : 0.0, 0.0, f.status};
                 if (f.covariance_type > 0 && f.covariance[0] >= 0 && f.covariance[4] >= 0) x.accuracy = std::sqrt(f.covariance[0] + f.covariance[4]);
                 fixes.push_back({time_of(f.header, m), x});
-            } else if (m.getTopic() == o.imu_topic) {
+            } else if (m.topic == o.imu_topic) {
                 const auto i = ros::parse_imu(b, what);
                 imus.push_back({time_of(i.header, m), i});
-            } else if (m.getTopic() == o.twist_topic) {
+            } else if (m.topic == o.twist_topic) {
                 const auto t = ros::parse_twist_stamped(b, what);
                 twists.push_back({time_of(t.header, m), t});
             } else if (!info) {
                 info = ros::parse_camera_info(b, what);
             }
-        }
+        });
         auto by_time = [](auto& v) { std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; }); };
         by_time(fixes), by_time(imus), by_time(twists);
         if (fixes.empty()) throw InputError("bag '" + bag_path + "': topic '" + o.navsat_topic + "' has no fix with a position");
@@ -261,12 +331,12 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
             fs::create_directories(tmp / "image_02" / "data");
             fs::create_directories(tmp / "oxts" / "data");
             std::ofstream img_ts(tmp / "image_02" / "timestamps.txt"), oxts_ts(tmp / "oxts" / "timestamps.txt");
-            const std::uint32_t total = rosbag::View(bag, rosbag::TopicQuery(o.image_topic)).size();
+            const long long total = bag.count({o.image_topic});
             int n = 0;
             double first = 0, last = 0, prev_t = -1e300;
-            for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(o.image_topic))) {
+            bag.each({o.image_topic}, [&](const BagMessage& m) {
                 const std::string what = "bag '" + bag_path + "', " + o.image_topic + " message " + std::to_string(n + 1);
-                const auto b = bytes_of(m);
+                const auto& b = m.bytes;
                 cv::Mat pic;
                 Stamp st;
                 if (image_type == "sensor_msgs/Image") {
@@ -299,11 +369,11 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
                 const bool fixed = f.status >= 0 && gap_to(fixes, t) <= 1.0;
                 ox.f[0] = f.lat, ox.f[1] = f.lon, ox.f[2] = f.alt;
                 if (!imus.empty()) {
-                    const auto q = at_time(imus, t, [](const ros::Imu& a, const ros::Imu& b, double k) {
+                    const auto q = at_time(imus, t, [](const ros::Imu& a, const ros::Imu& c, double k) {
                         ros::Imu r = a;
-                        r.orientation = slerp(a.orientation, b.orientation, k);
-                        r.angular_velocity = mix(a.angular_velocity, b.angular_velocity, k);
-                        r.linear_acceleration = mix(a.linear_acceleration, b.linear_acceleration, k);
+                        r.orientation = slerp(a.orientation, c.orientation, k);
+                        r.angular_velocity = mix(a.angular_velocity, c.angular_velocity, k);
+                        r.linear_acceleration = mix(a.linear_acceleration, c.linear_acceleration, k);
                         return r;
                     });
                     const auto rpy = ros::roll_pitch_yaw(q.orientation);
@@ -321,9 +391,9 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
                     ox.f[22] = wrap_pi(heading(t + 0.25) - heading(t - 0.25)) / 0.5;
                 }
                 if (!twists.empty()) {
-                    ox.f[8] = at_time(twists, t, [](const ros::TwistStamped& a, const ros::TwistStamped& b, double k) {
+                    ox.f[8] = at_time(twists, t, [](const ros::TwistStamped& a, const ros::TwistStamped& c, double k) {
                                   ros::TwistStamped r = a;
-                                  r.linear = mix(a.linear, b.linear, k);
+                                  r.linear = mix(a.linear, c.linear, k);
                                   return r;
                               }).linear[0];
                 } else {
@@ -341,7 +411,7 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
                 ++n;
                 if (progress) progress(n, static_cast<int>(total));
                 check_interrupted();
-            }
+            });
             if (n == 0) throw InputError("bag '" + bag_path + "': topic '" + o.image_topic + "' has no frames");
             img_ts.close(), oxts_ts.close();
             if (!img_ts || !oxts_ts) out.fail_write(errno);
@@ -365,8 +435,6 @@ RosbagImportResult import_rosbag(const std::string& bag_path, const std::string&
         } catch (const std::exception&) {
             out.rethrow_write_failure();
         }
-    } catch (const rosbag::BagException& e) {
-        throw InputError("cannot read bag '" + bag_path + "': " + e.what());
     }
     return res;
 }
