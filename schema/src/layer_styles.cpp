@@ -11,6 +11,7 @@ namespace {
 
 constexpr const char* kWhite = "245,245,245,255";
 constexpr const char* kYellow = "245,200,0,255";
+constexpr const char* kGrey = "215,215,215,255";
 
 std::string option(const char* name, const std::string& value) {
     return "<Option type=\"QString\" name=\"" + std::string(name) + "\" value=\"" + value + "\"/>";
@@ -111,8 +112,17 @@ std::string rule_renderer(const std::vector<std::pair<std::string, std::pair<std
 
 std::string markings_qml() {
     std::vector<std::pair<std::string, std::pair<std::string, std::vector<std::string>>>> rules;
-    for (const auto& [kind, color] : {std::pair{"border", kWhite}, std::pair{"middle", kYellow}}) {
-        const std::string k = std::string("\"marking\" = '") + kind + "'";
+    // In the paint's own colour (markings.colour: yellow where the country's rules say so), white lane
+    // lines a shade greyer than the edges to tell them apart.
+    struct Paint {
+        const char* kind;
+        const char* colour;
+        const char* rgb;
+    };
+    for (const auto& [kind_name, colour, color] : {Paint{"border", "white", kWhite}, Paint{"middle", "white", kGrey}, Paint{"border", "yellow", kYellow},
+                                             Paint{"middle", "yellow", kYellow}}) {
+        const std::string kind = std::string(kind_name) + (std::string(colour) == "yellow" ? " yellow" : "");
+        const std::string k = std::string("\"marking\" = '") + kind_name + "' AND \"colour\" = '" + colour + "'";
         const double w = 0.5, o = 0.35; // a line's width; half the distance of a double line's two
         rules.push_back({std::string(kind) + " solid", {k + " AND \"style\" = 'solid'", {line_layer(color, w, false)}}});
         rules.push_back({std::string(kind) + " dashed", {k + " AND \"style\" = 'dashed'", {line_layer(color, w, true)}}});
@@ -170,7 +180,7 @@ std::string symbols_qml() {
 }
 
 void write_default_layer_styles(Store& store) {
-    store.set_default_layer_style("markings", "geom", markings_qml(), "lanemap: lines as painted (border white, middle yellow; dashed, double, mixed)");
+    store.set_default_layer_style("markings", "geom", markings_qml(), "lanemap: lines as painted (white or yellow; dashed, double, mixed)");
     store.set_default_layer_style("junctions", "geom", junctions_qml(), "lanemap: junction areas by review status");
     store.set_default_layer_style("roads", "geom", roads_qml(), "lanemap: the source's road centrelines");
     store.set_default_layer_style("transverse_markings", "geom", transverse_qml(), "lanemap: stop and give-way lines, crossings, at their size on the ground");

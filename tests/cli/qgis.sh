@@ -1,9 +1,10 @@
 # The map in QGIS (when python3-qgis is installed; skipped otherwise): the layers open from the
 # SpatiaLite file with lanemap's default styles from its layer_styles table, and QGIS renders them as
-# the paint (white borders, yellow middles). The picture is left in $LANEMAP_QGIS_SHOT when set.
+# the paint, in its colours (the town by the US rules: yellow centre lines and left edges of one-way
+# roads, the rest white). The picture is left in $LANEMAP_QGIS_SHOT when set.
 source "$(dirname "$0")/lib.sh"
 cd "$WORK"
-"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q
+"$LANEMAP" generate "$SRC/samples/town.osm" -o town.sqlite -q --country US
 check "five default styles in layer_styles: markings, junctions, roads, the paint across the road, the symbols" test "$(sql town.sqlite "SELECT group_concat(f_table_name || '.' || f_geometry_column, ',') FROM (SELECT * FROM layer_styles WHERE useAsDefault AND styleName = 'lanemap' AND f_table_schema IS NULL ORDER BY f_table_name)")" = "junctions.geom,markings.geom,roads.geom,surface_symbols.geom,transverse_markings.geom"
 check "  ... each a well-formed QML document" python3 - town.sqlite <<'PY'
 import subprocess, sys, xml.etree.ElementTree as ET
@@ -30,7 +31,7 @@ for table in ("junctions", "markings", "roads", "transverse_markings", "surface_
     layers[table] = l
     print(table, l.featureCount(), l.renderer().type())
 assert layers["markings"].renderer().type() == "RuleRenderer", layers["markings"].renderer().type()
-assert len(layers["markings"].renderer().rootRule().children()) == 11
+assert len(layers["markings"].renderer().rootRule().children()) == 21  # 5 styles x (white, yellow) x (border, middle), and no paint
 assert layers["junctions"].renderer().type() == "categorizedSymbol"
 assert layers["transverse_markings"].renderer().type() == "RuleRenderer"
 assert len(layers["transverse_markings"].renderer().rootRule().children()) == 5
