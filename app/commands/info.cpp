@@ -34,6 +34,7 @@ public:
             j["markings"] = c.markings;
             j["markings_by_marking"] = c.markings_by_kind;
             j["markings_by_style"] = c.markings_by_style;
+            j["markings_by_paint"] = c.markings_by_paint;
             j["transverse_markings"] = c.transverse;
             j["transverse_by_kind"] = c.transverse_by_kind;
             j["surface_symbols"] = c.symbols;
@@ -53,6 +54,7 @@ public:
         std::printf("markings:        %lld\n", static_cast<long long>(c.markings));
         for (const auto& [k, n] : c.markings_by_kind) std::printf("  marking=%-8s %lld\n", k.c_str(), static_cast<long long>(n));
         for (const auto& [k, n] : c.markings_by_style) std::printf("  style=%-12s %lld\n", k.c_str(), static_cast<long long>(n));
+        for (const auto& [k, n] : c.markings_by_paint) std::printf("  paint=%-12s %lld\n", (k + " m").c_str(), static_cast<long long>(n));
         if (c.transverse) {
             std::printf("across the road: %lld\n", static_cast<long long>(c.transverse));
             for (const auto& [k, n] : c.transverse_by_kind) std::printf("  %-15s %lld\n", k.c_str(), static_cast<long long>(n));

@@ -785,6 +785,13 @@ StoreCounts Store::counts() const {
     while (k.step()) c.markings_by_kind[k.col_text(0)] = k.col_int(1);
     Stmt st(impl_->db, "SELECT style, count(*) FROM markings GROUP BY style ORDER BY style");
     while (st.step()) c.markings_by_style[st.col_text(0)] = st.col_int(1);
+    // The paint (migration 010; a map before it: every line white, 0.12 m).
+    if (impl_->user_version() >= 10) {
+        Stmt pt(impl_->db, "SELECT colour || ' ' || printf('%.2f', width_m), count(*) FROM markings GROUP BY 1 ORDER BY 1");
+        while (pt.step()) c.markings_by_paint[pt.col_text(0)] = pt.col_int(1);
+    } else if (c.markings > 0) {
+        c.markings_by_paint["white 0.12"] = c.markings;
+    }
     if (impl_->user_version() >= 7) {
         c.transverse = query_int("SELECT count(*) FROM transverse_markings");
         Stmt tk(impl_->db, "SELECT kind, count(*) FROM transverse_markings GROUP BY kind ORDER BY kind");

@@ -31,6 +31,7 @@ check "yellow left edges of one-way roads" [ "$yellow_edge" -gt 500 ]
 check "no yellow right edge of a one-way road drawn along its way" [ "$(sql "$WORK/us.sqlite" \
   "SELECT count(*) FROM markings m JOIN roads r ON r.id = m.road_id WHERE r.oneway = 1 AND m.colour = 'yellow' AND m.marking = 'border' AND m.position > 0")" = 0 ]
 check "motorway lines 6 in" [ "$(sql "$WORK/us.sqlite" "SELECT count(*) FROM markings m JOIN roads r ON r.id = m.road_id WHERE r.highway = 'motorway' AND m.width_m <> 0.15")" = 0 ]
+check "info --json counts the lines by paint" [ "$("$LANEMAP" info "$WORK/us.sqlite" --json | field "d['markings_by_paint'].get('yellow 0.10', 0) + d['markings_by_paint'].get('yellow 0.15', 0)")" = $((yellow_mid + yellow_edge)) ]
 "$LANEMAP" generate "$DATA/osm/baltimore.osm.pbf" -o "$WORK/plain.sqlite" -q
 check "without --country: white lines of 0.12 m" [ "$(sql "$WORK/plain.sqlite" "SELECT count(*) FROM markings WHERE colour <> 'white' OR width_m <> 0.12")" = 0 ]
 "$LANEMAP" export "$WORK/us.sqlite" -o "$WORK/us.geojson" -q

@@ -29,6 +29,7 @@ struct StoreCounts {
     std::map<std::string, std::int64_t> junctions_by_review; ///< 'unreviewed', 'reviewed', 'needs_fix'
     std::map<std::string, std::int64_t> markings_by_kind;  ///< 'middle', 'border'
     std::map<std::string, std::int64_t> markings_by_style; ///< 'solid', ...
+    std::map<std::string, std::int64_t> markings_by_paint; ///< 'white 0.12', 'yellow 0.15', ...: colour and width (m)
     std::int64_t transverse = 0;                            ///< stop lines, give-way lines, crossings
     std::map<std::string, std::int64_t> transverse_by_kind; ///< 'stop_line', 'give_way_line', 'crossing'
     std::int64_t symbols = 0;                               ///< arrows and lane symbols
