@@ -96,6 +96,9 @@ void build_junction_areas(Graph& g) {
                 const double sep = (std::abs(arms[i].left) + std::abs(arms[q].right)) / std::max(std::sin(gap), 1e-3);
                 trim[i] = std::max(trim[i], std::min(sep, cap));
                 trim[q] = std::max(trim[q], std::min(sep, cap));
+            } else if (std::abs(gap - std::numbers::pi) < std::numbers::pi / 6.0) {
+                // Nearly straight on (the far side of a T): the edges run on; the other corners trim.
+                ++j.missing_corners;
             } else {
                 // The edges diverge (the outside of a bend): the neighbour's half width is enough.
                 ++j.missing_corners;

@@ -156,6 +156,28 @@ TEST(Network, TJunctionAndMerge) {
     EXPECT_EQ(net.lane_splits, 0);
 }
 
+
+TEST(Network, ADrivewayIsItsOwnWidthAlongTheThroughRoad) {
+    // A one-lane service road (3.5 m) into a four-lane primary that bends 5 degrees away from its far
+    // side: the area is the driveway's width along the primary, not a square of the primary's width
+    // (its far side goes nearly straight on: no corner there).
+    std::vector<WayInput> t{way(1, {1, 10, 2}, {{-100, 0}, {0, 0}, {100, -8.75}}, {{"highway", "primary"}, {"lanes", "4"}}),
+                            way(2, {10, 3}, {{0, 0}, {0, -40}}, {{"highway", "service"}})};
+    Warnings w;
+    const auto net = build_network(t, {}, w);
+    ASSERT_EQ(net.junctions.size(), 1u);
+    EXPECT_EQ(net.junctions[0].kind, JunctionKind::T);
+    const auto& west = road_of(net, 1, 0).markings;
+    const auto& east = road_of(net, 1, 1).markings;
+    ASSERT_EQ(west.size(), 5u);
+    const double width = west.back().offset - west.front().offset;
+    EXPECT_GT(width, 12.0);
+    // The middle lines stop at the driveway's edges (1.75 m each side; east a little more, where the
+    // bend turns the primary towards the driveway), not at the primary's half width (7 m).
+    EXPECT_NEAR(local(west[2].geometry.back()).x, -1.75, 0.1);
+    EXPECT_NEAR(local(east[2].geometry.front()).x, 1.75 + 7.0 * std::tan(5.0 * std::numbers::pi / 180.0), 0.1);
+    EXPECT_LT(area(net.junctions[0].polygon), 1.25 * 3.5 * width); // 194 m² before
+}
 TEST(Network, SlipRoadMergeIsAShortAreaAtTheNose) {
     // A one-lane slip road merges into a two-lane motorway that goes on with two lanes, from the right
     // at about 13 degrees. The motorway's lines run on across the node; the slip road's lines stop at

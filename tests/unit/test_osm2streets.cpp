@@ -87,13 +87,13 @@ struct CaseResult {
 
 } // namespace
 
-// Measured 2026-12-14: junction 0.66 (446 junctions), road 0.56 (812 ways). Floors a little below, so
+// Measured 2026-12-21: junction 0.73 (454 junctions), road 0.55 (812 ways). Floors a little below, so
 // a change that makes the geometry worse fails; see generator/README.md for why not higher.
 constexpr double kRoadFloor = 0.50;
-constexpr double kJunctionFloor = 0.60;
-// Keyed by their intersections (three or more roads, ours missing counting 0): measured 2026-12-20 0.57
-// over 469 (27 missed).
-constexpr double kTheirJunctionFloor = 0.52;
+constexpr double kJunctionFloor = 0.68;
+// Keyed by their intersections (three or more roads, ours missing counting 0): measured 2026-12-21 0.67
+// over 469 (30 at 0); the issue asks for 0.6.
+constexpr double kTheirJunctionFloor = 0.62;
 
 TEST(Osm2Streets, JunctionAndRoadOverlap) {
     const fs::path root = fs::path(LANEMAP_DATA_DIR) / "osm" / "junctions";
