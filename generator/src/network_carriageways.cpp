@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace lanemap::gen::net {
 namespace {
@@ -22,7 +21,6 @@ Point2 direction(const Graph& g, const End& e, const LocalProjection& proj) {
     return l > 0 ? Point2{o.back().x / l, o.back().y / l} : Point2{0, 0};
 }
 
-double degrees(Point2 a, Point2 b) { return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
 double cross(Point2 a, Point2 b) { return a.x * b.y - a.y * b.x; }
 
 // Where segments a0-a1 and b0-b1 cross strictly inside both (beyond `eps` of either's ends); touching
@@ -152,7 +150,7 @@ std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t n
     const Point2 dt = direction(g, t, at), d_out = direction(g, s.away, at), d_in = direction(g, s.towards, at);
     const Point2 travel{-dt.x, -dt.y}; // through the node, coming from the two-way road
     // Both carriageways carry the road on (within 45 degrees) and part at a fine angle.
-    if (degrees(travel, d_out) > 45.0 || degrees(travel, d_in) > 45.0 || degrees(d_out, d_in) > 60.0) return std::nullopt;
+    if (degrees_between(travel, d_out) > 45.0 || degrees_between(travel, d_in) > 45.0 || degrees_between(d_out, d_in) > 60.0) return std::nullopt;
     // The carriageway going on lies on the side where the two-way road's lanes towards the node are
     // (the right where traffic keeps right): otherwise this is no split but two roads crossing over.
     double side = 0;
@@ -199,7 +197,7 @@ std::optional<CarriagewaySplit> lane_split(const Graph& g, std::int64_t node, co
     const LocalProjection at(t.at_start ? te.coords.front() : te.coords.back());
     const Point2 dt = direction(g, t, at), da = direction(g, a, at), db = direction(g, b, at);
     const Point2 travel{-dt.x, -dt.y}; // through the node, coming from the stem
-    if (degrees(travel, da) > 45.0 || degrees(travel, db) > 45.0 || degrees(da, db) > 45.0) return std::nullopt;
+    if (degrees_between(travel, da) > 45.0 || degrees_between(travel, db) > 45.0 || degrees_between(da, db) > 45.0) return std::nullopt;
     const bool a_left = cross(travel, da) > cross(travel, db);
     const End& left = a_left ? a : b;
     const End& right = a_left ? b : a;

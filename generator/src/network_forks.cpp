@@ -7,7 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <optional>
 
 namespace lanemap::gen::net {
 namespace {
@@ -27,12 +27,13 @@ Point2 unit_at(const Polyline& out, double s) {
     return l > 0 ? Point2{p.x / l, p.y / l} : Point2{0, 0};
 }
 
-double degrees(Point2 a, Point2 b) { return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi; }
+/// Which arm is which at a merge or diverge: x the through road the slip road runs beside, y the
+/// through road's other end, c the slip road.
+struct Roles {
+    int x, y, c;
+};
 
-} // namespace
-
-bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vector<Arm>& arms, const std::vector<double>& trim) {
-    if (arms.size() != 3 || j.ends.size() != 3) return false;
+std::optional<Roles> fork_roles(const Graph& g, const std::vector<Arm>& arms) {
     // Three one-way ends, two flowing one way through the node and one the other: a merge or diverge.
     bool flows_in[3];
     int in = 0;
@@ -40,11 +41,11 @@ bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vecto
         const End& e = arms[static_cast<std::size_t>(k)].end;
         const WayInput& w = g.ways[g.edges[e.edge].way];
         const int ow = w.proto.layout.oneway;
-        if (w.roundabout || ow == 0) return false;
+        if (w.roundabout || ow == 0) return std::nullopt;
         flows_in[k] = (ow == 1) != e.at_start;
         in += flows_in[k] ? 1 : 0;
     }
-    if (in != 1 && in != 2) return false;
+    if (in != 1 && in != 2) return std::nullopt;
     Point2 dir[3];
     for (int k = 0; k < 3; ++k) dir[k] = unit_at(arms[static_cast<std::size_t>(k)].out, 10.0);
     // The two ends that flow alike part at a fine angle; the other end lies in line with one of them.
@@ -54,15 +55,87 @@ bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vecto
     for (int k = 0; k < 3; ++k)
         if (flows_in[k] == (in == 1)) y = k;
     const int k1 = (y + 1) % 3, k2 = (y + 2) % 3;
-    if (degrees(dir[k1], dir[k2]) >= 30.0 || std::max(degrees(dir[y], dir[k1]), degrees(dir[y], dir[k2])) < 150.0) return false;
+    if (degrees_between(dir[k1], dir[k2]) >= 30.0 || std::max(degrees_between(dir[y], dir[k1]), degrees_between(dir[y], dir[k2])) < 150.0)
+        return std::nullopt;
     const double w1 = arms[static_cast<std::size_t>(k1)].width(), w2 = arms[static_cast<std::size_t>(k2)].width();
-    const bool first_through = std::abs(w1 - w2) > 0.01 ? w1 > w2 : degrees(dir[y], dir[k1]) > degrees(dir[y], dir[k2]);
-    const int x = first_through ? k1 : k2, c = first_through ? k2 : k1;
+    const bool first_through = std::abs(w1 - w2) > 0.01 ? w1 > w2 : degrees_between(dir[y], dir[k1]) > degrees_between(dir[y], dir[k2]);
+    const Roles r{first_through ? k1 : k2, y, first_through ? k2 : k1};
     // A slip road as wide as the road it leaves is a fork of two roads, not a lane that joins or leaves.
-    if (arms[static_cast<std::size_t>(x)].width() < arms[static_cast<std::size_t>(c)].width() + 0.5) return false;
-    const Arm& ax = arms[static_cast<std::size_t>(x)];
-    const Arm& ay = arms[static_cast<std::size_t>(y)];
-    const Arm& ac = arms[static_cast<std::size_t>(c)];
+    if (arms[static_cast<std::size_t>(r.x)].width() < arms[static_cast<std::size_t>(r.c)].width() + 0.5) return std::nullopt;
+    return r;
+}
+
+/// The gore: where the slip road's facing edge leaves the through road (the nose) and where its outer
+/// edge meets the through road's edge (metres along the slip road from the node).
+struct Gore {
+    double nose = 0, meet = 0;
+};
+
+std::optional<Gore> gore_of(const Polyline& xo, double x_facing, const Polyline& co, double c_facing, double c_outer, double from) {
+    // The nose: where the slip road's facing edge leaves the through road's carriageway for good (for
+    // 30 m), from the corner of the two on: the slip road may be drawn inside the through road's
+    // width for longer than the corners look. (Clear of it by kMeetGap: the through road's border runs
+    // on, and the slip road's must not touch it.)
+    auto inside_x = [&](double u) { return distance_to_polyline(xo, offset_point(co, u, c_facing)) < std::abs(x_facing) + kMeetGap; };
+    Gore gore;
+    gore.nose = from;
+    bool moved = false;
+    for (double u = from, last = from; u < length(co); u += 1.0) {
+        if (inside_x(u)) last = u + 1.0, moved = true;
+        if (u >= last + 30.0) break;
+        gore.nose = last;
+    }
+    if (moved) gore.nose = refine_boundary(gore.nose - 1.0, gore.nose, inside_x); // inside a metre before, clear here
+    // The through road goes on past the nose, the slip road beyond it, and the nose is no further than
+    // a slip road's lane runs beside a carriageway.
+    if (gore.nose <= 0.5 || gore.nose > kForkReach - 50.0 || gore.nose >= length(co) - 0.5 || gore.nose + kForkAreaDepth > length(xo))
+        return std::nullopt;
+    // Walking the slip road's outer edge from the nose towards the node: where it enters the through
+    // road's carriageway, the border meets the through road's edge (the lane has joined or left).
+    auto outer_inside = [&](double s) { return distance_to_polyline(xo, offset_point(co, s, c_outer)) - std::abs(x_facing) <= kMeetGap; };
+    if (outer_inside(gore.nose)) return std::nullopt;
+    for (double s = gore.nose - 0.5; s > 0.0; s -= 0.5) {
+        if (!outer_inside(s)) continue;
+        gore.meet = refine_boundary(s, s + 0.5, outer_inside);
+        return gore;
+    }
+    return std::nullopt; // the slip road's carriageway never lies inside the through road's
+}
+
+/// The area: the slip road's carriageway outside the through road's edge, from the nose for a few
+/// metres towards the node; bounded by the slip road's outer edge and the through road's edge. Empty
+/// where it would reach the taper's lines across the node or makes no valid polygon.
+Polyline gore_area(const Polyline& xo, double x_facing, const Polyline& co, double c_facing, double c_outer, const Gore& gore, double half_taper) {
+    const double s_end = std::max(gore.meet, gore.nose - kForkAreaDepth);
+    Polyline ring;
+    // The nose on the through road's edge (the slip road's facing edge is there within a few cm).
+    const Point2 nose = offset_point(co, gore.nose, c_facing);
+    for (double s = gore.nose; s > s_end; s -= 1.0) ring.push_back(offset_point(co, s, c_outer));
+    const Point2 outer_end = offset_point(co, s_end, c_outer);
+    ring.push_back(outer_end);
+    const double u0 = arclength_of(xo, outer_end), u1 = arclength_of(xo, nose);
+    if (u1 <= u0 || u0 < half_taper + 1.0) return {};
+    for (double u = u0; u < u1; u += 1.0) ring.push_back(offset_point(xo, u, x_facing));
+    ring.push_back(offset_point(xo, u1, x_facing));
+    ring = remove_duplicates(ring, 0.01);
+    if (ring.size() >= 2 && std::hypot(ring.front().x - ring.back().x, ring.front().y - ring.back().y) < 0.01) ring.pop_back();
+    if (ring.size() < 3) return {};
+    ring.push_back(ring.front());
+    if (ring_area(ring) < 0.0) std::reverse(ring.begin(), ring.end());
+    if (std::abs(ring_area(ring)) < 0.01 || !is_valid_polygon(ring)) return {};
+    ring = clean_ring(ring);
+    return ring.size() < 4 ? Polyline{} : ring;
+}
+
+} // namespace
+
+bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vector<Arm>& arms, const std::vector<double>& trim) {
+    if (arms.size() != 3 || j.ends.size() != 3) return false;
+    const auto roles = fork_roles(g, arms);
+    if (!roles) return false;
+    const Arm& ax = arms[static_cast<std::size_t>(roles->x)];
+    const Arm& ay = arms[static_cast<std::size_t>(roles->y)];
+    const Arm& ac = arms[static_cast<std::size_t>(roles->c)];
     // The through road goes on (x -> node -> y): with the same lines, joined smoothly; with a lane
     // more or less, a taper across the node.
     const Edge& ex = g.edges[ax.end.edge];
@@ -73,84 +146,18 @@ bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vecto
     const auto off_x = traversal_offsets(lx, !ax.end.at_start, placement_shift(lx, ax.end.at_start ? ex.way_s0 : ex.way_s1, g.way_length[ex.way]));
     const auto off_y = traversal_offsets(ly, ay.end.at_start, placement_shift(ly, ay.end.at_start ? ey.way_s0 : ey.way_s1, g.way_length[ey.way]));
     const bool taper = !same_offsets(off_x, off_y);
-    double half_taper = 0.0;
-    if (taper) {
-        double shift = 0.0;
-        for (double b : off_y) {
-            double best = 1e9;
-            for (double a : off_x) best = std::min(best, std::abs(a - b));
-            shift = std::max(shift, best);
-        }
-        half_taper = std::min({taper_length(shift) / 2.0, 0.4 * edge_length(ex), 0.4 * edge_length(ey)});
-    }
+    const double half_taper = taper ? std::min({taper_length(taper_shift(off_x, off_y)) / 2.0, 0.4 * edge_length(ex), 0.4 * edge_length(ey)}) : 0.0;
     // Facing edges: in angular (counter-clockwise) order an arm's left edge faces the next arm's right.
-    const bool c_after_x = (x + 1) % 3 == c;
+    const bool c_after_x = (roles->x + 1) % 3 == roles->c;
     const double x_facing = c_after_x ? ax.left : ax.right;
     const double c_facing = c_after_x ? ac.right : ac.left;
     const double c_outer = c_after_x ? ac.left : ac.right;
-    // The nose: where the slip road's facing edge leaves the through road's carriageway for good (for
-    // 30 m), from the corner of the two on: the slip road may be drawn inside the through road's
-    // width for longer than the corners look.
     const Polyline xo = outward_line(ex, ax.end.at_start, proj, kForkReach);
     const Polyline co = outward_line(ec, ac.end.at_start, proj, kForkReach);
-    // (Clear of it by kMeetGap: the through road's border runs on, and the slip road's must not touch it.)
-    auto inside_x = [&](Point2 p) { return distance_to_polyline(xo, p) < std::abs(x_facing) + kMeetGap; };
-    double s_nose = trim[static_cast<std::size_t>(c)];
-    bool moved = false;
-    for (double u = s_nose, last = s_nose; u < length(co); u += 1.0) {
-        if (inside_x(offset_point(co, u, c_facing))) last = u + 1.0, moved = true;
-        if (u >= last + 30.0) break;
-        s_nose = last;
-    }
-    if (moved) { // inside a metre before, clear here: where in between
-        double lo = s_nose - 1.0, hi = s_nose;
-        for (int it = 0; it < 30; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (inside_x(offset_point(co, mid, c_facing)) ? lo : hi) = mid;
-        }
-        s_nose = hi;
-    }
-    // The through road goes on past the nose, the slip road beyond it, and the nose is no further than
-    // a slip road's lane runs beside a carriageway.
-    if (s_nose <= 0.5 || s_nose > kForkReach - 50.0 || s_nose >= length(co) - 0.5 || s_nose + kForkAreaDepth > length(xo)) return false;
-    // Walking the slip road's outer edge from the nose towards the node: where it enters the through
-    // road's carriageway, the border meets the through road's edge (the lane has joined or left).
-    auto outside_by = [&](double s) { return distance_to_polyline(xo, offset_point(co, s, c_outer)) - std::abs(x_facing); };
-    if (outside_by(s_nose) <= kMeetGap) return false;
-    double s_meet = -1.0;
-    for (double s = s_nose - 0.5; s > 0.0; s -= 0.5) {
-        if (outside_by(s) > kMeetGap) continue;
-        double lo = s, hi = s + 0.5; // inside at lo, outside at hi
-        for (int it = 0; it < 30; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (outside_by(mid) > kMeetGap ? hi : lo) = mid;
-        }
-        s_meet = hi;
-        break;
-    }
-    if (s_meet <= 0.0) return false; // the slip road's carriageway never lies inside the through road's
-    // The area: the slip road's carriageway outside the through road's edge, from the nose for a few
-    // metres towards the node; bounded by the slip road's outer edge and the through road's edge.
-    const double s_end = std::max(s_meet, s_nose - kForkAreaDepth);
-    Polyline ring;
-    // The nose on the through road's edge (the slip road's facing edge is there within a few cm).
-    const Point2 nose = offset_point(co, s_nose, c_facing);
-    for (double s = s_nose; s > s_end; s -= 1.0) ring.push_back(offset_point(co, s, c_outer));
-    const Point2 outer_end = offset_point(co, s_end, c_outer);
-    ring.push_back(outer_end);
-    const double u0 = arclength_of(xo, outer_end), u1 = arclength_of(xo, nose);
-    // Clear of the taper's lines across the node.
-    if (u1 <= u0 || u0 < half_taper + 1.0) return false;
-    for (double u = u0; u < u1; u += 1.0) ring.push_back(offset_point(xo, u, x_facing));
-    ring.push_back(offset_point(xo, u1, x_facing));
-    ring = remove_duplicates(ring, 0.01);
-    if (ring.size() >= 2 && std::hypot(ring.front().x - ring.back().x, ring.front().y - ring.back().y) < 0.01) ring.pop_back();
-    if (ring.size() < 3) return false;
-    ring.push_back(ring.front());
-    if (ring_area(ring) < 0.0) std::reverse(ring.begin(), ring.end());
-    if (std::abs(ring_area(ring)) < 0.01 || !is_valid_polygon(ring)) return false;
-    ring = clean_ring(ring);
-    if (ring.size() < 4) return false;
+    const auto gore = gore_of(xo, x_facing, co, c_facing, c_outer, trim[static_cast<std::size_t>(roles->c)]);
+    if (!gore) return false;
+    const Polyline ring = gore_area(xo, x_facing, co, c_facing, c_outer, *gore, half_taper);
+    if (ring.empty()) return false;
 
     // The slip road's outer border runs on from the nose to where it meets the through road's edge.
     Fork f{ax.end, ay.end, ac.end, 0, {}};
@@ -160,18 +167,18 @@ bool fork_area(Graph& g, JNode& j, const LocalProjection& proj, const std::vecto
     f.slip_outer_line = (outer_is_left == ac.end.at_start) ? 0 : static_cast<int>(lc.markings.size()) - 1;
     // Where a taper joins the through road across the node, the border stops where the taper begins.
     // The same points as the area's edge (a chord across a bend would run inside the area).
-    for (double s = s_nose - 1.0; s > s_meet; s -= 1.0) {
+    for (double s = gore->nose - 1.0; s > gore->meet; s -= 1.0) {
         const Point2 p = offset_point(co, s, c_outer);
         if (taper && arclength_of(xo, p) < half_taper + 0.5) break;
         f.outer_run.push_back(proj.reverse(p));
     }
-    if (const Point2 p = offset_point(co, s_meet, c_outer); !taper || arclength_of(xo, p) >= half_taper + 0.5) f.outer_run.push_back(proj.reverse(p));
+    if (const Point2 p = offset_point(co, gore->meet, c_outer); !taper || arclength_of(xo, p) >= half_taper + 0.5) f.outer_run.push_back(proj.reverse(p));
     f.taper = taper;
 
     auto set_trim = [&](const End& e, double t) { (e.at_start ? g.edges[e.edge].trim_start : g.edges[e.edge].trim_end) = t; };
     set_trim(ax.end, half_taper);
     set_trim(ay.end, half_taper);
-    set_trim(ac.end, s_nose);
+    set_trim(ac.end, gore->nose);
     if (!taper) join_smoothly(g, ax.end, ay.end);
     j.capped = j.long_merge = j.missing_corners = 0;
     j.fallback = false;

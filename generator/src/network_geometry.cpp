@@ -87,6 +87,20 @@ bool same_offsets(const std::vector<double>& a, const std::vector<double>& b) {
     return true;
 }
 
+double taper_shift(const std::vector<double>& before, const std::vector<double>& after) {
+    double shift = 0.0;
+    for (double x : after) {
+        double best = 1e9;
+        for (double y : before) best = std::min(best, std::abs(x - y));
+        shift = std::max(shift, best);
+    }
+    return shift;
+}
+
+double degrees_between(Point2 a, Point2 b) {
+    return std::acos(std::clamp(a.x * b.x + a.y * b.y, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+}
+
 /// Offset point at arclength s along the line.
 Point2 offset_point(const Polyline& line, double s, double off) {
     const Point2 p = point_at(line, s);

@@ -97,6 +97,20 @@ double placement_shift(const LaneLayout& l, double s, double total);
 std::vector<double> traversal_offsets(const LaneLayout& l, bool own_direction, double shift);
 /// The same offsets within a centimetre.
 bool same_offsets(const std::vector<double>& a, const std::vector<double>& b);
+/// How far a taper moves the lines sideways (m): the largest distance from a line of `after` to the
+/// nearest line of `before` (offsets as traversal_offsets gives them).
+double taper_shift(const std::vector<double>& before, const std::vector<double>& after);
+/// Degrees (0-180) between two unit vectors.
+double degrees_between(Point2 a, Point2 b);
+/// Where between `in` (where `is_in` holds) and `out` (where it does not) it stops holding, to a
+/// millionth of the step: the value on the `out` side.
+template <class Pred> double refine_boundary(double in, double out, Pred is_in) {
+    for (int it = 0; it < 30; ++it) {
+        const double mid = 0.5 * (in + out);
+        (is_in(mid) ? in : out) = mid;
+    }
+    return out;
+}
 /// Offset point at arclength s along the line.
 Point2 offset_point(const Polyline& line, double s, double off);
 /// Point in a closed ring (even-odd).

@@ -85,13 +85,7 @@ void join_way_splits(Graph& g, BuiltNetwork& out) {
             join_smoothly(g, a, b);
             ++out.smooth_joins;
         } else {
-            double shift = 0.0;
-            for (double x : off_b) {
-                double best = 1e9;
-                for (double y : off_a) best = std::min(best, std::abs(x - y));
-                shift = std::max(shift, best);
-            }
-            const double half = std::min({taper_length(shift) / 2.0, 0.4 * length_of(ea), 0.4 * length_of(eb)});
+            const double half = std::min({taper_length(taper_shift(off_a, off_b)) / 2.0, 0.4 * length_of(ea), 0.4 * length_of(eb)});
             (a.at_start ? ea.trim_start : ea.trim_end) = half;
             (b.at_start ? eb.trim_start : eb.trim_end) = half;
             tapers.push_back({a, b});

@@ -32,6 +32,16 @@ Road sample_road() {
     r.geometry = {{9.5, 47.1}, {9.501, 47.1005}};
     return r;
 }
+
+// A line along the road, at the given position across it.
+Marking line_on(const Road& r, int position) {
+    Marking m;
+    m.road_id = r.id;
+    m.osm_way_id = r.osm_way_id;
+    m.position = position;
+    m.geometry = r.geometry;
+    return m;
+}
 } // namespace
 
 TEST(Store, CreateWriteReadBack) {
@@ -43,13 +53,9 @@ TEST(Store, CreateWriteReadBack) {
         Transaction tx(s);
         Road r = sample_road();
         s.insert_road(r);
-        Marking m;
-        m.road_id = r.id;
-        m.osm_way_id = 42;
+        Marking m = line_on(r, 1);
         m.kind = MarkingKind::middle;
         m.style = MarkingStyle::dashed;
-        m.position = 1;
-        m.geometry = r.geometry;
         s.insert_marking(m);
         s.set_meta("driving_side", "right");
         tx.commit();
@@ -90,12 +96,10 @@ TEST(Store, PaintColourAndWidthRoundTrip) {
         Transaction tx(s);
         Road r = sample_road();
         s.insert_road(r);
-        Marking m;
-        m.road_id = r.id, m.osm_way_id = 42, m.geometry = r.geometry;
+        Marking m = line_on(r, 0);
         m.colour = PaintColour::yellow, m.width = 0.25;
         s.insert_marking(m);
-        Marking plain = m;
-        plain.colour = PaintColour::white, plain.width = kDefaultLineWidth, plain.position = 1;
+        Marking plain = line_on(r, 1); // white, the default width
         s.insert_marking(plain);
         tx.commit();
     }
@@ -266,8 +270,8 @@ TEST(Store, SuccessorsFromTheGeometry) {
         Road r = sample_road();
         s.insert_road(r);
         auto line = [&](std::vector<LonLat> g) {
-            Marking m;
-            m.road_id = r.id, m.osm_way_id = 42, m.geometry = std::move(g);
+            Marking m = line_on(r, 0);
+            m.geometry = std::move(g);
             return s.insert_marking(m);
         };
         a = line({{9.5, 47.1}, {9.501, 47.1}});
