@@ -120,6 +120,42 @@ bool parts_cleanly(const Graph& g, const CarriagewaySplit& s, const LocalProject
     return true;
 }
 
+// The stem's lines beyond the parts' at a widening split start, at the node, from the outermost line
+// that goes on from the parts on their side, and reach their own place across the stem in a taper
+// (taper_length of the distance between the two), as the lines at a way split that adds lanes do.
+void widen_stem(const Graph& g, const CarriagewaySplit& s, std::vector<Marking>& stem, const LocalProjection& proj) {
+    const End& t = s.two_way;
+    auto lateral_of = [&](const Marking& m) { return t.at_start ? m.offset : -m.offset; };
+    auto local_line = [&](const Marking& m) { // outward from the node
+        std::vector<Point2> l;
+        for (const LonLat& ll : m.geometry) l.push_back(proj.forward(ll));
+        if (!t.at_start) std::reverse(l.begin(), l.end());
+        return l;
+    };
+    std::optional<Point2> from_left, from_right; // where the outermost lines that go on start
+    for (const Marking& m : stem) {
+        if (m.geometry.size() < 2) continue;
+        if (std::fabs(lateral_of(m) - s.outer_left) < 0.01) from_left = local_line(m).front();
+        if (std::fabs(lateral_of(m) - s.outer_right) < 0.01) from_right = local_line(m).front();
+    }
+    const double stem_length = edge_length(g.edges[t.edge]);
+    for (Marking& m : stem) {
+        const double l = lateral_of(m);
+        const bool left = l > s.outer_left + 0.01, right = l < s.outer_right - 0.01;
+        const std::optional<Point2>& from = left ? from_left : from_right;
+        if ((!left && !right) || !from || m.geometry.size() < 2) continue;
+        const double reach = std::min(taper_length(std::fabs(l - (left ? s.outer_left : s.outer_right))), 0.4 * stem_length);
+        const std::vector<Point2> line = local_line(m);
+        if (length(line) <= reach) continue;
+        std::vector<Point2> tapered{*from, point_at(line, reach)};
+        for (const Point2& p : line)
+            if (arclength_of(line, p) > reach + 0.01) tapered.push_back(p);
+        if (!t.at_start) std::reverse(tapered.begin(), tapered.end());
+        m.geometry.clear();
+        for (const Point2& p : tapered) m.geometry.push_back(proj.reverse(p));
+    }
+}
+
 } // namespace
 
 std::optional<CarriagewaySplit> carriageway_split(const Graph& g, std::int64_t node, const std::vector<End>& ends) {
@@ -185,8 +221,12 @@ std::optional<CarriagewaySplit> lane_split(const Graph& g, std::int64_t node, co
     const LaneLayout& tl = g.layout_of(t.edge);
     const LaneLayout& al = g.layout_of(a.edge);
     const LaneLayout& bl = g.layout_of(b.edge);
-    // The lanes run on: the parts' lanes side by side are the stem's.
-    if (al.lanes.empty() || bl.lanes.empty() || al.lanes.size() + bl.lanes.size() != tl.lanes.size()) return std::nullopt;
+    // The lanes run on: the parts' lanes side by side are the stem's, or the middle ones of a wider stem.
+    if (al.lanes.empty() || bl.lanes.empty() || al.lanes.size() + bl.lanes.size() > tl.lanes.size()) return std::nullopt;
+    const std::size_t extra = tl.lanes.size() - al.lanes.size() - bl.lanes.size();
+    // Only two roads of one kind widen into the stem (a motorway's two halves at a toll plaza); a link
+    // beside a wider road is a slip road, which a junction or the fork rule takes.
+    if (extra > 0 && g.ways[g.edges[a.edge].way].proto.highway != g.ways[g.edges[b.edge].way].proto.highway) return std::nullopt;
     if (tl.markings.size() != tl.lanes.size() + 1) return std::nullopt;
     // Lines placed off the way (placement=*) are not moved here: such a node stays a junction.
     for (const End* e : {&t, &a, &b}) {
@@ -206,7 +246,12 @@ std::optional<CarriagewaySplit> lane_split(const Graph& g, std::int64_t node, co
     for (const auto& m : tl.markings) lateral.push_back(t.at_start ? m.offset : -m.offset);
     std::sort(lateral.rbegin(), lateral.rend());
     const std::size_t n_left = g.layout_of(left.edge).lanes.size();
-    CarriagewaySplit s{node, t, left, right, lateral[n_left], false};
+    // A stem with lanes more than the parts' (a toll plaza's booths): the parts' lines go on in its
+    // middle, the lanes beyond them widen out on both sides (half each, the odd one on the right).
+    const std::size_t n_right = g.layout_of(right.edge).lanes.size(), first = extra / 2;
+    CarriagewaySplit s{node, t, left, right, lateral[first + n_left], false};
+    s.widens = extra > 0;
+    s.outer_left = lateral[first], s.outer_right = lateral[first + n_left + n_right];
     return parts_cleanly(g, s, at, true) ? std::optional(s) : std::nullopt;
 }
 
@@ -301,6 +346,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                 for (const Point2& q : bl) m.geometry.push_back(proj.reverse(q));
             }
         }
+        if (s.widens) widen_stem(g, s, out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings, proj);
         ++(s.two_way_stem ? out.carriageway_splits : out.lane_splits);
     }
 }

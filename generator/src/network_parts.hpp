@@ -164,6 +164,11 @@ struct CarriagewaySplit {
     End towards; ///< the one whose traffic comes to the node
     double split_at = 0.0;    ///< where across the stem the parts' inner lines start (left positive, into the node)
     bool two_way_stem = true; ///< false at a lane split
+    /// A lane split whose stem has more lanes than its parts together (a toll plaza): the stem's lines
+    /// from `outer_left` to `outer_right` (left positive, into the node) go on from the parts'; those
+    /// beyond start from the nearer of these two at the node and widen out in a taper.
+    bool widens = false;
+    double outer_left = 0.0, outer_right = 0.0;
 };
 
 /// The graph the steps work on: edges (ways cut at graph nodes), their ends at each node, the ways'

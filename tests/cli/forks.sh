@@ -18,8 +18,9 @@ for r in baltimore monaco-2016; do
   "$LANEMAP" validate "$WORK/$r.sqlite" >"$WORK/$r.validate" 2>&1
   check "$r: validate finds no error" [ $? -eq 0 ]
 done
-# Baltimore: 51 edge gaps before forks and lane splits, 6 after; lane splits and forks are made.
-check "baltimore: at most 8 motorway edge gaps over 30 m ($(get baltimore.stats edge_gaps_over_30m))" [ "$(get baltimore.stats edge_gaps_over_30m)" -le 8 ]
+# Baltimore: 51 edge gaps before forks and lane splits, 6 after, 2 since the toll plaza's entry
+# widens as a lane split; lane splits and forks are made.
+check "baltimore: at most 3 motorway edge gaps over 30 m ($(get baltimore.stats edge_gaps_over_30m))" [ "$(get baltimore.stats edge_gaps_over_30m)" -le 3 ]
 check "baltimore: lane splits ($(get baltimore.json lane_splits))" [ "$(get baltimore.json lane_splits)" -ge 15 ]
 check "baltimore: gore noses ($(get baltimore.json gores))" [ "$(get baltimore.json gores)" -ge 80 ]
 check "monaco: no motorway edge gap over 30 m" [ "$(get monaco-2016.stats edge_gaps_over_30m)" = 0 ]

@@ -287,6 +287,38 @@ TEST(Network, AnExitLaneLeavingIsALaneSplit) {
     EXPECT_NEAR(local(go_on.back().geometry.front()).y, -stem[2].offset, 0.001);
 }
 
+TEST(Network, TwoHalvesWideningIntoATollPlazaAreALaneSplit) {
+    // Two two-lane halves of a motorway join into eight lanes (the booths): no junction; the halves'
+    // lines go on as the plaza's four middle lanes, the two lanes beyond them on each side widen out
+    // from the halves' outer borders in a taper.
+    const Tags two{{"highway", "motorway"}, {"lanes", "2"}};
+    std::vector<WayInput> ways{way(1, {1, 10}, {{-300, 12}, {0, 0}}, two), way(2, {2, 10}, {{-300, -12}, {0, 0}}, two),
+                               way(3, {10, 3}, {{0, 0}, {300, 0}}, {{"highway", "motorway"}, {"lanes", "8"}})};
+    Warnings w;
+    auto net = build_network(ways, {}, w);
+    EXPECT_EQ(net.junctions.size(), 0u);
+    EXPECT_EQ(net.lane_splits, 1);
+    const auto& plaza = road_of(net, 3).markings;
+    ASSERT_EQ(plaza.size(), 9u);
+    std::vector<double> start_y, offset;
+    for (const auto& m : plaza) start_y.push_back(local(m.geometry.front()).y), offset.push_back(m.offset);
+    // Offsets run left to right (positive right): lines 2-6 go on from the halves, 0-1 and 7-8 widen.
+    for (int i = 2; i <= 6; ++i) EXPECT_NEAR(start_y[i], -offset[i], 0.01) << "line " << i;
+    for (int i : {0, 1}) EXPECT_NEAR(start_y[i], start_y[2], 0.01) << "line " << i;
+    for (int i : {7, 8}) EXPECT_NEAR(start_y[i], start_y[6], 0.01) << "line " << i;
+    // Each widening line reaches its own place within the taper's length (taper_length of its shift).
+    const auto& border = plaza[0].geometry;
+    const double reach = taper_length(std::fabs(offset[0] - offset[2]));
+    bool placed = false;
+    for (const auto& p : border)
+        if (std::fabs(local(p).x - reach) < 0.5) placed = std::fabs(local(p).y + offset[0]) < 0.01;
+    EXPECT_TRUE(placed);
+    // A link beside a wider road does not widen this way: it stays a junction (the fork rule's or the area's).
+    ways[1] = way(2, {2, 10}, {{-300, -12}, {0, 0}}, {{"highway", "motorway_link"}, {"lanes", "2"}});
+    net = build_network(ways, {}, w);
+    EXPECT_EQ(net.lane_splits, 0);
+}
+
 TEST(Network, RoundaboutEntries) {
     std::vector<Point2> ring;
     std::vector<std::int64_t> ids;
