@@ -54,6 +54,7 @@ struct ChainLine {
     double mx, my, ax, ay, length;
     double median_strength;
     double median_vp_sine; ///< median |sin| between the points' directions and their rays to the VP
+    int level;             ///< the points' median pyramid level
 };
 
 std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const std::array<double, 2>* vp = nullptr) {
@@ -67,8 +68,10 @@ std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const 
         for (const auto* p : pts) xy.push_back({p->x, p->y});
         const Axis axis = principal_axis(xy);
         std::vector<float> st;
-        for (const auto* p : pts) st.push_back(p->strength);
+        std::vector<int> levels;
+        for (const auto* p : pts) st.push_back(p->strength), levels.push_back(p->level);
         std::nth_element(st.begin(), st.begin() + static_cast<long>(st.size() / 2), st.end());
+        std::nth_element(levels.begin(), levels.begin() + static_cast<long>(levels.size() / 2), levels.end());
         double vp_sine = 0;
         if (vp) {
             std::vector<double> sines;
@@ -78,7 +81,7 @@ std::vector<ChainLine> chain_lines(const std::vector<RidgePoint>& points, const 
             }
             vp_sine = median_of(sines);
         }
-        lines.push_back({id, axis.mx, axis.my, axis.ux, axis.uy, axis.length, st[st.size() / 2], vp_sine});
+        lines.push_back({id, axis.mx, axis.my, axis.ux, axis.uy, axis.length, st[st.size() / 2], vp_sine, levels[levels.size() / 2]});
     }
     return lines;
 }
@@ -89,13 +92,21 @@ void filter_by_perspective(std::vector<RidgePoint>& pts, const std::array<double
     const auto lines = chain_lines(pts, &vp);
     std::vector<char> keep(lines.empty() ? 0 : static_cast<std::size_t>(lines.back().id) + 1, 0);
     const double max_off = std::sin(o.max_vp_angle_deg * kPi / 180.0);
+    const double max_axis_off = std::sin(o.max_vp_axis_angle_deg * kPi / 180.0);
     for (const auto& l : lines) {
         const double below = l.my - vp[1];
         if (below < o.horizon_margin_px) continue;
         if (l.length < o.perspective_length * below) continue;
         if (l.median_strength < o.min_chain_strength) continue;
-        // The points' own directions, not the chain's axis: a short dash's axis is poorly defined.
-        if (l.median_vp_sine > max_off) continue;
+        // The points' own directions, not the chain's axis: a short dash's axis is poorly defined. A
+        // chain long against its points' scale (above the finest level) has a good axis, though, where
+        // the points of a wide dash seen at a coarse level turn towards its ends (TuSimple 0002's near
+        // right dash: its points 16 degrees off the vanishing point, its axis 5): then the axis, held
+        // to a tighter angle, may vouch for it.
+        const double tx = vp[0] - l.mx, ty = vp[1] - l.my, tn = std::hypot(tx, ty);
+        const double axis_sine = tn > 0 ? std::fabs(l.ax * ty - l.ay * tx) / tn : 1.0;
+        const bool long_axis = l.level >= 1 && l.length >= o.axis_length_scales * static_cast<double>(1 << l.level);
+        if (l.median_vp_sine > max_off && !(long_axis && axis_sine <= max_axis_off)) continue;
         keep[static_cast<std::size_t>(l.id)] = 1;
     }
     // On flat ground a point's lateral offset is camera height * (u - u_vp) / (v - v_vp): a corridor

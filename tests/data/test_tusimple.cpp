@@ -129,22 +129,22 @@ Totals run_frames(double scale, const char* label) {
 TEST(TuSimple, PrecisionAndRecall) {
     if (!fs::exists(kDir)) GTEST_SKIP() << "no TuSimple frames at " << kDir << " (shared data missing)";
     const Totals t = run_frames(1.0, "1280x720");
-    // Measured 2026-12-14: precision 0.80, recall 0.72 (see localizer/README.md for why not 0.9: the
+    // Measured 2026-12-21: precision 0.80, recall 0.76 (see localizer/README.md for why not 0.9: the
     // annotated lanes follow slab seams where the paint is off them, and dashed lanes show paint on
     // few rows). The floors sit a little below so float differences between machines do not fail.
     EXPECT_GE(t.precision, 0.72);
-    EXPECT_GE(t.recall, 0.65);
+    EXPECT_GE(t.recall, 0.70);
     EXPECT_GE(t.min_precision, 0.50);
 }
 
 // The same frames at half size (640x360), as a cheaper camera or a downscaled stream gives them: the
-// issue asks for the same figures at both sizes. Measured 2026-12-16: precision 0.865 (min 0.66),
-// recall 0.72 (min 0.50); the floors sit a little below.
+// issue asks for the same figures at both sizes. Measured 2026-12-21: precision 0.86 (min 0.66),
+// recall 0.76 (min 0.50); the floors sit a little below.
 TEST(TuSimple, PrecisionAndRecallAtHalfSize) {
     if (!fs::exists(kDir)) GTEST_SKIP() << "no TuSimple frames at " << kDir << " (shared data missing)";
     const Totals t = run_frames(0.5, "640x360");
     EXPECT_GE(t.precision, 0.78);
-    EXPECT_GE(t.recall, 0.65);
+    EXPECT_GE(t.recall, 0.70);
     EXPECT_GE(t.min_precision, 0.55);
 }
 

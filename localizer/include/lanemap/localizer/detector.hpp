@@ -41,8 +41,15 @@ struct DetectorOptions {
     /// Image plane: the shortest chain, as a share of its distance below the horizon (ground features
     /// shrink towards the horizon in proportion).
     double perspective_length = 0.08;
-    /// Image plane: a chain's axis must point at the vanishing point within this, degrees.
+    /// Image plane: a chain's points' directions (median) must point at the vanishing point within
+    /// this, degrees; or its axis must, where the chain is long against its points' scale (below).
     double max_vp_angle_deg = 12.0;
+    /// Image plane: a chain at least this many times 2^level pixels long (level: its points' median
+    /// pyramid level, 1 or more, which sees lines 2^level to 2^(level+2) px wide: at least four times
+    /// its widest) has an axis good enough to stand for its points' directions, if that axis points
+    /// at the vanishing point within max_vp_axis_angle_deg.
+    double axis_length_scales = 16.0;
+    double max_vp_axis_angle_deg = 6.0;
     /// Image plane: the road corridor, in camera heights each side of the vanishing point's column
     /// (on flat ground |y| = height * |u - u_vp| / (v - v_vp)). 5 is about three lanes for a car.
     double corridor_heights = 5.0;
