@@ -145,7 +145,7 @@ JunctionClusters merge_junctions(Graph& g, BuiltNetwork& out) {
                     Edge& e = edges[end.edge];
                     if (internal(end.edge, idx)) continue;
                     // At a fork of its own the through road runs on beside the area.
-                    if (fork && m.size() == 1 && !(end.edge == fork->slip.edge && end.at_start == fork->slip.at_start)) continue;
+                    if (fork && m.size() == 1 && fork->runs_beside(end)) continue;
                     // Nothing beyond the area's farthest point from this node can leave it.
                     const Point2 at = proj.forward(end.at_start ? e.coords.front() : e.coords.back());
                     double reach = 0.0;

@@ -51,6 +51,8 @@ struct Fork {
     int slip_outer_line = 0;   ///< the slip road's outer border: its index in the layout's markings
     std::vector<LonLat> outer_run; ///< that border's run on from the nose until it meets the through road's edge
     bool taper = false;        ///< the through road gains or drops a lane at the node: a taper joins it
+    /// The through road's ends run on beside the area (the lines leave no area to be trimmed from).
+    bool runs_beside(const End& e) const { return !(e.edge == slip.edge && e.at_start == slip.at_start); }
 };
 
 /// A junction node while it is being built.
