@@ -114,6 +114,29 @@ print(f"lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']
 sys.exit(0 if e["lateral_m"]["rms"] <= 0.35 and e["right_lane"] >= 0.99 else 1)
 PY
 
+# Vehicles ahead hiding 30 % of the road, and frames taken up to 20 ms off their timestamps (both
+# rendered anew, 300 frames). Measured 2026-12-21 (seed 1): occlusion lateral RMS 0.154 m (most of it
+# the first frame's fix, 1.47 m off, before any registration), right lane 100 %, the ICP used on 77 %
+# of frames; the jitter 0.012 m against 0.011 m without it.
+for f in occlusion=0.3 frame_jitter=20; do
+  n=${f%%=*}
+  "$LANEMAP" simulate town.sqlite -o "$n" --frames 300 --seed $SEED --fault "$f" -q || fail "simulate $f"
+  "$LANEMAP" localize town.sqlite --log "$n" -o "$n.csv" -q || fail "localize $f"
+  "$LANEMAP" evaluate "$n.csv" --truth "$n/ground_truth.csv" --json >"$n.json" || fail "evaluate $f"
+done
+check "occlusion=0.3: 30 % of the road hidden, lateral RMS <= 0.20 m, right lane 100 %" python3 - occlusion.json occlusion/lanemap-log.json <<'PY'
+import json, sys
+e, log = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print(f"hidden {log['faults']['occlusion']['hidden']:.2f}; lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']:.1f} %")
+sys.exit(0 if log["faults"]["occlusion"]["hidden"] >= 0.25 and e["lateral_m"]["rms"] <= 0.20 and e["right_lane"] == 1.0 else 1)
+PY
+check "frame_jitter=20: lateral RMS <= 0.05 m, right lane 100 %" python3 - frame_jitter.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+print(f"lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']:.1f} %")
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.05 and e["right_lane"] == 1.0 else 1)
+PY
+
 # A road restriped with a lane more than the map says (the world's centre line, the map without it):
 # the right lane as seen, and the report finds the line the map lacks. Measured 2026-12-20 (seed 1):
 # lateral RMS in the stretch 0.006 m, right lane 100 %, found on 78 % of the stretch's frames.
