@@ -116,8 +116,8 @@ PY
 
 # Vehicles ahead hiding 30 % of the road, and frames taken up to 20 ms off their timestamps (both
 # rendered anew, 300 frames). Measured 2026-12-21 (seed 1): occlusion lateral RMS 0.154 m (most of it
-# the first frame's fix, 1.47 m off, before any registration), right lane 100 %, the ICP used on 77 %
-# of frames; the jitter 0.012 m against 0.011 m without it.
+# the first three frames, on a fix 1.47 m off before any registration; 0.048 m from 1 s on), right
+# lane 100 %, the ICP used on 77 % of frames; the jitter 0.012 m against 0.011 m without it.
 for f in occlusion=0.3 frame_jitter=20; do
   n=${f%%=*}
   "$LANEMAP" simulate town.sqlite -o "$n" --frames 300 --seed $SEED --fault "$f" -q || fail "simulate $f"
