@@ -120,18 +120,29 @@ bool parts_cleanly(const Graph& g, const CarriagewaySplit& s, const LocalProject
     return true;
 }
 
+// A line's points in the node's frame, outward from the node (`at_start`: its road starts there;
+// pass the opposite to get them towards the node).
+std::vector<Point2> outward_points(const Marking& m, bool at_start, const LocalProjection& proj) {
+    std::vector<Point2> l;
+    for (const LonLat& ll : m.geometry) l.push_back(proj.forward(ll));
+    if (!at_start) std::reverse(l.begin(), l.end());
+    return l;
+}
+
+// The line's geometry from points in the node's frame ordered as outward_points gave them.
+void set_outward(Marking& m, std::vector<Point2> pts, bool at_start, const LocalProjection& proj) {
+    if (!at_start) std::reverse(pts.begin(), pts.end());
+    m.geometry.clear();
+    for (const Point2& p : pts) m.geometry.push_back(proj.reverse(p));
+}
+
 // The stem's lines beyond the parts' at a widening split start, at the node, from the outermost line
 // that goes on from the parts on their side, and reach their own place across the stem in a taper
 // (taper_length of the distance between the two), as the lines at a way split that adds lanes do.
 void widen_stem(const Graph& g, const CarriagewaySplit& s, std::vector<Marking>& stem, const LocalProjection& proj) {
     const End& t = s.two_way;
     auto lateral_of = [&](const Marking& m) { return t.at_start ? m.offset : -m.offset; };
-    auto local_line = [&](const Marking& m) { // outward from the node
-        std::vector<Point2> l;
-        for (const LonLat& ll : m.geometry) l.push_back(proj.forward(ll));
-        if (!t.at_start) std::reverse(l.begin(), l.end());
-        return l;
-    };
+    auto local_line = [&](const Marking& m) { return outward_points(m, t.at_start, proj); };
     std::optional<Point2> from_left, from_right; // where the outermost lines that go on start
     for (const Marking& m : stem) {
         if (m.geometry.size() < 2) continue;
@@ -150,9 +161,7 @@ void widen_stem(const Graph& g, const CarriagewaySplit& s, std::vector<Marking>&
         std::vector<Point2> tapered{*from, point_at(line, reach)};
         for (const Point2& p : line)
             if (arclength_of(line, p) > reach + 0.01) tapered.push_back(p);
-        if (!t.at_start) std::reverse(tapered.begin(), tapered.end());
-        m.geometry.clear();
-        for (const Point2& p : tapered) m.geometry.push_back(proj.reverse(p));
+        set_outward(m, std::move(tapered), t.at_start, proj);
     }
 }
 
@@ -262,6 +271,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
         const End ends[2] = {s.away, s.towards};
         if (built_of[ends[0].edge] < 0 || built_of[ends[1].edge] < 0) continue;
         const Parting pt = parting_of(g, ends, proj, s.split_at);
+        auto& two_way_marks = out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings;
         for (int k = 0; k < 2; ++k) {
             const Polyline& own = pt.line[k];
             auto& marks = out.roads[static_cast<std::size_t>(built_of[ends[k].edge])].markings;
@@ -278,9 +288,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
             for (Marking& m : marks) {
                 if (m.geometry.size() < 2) continue;
                 // Outward from the node; lateral position left positive, as the layout puts it.
-                std::vector<Point2> line;
-                for (const LonLat& ll : m.geometry) line.push_back(proj.forward(ll));
-                if (!ends[k].at_start) std::reverse(line.begin(), line.end());
+                const std::vector<Point2> line = outward_points(m, ends[k].at_start, proj);
                 const double lateral = ends[k].at_start ? -m.offset : m.offset;
                 const double from = arclength_of(own, line.front()), to = std::min(arclength_of(own, line.back()), zone);
                 const bool starts_late = second_inner(m);
@@ -301,20 +309,15 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                     continue;
                 }
                 remove_loops(out_line);
-                if (!ends[k].at_start) std::reverse(out_line.begin(), out_line.end());
-                m.geometry.clear();
-                for (const Point2& q : out_line) m.geometry.push_back(proj.reverse(q));
+                set_outward(m, std::move(out_line), ends[k].at_start, proj);
             }
             marks.erase(std::remove_if(marks.begin(), marks.end(), [](const Marking& m) { return m.geometry.empty(); }), marks.end());
             // A line that goes on from one of the two-way road's starts where that one ends: on the
             // inside of a bend the two would overlap, so both end where they cross; outside it the
             // line starts at the other's end.
-            auto& two_way_marks = out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings;
             for (Marking& m : marks) {
                 if (m.geometry.size() < 2 || second_inner(m)) continue; // starts where the ways part
-                std::vector<Point2> bl;
-                for (const LonLat& ll : m.geometry) bl.push_back(proj.forward(ll));
-                if (!ends[k].at_start) std::reverse(bl.begin(), bl.end()); // outward from the node
+                std::vector<Point2> bl = outward_points(m, ends[k].at_start, proj);
                 // The two-way road's line that this one continues: the same place across the road at
                 // the node (left positive, looking along the traffic through the split), within a metre.
                 const double here = (ends[k].at_start ? -m.offset : m.offset) - pt.inner[k] * pt.other_left[k];
@@ -326,9 +329,7 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                     if (std::fabs(there - here) < best) best = std::fabs(there - here), match = &t;
                 }
                 if (!match) continue;
-                std::vector<Point2> tl;
-                for (const LonLat& ll : match->geometry) tl.push_back(proj.forward(ll));
-                if (s.two_way.at_start) std::reverse(tl.begin(), tl.end()); // towards the node
+                std::vector<Point2> tl = outward_points(*match, !s.two_way.at_start, proj); // towards the node
                 bool cut = false;
                 for (std::size_t i = tl.size() - 1; i-- > 0 && i + 4 > tl.size() && !cut;)
                     for (std::size_t j = 0; j + 1 < bl.size() && j < 3 && !cut; ++j) {
@@ -339,14 +340,11 @@ void open_carriageway_splits(const Graph& g, const std::vector<int>& built_of, B
                         cut = true;
                     }
                 if (!cut) bl.front() = tl.back(); // outside a bend: a bevel from the one end to the other
-                if (s.two_way.at_start) std::reverse(tl.begin(), tl.end());
-                if (!ends[k].at_start) std::reverse(bl.begin(), bl.end());
-                match->geometry.clear(), m.geometry.clear();
-                for (const Point2& q : tl) match->geometry.push_back(proj.reverse(q));
-                for (const Point2& q : bl) m.geometry.push_back(proj.reverse(q));
+                set_outward(*match, std::move(tl), !s.two_way.at_start, proj);
+                set_outward(m, std::move(bl), ends[k].at_start, proj);
             }
         }
-        if (s.widens) widen_stem(g, s, out.roads[static_cast<std::size_t>(built_of[s.two_way.edge])].markings, proj);
+        if (s.widens) widen_stem(g, s, two_way_marks, proj);
         ++(s.two_way_stem ? out.carriageway_splits : out.lane_splits);
     }
 }
