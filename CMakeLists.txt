@@ -47,13 +47,15 @@ find_package(GDAL REQUIRED)
 
 include(LanemapWarnings)
 include(LanemapSoname)
-# GDAL and OpenCV's image codecs are opened on first use (schema/src/gdal_api.cpp,
-# localizer/src/image_codecs.cpp), not linked: their SONAMEs and packages, once for the build and the .deb.
+# GDAL, SpatiaLite and OpenCV's image codecs are opened on first use (schema/src/gdal_api.cpp,
+# schema/src/spatialite_api.cpp, localizer/src/image_codecs.cpp), not linked: their SONAMEs and
+# packages, once for the build and the .deb.
 set(_gdal_lib "${GDAL_LIBRARY}")
 if(NOT _gdal_lib)
   get_target_property(_gdal_lib GDAL::GDAL LOCATION)
 endif()
 lanemap_lazy_library(LANEMAP_GDAL "${_gdal_lib}" "GDAL")
+lanemap_lazy_library(LANEMAP_SPATIALITE "${pkgcfg_lib_SPATIALITE_spatialite}" "SpatiaLite")
 lanemap_lazy_library(LANEMAP_IMGCODECS "${OpenCVParts_imgcodecs_LIBRARY}" "OpenCV's imgcodecs")
 
 add_subdirectory(schema)

@@ -39,9 +39,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# GDAL and OpenCV's image codecs are opened on first use (dlopen), so dpkg-shlibdeps does not see them
+# GDAL, SpatiaLite and OpenCV's image codecs are opened on first use (dlopen), so dpkg-shlibdeps does not see them
 # in the binaries: their packages are named here (CPack adds what it reads off the binaries).
-set(lanemap_dlopen_packages ${LANEMAP_GDAL_DEBIAN_PACKAGE} ${LANEMAP_IMGCODECS_DEBIAN_PACKAGE})
+set(lanemap_dlopen_packages ${LANEMAP_GDAL_DEBIAN_PACKAGE} ${LANEMAP_SPATIALITE_DEBIAN_PACKAGE} ${LANEMAP_IMGCODECS_DEBIAN_PACKAGE})
 list(JOIN lanemap_dlopen_packages ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)

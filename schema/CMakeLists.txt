@@ -22,6 +22,7 @@ add_library(lanemap_map
   src/temp_registry.cpp
   src/tiles.cpp
   src/gdal_api.cpp
+  src/spatialite_api.cpp
   src/lazy_library.cpp
   src/rtree_bulk.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
@@ -31,11 +32,16 @@ target_include_directories(lanemap_map
   PRIVATE src)
 target_link_libraries(lanemap_map
   PUBLIC ${GeographicLib_LIBRARIES}
-  PRIVATE PkgConfig::SPATIALITE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
+  PRIVATE PkgConfig::SQLITE3 nlohmann_json::nlohmann_json ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_include_directories(lanemap_map PRIVATE ${Protozero_INCLUDE_DIR})
 target_include_directories(lanemap_map PUBLIC ${GeographicLib_INCLUDE_DIRS})
 # GDAL's headers only: the library is opened on first use (src/gdal_api.cpp), not linked.
 target_include_directories(lanemap_map PUBLIC $<TARGET_PROPERTY:GDAL::GDAL,INTERFACE_INCLUDE_DIRECTORIES>)
+# SpatiaLite's headers only, likewise (src/spatialite_api.cpp): its load (PROJ, GEOS, curl, ...) is
+# 30 ms that every command paid at start; now the first map opened pays it (generate: beside the read).
+target_include_directories(lanemap_map PRIVATE $<TARGET_PROPERTY:PkgConfig::SPATIALITE,INTERFACE_INCLUDE_DIRECTORIES>)
+set_source_files_properties(src/spatialite_api.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LANEMAP_SPATIALITE_SONAME=\"${LANEMAP_SPATIALITE_SONAME}\";LANEMAP_SPATIALITE_PACKAGE=\"${LANEMAP_SPATIALITE_PACKAGE}\"")
 set_source_files_properties(src/gdal_api.cpp PROPERTIES COMPILE_DEFINITIONS
   "LANEMAP_GDAL_SONAME=\"${LANEMAP_GDAL_SONAME}\";LANEMAP_GDAL_PACKAGE=\"${LANEMAP_GDAL_PACKAGE}\"")
 target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")

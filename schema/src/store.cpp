@@ -16,9 +16,9 @@
 #include "lanemap/map/projection.hpp"
 #include "lanemap/map/tiles.hpp"
 
+#include "spatialite_api.hpp"
+
 #include <sqlite3.h>
-// spatialite.h uses sqlite3 types without including sqlite3.h.
-#include <spatialite.h>
 
 #include <algorithm>
 #include <atomic>
@@ -74,7 +74,7 @@ struct Store::Impl {
         near = Stmt{};
         near_across = Stmt{};
         if (db) sqlite3_close_v2(db);
-        if (splite_cache) spatialite_cleanup_ex(splite_cache);
+        if (splite_cache) detail::spatialite().cleanup_ex(splite_cache);
         if (!owned_temp.empty()) {
             std::error_code ec;
             std::filesystem::remove(owned_temp, ec);
@@ -92,8 +92,9 @@ struct Store::Impl {
         sqlite3_extended_result_codes(db, 1);
         // Another program's write lock: wait up to 2 s, then say so (not "not an SQLite database").
         sqlite3_busy_timeout(db, 2000);
-        splite_cache = spatialite_alloc_connection();
-        spatialite_init_ex(db, splite_cache, 0);
+        const auto& sl = detail::spatialite();
+        splite_cache = sl.alloc_connection();
+        sl.init_ex(db, splite_cache, 0);
         exec(db, "PRAGMA foreign_keys = ON", "pragma");
     }
 
