@@ -80,6 +80,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         const double v = last_oxts_.vf(), w = last_oxts_.wu();
         const double mid = pose_.theta + 0.5 * w * dt;
         pred = {pose_.x + v * dt * std::cos(mid), pose_.y + v * dt * std::sin(mid), wrap_pi(pose_.theta + w * dt)};
+        const double yaw_mid = last_oxts_.yaw() + 0.5 * w * dt;
+        track_ += v * dt * Eigen::Vector2d(std::cos(yaw_mid), std::sin(yaw_mid));
         Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
         J(0, 2) = -v * dt * std::sin(mid), J(1, 2) = v * dt * std::cos(mid);
         // Odometry noise over this step, in the frame of the motion: along the track from the speed,
@@ -235,6 +237,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // Only a registration on many points vouches for the pose: what weak ones (a remnant of worn
     // paint, a line matched to another) moved it since counts as doubt too.
     if (since_strong_m_ >= 0) since_strong_m_ += step_m;
+    odometer_m_ += step_m;
+    disagree_since_m_ += step_m;
     const double disagree_sigma =
         std::hypot(std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_strong_m_, 0.0)), weak_moves_m_);
     // The offset is the map's as a whole: a vector, so that on a road at an angle it holds the part
@@ -258,24 +262,37 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         map_offset_ = mean * across + (keep_along ? along.dot(map_offset_) : 0.0) * along;
         disagree_moves_.clear();
         map_disagrees_ = true, disagree_heading_ = prior.theta, unconfirmed_m_ = 0;
+        disagree_since_m_ = o_.map_creep_window_m; // seen whole: the offset holds (see the creep below)
         return true;
     };
     if (turning) {
         if (row.icp_used) row.icp_used = false, row.fallback = Fallback::map_disagrees;
     } else if (row.icp_used && std::fabs(move_across) <= 0.5 * o_.lane_width) {
         if (map_disagrees_ && std::fabs(move_across - expect) <= 2 * o_.map_consistent_m) {
-            // As far off as the map's offset says: used, less the offset.
+            // As far off as the map's offset says: used, less the offset. Over the first
+            // map_creep_window_m the offset follows the lines (a stretch drawn off creeps in over
+            // the metres the camera sees ahead); then it holds, and the lines' shape keeps the car.
             row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
+            if (disagree_since_m_ < o_.map_creep_window_m) {
+                // The median of the frames so far: one frame on a few points must not move it.
+                const Eigen::Vector2d lines_rel = Eigen::Vector2d(best.pose.x, best.pose.y) - track_;
+                disagree_seen_.push_back(across.dot(lines_rel - disagree_ref_));
+                std::vector<double> seen = disagree_seen_;
+                std::nth_element(seen.begin(), seen.begin() + static_cast<long>(seen.size() / 2), seen.end());
+                map_offset_ += (seen[seen.size() / 2] - expect) * across;
+            }
             best.pose.x -= map_offset_.x(), best.pose.y -= map_offset_.y();
-            move_across -= expect;
+            move_across -= across.dot(map_offset_);
             if (std::fabs(expect) > o_.map_agree_m) unconfirmed_m_ = 0;
             disagree_moves_.clear();
         } else if (map_disagrees_ && std::fabs(move_across) <= o_.map_agree_m) {
             map_disagrees_ = false; // the lines are back where odometry has the car
         } else if (map_disagrees_) {
-            // Off by another offset: not used; seen anew when it repeats.
+            // Off by another offset: not used; seen anew when it repeats (on fits from the prior: one
+            // that settled from a lane over, where a stretch ends and its lines part, is no offset).
             row.icp_used = false, row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
-            relatch(true);
+            if (row.hypothesis == 0) relatch(true);
+            else disagree_moves_.clear();
         } else if (best.matched >= o_.map_disagree_matches && since_strong_m_ >= 0 &&
                    std::fabs(move_across) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * disagree_sigma)) {
             // A candidate: held back while it repeats; taken as the map's fault when it has.
@@ -318,6 +335,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     } else {
         pending_lane_ = 0, pending_lane_count_ = 0;
     }
+    const Pose2 lines_pose = best.pose; // where the lines put the car
     if (!row.icp_used) {
         best.pose = prior;
         best.covariance = prior_cov;
@@ -335,6 +353,62 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             const Eigen::Vector3d w(best.weak_direction.x(), best.weak_direction.y(), 0.0);
             m = m * looks + (a.across_m * a.across_m / std::max(best.weak_ratio, 1e-6)) * w * w.transpose();
             fuse_with_map_error(best, prior, info, m);
+        }
+    }
+    // The map off from a point along the road, crept in over the last frames: where the lines put
+    // the car, against the INS's own dead reckoning (track_), has moved across the road since an
+    // anchor, a frame that settled the pose (map_creep_settled used registrations in a row that
+    // hardly moved it) about map_creep_window_m back on the same heading. A pose that converges onto
+    // the lines over frames leaves that place where it was; a map drawn off the paint moves it, and
+    // the lines stay at their new place. The creep is undone (the anchor's pose carried on by dead
+    // reckoning) and the offset taken as the map's from here on.
+    const bool fits = best.matched >= min_matched && best.residual_rms <= residual_gate;
+    const Eigen::Vector2d lines_rel = Eigen::Vector2d(lines_pose.x, lines_pose.y) - track_;
+    const double applied = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
+    // Anchors: the oldest within the window, else the newest before it (up to map_creep_max_m); one
+    // straight stretch (in a bend the track's error along it and the lines' slide along turn across).
+    while (!creep_.empty() && ((odometer_m_ - creep_.front().at_m > o_.map_creep_window_m && creep_.size() > 1) ||
+                               odometer_m_ - creep_.front().at_m > o_.map_creep_max_m ||
+                               std::fabs(wrap_pi(prior.theta - creep_.front().heading)) > o_.map_creep_turn))
+        creep_.pop_front();
+    if (map_disagrees_ || turning || segs.empty()) {
+        creep_.clear(), crept_run_.clear(), settled_frames_ = 0;
+    } else if (fits && row.fallback != Fallback::jump_along &&
+               std::fabs(across.dot(Eigen::Vector2d(lines_pose.x - prior.x, lines_pose.y - prior.y))) < 0.5 * o_.lane_width) {
+        bool taken = false, agrees = true;
+        if (!creep_.empty()) {
+            const CreepStep& from = creep_.front();
+            const double crept = across.dot(lines_rel - from.pose);
+            const double drift = o_.course_offset * (odometer_m_ - from.at_m);
+            const bool off = std::fabs(crept) < 0.5 * o_.lane_width && std::fabs(crept) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * drift);
+            // ... and stays there: the lines' new place alike on map_disagree_frames frames in a row.
+            // A frame on under a third of the points the anchor had (most of the paint gone or hidden, a
+            // fit on a remnant) neither shows it nor breaks the run.
+            const bool counts = 3 * best.matched >= from.matched;
+            if (counts && (!off || (!crept_run_.empty() && (crept > 0) != (crept_run_.back() > 0)))) crept_run_.clear();
+            if (counts && off) crept_run_.push_back(crept);
+            if (static_cast<int>(crept_run_.size()) > o_.map_disagree_frames) crept_run_.erase(crept_run_.begin());
+            agrees = std::fabs(crept) <= o_.map_agree_m;
+            const auto [lo, hi] = std::minmax_element(crept_run_.begin(), crept_run_.end());
+            if (static_cast<int>(crept_run_.size()) >= o_.map_disagree_frames && *hi - *lo <= 2 * o_.map_consistent_m) {
+                const Eigen::Vector2d back = track_ + from.pose;
+                best.pose.x = back.x(), best.pose.y = back.y();
+                best.covariance = prior_cov;
+                row.icp_used = false;
+                map_offset_ = across.dot(lines_rel - from.pose) * across;
+                map_disagrees_ = true, disagree_heading_ = prior.theta, unconfirmed_m_ = 0, disagree_since_m_ = 0;
+                disagree_ref_ = from.pose;
+                disagree_seen_.assign(1, across.dot(map_offset_));
+                disagree_moves_.clear(), creep_.clear(), crept_run_.clear(), settled_frames_ = 0;
+                row.fallback = Fallback::map_disagrees, row.map_offset = across.dot(map_offset_);
+                taken = true;
+            }
+        }
+        if (!taken) {
+            settled_frames_ = row.icp_used && std::fabs(applied) < o_.map_consistent_m ? settled_frames_ + 1 : 0;
+            // A new anchor only where the lines lie where the last one has them: not one inside a creep.
+            if (settled_frames_ >= o_.map_creep_settled && agrees)
+                creep_.push_back({odometer_m_, prior.theta, Eigen::Vector2d(best.pose.x, best.pose.y) - track_, best.matched});
         }
     }
     if (row.icp_used) {
@@ -364,7 +438,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
                 const double shift = mean > 0 ? o_.lane_width : -o_.lane_width;
                 pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
                 row.fallback = Fallback::lane_from_gnss;
-                lane_watch_.clear();
+                lane_watch_.clear(), creep_.clear();
                 map_disagrees_ = false, disagree_moves_.clear();
             }
         }

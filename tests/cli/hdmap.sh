@@ -29,6 +29,21 @@ sys.exit(0 if e["lateral_m"]["rms"] <= 0.06 and e["heading_deg"]["rms"] <= 0.15 
 PY
 done
 
+# The map's lines shifted 1 m across the road on a stretch (issue 14's map_shift, the frames of the
+# drive above): the surveyed map's streets show few lines and a shift creeps in over the metres the
+# camera sees ahead, a few decimetres a frame. Found, its offset within 0.2 m, the car kept off the
+# shifted lines (measured 2026-12-21, seed 1: offset 0.95 m, 81 % of the stretch, lateral RMS 0.10 m
+# there; before the creep test: not found, 0.91 m).
+"$LANEMAP" simulate ka.sqlite -o log-shift --frames 300 --seed 1 --fault map_shift=1.0 --frames-from log-real -q
+"$LANEMAP" localize log-shift/given_map.sqlite --log log-shift -o traj-shift.csv -q
+"$LANEMAP" evaluate traj-shift.csv --truth log-shift/ground_truth.csv --json >eval-shift.json
+check "HD map shifted 1 m: found with its offset within 0.2 m on half the stretch, lateral RMS <= 0.2 m there" python3 - eval-shift.json <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))["faults"]["map_shift"]
+print({k: f[k] for k in ("offset_m", "offset_error_m", "stretch_share_found", "lateral_rms_m") if k in f})
+sys.exit(0 if "offset_error_m" in f and abs(f["offset_error_m"]) <= 0.2 and f["stretch_share_found"] >= 0.5 and f["lateral_rms_m"] <= 0.2 else 1)
+PY
+
 # Through a signalled junction of the survey (its lanelets leading to stop line 15 and on): lines
 # across the road fix the position along it. Longitudinal error on the frames with a stop line in view
 # in the last 20 m: with them, within 0.3 m and below the run without (measured 2026-12-20, seed 1:

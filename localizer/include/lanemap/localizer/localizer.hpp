@@ -97,6 +97,18 @@ struct LocalizeOptions {
     /// not. It agrees again when the move falls below map_agree_m. A few points, or moves that do not
     /// repeat, are a registration gone wrong (worn paint, one line matched to another), not a map.
     double map_disagree_m = 0.4, map_disagree_sigmas = 3.0, map_agree_m = 0.2, map_consistent_m = 0.2;
+    /// ... or when the lines crept off (a map off from a point along the road: the lines ahead lie off
+    /// before those beside the car, a few decimetres a frame, each frame's prior holding the last
+    /// frame's share): where the lines put the car, against the INS's dead reckoning, has moved by
+    /// more than map_disagree_m and map_disagree_sigmas x course_offset x the road since an anchor,
+    /// alike (within twice map_consistent_m) on map_disagree_frames frames in a row. The anchor: a
+    /// frame about map_creep_window_m back (metres) that settled the pose (map_creep_settled used
+    /// registrations in a row that moved it under map_consistent_m), on the prior's heading within
+    /// map_creep_turn (radians); when none is that recent, the newest up to map_creep_max_m back.
+    /// Frames on under a third of the anchor's matched points do not count. Over the next
+    /// map_creep_window_m the offset follows the median of what the lines show.
+    double map_creep_window_m = 15.0, map_creep_turn = 0.05, map_creep_max_m = 40.0;
+    int map_creep_settled = 5;
     /// A restriped road (Fallback::restriped): seen from the prior, a line inside the road on no map
     /// line while at least this many points lie on the map's lines.
     int restriped_on_lines = 25;
@@ -225,6 +237,21 @@ private:
     double since_strong_m_ = -1; ///< metres driven since a registration on map_disagree_matches points or more; -1 before one
     double weak_moves_m_ = 0;    ///< how far registrations on fewer points moved the pose across since, metres
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
+    /// An anchor of the creep test: where (odometer, metres), the prior's heading (radians), the pose
+    /// from track_ (metres) and the registration's matched points.
+    struct CreepStep {
+        double at_m, heading;
+        Eigen::Vector2d pose;
+        int matched;
+    };
+    std::deque<CreepStep> creep_;
+    double odometer_m_ = 0; ///< metres driven since the first frame
+    Eigen::Vector2d track_ = Eigen::Vector2d::Zero(); ///< the INS's dead reckoning (speed, yaw) from the first frame, metres
+    int settled_frames_ = 0; ///< used registrations in a row that moved the pose under map_consistent_m
+    std::vector<double> crept_run_; ///< the creep across (metres) of the last frames in a row that had the lines off
+    double disagree_since_m_ = 0; ///< metres driven since the map's offset was taken
+    Eigen::Vector2d disagree_ref_ = Eigen::Vector2d::Zero(); ///< ... and the pose then, from track_ (metres)
+    std::vector<double> disagree_seen_; ///< ... and the offsets across seen since, over map_creep_window_m (metres)
     double restriped_since_m_ = -1; ///< metres driven since a restriped road was seen (Fallback::restriped); -1: none within restriped_hold_m
 };
 
