@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <span>
 #include <string>
 #include <vector>
 #include <unistd.h>
@@ -33,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)calib.get("P_rect_00", 12);
     } catch (const InputError&) {
     }
-    const std::vector<std::uint8_t> bytes(data, data + size);
+    // The fuzzer's own buffer, not a copy: a read past its end is the sanitizer's to see.
+    const std::span<const std::uint8_t> bytes(data, size);
     auto ros_message = [&](auto parse) {
         try {
             (void)parse(bytes, "fuzz");

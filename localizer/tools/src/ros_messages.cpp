@@ -12,7 +12,7 @@ namespace {
 /// Reads the ROS 1 wire format from a byte buffer, checking every read against its end.
 class Reader {
 public:
-    Reader(const std::vector<std::uint8_t>& b, const std::string& what) : b_(b), what_(what) {}
+    Reader(std::span<const std::uint8_t> b, const std::string& what) : b_(b), what_(what) {}
     template <class T>
     T get(const char* field) {
         need(sizeof(T), field);
@@ -61,14 +61,14 @@ private:
     void need(std::size_t n, const char* field) const {
         if (n > b_.size() - at_) throw InputError(what_ + ": message ends inside " + field + " (" + std::to_string(b_.size()) + " bytes)");
     }
-    const std::vector<std::uint8_t>& b_;
+    std::span<const std::uint8_t> b_;
     std::string what_;
     std::size_t at_ = 0;
 };
 
 } // namespace
 
-Image parse_image(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+Image parse_image(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     Image m;
     m.header = r.header();
@@ -82,7 +82,7 @@ Image parse_image(const std::vector<std::uint8_t>& bytes, const std::string& wha
     return m;
 }
 
-CompressedImage parse_compressed_image(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+CompressedImage parse_compressed_image(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     CompressedImage m;
     m.header = r.header();
@@ -91,7 +91,7 @@ CompressedImage parse_compressed_image(const std::vector<std::uint8_t>& bytes, c
     return m;
 }
 
-NavSatFix parse_navsat_fix(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+NavSatFix parse_navsat_fix(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     NavSatFix m;
     m.header = r.header();
@@ -103,7 +103,7 @@ NavSatFix parse_navsat_fix(const std::vector<std::uint8_t>& bytes, const std::st
     return m;
 }
 
-Imu parse_imu(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+Imu parse_imu(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     Imu m;
     m.header = r.header();
@@ -116,7 +116,7 @@ Imu parse_imu(const std::vector<std::uint8_t>& bytes, const std::string& what) {
     return m;
 }
 
-TwistStamped parse_twist_stamped(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+TwistStamped parse_twist_stamped(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     TwistStamped m;
     m.header = r.header();
@@ -125,7 +125,7 @@ TwistStamped parse_twist_stamped(const std::vector<std::uint8_t>& bytes, const s
     return m;
 }
 
-CameraInfo parse_camera_info(const std::vector<std::uint8_t>& bytes, const std::string& what) {
+CameraInfo parse_camera_info(std::span<const std::uint8_t> bytes, const std::string& what) {
     Reader r(bytes, what);
     CameraInfo m;
     m.header = r.header();

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <span>
 
 #if LANEMAP_HAVE_ROSBAG
 #include "lanemap/map/lazy_library.hpp"
@@ -73,7 +74,7 @@ const LanemapBagApi& bag_api() {
 struct BagMessage {
     std::string topic;
     std::uint32_t sec = 0, nsec = 0; ///< when it was recorded
-    std::vector<std::uint8_t> bytes;  ///< serialized
+    std::span<const std::uint8_t> bytes; ///< serialized, the reader's buffer: valid during the call only
 };
 
 /// A bag open for reading; every failure of ROS's reader an InputError naming the bag.
@@ -115,7 +116,7 @@ public:
             auto& c = *static_cast<Ctx*>(user);
             try {
                 c.m.topic = topic, c.m.sec = sec, c.m.nsec = nsec;
-                c.m.bytes.assign(data, data + size);
+                c.m.bytes = {data, size};
                 (*c.fn)(static_cast<const BagMessage&>(c.m));
                 return 0;
             } catch (...) {

@@ -6,6 +6,7 @@
 // topic and message number) and the field that ran past the end.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,12 +64,12 @@ struct CameraInfo {
     std::array<double, 12> P{};
 };
 
-Image parse_image(const std::vector<std::uint8_t>& bytes, const std::string& what);
-CompressedImage parse_compressed_image(const std::vector<std::uint8_t>& bytes, const std::string& what);
-NavSatFix parse_navsat_fix(const std::vector<std::uint8_t>& bytes, const std::string& what);
-Imu parse_imu(const std::vector<std::uint8_t>& bytes, const std::string& what);
-TwistStamped parse_twist_stamped(const std::vector<std::uint8_t>& bytes, const std::string& what);
-CameraInfo parse_camera_info(const std::vector<std::uint8_t>& bytes, const std::string& what);
+Image parse_image(std::span<const std::uint8_t> bytes, const std::string& what);
+CompressedImage parse_compressed_image(std::span<const std::uint8_t> bytes, const std::string& what);
+NavSatFix parse_navsat_fix(std::span<const std::uint8_t> bytes, const std::string& what);
+Imu parse_imu(std::span<const std::uint8_t> bytes, const std::string& what);
+TwistStamped parse_twist_stamped(std::span<const std::uint8_t> bytes, const std::string& what);
+CameraInfo parse_camera_info(std::span<const std::uint8_t> bytes, const std::string& what);
 
 /// Roll, pitch and yaw (rad; yaw from east, counter-clockwise, as KITTI's OXTS) of a unit quaternion
 /// (x, y, z, w) that turns the body frame into ENU.
