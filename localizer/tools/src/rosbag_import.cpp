@@ -22,6 +22,7 @@
 #include <map>
 #include <optional>
 #include <span>
+#include <type_traits>
 
 #if LANEMAP_HAVE_ROSBAG
 #include "lanemap/map/lazy_library.hpp"
@@ -81,9 +82,7 @@ struct BagMessage {
 class BagFile {
 public:
     explicit BagFile(const std::string& path) : path_(path) {
-        char err[512] = "";
-        bag_ = bag_api().open(path.c_str(), err, sizeof err);
-        if (!bag_) throw InputError("cannot read bag '" + path + "': " + err);
+        bag_ = call([&](char* err, std::size_t n) { return bag_api().open(path.c_str(), err, n); }, [](void* b) { return b == nullptr; });
     }
     ~BagFile() { bag_api().close(bag_); }
     BagFile(const BagFile&) = delete;
@@ -92,17 +91,14 @@ public:
     /// Topic -> message type.
     std::map<std::string, std::string> topics() const {
         std::map<std::string, std::string> out;
-        char err[512] = "";
         auto add = [](void* user, const char* t, const char* d) { (*static_cast<std::map<std::string, std::string>*>(user))[t] = d; };
-        if (bag_api().topics(bag_, add, &out, err, sizeof err) != 0) fail(err);
+        call([&](char* err, std::size_t n) { return bag_api().topics(bag_, add, &out, err, n); }, [](int rc) { return rc != 0; });
         return out;
     }
     long long count(const std::vector<std::string>& topics) const {
         const auto names = c_names(topics);
-        char err[512] = "";
-        const long long n = bag_api().count(bag_, names.data(), static_cast<int>(names.size()), err, sizeof err);
-        if (n < 0) fail(err);
-        return n;
+        return call([&](char* err, std::size_t n) { return bag_api().count(bag_, names.data(), static_cast<int>(names.size()), err, n); },
+                    [](long long n) { return n < 0; });
     }
     /// fn(const BagMessage&) for each message of the topics, in time order; what fn throws comes out here.
     template <class Fn>
@@ -125,10 +121,12 @@ public:
             }
         };
         const auto names = c_names(topics);
-        char err[512] = "";
-        const int rc = bag_api().read(bag_, names.data(), static_cast<int>(names.size()), on, &ctx, err, sizeof err);
-        if (ctx.error) std::rethrow_exception(ctx.error);
-        if (rc < 0) fail(err);
+        // What fn threw comes out first (the reader then reports only that the callback stopped it).
+        call([&](char* err, std::size_t n) { return bag_api().read(bag_, names.data(), static_cast<int>(names.size()), on, &ctx, err, n); },
+             [&](int rc) {
+                 if (ctx.error) std::rethrow_exception(ctx.error);
+                 return rc < 0;
+             });
     }
 
 private:
@@ -137,7 +135,15 @@ private:
         for (const auto& t : topics) out.push_back(t.c_str());
         return out;
     }
-    [[noreturn]] void fail(const char* why) const { throw InputError("cannot read bag '" + path_ + "': " + why); }
+    /// One call of the plugin with an error buffer of its own; `failed(result)` says whether it failed,
+    /// and then the buffer's message is the error, naming the bag.
+    template <class F, class Failed>
+    std::invoke_result_t<F&, char*, std::size_t> call(F&& f, Failed&& failed) const {
+        char err[512] = "";
+        auto result = f(err, sizeof err);
+        if (failed(result)) throw InputError("cannot read bag '" + path_ + "': " + err);
+        return result;
+    }
     std::string path_;
     void* bag_ = nullptr;
 };
