@@ -210,7 +210,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // A good fit leaves residuals of the detections' own noise and of the map's lines among
     // themselves (a lane width the tags do not give): the gate grows with the map's stated error.
     const double residual_gate = std::max(o_.max_residual_rms, 2.0 * std::hypot(o_.icp.point_sigma, o_.map_accuracy.across_m));
-    row.icp_used = best.matched >= min_matched && best.residual_rms <= residual_gate;
+    const bool fits = best.matched >= min_matched && best.residual_rms <= residual_gate; // the fit test, before the gates below
+    row.icp_used = fits;
     if (segs.empty()) row.fallback = Fallback::no_map;
     else if (best.matched < min_matched) row.fallback = Fallback::few_matches;
     else if (best.residual_rms > residual_gate) row.fallback = Fallback::residual;
@@ -362,7 +363,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // the lines over frames leaves that place where it was; a map drawn off the paint moves it, and
     // the lines stay at their new place. The creep is undone (the anchor's pose carried on by dead
     // reckoning) and the offset taken as the map's from here on.
-    const bool fits = best.matched >= min_matched && best.residual_rms <= residual_gate;
     const Eigen::Vector2d lines_rel = Eigen::Vector2d(lines_pose.x, lines_pose.y) - track_;
     const double applied = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     // Anchors: the oldest within the window, else the newest before it (up to map_creep_max_m); one
