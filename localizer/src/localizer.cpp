@@ -228,6 +228,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // from where GNSS and odometry put the car, beyond what their covariance allows, matched other
     // lines (a tram's rails, a kerb, a map drawn off the paint), and the pose would follow it for good.
     const Eigen::Vector2d across(-along.y(), along.x());
+    const Eigen::Vector2d raw_lines(best.pose.x, best.pose.y); // where the lines put the car, before any offset is taken off
     double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     const double s_across = std::sqrt(std::max(0.0, across.dot(prior_cov.topLeftCorner<2, 2>() * across)));
     // Lines that fit well but lie off to one side, less than half a lane, further than odometry can
@@ -336,7 +337,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     } else {
         pending_lane_ = 0, pending_lane_count_ = 0;
     }
-    const Pose2 lines_pose = best.pose; // where the lines put the car
     if (!row.icp_used) {
         best.pose = prior;
         best.covariance = prior_cov;
@@ -363,24 +363,44 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // the lines over frames leaves that place where it was; a map drawn off the paint moves it, and
     // the lines stay at their new place. The creep is undone (the anchor's pose carried on by dead
     // reckoning) and the offset taken as the map's from here on.
-    const Eigen::Vector2d lines_rel = Eigen::Vector2d(lines_pose.x, lines_pose.y) - track_;
+    // The same test runs while the map disagrees (once its offset holds): a stretch drawn off ends as
+    // it began, its lines coming back over the metres ahead, each frame within the offset's window of
+    // the last, so that against the prior the pose would follow them back and stay the offset off.
+    // Against dead reckoning the lines moved by the offset: the stretch ended (or the offset changed).
+    const Eigen::Vector2d lines_rel = raw_lines - track_;
     const double applied = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     // Anchors: the oldest within the window, else the newest before it (up to map_creep_max_m); one
     // straight stretch (in a bend the track's error along it and the lines' slide along turn across).
+    // An anchor holds for the map's state it was taken in (agreeing, or off by its offset).
+    if (creep_disagrees_ != map_disagrees_) creep_.clear(), crept_run_.clear(), settled_frames_ = 0, creep_disagrees_ = map_disagrees_;
     while (!creep_.empty() && ((odometer_m_ - creep_.front().at_m > o_.map_creep_window_m && creep_.size() > 1) ||
                                odometer_m_ - creep_.front().at_m > o_.map_creep_max_m ||
                                std::fabs(wrap_pi(prior.theta - creep_.front().heading)) > o_.map_creep_turn))
         creep_.pop_front();
-    if (map_disagrees_ || turning || segs.empty()) {
+    if (turning || segs.empty() || (map_disagrees_ && disagree_since_m_ < o_.map_creep_window_m)) {
         creep_.clear(), crept_run_.clear(), settled_frames_ = 0;
-    } else if (fits && row.fallback != Fallback::jump_along &&
-               std::fabs(across.dot(Eigen::Vector2d(lines_pose.x - prior.x, lines_pose.y - prior.y))) < 0.5 * o_.lane_width) {
+    } else if (fits && row.fallback != Fallback::jump_along && std::fabs(across.dot(raw_lines - Eigen::Vector2d(prior.x, prior.y))) < 0.5 * o_.lane_width) {
         bool taken = false, agrees = true;
-        if (!creep_.empty()) {
-            const CreepStep& from = creep_.front();
-            const double crept = across.dot(lines_rel - from.pose);
+        // Where the map agrees, the oldest anchor (a creep in over the window); where it disagrees, the
+        // newest at least map_creep_end_m back: a stretch's end is a step over the metres ahead, and a
+        // map whose error changes slowly along the road (a line bending off the paint) is no end.
+        const CreepStep* anchor = creep_.empty() ? nullptr : &creep_.front();
+        if (map_disagrees_) {
+            anchor = nullptr;
+            for (const auto& a : creep_)
+                if (odometer_m_ - a.at_m >= o_.map_creep_end_m) anchor = &a;
+        }
+        if (anchor) {
+            const CreepStep& from = *anchor;
+            // The lines' offset now from the anchor's pose, and how far they moved from where they were then.
+            const double offset_now = across.dot(lines_rel - from.pose);
+            const double crept = offset_now - across.dot(from.offset);
             const double drift = o_.course_offset * (odometer_m_ - from.at_m);
-            const bool off = std::fabs(crept) < 0.5 * o_.lane_width && std::fabs(crept) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * drift);
+            // While the map disagrees, only lines come back nearer the paint than the offset: the end.
+            // (Lines that move further off are seen anew by the offset's own test above; where a stretch
+            // ends its lines part, and a fit that settled from a lane over took 1.5 m for a new offset.)
+            const bool back = !map_disagrees_ || std::fabs(offset_now) < std::fabs(crept);
+            const bool off = back && std::fabs(crept) < 0.5 * o_.lane_width && std::fabs(crept) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * drift);
             // ... and stays there: the lines' new place alike on map_disagree_frames frames in a row.
             // A frame on under a third of the points the anchor had (most of the paint gone or hidden, a
             // fit on a remnant) neither shows it nor breaks the run.
@@ -388,19 +408,28 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             if (counts && (!off || (!crept_run_.empty() && (crept > 0) != (crept_run_.back() > 0)))) crept_run_.clear();
             if (counts && off) crept_run_.push_back(crept);
             if (static_cast<int>(crept_run_.size()) > o_.map_disagree_frames) crept_run_.erase(crept_run_.begin());
-            agrees = std::fabs(crept) <= o_.map_agree_m;
+            // (While the map disagrees, anchors follow the lines, so that only a step shows.)
+            agrees = map_disagrees_ || std::fabs(crept) <= o_.map_agree_m;
             const auto [lo, hi] = std::minmax_element(crept_run_.begin(), crept_run_.end());
             if (static_cast<int>(crept_run_.size()) >= o_.map_disagree_frames && *hi - *lo <= 2 * o_.map_consistent_m) {
-                const Eigen::Vector2d back = track_ + from.pose;
-                best.pose.x = back.x(), best.pose.y = back.y();
-                best.covariance = prior_cov;
-                row.icp_used = false;
-                map_offset_ = across.dot(lines_rel - from.pose) * across;
-                map_disagrees_ = true, disagree_heading_ = prior.theta, unconfirmed_m_ = 0, disagree_since_m_ = 0;
-                disagree_ref_ = from.pose;
-                disagree_seen_.assign(1, across.dot(map_offset_));
-                disagree_moves_.clear(), creep_.clear(), crept_run_.clear(), settled_frames_ = 0;
-                row.fallback = Fallback::map_disagrees, row.map_offset = across.dot(map_offset_);
+                if (map_disagrees_) {
+                    // The stretch ended: the lines are back on the paint, and the registration stands as it is.
+                    best.pose.x = raw_lines.x(), best.pose.y = raw_lines.y();
+                    map_disagrees_ = false, map_offset_.setZero();
+                    row.icp_used = true, row.fallback = Fallback::none, row.map_offset = std::numeric_limits<double>::quiet_NaN();
+                } else {
+                    // The creep undone: the pose is the anchor's, carried on by dead reckoning.
+                    const Eigen::Vector2d back_pose = track_ + from.pose;
+                    best.pose.x = back_pose.x(), best.pose.y = back_pose.y();
+                    best.covariance = prior_cov;
+                    row.icp_used = false;
+                    row.fallback = Fallback::map_disagrees, row.map_offset = offset_now;
+                    map_offset_ = offset_now * across;
+                    map_disagrees_ = true, disagree_heading_ = prior.theta, unconfirmed_m_ = 0, disagree_since_m_ = 0;
+                    disagree_ref_ = from.pose;
+                    disagree_seen_.assign(1, offset_now);
+                }
+                disagree_moves_.clear(), creep_.clear(), crept_run_.clear(), settled_frames_ = 0, creep_disagrees_ = map_disagrees_;
                 taken = true;
             }
         }
@@ -408,7 +437,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             settled_frames_ = row.icp_used && std::fabs(applied) < o_.map_consistent_m ? settled_frames_ + 1 : 0;
             // A new anchor only where the lines lie where the last one has them: not one inside a creep.
             if (settled_frames_ >= o_.map_creep_settled && agrees)
-                creep_.push_back({odometer_m_, prior.theta, Eigen::Vector2d(best.pose.x, best.pose.y) - track_, best.matched});
+                creep_.push_back({odometer_m_, prior.theta, Eigen::Vector2d(best.pose.x, best.pose.y) - track_,
+                                  map_disagrees_ ? map_offset_ : Eigen::Vector2d::Zero(), best.matched});
         }
     }
     if (row.icp_used) {

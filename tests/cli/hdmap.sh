@@ -44,6 +44,20 @@ print({k: f[k] for k in ("offset_m", "offset_error_m", "stretch_share_found", "l
 sys.exit(0 if "offset_error_m" in f and abs(f["offset_error_m"]) <= 0.2 and f["stretch_share_found"] >= 0.5 and f["lateral_rms_m"] <= 0.2 else 1)
 PY
 
+# ... shifted 0.6 m: the stretch ends as it began, its lines coming back over the metres ahead, each
+# frame within the offset's window of the last; the car must come back with them, not stay the offset
+# off to the end of the drive (measured 2026-12-21, seed 1: lateral RMS over the drive 0.08 m, offset
+# 0.58 m; before the creep test ran while the map disagrees: 0.48 m, the pose 0.6 m off after the stretch).
+"$LANEMAP" simulate ka.sqlite -o log-shift6 --frames 300 --seed 1 --fault map_shift=0.6 --frames-from log-real -q
+"$LANEMAP" localize log-shift6/given_map.sqlite --log log-shift6 -o traj-shift6.csv -q
+"$LANEMAP" evaluate traj-shift6.csv --truth log-shift6/ground_truth.csv --json >eval-shift6.json
+check "HD map shifted 0.6 m: found within 0.2 m, and the car back on the lines after it (lateral RMS <= 0.15 m over the drive)" python3 - eval-shift6.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1])); f = e["faults"]["map_shift"]
+print(f"lateral RMS {e['lateral_m']['rms']:.3f} m over the drive,", {k: f[k] for k in ("offset_m", "offset_error_m", "lateral_rms_m") if k in f})
+sys.exit(0 if "offset_error_m" in f and abs(f["offset_error_m"]) <= 0.2 and e["lateral_m"]["rms"] <= 0.15 else 1)
+PY
+
 # Through a signalled junction of the survey (its lanelets leading to stop line 15 and on): lines
 # across the road fix the position along it. Longitudinal error on the frames with a stop line in view
 # in the last 20 m: with them, within 0.3 m and below the run without (measured 2026-12-20, seed 1:

@@ -108,6 +108,9 @@ struct LocalizeOptions {
     /// Frames on under a third of the anchor's matched points do not count. Over the next
     /// map_creep_window_m the offset follows the median of what the lines show.
     double map_creep_window_m = 15.0, map_creep_turn = 0.05, map_creep_max_m = 40.0;
+    /// While the map disagrees (its offset held), the same test against the newest anchor at least
+    /// this far back (metres): the lines back on the paint, or off by another offset, in a step.
+    double map_creep_end_m = 3.0;
     int map_creep_settled = 5;
     /// A restriped road (Fallback::restriped): seen from the prior, a line inside the road on no map
     /// line while at least this many points lie on the map's lines.
@@ -238,13 +241,15 @@ private:
     double weak_moves_m_ = 0;    ///< how far registrations on fewer points moved the pose across since, metres
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
     /// An anchor of the creep test: where (odometer, metres), the prior's heading (radians), the pose
-    /// from track_ (metres) and the registration's matched points.
+    /// from track_ (metres), the map's offset taken then (metres; zero where it agreed) and the
+    /// registration's matched points.
     struct CreepStep {
         double at_m, heading;
-        Eigen::Vector2d pose;
+        Eigen::Vector2d pose, offset;
         int matched;
     };
     std::deque<CreepStep> creep_;
+    bool creep_disagrees_ = false; ///< the map's state the anchors in creep_ were taken in
     double odometer_m_ = 0; ///< metres driven since the first frame
     Eigen::Vector2d track_ = Eigen::Vector2d::Zero(); ///< the INS's dead reckoning (speed, yaw) from the first frame, metres
     int settled_frames_ = 0; ///< used registrations in a row that moved the pose under map_consistent_m
