@@ -18,7 +18,7 @@ add_executable(lanemap
   commands/import_rosbag.cpp
   commands/compare.cpp
   commands/merge.cpp)
-target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::localizer_tools lanemap::map nlohmann_json::nlohmann_json)
+target_link_libraries(lanemap PRIVATE lanemap::generator lanemap::localizer_tools lanemap::map lanemap::map_template nlohmann_json::nlohmann_json)
 set_target_properties(lanemap PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 lanemap_warnings(lanemap)
 # import-rosbag's plugin, built with the binary it is opened from (beside it in the build tree).

@@ -25,6 +25,7 @@ add_library(lanemap_map
   src/spatialite_api.cpp
   src/lazy_library.cpp
   src/rtree_bulk.cpp
+  src/empty_map_template.cpp
   "${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cpp")
 add_library(lanemap::map ALIAS lanemap_map)
 target_include_directories(lanemap_map
@@ -46,3 +47,18 @@ set_source_files_properties(src/gdal_api.cpp PROPERTIES COMPILE_DEFINITIONS
   "LANEMAP_GDAL_SONAME=\"${LANEMAP_GDAL_SONAME}\";LANEMAP_GDAL_PACKAGE=\"${LANEMAP_GDAL_PACKAGE}\"")
 target_compile_definitions(lanemap_map PRIVATE LANEMAP_VERSION="${PROJECT_VERSION}")
 lanemap_warnings(lanemap_map)
+
+# The empty map made once at build time and carried by the programs that link lanemap::map_template
+# (src/empty_map_template.hpp): the tool builds it from scratch with this library and writes it,
+# deflated, as a source file; it is made again whenever the library (its migrations) changes.
+add_executable(lanemap_make_empty_map tools/make_empty_map.cpp)
+target_link_libraries(lanemap_make_empty_map PRIVATE lanemap_map ZLIB::ZLIB)
+lanemap_warnings(lanemap_make_empty_map)
+add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/empty_map_template.cpp"
+  COMMAND lanemap_make_empty_map "${CMAKE_CURRENT_BINARY_DIR}/empty_map_template.cpp"
+  DEPENDS lanemap_make_empty_map
+  COMMENT "Making the empty map template"
+  VERBATIM)
+add_library(lanemap_map_template OBJECT "${CMAKE_CURRENT_BINARY_DIR}/empty_map_template.cpp")
+target_include_directories(lanemap_map_template PRIVATE src)
+add_library(lanemap::map_template ALIAS lanemap_map_template)

@@ -7,6 +7,7 @@
 #include "lanemap/map/layer_styles.hpp"
 #include "lanemap/map/layout_json.hpp"
 #include "lanemap/map/output_guard.hpp"
+#include "empty_map_template.hpp"
 #include "migrations.hpp"
 #include "rtree_bulk.hpp"
 #include "sqlite_failure.hpp"
@@ -197,6 +198,32 @@ Store::~Store() = default;
 
 Store Store::create(const std::string& path) {
     if (std::filesystem::exists(path)) throw InputError("'" + path + "' already exists");
+    // The empty map made at build time, where this program carries it (src/empty_map_template.hpp):
+    // written out, checked, and dated now (SpatiaLite's history, with this run's versions, and the
+    // layer styles), so that it holds what one made from scratch here would.
+    if (detail::write_empty_map_template(path, latest_schema_version())) {
+        auto impl = std::make_unique<Impl>();
+        bool usable = false;
+        try {
+            impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
+            Stmt check(impl->db, "SELECT CheckSpatialMetaData()");
+            check.step();
+            usable = impl->user_version() == latest_schema_version() && check.col_int(0) == 3;
+            if (usable) {
+                exec(impl->db,
+                     "BEGIN; UPDATE spatialite_history SET timestamp = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), "
+                     "ver_sqlite = sqlite_version(), ver_splite = spatialite_version(); "
+                     "UPDATE layer_styles SET update_time = CURRENT_TIMESTAMP; COMMIT",
+                     "date the empty map");
+                return Store(std::move(impl));
+            }
+        } catch (const Error&) {
+            // from scratch below, which says what is wrong in its own words
+        }
+        impl.reset();
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+    }
     auto impl = std::make_unique<Impl>();
     impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
     // The empty map in one transaction: SpatiaLite's metadata, every migration and the layer styles
