@@ -28,7 +28,7 @@ case $MODE in
 quick)
   command -v clang++ >/dev/null || { echo "lanemap: error: the sanitizer run needs clang (apt-get install clang)" >&2; exit 1; }
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLANEMAP_FUZZ=ON -DBUILD_TESTING=ON -DLANEMAP_CUDA=OFF >/dev/null
-  UNITS=(test_tags test_lanes test_geometry test_store test_network test_way_repeats test_validate test_tiles test_ridge test_icp test_gnss test_ground test_sim test_faults test_ros_messages)
+  UNITS=(test_tags test_lanes test_geometry test_store test_empty_map test_network test_way_repeats test_validate test_tiles test_ridge test_icp test_gnss test_ground test_sim test_faults test_ros_messages)
   CLI="usage|reliability|damaged_map|data_loss|atomic|bad_input|full_disk|sample_town"
   cmake --build build-fuzz -j"${JOBS:-2}" --target lanemap "${UNITS[@]}"
   for u in "${UNITS[@]}"; do
