@@ -229,6 +229,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // lines (a tram's rails, a kerb, a map drawn off the paint), and the pose would follow it for good.
     const Eigen::Vector2d across(-along.y(), along.x());
     const Eigen::Vector2d raw_lines(best.pose.x, best.pose.y); // where the lines put the car, before any offset is taken off
+    const Eigen::Vector2d lines_rel = raw_lines - track_;       // ... against the INS's dead reckoning
     double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     const double s_across = std::sqrt(std::max(0.0, across.dot(prior_cov.topLeftCorner<2, 2>() * across)));
     // Lines that fit well but lie off to one side, less than half a lane, further than odometry can
@@ -277,7 +278,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             row.fallback = Fallback::map_disagrees, row.map_offset = move_across;
             if (disagree_since_m_ < o_.map_creep_window_m) {
                 // The median of the frames so far: one frame on a few points must not move it.
-                const Eigen::Vector2d lines_rel = Eigen::Vector2d(best.pose.x, best.pose.y) - track_;
                 disagree_seen_.push_back(across.dot(lines_rel - disagree_ref_));
                 std::vector<double> seen = disagree_seen_;
                 std::nth_element(seen.begin(), seen.begin() + static_cast<long>(seen.size() / 2), seen.end());
@@ -366,8 +366,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // The same test runs while the map disagrees (once its offset holds): a stretch drawn off ends as
     // it began, its lines coming back over the metres ahead, each frame within the offset's window of
     // the last, so that against the prior the pose would follow them back and stay the offset off.
-    // Against dead reckoning the lines moved by the offset: the stretch ended (or the offset changed).
-    const Eigen::Vector2d lines_rel = raw_lines - track_;
+    // Against dead reckoning the lines moved back by the offset: the stretch ended.
     const double applied = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
     // Anchors: the oldest within the window, else the newest before it (up to map_creep_max_m); one
     // straight stretch (in a bend the track's error along it and the lines' slide along turn across).
@@ -435,7 +434,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         }
         if (!taken) {
             settled_frames_ = row.icp_used && std::fabs(applied) < o_.map_consistent_m ? settled_frames_ + 1 : 0;
-            // A new anchor only where the lines lie where the last one has them: not one inside a creep.
+            // A new anchor only where the lines lie where the last one has them (not one inside a creep),
+            // where the map agrees; where it disagrees anchors follow the lines (see `agrees` above).
             if (settled_frames_ >= o_.map_creep_settled && agrees)
                 creep_.push_back({odometer_m_, prior.theta, Eigen::Vector2d(best.pose.x, best.pose.y) - track_,
                                   map_disagrees_ ? map_offset_ : Eigen::Vector2d::Zero(), best.matched});

@@ -203,13 +203,11 @@ Store Store::create(const std::string& path) {
     // layer styles), so that it holds what one made from scratch here would.
     if (detail::write_empty_map_template(path, latest_schema_version())) {
         auto impl = std::make_unique<Impl>();
-        bool usable = false;
         try {
             impl->open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
             Stmt check(impl->db, "SELECT CheckSpatialMetaData()");
             check.step();
-            usable = impl->user_version() == latest_schema_version() && check.col_int(0) == 3;
-            if (usable) {
+            if (impl->user_version() == latest_schema_version() && check.col_int(0) == 3) {
                 exec(impl->db,
                      "BEGIN; UPDATE spatialite_history SET timestamp = strftime('%Y-%m-%dT%H:%M:%fZ', 'now'), "
                      "ver_sqlite = sqlite_version(), ver_splite = spatialite_version(); "

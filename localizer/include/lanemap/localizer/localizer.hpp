@@ -109,7 +109,7 @@ struct LocalizeOptions {
     /// map_creep_window_m the offset follows the median of what the lines show.
     double map_creep_window_m = 15.0, map_creep_turn = 0.05, map_creep_max_m = 40.0;
     /// While the map disagrees (its offset held), the same test against the newest anchor at least
-    /// this far back (metres): the lines back on the paint, or off by another offset, in a step.
+    /// this far back (metres): lines back nearer the paint than the offset, in a step, end it.
     double map_creep_end_m = 3.0;
     int map_creep_settled = 5;
     /// A restriped road (Fallback::restriped): seen from the prior, a line inside the road on no map
