@@ -412,8 +412,10 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             const auto [lo, hi] = std::minmax_element(crept_run_.begin(), crept_run_.end());
             if (static_cast<int>(crept_run_.size()) >= o_.map_disagree_frames && *hi - *lo <= 2 * o_.map_consistent_m) {
                 if (map_disagrees_) {
-                    // The stretch ended: the lines are back on the paint, and the registration stands as it is.
-                    best.pose.x = raw_lines.x(), best.pose.y = raw_lines.y();
+                    // The stretch ended: the lines are back on the paint, and the pose goes across to them
+                    // (along, the fused pose stands: the raw fit's slide along the road is not evidence).
+                    const double to_lines = across.dot(raw_lines - Eigen::Vector2d(best.pose.x, best.pose.y));
+                    best.pose.x += to_lines * across.x(), best.pose.y += to_lines * across.y();
                     map_disagrees_ = false, map_offset_.setZero();
                     row.icp_used = true, row.fallback = Fallback::none, row.map_offset = std::numeric_limits<double>::quiet_NaN();
                 } else {
