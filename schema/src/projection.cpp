@@ -4,7 +4,9 @@
 
 #include <GeographicLib/TransverseMercator.hpp>
 
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 namespace lanemap {
@@ -17,6 +19,88 @@ const GeographicLib::TransverseMercator& tm() {
     return proj;
 }
 
+// The same projection as GeographicLib's (Krüger's series to n^6, Karney 2011, "Transverse Mercator
+// with an accuracy of a few nanometers"), for points near the central meridian, in radians. The
+// generator projects every vertex of every way several times over; GeographicLib's Forward and
+// Reverse also work out the convergence and scale, and reduce angles exactly in degrees, which a
+// local frame does not need: this is about twice as fast. Within 30 degrees of the meridian and 89.5
+// of the equator (any local frame) it agrees with GeographicLib within 4 nm (tests/unit/test_geometry.cpp);
+// beyond, GeographicLib itself answers.
+struct Kruger {
+    double e = 0, e2m = 0, A = 0; ///< eccentricity, 1 - e^2, rectifying radius (m)
+    std::array<double, 6> alp{}, bet{};
+    Kruger() {
+        const double a = GeographicLib::Constants::WGS84_a(), f = GeographicLib::Constants::WGS84_f();
+        e = std::sqrt(f * (2 - f)), e2m = 1 - f * (2 - f);
+        const double n = f / (2 - f), n2 = n * n, n3 = n2 * n, n4 = n3 * n, n5 = n4 * n, n6 = n5 * n;
+        A = a / (1 + n) * (1 + n2 / 4 + n4 / 64 + n6 / 256);
+        alp = {n / 2 - 2 * n2 / 3 + 5 * n3 / 16 + 41 * n4 / 180 - 127 * n5 / 288 + 7891 * n6 / 37800,
+               13 * n2 / 48 - 3 * n3 / 5 + 557 * n4 / 1440 + 281 * n5 / 630 - 1983433 * n6 / 1935360,
+               61 * n3 / 240 - 103 * n4 / 140 + 15061 * n5 / 26880 + 167603 * n6 / 181440,
+               49561 * n4 / 161280 - 179 * n5 / 168 + 6601661 * n6 / 7257600,
+               34729 * n5 / 80640 - 3418889 * n6 / 1995840,
+               212378941 * n6 / 319334400};
+        bet = {n / 2 - 2 * n2 / 3 + 37 * n3 / 96 - n4 / 360 - 81 * n5 / 512 + 96199 * n6 / 604800,
+               n2 / 48 + n3 / 15 - 437 * n4 / 1440 + 46 * n5 / 105 - 1118711 * n6 / 3870720,
+               17 * n3 / 480 - 37 * n4 / 840 - 209 * n5 / 4480 + 5569 * n6 / 90720,
+               4397 * n4 / 161280 - 11 * n5 / 504 - 830251 * n6 / 7257600,
+               4583 * n5 / 161280 - 108847 * n6 / 3991680,
+               20648693 * n6 / 638668800};
+    }
+    /// sum_j c_j sin(2 j z) for z = xi + i eta (Clenshaw): its real and imaginary parts.
+    static std::pair<double, double> series(const std::array<double, 6>& c, double xi, double eta) {
+        const double s2 = std::sin(2 * xi), c2 = std::cos(2 * xi);
+        const double ex = std::exp(2 * eta), sh2 = 0.5 * (ex - 1 / ex), ch2 = 0.5 * (ex + 1 / ex);
+        const double ar = 2 * c2 * ch2, ai = -2 * s2 * sh2; // 2 cos(2z)
+        double y0r = 0, y0i = 0, y1r = 0, y1i = 0;
+        for (int j = 5; j >= 0; --j) {
+            const double tr = ar * y0r - ai * y0i - y1r + c[static_cast<std::size_t>(j)], ti = ar * y0i + ai * y0r - y1i;
+            y1r = y0r, y1i = y0i, y0r = tr, y0i = ti;
+        }
+        const double sr = s2 * ch2, si = c2 * sh2; // sin(2z)
+        return {y0r * sr - y0i * si, y0r * si + y0i * sr};
+    }
+    /// tan of the conformal latitude from tan of the geodetic one.
+    double taup(double tau) const {
+        const double t1 = std::sqrt(1 + tau * tau), sig = std::sinh(e * std::atanh(e * tau / t1));
+        return tau * std::sqrt(1 + sig * sig) - sig * t1;
+    }
+    /// @param phi, lam radians (lam from the central meridian) -> x east, y north, metres.
+    void forward(double phi, double lam, double& x, double& y) const {
+        const double tp = taup(std::tan(phi)), cl = std::cos(lam), sl = std::sin(lam);
+        const double xip = std::atan2(tp, cl), etap = std::asinh(sl / std::sqrt(tp * tp + cl * cl));
+        const auto [re, im] = series(alp, xip, etap);
+        y = A * (xip + re), x = A * (etap + im);
+    }
+    /// metres -> phi, lam radians.
+    void reverse(double x, double y, double& phi, double& lam) const {
+        const double xi = y / A, eta = x / A;
+        const auto [re, im] = series(bet, xi, eta);
+        const double xip = xi - re, etap = eta - im;
+        const double s = std::sinh(etap), c = std::cos(xip);
+        const double tp = std::sin(xip) / std::sqrt(s * s + c * c);
+        lam = std::atan2(s, c);
+        // The geodetic latitude from the conformal one: Newton's method (Karney 2011, eq. 19-21),
+        // two or three steps to full precision.
+        double tau = tp / e2m;
+        for (int i = 0; i < 5; ++i) {
+            const double t1 = std::sqrt(1 + tau * tau), ta = taup(tau);
+            const double d = (tp - ta) * (1 + e2m * tau * tau) / (e2m * t1 * std::sqrt(1 + ta * ta));
+            tau += d;
+            if (!(std::fabs(d) >= 1e-15 * std::max(1.0, std::fabs(tau)))) break;
+        }
+        phi = std::atan(tau);
+    }
+};
+
+const Kruger& kruger() {
+    static const Kruger k;
+    return k;
+}
+
+constexpr double deg = std::numbers::pi / 180.0;
+constexpr double max_lat = 89.5, max_dlon = 30.0; ///< where Kruger answers (degrees)
+
 } // namespace
 
 LocalProjection::LocalProjection(LonLat origin) : origin_(origin) {
@@ -25,19 +109,38 @@ LocalProjection::LocalProjection(LonLat origin) : origin_(origin) {
                          " lat=" + std::to_string(origin.lat));
     }
     double x = 0.0;
-    tm().Forward(origin_.lon, origin_.lat, origin_.lon, x, y0_);
+    if (std::fabs(origin.lat) < max_lat) kruger().forward(origin.lat * deg, 0.0, x, y0_);
+    else tm().Forward(origin_.lon, origin_.lat, origin_.lon, x, y0_);
 }
 
 Point2 LocalProjection::forward(LonLat p) const {
     Point2 out;
-    tm().Forward(origin_.lon, p.lat, p.lon, out.x, out.y);
+    double dlon = p.lon - origin_.lon;
+    if (dlon > 180.0) dlon -= 360.0;
+    else if (dlon < -180.0) dlon += 360.0;
+    if (std::fabs(p.lat) < max_lat && std::fabs(dlon) < max_dlon) kruger().forward(p.lat * deg, dlon * deg, out.x, out.y);
+    else tm().Forward(origin_.lon, p.lat, p.lon, out.x, out.y);
     out.y -= y0_;
     return out;
 }
 
 LonLat LocalProjection::reverse(Point2 p) const {
     LonLat out;
-    tm().Reverse(origin_.lon, p.x, p.y + y0_, out.lat, out.lon);
+    const double y = p.y + y0_;
+    // Within max_dlon of the meridian (x up to ~3300 km at the equator, less towards the poles the
+    // test below lets GeographicLib take): a cheap bound on x and y first, the angles after.
+    if (std::fabs(p.x) < 2.0e6 && std::fabs(y) < 9.9e6) {
+        double phi = 0, lam = 0;
+        kruger().reverse(p.x, y, phi, lam);
+        if (std::fabs(phi) < max_lat * deg && std::fabs(lam) < max_dlon * deg) {
+            out.lat = phi / deg;
+            out.lon = origin_.lon + lam / deg;
+            if (out.lon > 180.0) out.lon -= 360.0;
+            else if (out.lon < -180.0) out.lon += 360.0;
+            return out;
+        }
+    }
+    tm().Reverse(origin_.lon, p.x, y, out.lat, out.lon);
     return out;
 }
 

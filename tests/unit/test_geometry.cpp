@@ -4,10 +4,13 @@
 #include "lanemap/map/projection.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
+#include <GeographicLib/TransverseMercator.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <algorithm>
 
 using namespace lanemap;
 
@@ -47,6 +50,38 @@ TEST(Projection, RoundTripAndTrueDistances) {
     const auto o = proj.forward({9.52, 47.14});
     EXPECT_NEAR(o.x, 0.0, 1e-9);
     EXPECT_NEAR(o.y, 0.0, 1e-9);
+}
+
+// LocalProjection computes GeographicLib's transverse Mercator itself near the meridian (fast) and
+// hands the rest to GeographicLib: both must agree everywhere, across the antimeridian, near the
+// poles and far off the meridian where the hand-over happens.
+TEST(Projection, AgreesWithGeographicLib) {
+    const GeographicLib::TransverseMercator tm(GeographicLib::Constants::WGS84_a(), GeographicLib::Constants::WGS84_f(), 1.0);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst_fwd = 0, worst_rev = 0, worst_rev_far = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const LonLat o{180.0 * u(rng), 89.9 * u(rng)};
+        const double reach = i % 3 == 0 ? 0.2 : (i % 3 == 1 ? 5.0 : 60.0); // a city, a country, beyond the hand-over
+        LonLat p{o.lon + reach * u(rng), std::clamp(o.lat + reach * u(rng), -89.99, 89.99)};
+        if (p.lon > 180) p.lon -= 360;
+        if (p.lon < -180) p.lon += 360;
+        const LocalProjection proj(o);
+        double x0 = 0, y0 = 0, x = 0, y = 0;
+        tm.Forward(o.lon, o.lat, o.lon, x0, y0);
+        tm.Forward(o.lon, p.lat, p.lon, x, y);
+        const Point2 q = proj.forward(p);
+        worst_fwd = std::max(worst_fwd, std::hypot(q.x - x, q.y - (y - y0)));
+        const LonLat r = proj.reverse(q);
+        double dlon = std::fabs(r.lon - p.lon);
+        dlon = std::min(dlon, 360.0 - dlon);
+        double& w = i % 3 == 2 ? worst_rev_far : worst_rev;
+        w = std::max({w, std::fabs(r.lat - p.lat), dlon * std::cos(p.lat * std::numbers::pi / 180)});
+    }
+    EXPECT_LT(worst_fwd, 1e-8);  // metres
+    EXPECT_LT(worst_rev, 1e-12); // degrees (about 0.1 um)
+    // Far beyond the hand-over GeographicLib's own round trip is off by up to 4e-11 degrees (4 um).
+    EXPECT_LT(worst_rev_far, 1e-9);
 }
 
 TEST(Projection, RejectsBadOrigin) {
