@@ -308,6 +308,22 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
     }
+    // A registration on few points (a remnant of paint, or no paint at all: a kerb, the foot of a
+    // wall, the lower edge of a parked car, matched to the line beside it) vouches for little: where
+    // it puts the car further across from where the INS's dead reckoning carries the last strong
+    // registration than the reckoning can have drifted since, it is not used. Against the prior
+    // such a fit can pass (the prior's sigma grows while no fit is used, and a single line fits any
+    // offset); against the reckoning it cannot. (Before a strong registration, or after a turn
+    // from its heading, there is nothing to hold it against.)
+    if (row.icp_used && best.matched < o_.map_disagree_matches && since_strong_m_ >= 0 &&
+        std::fabs(wrap_pi(prior.theta - strong_heading_)) < o_.map_creep_turn) {
+        const double dev = across.dot(Eigen::Vector2d(best.pose.x, best.pose.y) - track_ - strong_rel_);
+        const double drift = std::hypot(sigma_across_at_registration_, o_.course_offset * since_strong_m_);
+        if (std::fabs(dev) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * drift)) {
+            row.icp_used = false;
+            row.fallback = Fallback::weak_off;
+        }
+    }
     // A road restriped (or a line the map lacks): seen from the prior, some lines lie on the map's and
     // another inside the road on none. The map's lines then fit a pose off across the road as well as
     // the right one (a lane of the map wider than the paint's pulls the car off its lane, a lane over
@@ -449,6 +465,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             const Eigen::Vector2d a2(-std::sin(best.pose.theta), std::cos(best.pose.theta));
             sigma_across_at_registration_ = std::sqrt(std::max(0.0, a2.dot(best.covariance.topLeftCorner<2, 2>() * a2)));
             since_strong_m_ = 0, weak_moves_m_ = 0;
+            strong_rel_ = Eigen::Vector2d(best.pose.x, best.pose.y) - track_, strong_heading_ = best.pose.theta;
         } else {
             weak_moves_m_ += std::fabs(across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y)));
         }
@@ -469,6 +486,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             if (std::fabs(mean) > o_.lane_watch_share * o_.lane_width) {
                 const double shift = mean > 0 ? o_.lane_width : -o_.lane_width;
                 pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
+                strong_rel_ += shift * across_now;
                 row.fallback = Fallback::lane_from_gnss;
                 lane_watch_.clear(), creep_.clear();
                 map_disagrees_ = false, disagree_moves_.clear();
@@ -526,6 +544,7 @@ const char* to_string(Fallback f) {
     case Fallback::no_fix: return "no_fix";
     case Fallback::lane_from_gnss: return "lane_from_gnss";
     case Fallback::restriped: return "restriped";
+    case Fallback::weak_off: return "weak_off";
     }
     return "";
 }

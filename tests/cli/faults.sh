@@ -103,15 +103,18 @@ PY
 
 # Missing paint, on seed 3 (seed 1's drive starts on a GNSS fix half a lane off, where the first
 # lines in view are the neighbouring lane's: it keeps that lane, a failure bench/faults shows).
-# Measured 2026-12-17: lateral RMS 0.263 m (max 1.06 m), right lane 100 %, the ICP used on 74 % of frames.
+# Measured 2026-12-17: lateral RMS 0.263 m (max 1.06 m), right lane 100 %, the ICP used on 74 % of frames;
+# 2026-12-21 0.307 m, and 0.188 m with the weak fit's test (15 fits on the kerb and the parked vans'
+# lower edges where the paint is gone refused as `weak_off`; the floor fails the build before it).
 "$LANEMAP" simulate town.sqlite -o paint --frames 450 --seed 3 --fault paint=0.3 -q || fail "simulate paint=0.3"
 "$LANEMAP" localize town.sqlite --log paint -o paint.csv -q || fail "localize paint=0.3"
 "$LANEMAP" evaluate paint.csv --truth paint/ground_truth.csv --json >paint.json
-check "paint=0.3: lateral RMS <= 0.35 m, right lane >= 99 % (goal 0.15 m, 99.9 %: not met)" python3 - paint.json <<'PY'
-import json, sys
+check "paint=0.3: lateral RMS <= 0.25 m, right lane >= 99 %, weak fits refused (goal 0.15 m, 99.9 %: not met)" python3 - paint.json paint.csv <<'PY'
+import csv, json, sys
 e = json.load(open(sys.argv[1]))
-print(f"lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']:.1f} %, ICP used {100 * e['icp_used']:.0f} %")
-sys.exit(0 if e["lateral_m"]["rms"] <= 0.35 and e["right_lane"] >= 0.99 else 1)
+weak = sum(r["fallback"] == "weak_off" for r in csv.DictReader(open(sys.argv[2])))
+print(f"lateral {e['lateral_m']['rms']:.3f} m, right lane {100 * e['right_lane']:.1f} %, ICP used {100 * e['icp_used']:.0f} %, weak fits refused {weak}")
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.25 and e["right_lane"] >= 0.99 and weak >= 1 else 1)
 PY
 
 # Vehicles ahead hiding 30 % of the road, and frames taken up to 20 ms off their timestamps (both

@@ -150,6 +150,8 @@ enum class Fallback {
     lane_from_gnss,   ///< the fixes lay more than lane_watch_share of a lane to one side for lane_watch_s: the pose moved a lane over
     restriped,        ///< seen from the prior, some lines lie on the map's and another inside the road on none (a road
                       ///< restriped, a line the map lacks): a registration that moves the car across is not used
+    weak_off,         ///< a registration on fewer than map_disagree_matches points puts the car further across from
+                      ///< where dead reckoning from the last strong one has it than the reckoning can have drifted
 };
 const char* to_string(Fallback f);
 
@@ -239,6 +241,8 @@ private:
     double sigma_across_at_registration_ = 0; ///< the pose's sigma across the heading after the last strong registration, metres
     double since_strong_m_ = -1; ///< metres driven since a registration on map_disagree_matches points or more; -1 before one
     double weak_moves_m_ = 0;    ///< how far registrations on fewer points moved the pose across since, metres
+    Eigen::Vector2d strong_rel_ = Eigen::Vector2d::Zero(); ///< the pose after the last strong registration, from track_ (metres)
+    double strong_heading_ = 0;  ///< ... and its heading, radians
     std::vector<double> disagree_moves_; ///< the moves across of the frames in a row that would have the map off, before it is taken so
     /// An anchor of the creep test: where (odometer, metres), the prior's heading (radians), the pose
     /// from track_ (metres), the map's offset taken then (metres; zero where it agreed) and the
