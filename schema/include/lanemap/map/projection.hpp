@@ -6,8 +6,8 @@
 // central meridian and false northing are set by the origin. It is conformal, so offsets and angles
 // measured in it are true on the ground, and it has no zone edges: the scale error stays below 1e-6
 // within 9 km east or west of the origin, which covers any road, and a tile or city when the origin
-// is its centre. UTM would add up to 4e-4 of scale error at zone edges
-// and force a zone choice on roads that cross one.
+// is its centre. UTM would add up to 4e-4 of scale error at zone edges and force a zone choice on
+// roads that cross one.
 #include "lanemap/map/model.hpp"
 
 namespace lanemap {
