@@ -287,8 +287,12 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             move_across -= across.dot(map_offset_);
             if (std::fabs(expect) > o_.map_agree_m) unconfirmed_m_ = 0;
             disagree_moves_.clear();
-        } else if (map_disagrees_ && std::fabs(move_across) <= o_.map_agree_m) {
-            map_disagrees_ = false; // the lines are back where odometry has the car
+        } else if (map_disagrees_ && (std::fabs(move_across) <= o_.map_agree_m ||
+                                      (row.hypothesis == 0 && std::fabs(move_across) < o_.map_disagree_m &&
+                                       std::fabs(move_across) < std::fabs(move_across - expect)))) {
+            // The lines are back where odometry has the car: within map_agree_m, or nearer it than the
+            // offset and nearer than the map is ever taken to be off (map_disagree_m): no new offset.
+            map_disagrees_ = false;
         } else if (map_disagrees_) {
             // Off by another offset: not used; seen anew when it repeats (on fits from the prior: one
             // that settled from a lane over, where a stretch ends and its lines part, is no offset).
