@@ -242,8 +242,9 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (since_strong_m_ >= 0) since_strong_m_ += step_m;
     odometer_m_ += step_m;
     disagree_since_m_ += step_m;
-    const double disagree_sigma =
-        std::hypot(std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_strong_m_, 0.0)), weak_moves_m_);
+    // How far across the INS's dead reckoning can have drifted since the last strong registration.
+    const double reckoning_sigma = std::hypot(sigma_across_at_registration_, o_.course_offset * std::max(since_strong_m_, 0.0));
+    const double disagree_sigma = std::hypot(reckoning_sigma, weak_moves_m_);
     // The offset is the map's as a whole: a vector, so that on a road at an angle it holds the part
     // across that road (and the part along, which the lines there cannot see). Through a turn no
     // registration is used; after it, lines off by the vector's part across confirm it, lines where
@@ -322,8 +323,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     if (row.icp_used && best.matched < o_.map_disagree_matches && since_strong_m_ >= 0 &&
         std::fabs(wrap_pi(prior.theta - strong_heading_)) < o_.map_creep_turn) {
         const double dev = across.dot(Eigen::Vector2d(best.pose.x, best.pose.y) - track_ - strong_rel_);
-        const double drift = std::hypot(sigma_across_at_registration_, o_.course_offset * since_strong_m_);
-        if (std::fabs(dev) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * drift)) {
+        if (std::fabs(dev) > std::max(o_.map_disagree_m, o_.map_disagree_sigmas * reckoning_sigma)) {
             row.icp_used = false;
             row.fallback = Fallback::weak_off;
         }

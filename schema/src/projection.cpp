@@ -101,6 +101,9 @@ const Kruger& kruger() {
 constexpr double deg = std::numbers::pi / 180.0;
 constexpr double max_lat = 89.5, max_dlon = 30.0; ///< where Kruger answers (degrees)
 
+/// A longitude (or a difference of two, each in [-180, 180]) into [-180, 180], degrees.
+double wrap180(double lon) { return lon > 180.0 ? lon - 360.0 : (lon < -180.0 ? lon + 360.0 : lon); }
+
 } // namespace
 
 LocalProjection::LocalProjection(LonLat origin) : origin_(origin) {
@@ -108,16 +111,12 @@ LocalProjection::LocalProjection(LonLat origin) : origin_(origin) {
         throw InputError("projection origin out of range: lon=" + std::to_string(origin.lon) +
                          " lat=" + std::to_string(origin.lat));
     }
-    double x = 0.0;
-    if (std::fabs(origin.lat) < max_lat) kruger().forward(origin.lat * deg, 0.0, x, y0_);
-    else tm().Forward(origin_.lon, origin_.lat, origin_.lon, x, y0_);
+    y0_ = forward(origin_).y; // y0_ is 0 here: the origin's northing on the meridian
 }
 
 Point2 LocalProjection::forward(LonLat p) const {
     Point2 out;
-    double dlon = p.lon - origin_.lon;
-    if (dlon > 180.0) dlon -= 360.0;
-    else if (dlon < -180.0) dlon += 360.0;
+    const double dlon = wrap180(p.lon - origin_.lon);
     if (std::fabs(p.lat) < max_lat && std::fabs(dlon) < max_dlon) kruger().forward(p.lat * deg, dlon * deg, out.x, out.y);
     else tm().Forward(origin_.lon, p.lat, p.lon, out.x, out.y);
     out.y -= y0_;
@@ -127,16 +126,14 @@ Point2 LocalProjection::forward(LonLat p) const {
 LonLat LocalProjection::reverse(Point2 p) const {
     LonLat out;
     const double y = p.y + y0_;
-    // Within max_dlon of the meridian (x up to ~3300 km at the equator, less towards the poles the
-    // test below lets GeographicLib take): a cheap bound on x and y first, the angles after.
+    // A cheap bound first (2000 km either side of the meridian, short of the poles): points beyond it
+    // go to GeographicLib without the series tried; within it the angles decide.
     if (std::fabs(p.x) < 2.0e6 && std::fabs(y) < 9.9e6) {
         double phi = 0, lam = 0;
         kruger().reverse(p.x, y, phi, lam);
         if (std::fabs(phi) < max_lat * deg && std::fabs(lam) < max_dlon * deg) {
             out.lat = phi / deg;
-            out.lon = origin_.lon + lam / deg;
-            if (out.lon > 180.0) out.lon -= 360.0;
-            else if (out.lon < -180.0) out.lon += 360.0;
+            out.lon = wrap180(origin_.lon + lam / deg);
             return out;
         }
     }
