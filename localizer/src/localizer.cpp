@@ -187,19 +187,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     const int errors_before = local_map_->errors();
     const auto& segs = local_map_->around({prior.x, prior.y});
     row.map_error = local_map_->errors() != errors_before;
-    IcpResult best;
-    best.cost = 1e300;
-    const double c = std::cos(prior.theta), s = std::sin(prior.theta);
-    const int n_hyp = o_.hypotheses ? 3 : 1;
-    for (int h = 0; h < n_hyp; ++h) {
-        const double shift = h == 0 ? 0.0 : (h == 1 ? o_.lane_width : -o_.lane_width);
-        const Pose2 init{prior.x - s * shift, prior.y + c * shift, prior.theta};
-        auto r = icp_register(pts, segs, init, prior, info, o_.icp);
-        if (r.cost < best.cost) {
-            best = r;
-            row.hypothesis = h;
-        }
-    }
     // The registration is used only where it is a fit: enough matched points, and lines that lie on
     // the map's (residual RMS). Otherwise the prior stands: a few points matched by chance (a pole's
     // foot, paint the map lacks) or a zebra's stripes matched a stripe off would pull the pose away
@@ -210,7 +197,52 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // A good fit leaves residuals of the detections' own noise and of the map's lines among
     // themselves (a lane width the tags do not give): the gate grows with the map's stated error.
     const double residual_gate = std::max(o_.max_residual_rms, 2.0 * std::hypot(o_.icp.point_sigma, o_.map_accuracy.across_m));
-    const bool fits = best.matched >= min_matched && best.residual_rms <= residual_gate; // the fit test, before the gates below
+    auto is_fit = [&](const IcpResult& r) { return r.matched >= min_matched && r.residual_rms <= residual_gate; };
+    // The registration starts where the prior is and a lane to either side (the car may be a lane
+    // over from where GNSS puts it). Where the prior hardly knows the position along the road (an
+    // outage, a junction after a long straight), it starts a lane width and two ahead and behind as
+    // well: lines across the heading (a cross street's, a stop line) are a lane width apart, and a
+    // start far from the right one settles on the wrong one.
+    // Of the results the lowest cost wins; but where that is no fit, a fit on many points (a strong
+    // registration) half a lane or more across from it wins instead: a neighbouring lane's lines can
+    // cost less by matching more points loosely (a map whose lane widths are off: the real drive's
+    // first frames, the right lane's residual 0.08 m against 0.28 m). A fit on a few points is no such
+    // evidence (a remnant of paint beside the occluded lines).
+    const double c = std::cos(prior.theta), s = std::sin(prior.theta);
+    const Eigen::Vector2d ahead_dir(c, s), left_dir(-s, c);
+    const double s_along_prior = std::sqrt(std::max(0.0, ahead_dir.dot(prior_cov.topLeftCorner<2, 2>() * ahead_dir)));
+    struct Start {
+        int hypothesis;
+        double left, ahead; // lane widths
+    };
+    std::vector<Start> starts{{0, 0, 0}};
+    if (o_.hypotheses) {
+        starts.push_back({1, 1, 0}), starts.push_back({2, -1, 0});
+        if (s_along_prior > o_.along_search_sigma_m)
+            for (const double k : {1.0, -1.0, 2.0, -2.0}) starts.push_back({0, 0, k});
+    }
+    std::vector<std::pair<IcpResult, int>> results; // and the start's hypothesis
+    for (const auto& st : starts) {
+        const Eigen::Vector2d at = Eigen::Vector2d(prior.x, prior.y) + o_.lane_width * (st.left * left_dir + st.ahead * ahead_dir);
+        results.emplace_back(icp_register(pts, segs, {at.x(), at.y(), prior.theta}, prior, info, o_.icp), st.hypothesis);
+    }
+    std::size_t pick = 0;
+    for (std::size_t i = 1; i < results.size(); ++i)
+        if (results[i].first.cost < results[pick].first.cost) pick = i;
+    if (!is_fit(results[pick].first)) {
+        const auto across_of = [&](const IcpResult& r) { return left_dir.dot(Eigen::Vector2d(r.pose.x - prior.x, r.pose.y - prior.y)); };
+        const double lane_of_best = across_of(results[pick].first);
+        std::size_t other = results.size();
+        for (std::size_t i = 0; i < results.size(); ++i)
+            if (is_fit(results[i].first) && results[i].first.matched >= o_.map_disagree_matches &&
+                std::fabs(across_of(results[i].first) - lane_of_best) > 0.5 * o_.lane_width &&
+                (other == results.size() || results[i].first.cost < results[other].first.cost))
+                other = i;
+        if (other < results.size()) pick = other;
+    }
+    IcpResult best = results[pick].first;
+    row.hypothesis = results[pick].second;
+    const bool fits = is_fit(best); // the fit test, before the gates below
     row.icp_used = fits;
     if (segs.empty()) row.fallback = Fallback::no_map;
     else if (best.matched < min_matched) row.fallback = Fallback::few_matches;

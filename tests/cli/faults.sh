@@ -63,6 +63,19 @@ print(f, "without:", g["lateral_rms_m"])
 sys.exit(0 if f["lateral_rms_m"] <= 0.18 and f["lateral_rms_m"] < g["lateral_rms_m"] and f["lateral_max_m"] <= 1.3
          and f["return_step_max_m"] <= 0.38 and f["right_lane"] == 1.0 else 1)
 PY
+# A junction after 28 s of dead reckoning (seed 4): the prior's position along the road 3 m off and
+# 2.3 m uncertain, the cross street's lines a lane width apart. Started from the prior and a lane to
+# either side only, the registration settled a lane width further off and the pose was lost to the end
+# (lateral max 6.1 m); it starts ahead and behind too now. Measured 2026-12-21: RMS 0.028 m, max 0.18 m.
+"$LANEMAP" simulate town.sqlite -o junction --frames 420 --seed 4 --fault gnss_outage=10:40 -q || fail "simulate seed 4"
+"$LANEMAP" localize town.sqlite --log junction -o junction.csv -q || fail "localize seed 4"
+"$LANEMAP" evaluate junction.csv --truth junction/ground_truth.csv --json >junction.json || fail "evaluate seed 4"
+check "gnss_outage=10:40 on seed 4 (a junction at its end): lateral RMS <= 0.10 m, max <= 0.30 m, right lane 100 %" python3 - junction.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1])); f = e["faults"]["gnss_outage"][0]
+print(f, "whole drive:", e["lateral_m"])
+sys.exit(0 if f["lateral_rms_m"] <= 0.10 and e["lateral_m"]["max"] <= 0.30 and e["right_lane"] == 1.0 else 1)
+PY
 
 run shift map_shift=1.0 --frames-from base
 check "map_shift=1.0: the given map is in the log" test -f shift/given_map.sqlite

@@ -52,7 +52,7 @@ expect_error "import over the drive itself" "$LANEMAP" import-kitti "$DRIVE" -o 
 
 # The drive replayed against the OSM map. Measured 2026-12-21 (seed 1): lateral RMS 0.22 m against the
 # degraded GNSS's 0.38 m (0.49 m before the creep test held the lines against dead reckoning: the 2015
-# line bends 0.2-0.7 m off the 2011 paint along the drive), heading 0.11 deg, the ICP used on 69 % of
+# line bends 0.2-0.7 m off the 2011 paint along the drive), heading 0.11 deg, the ICP used on 70 % of
 # frames; the map found off by -0.42 m over 66 m (its lines right of the paint). The floors hold the
 # localizer to that and to what it must do where the map does not fit: never snap to another line,
 # stay in the right lane, say why in TRAJ.csv, report where the map lies off.
@@ -86,6 +86,20 @@ sys.exit(0 if ok and 0 < len(off) < len(with_offset) else 1)
 PY
 check "the map has a line within 15 m of the car on every frame (the dual carriageway's start is no junction)" python3 -c "
 import json, sys; d = json.load(open('eval.json'))['detections']; print(d['frames_without_map']); sys.exit(0 if d['frames_without_map'] == 0 else 1)"
+
+# GNSS seed 5: its first fixes lie 1.0 m left of the car. From there the registration started a lane
+# over matched more points loosely (residual 0.28 m, refused) than the one started at the prior (0.08 m,
+# a fit), and the refused one stood for 7 frames: lateral RMS 0.39 m. Measured 2026-12-21: 0.23 m.
+"$LANEMAP" import-kitti "$DRIVE" -o log5 --map ka.sqlite --seed 5 -q || fail "import-kitti --seed 5"
+"$LANEMAP" localize ka.sqlite --log log5 -o traj5.csv -q || fail "localize seed 5"
+"$LANEMAP" evaluate traj5.csv --truth log5/ground_truth.csv --json >eval5.json
+check "real drive, GNSS seed 5 (first fixes 1 m off): lateral RMS <= 0.30 m, right lane 100 %, settled by frame 6" python3 - eval5.json traj5.csv <<'PY'
+import csv, json, sys
+e = json.load(open(sys.argv[1])); rows = list(csv.DictReader(open(sys.argv[2])))
+first = next((int(r["frame"]) for r in rows if r["icp_used"] == "1"), None)
+print(e["lateral_m"], "first registration used at frame", first)
+sys.exit(0 if e["lateral_m"]["rms"] <= 0.30 and e["right_lane"] == 1.0 and first is not None and first <= 6 else 1)
+PY
 
 # Is the simulator as hard as reality? A simulated drive of the same map along the same streets with
 # the same camera, real-looking frames, the paint off the map by about what the real drive measures

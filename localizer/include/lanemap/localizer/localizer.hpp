@@ -126,6 +126,10 @@ struct LocalizeOptions {
     double lane_watch_s = 10.0, lane_watch_share = 0.7;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
+    /// Where the prior's sigma along the road exceeds this (metres; with GNSS about 1 m, after 12 s
+    /// or so of an outage more), the registration also starts one and two lane widths ahead and
+    /// behind the prior (hypotheses on).
+    double along_search_sigma_m = 1.5;
     /// Register to the lines across the road too (stop and give-way lines, signalled crossings'
     /// edges): they fix the position along the road, which lane lines cannot.
     bool across_lines = true;
