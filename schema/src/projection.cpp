@@ -27,11 +27,11 @@ const GeographicLib::TransverseMercator& tm() {
 // of the equator (any local frame) it agrees with GeographicLib within 4 nm (tests/unit/test_geometry.cpp);
 // beyond, GeographicLib itself answers.
 struct Kruger {
-    double e = 0, e2m = 0, A = 0; ///< eccentricity, 1 - e^2, rectifying radius (m)
-    std::array<double, 6> alp{}, bet{};
+    double e = 0, A = 0; ///< eccentricity, rectifying radius (m)
+    std::array<double, 6> alp{}, bet{}, chi_phi{};
     Kruger() {
         const double a = GeographicLib::Constants::WGS84_a(), f = GeographicLib::Constants::WGS84_f();
-        e = std::sqrt(f * (2 - f)), e2m = 1 - f * (2 - f);
+        e = std::sqrt(f * (2 - f));
         const double n = f / (2 - f), n2 = n * n, n3 = n2 * n, n4 = n3 * n, n5 = n4 * n, n6 = n5 * n;
         A = a / (1 + n) * (1 + n2 / 4 + n4 / 64 + n6 / 256);
         alp = {n / 2 - 2 * n2 / 3 + 5 * n3 / 16 + 41 * n4 / 180 - 127 * n5 / 288 + 7891 * n6 / 37800,
@@ -46,6 +46,14 @@ struct Kruger {
                4397 * n4 / 161280 - 11 * n5 / 504 - 830251 * n6 / 7257600,
                4583 * n5 / 161280 - 108847 * n6 / 3991680,
                20648693 * n6 / 638668800};
+        // The geodetic latitude from the conformal one, phi = chi + sum_j d_j sin(2 j chi) (Karney 2011,
+        // eq. 40's series in n): no iteration.
+        chi_phi = {2 * n - 2 * n2 / 3 - 2 * n3 + 116 * n4 / 45 + 26 * n5 / 45 - 2854 * n6 / 675,
+                   7 * n2 / 3 - 8 * n3 / 5 - 227 * n4 / 45 + 2704 * n5 / 315 + 2323 * n6 / 945,
+                   56 * n3 / 15 - 136 * n4 / 35 - 1262 * n5 / 105 + 73814 * n6 / 2835,
+                   4279 * n4 / 630 - 332 * n5 / 35 - 399572 * n6 / 14175,
+                   4174 * n5 / 315 - 144838 * n6 / 6237,
+                   601676 * n6 / 22275};
     }
     /// sum_j c_j sin(2 j z) for z = xi + i eta (Clenshaw): its real and imaginary parts.
     static std::pair<double, double> series(const std::array<double, 6>& c, double xi, double eta) {
@@ -80,16 +88,14 @@ struct Kruger {
         const double s = std::sinh(etap), c = std::cos(xip);
         const double tp = std::sin(xip) / std::sqrt(s * s + c * c);
         lam = std::atan2(s, c);
-        // The geodetic latitude from the conformal one: Newton's method (Karney 2011, eq. 19-21),
-        // two or three steps to full precision.
-        double tau = tp / e2m;
-        for (int i = 0; i < 5; ++i) {
-            const double t1 = std::sqrt(1 + tau * tau), ta = taup(tau);
-            const double d = (tp - ta) * (1 + e2m * tau * tau) / (e2m * t1 * std::sqrt(1 + ta * ta));
-            tau += d;
-            if (!(std::fabs(d) >= 1e-15 * std::max(1.0, std::fabs(tau)))) break;
+        // The geodetic latitude from the conformal one, by its series (Clenshaw's sum).
+        const double chi = std::atan(tp), s2 = std::sin(2 * chi), c2 = 2 * std::cos(2 * chi);
+        double b0 = 0, b1 = 0;
+        for (int j = 5; j >= 0; --j) {
+            const double t = c2 * b0 - b1 + chi_phi[static_cast<std::size_t>(j)];
+            b1 = b0, b0 = t;
         }
-        phi = std::atan(tau);
+        phi = chi + s2 * b0;
     }
 };
 
