@@ -208,9 +208,10 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // cost less by matching more points loosely (a map whose lane widths are off: the real drive's
     // first frames, the right lane's residual 0.08 m against 0.28 m). A fit on a few points is no such
     // evidence (a remnant of paint beside the occluded lines).
-    const double c = std::cos(prior.theta), s = std::sin(prior.theta);
-    const Eigen::Vector2d ahead_dir(c, s), left_dir(-s, c);
-    const double s_along_prior = std::sqrt(std::max(0.0, ahead_dir.dot(prior_cov.topLeftCorner<2, 2>() * ahead_dir)));
+    // The road's directions at the prior (along its heading, across to the left) and the prior's
+    // sigma along it; the gates below use them too.
+    const Eigen::Vector2d along(std::cos(prior.theta), std::sin(prior.theta)), across(-along.y(), along.x());
+    const double s_along = std::sqrt(std::max(0.0, along.dot(prior_cov.topLeftCorner<2, 2>() * along)));
     struct Start {
         int hypothesis;
         double left, ahead; // lane widths
@@ -218,19 +219,19 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     std::vector<Start> starts{{0, 0, 0}};
     if (o_.hypotheses) {
         starts.push_back({1, 1, 0}), starts.push_back({2, -1, 0});
-        if (s_along_prior > o_.along_search_sigma_m)
+        if (s_along > o_.along_search_sigma_m)
             for (const double k : {1.0, -1.0, 2.0, -2.0}) starts.push_back({0, 0, k});
     }
     std::vector<std::pair<IcpResult, int>> results; // and the start's hypothesis
     for (const auto& st : starts) {
-        const Eigen::Vector2d at = Eigen::Vector2d(prior.x, prior.y) + o_.lane_width * (st.left * left_dir + st.ahead * ahead_dir);
+        const Eigen::Vector2d at = Eigen::Vector2d(prior.x, prior.y) + o_.lane_width * (st.left * across + st.ahead * along);
         results.emplace_back(icp_register(pts, segs, {at.x(), at.y(), prior.theta}, prior, info, o_.icp), st.hypothesis);
     }
     std::size_t pick = 0;
     for (std::size_t i = 1; i < results.size(); ++i)
         if (results[i].first.cost < results[pick].first.cost) pick = i;
     if (!is_fit(results[pick].first)) {
-        const auto across_of = [&](const IcpResult& r) { return left_dir.dot(Eigen::Vector2d(r.pose.x - prior.x, r.pose.y - prior.y)); };
+        const auto across_of = [&](const IcpResult& r) { return across.dot(Eigen::Vector2d(r.pose.x - prior.x, r.pose.y - prior.y)); };
         const double lane_of_best = across_of(results[pick].first);
         std::size_t other = results.size();
         for (std::size_t i = 0; i < results.size(); ++i)
@@ -249,9 +250,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     else if (best.residual_rms > residual_gate) row.fallback = Fallback::residual;
     // Along the road the map says little, and what it says can alias (two stop lines, a crossing's
     // stripes): a jump along the heading well beyond what the prior allows is such an alias, not a fix.
-    const Eigen::Vector2d along(std::cos(prior.theta), std::sin(prior.theta));
     const double jump = along.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));
-    const double s_along = std::sqrt(std::max(0.0, along.dot(prior_cov.topLeftCorner<2, 2>() * along)));
     if (row.icp_used && std::fabs(jump) > std::max(o_.min_along_gate_m, o_.along_gate_sigmas * s_along)) {
         row.icp_used = false;
         row.fallback = Fallback::jump_along;
@@ -259,7 +258,6 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // Across the road the prior bounds the move too: a registration that lands a lane or more away
     // from where GNSS and odometry put the car, beyond what their covariance allows, matched other
     // lines (a tram's rails, a kerb, a map drawn off the paint), and the pose would follow it for good.
-    const Eigen::Vector2d across(-along.y(), along.x());
     const Eigen::Vector2d raw_lines(best.pose.x, best.pose.y); // where the lines put the car, before any offset is taken off
     const Eigen::Vector2d lines_rel = raw_lines - track_;       // ... against the INS's dead reckoning
     double move_across = across.dot(Eigen::Vector2d(best.pose.x - prior.x, best.pose.y - prior.y));

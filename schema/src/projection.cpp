@@ -24,7 +24,7 @@ const GeographicLib::TransverseMercator& tm() {
 // generator projects every vertex of every way several times over; GeographicLib's Forward and
 // Reverse also work out the convergence and scale, and reduce angles exactly in degrees, which a
 // local frame does not need: this is about twice as fast. Within 30 degrees of the meridian and 89.5
-// of the equator (any local frame) it agrees with GeographicLib within 4 nm (tests/unit/test_geometry.cpp);
+// of the equator (any local frame) it agrees with GeographicLib within 6 nm (tests/unit/test_geometry.cpp);
 // beyond, GeographicLib itself answers.
 struct Kruger {
     double e = 0, A = 0; ///< eccentricity, rectifying radius (m)
@@ -46,8 +46,8 @@ struct Kruger {
                4397 * n4 / 161280 - 11 * n5 / 504 - 830251 * n6 / 7257600,
                4583 * n5 / 161280 - 108847 * n6 / 3991680,
                20648693 * n6 / 638668800};
-        // The geodetic latitude from the conformal one, phi = chi + sum_j d_j sin(2 j chi) (Karney 2011,
-        // eq. 40's series in n): no iteration.
+        // The geodetic latitude from the conformal one, phi = chi + sum_j d_j sin(2 j chi) (the series in
+        // n of Karney 2011): no iteration.
         chi_phi = {2 * n - 2 * n2 / 3 - 2 * n3 + 116 * n4 / 45 + 26 * n5 / 45 - 2854 * n6 / 675,
                    7 * n2 / 3 - 8 * n3 / 5 - 227 * n4 / 45 + 2704 * n5 / 315 + 2323 * n6 / 945,
                    56 * n3 / 15 - 136 * n4 / 35 - 1262 * n5 / 105 + 73814 * n6 / 2835,
