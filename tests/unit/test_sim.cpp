@@ -1,5 +1,6 @@
 // The simulator's scene pieces on cases with known answers: shadows thrown by the sun, the map-error
-// field's size, paint with its dash pattern and its wear.
+// field's size, paint with its dash pattern and its wear; where a given map's shifted stretch lies.
+#include "sim_given_map.hpp"
 #include "sim_noise.hpp"
 #include "sim_paint.hpp"
 #include "sim_scene.hpp"
@@ -79,4 +80,37 @@ TEST(Sim, LineErrorMovesEachLineOffItsMapLine) {
     EXPECT_LT(std::fabs(c0), 1.0);
     EXPECT_GT(std::fabs(c0), 0.01);
     EXPECT_GT(std::fabs(c1 - c0), 0.005); // part of the error wanders along the line
+}
+
+namespace {
+// A straight drive east along one road, a sample every metre.
+std::vector<lanemap::loc::RouteSample> straight_route(double metres) {
+    std::vector<lanemap::loc::RouteSample> r;
+    for (double s = 0; s <= metres; s += 1.0) {
+        lanemap::loc::RouteSample q;
+        q.p = {s, 0}, q.s = s, q.road_id = 7;
+        r.push_back(q);
+    }
+    return r;
+}
+} // namespace
+
+TEST(Sim, ShiftedStretchLiesWhereTheMapHasLines) {
+    const auto route = straight_route(250);
+    // Painted everywhere: between 40 and 70 % of the drive, 30 % of it long.
+    const std::vector<char> all(250, 1);
+    const Stretch a = shift_stretch(route, 250, all);
+    EXPECT_GE(a.from, 100.0);
+    EXPECT_LE(a.from, 175.0);
+    EXPECT_NEAR(a.to - a.from, 75.0, 1e-9);
+    // Lines only over the last 90 m (a surveyed map whose first streets are drawn with kerbs only):
+    // the stretch starts where they do, not on the unpainted road where it would shift nothing.
+    std::vector<char> late(250, 0);
+    for (std::size_t k = 160; k < late.size(); ++k) late[k] = 1;
+    const Stretch b = shift_stretch(route, 250, late);
+    EXPECT_GE(b.from, 160.0);
+    EXPECT_LE(b.to, 250.0);
+    // No lines anywhere: no stretch (nothing is shifted, and the log says so with "lines": 0).
+    const Stretch c = shift_stretch(route, 250, std::vector<char>(250, 0));
+    EXPECT_EQ(c.from, c.to);
 }

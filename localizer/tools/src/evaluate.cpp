@@ -219,7 +219,7 @@ nlohmann::ordered_json fault_figures(const Evaluation& e, const nlohmann::ordere
                 cover += e.frame[i] >= f.from_frame && e.frame[i] <= f.to_frame && e.s[i] >= from && e.s[i] < to;
             if (cover > best) best = cover, found = &f;
         }
-        j["metres"] = shift, j["from_m"] = from, j["to_m"] = to;
+        j["metres"] = shift, j["from_m"] = from, j["to_m"] = to, j["lines"] = m.value("lines", -1);
         j["stretch_share_found"] = j["frames"].get<int>() ? best / j["frames"].get<int>() : 0.0;
         if (found) j["offset_m"] = found->offset_m, j["offset_error_m"] = found->offset_m - shift;
         out["map_shift"] = j;

@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kReach = 25.0;  ///< lines this close to the route belong to its road
 constexpr double kRamp = 3.0;    ///< a shifted stretch leans in over this many metres each end
+constexpr double kPaintedShare = 0.7; ///< a shifted stretch has lines along the drive on this share of its metres at least
 
 // The route sample nearest to p (within kReach), through a grid of the route's steps.
 class RouteIndex {
@@ -78,20 +79,39 @@ nlohmann::ordered_json stretch_json(const Stretch& s, const LocalProjection& pro
 
 } // namespace
 
-Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m) {
+Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m, const std::vector<char>& painted) {
     // It starts on a straight road the car has driven for a while (40 m of one road within 5
     // degrees): part of a way drawn off the paint, met along the road. Entered through a junction's turn it could not be
-    // told from where the car is, by anything the car has.
+    // told from where the car is, by anything the car has. And it shifts lines: the map has lines
+    // along the drive on its first 10 m and on most (kPaintedShare) of it. A stretch of road the map
+    // draws without lines (a surveyed map's kerb-only edges) moves nothing, and the localizer would be
+    // asked to find an offset where there is nothing to see.
     const double length = 0.3 * drive_m;
-    for (double s = 0.4 * drive_m; s <= 0.7 * drive_m; s += 2.0) {
+    auto painted_share = [&](double from, double to) {
+        int n = 0, on = 0;
+        for (double s = from; s < to; s += 1.0, ++n) {
+            const auto k = static_cast<std::size_t>(std::max(0.0, s));
+            on += k < painted.size() && painted[k];
+        }
+        return n > 0 ? static_cast<double>(on) / n : 0.0;
+    };
+    // Between 40 and 70 % of the drive; where none such is painted, anywhere it fits from a tenth on.
+    std::vector<double> starts;
+    for (double s = 0.4 * drive_m; s <= 0.7 * drive_m; s += 2.0) starts.push_back(s);
+    if (!painted.empty())
+        for (double s = 0.1 * drive_m; s + length <= drive_m; s += 2.0)
+            if (s < 0.4 * drive_m || s > 0.7 * drive_m) starts.push_back(s);
+    for (const double s : starts) {
         const RouteSample here = route_at(route, s);
         bool straight = true;
         for (double b = std::max(0.0, s - 40); b <= s + 10 && straight; b += 2.0) {
             const RouteSample r = route_at(route, b);
             straight = r.road_id == here.road_id && std::fabs(std::remainder(r.heading - here.heading, 2 * std::numbers::pi)) < 5.0 * std::numbers::pi / 180;
         }
-        if (straight) return {s, s + length};
+        if (straight && (painted.empty() || (painted_share(s, s + 10) >= 1.0 && painted_share(s, s + length) >= kPaintedShare))) return {s, s + length};
     }
+    // No such stretch (a drive whose painted road is all entered through a turn): nothing is shifted.
+    if (!painted.empty()) return {};
     return {0.4 * drive_m, 0.4 * drive_m + length};
 }
 
@@ -111,7 +131,6 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
     std::vector<Marking> markings;
     store.for_each_marking([&](const Marking& m) { markings.push_back(m); });
     const RouteIndex index(route);
-    const Stretch shift = shift_stretch(route, drive_m);
     const auto missing = missing_stretches(drive_m, faults.map_missing_share);
     // Vertices every metre at most, so that the fault starts and ends where its stretch does (a
     // long straight line has two vertices, and moving one would tilt it all).
@@ -129,13 +148,12 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
         return dense;
     };
     auto across = [](const RouteSample& r, Point2 p) { return -std::sin(r.heading) * (p.x - r.p.x) + std::cos(r.heading) * (p.y - r.p.y); };
-    // Restriped: the road's cross-section at every metre of the drive, from where the normal of the
-    // drive crosses the map's lines (those along it, within 12 m); the stretch is the longest run of
-    // metres with a carriageway of the same lanes (gaps of 3 m bridged), at most 30 % of the drive.
-    Stretch restripe;
-    std::vector<CrossSection> sections;
-    std::vector<RouteSample> stretch_route;
-    if (faults.restriped_lanes != 0) {
+    // Where the drive's normal crosses the map's lines at every metre of the drive (those along it,
+    // within 12 m, offsets left positive): where the map has paint along the drive (the shifted
+    // stretch lies there) and the road's cross-section (for restriped).
+    const int metres = static_cast<int>(drive_m);
+    std::vector<std::vector<double>> crossings;
+    if (faults.map_shift_m != 0 || faults.restriped_lanes != 0) {
         SegmentCells segments(10.0, 12.0);
         std::vector<std::pair<Point2, Point2>> segs;
         for (const Marking& m : markings)
@@ -144,14 +162,13 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
                 segments.insert(a.x, a.y, b.x, b.y, static_cast<int>(segs.size()));
                 segs.emplace_back(a, b);
             }
-        const int metres = static_cast<int>(drive_m);
-        std::vector<CrossSection> all(static_cast<std::size_t>(std::max(0, metres)));
+        crossings.resize(static_cast<std::size_t>(std::max(0, metres)));
         for (int k = 0; k < metres; ++k) {
             const RouteSample r = route_at(route, k + 0.5);
             const double nx = -std::sin(r.heading), ny = std::cos(r.heading);
             // The drive's normal here, 12 m each side.
             const Point2 from{r.p.x - 12.0 * nx, r.p.y - 12.0 * ny}, to{r.p.x + 12.0 * nx, r.p.y + 12.0 * ny};
-            std::vector<double> d;
+            std::vector<double>& d = crossings[static_cast<std::size_t>(k)];
             if (const std::vector<int>* ids = segments.at(r.p.x, r.p.y))
                 for (int id : *ids) {
                     const auto& [a, b] = segs[static_cast<std::size_t>(id)];
@@ -160,8 +177,19 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
                     if (len <= 0 || std::fabs(ex * ny - ey * nx) < len * std::cos(std::numbers::pi / 4)) continue;
                     if (const auto hit = segment_intersection(from, to, a, b)) d.push_back((hit->x - r.p.x) * nx + (hit->y - r.p.y) * ny);
                 }
-            all[static_cast<std::size_t>(k)] = cross_section(std::move(d), faults.restriped_lanes);
         }
+    }
+    std::vector<char> painted(crossings.size());
+    for (std::size_t k = 0; k < crossings.size(); ++k) painted[k] = !crossings[k].empty();
+    const Stretch shift = shift_stretch(route, drive_m, painted);
+    // Restriped: the stretch is the longest run of metres with a carriageway of the same lanes (gaps
+    // of 3 m bridged), at most 30 % of the drive.
+    Stretch restripe;
+    std::vector<CrossSection> sections;
+    std::vector<RouteSample> stretch_route;
+    if (faults.restriped_lanes != 0) {
+        std::vector<CrossSection> all(static_cast<std::size_t>(std::max(0, metres)));
+        for (int k = 0; k < metres; ++k) all[static_cast<std::size_t>(k)] = cross_section(crossings[static_cast<std::size_t>(k)], faults.restriped_lanes);
         int best_from = 0, best_len = 0;
         for (int k = std::max(0, metres / 10); k < metres;) {
             if (all[static_cast<std::size_t>(k)].lanes <= 0) {
@@ -209,7 +237,7 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
             bool gone = false;
             if (r) {
                 if (faults.map_shift_m != 0) {
-                    const double w = std::clamp(std::min(r->s - shift.from, shift.to - r->s) / kRamp, 0.0, 1.0);
+                    const double w = shift.to > shift.from ? std::clamp(std::min(r->s - shift.from, shift.to - r->s) / kRamp, 0.0, 1.0) : 0.0;
                     if (w > 0) {
                         p.x -= std::sin(r->heading) * faults.map_shift_m * w, p.y += std::cos(r->heading) * faults.map_shift_m * w;
                         moved = true;
