@@ -54,12 +54,13 @@ public:
     // Nearest segment within range whose direction (unit d) agrees; -1 when none. A hint (the
     // segment this point matched before, or -1) that agrees bounds the search by its own distance:
     // the same answer (up to a tie between equally near segments), found in fewer cells.
-    int nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& d, double range, double max_sin, double* dist, int hint = -1) const {
+    int nearest(const Eigen::Vector2d& p, const Eigen::Vector2d& d, double range, double max_sin, double* dist, int hint = -1,
+                bool solid = false) const {
         if (!segs_ || segs_->empty()) return -1;
         int best = -1;
         double best_abs = range;
         if (hint >= 0) {
-            const double n = distance(p, d, hint, max_sin);
+            const double n = distance(p, d, hint, max_sin, solid);
             if (std::fabs(n) < best_abs) best_abs = std::fabs(n), best = hint, *dist = n, range = best_abs;
         }
         const int x0 = std::max(0, kx(p.x() - range)), x1 = std::min(nx_ - 1, kx(p.x() + range));
@@ -71,7 +72,7 @@ public:
                     const int i = items_[static_cast<std::size_t>(k)];
                     // Only the segment's own stretch (with a little slack): past its ends the line
                     // does not exist.
-                    const double n = distance(p, d, i, max_sin);
+                    const double n = distance(p, d, i, max_sin, solid);
                     if (std::fabs(n) < best_abs) best_abs = std::fabs(n), best = i, *dist = n;
                 }
             }
@@ -79,7 +80,9 @@ public:
     }
     const Eigen::Vector2d& dir(int i) const { return dir_[static_cast<std::size_t>(i)]; }
     // Signed distance from p to segment i when their directions agree and p lies along it; else huge.
-    double distance(const Eigen::Vector2d& p, const Eigen::Vector2d& d, int i, double max_sin) const {
+    // A point of a solid run (longer than any dash) is not on a dashed line.
+    double distance(const Eigen::Vector2d& p, const Eigen::Vector2d& d, int i, double max_sin, bool solid = false) const {
+        if (solid && (*segs_)[static_cast<std::size_t>(i)].dashed) return 1e300;
         const auto& u = dir_[static_cast<std::size_t>(i)];
         if (std::fabs(d.x() * u.y() - d.y() * u.x()) > max_sin) return 1e300;
         const Eigen::Vector2d q = p - (*segs_)[static_cast<std::size_t>(i)].a;
@@ -156,7 +159,7 @@ IcpResult icp_register(const std::vector<IcpPoint>& points, const std::vector<Ic
             // The previous point of this pass (points come chain by chain) when this one has none.
             int hint = last[i] >= 0 ? last[i] : last[i - i % coarse_stride];
             if (hint < 0 && i >= stride) hint = last[i - stride];
-            const int seg = grid.nearest(w, d, r, max_sin, &dist, hint);
+            const int seg = grid.nearest(w, d, r, max_sin, &dist, hint, q.solid);
             last[i] = seg;
             if (seg >= 0) matches.push_back({static_cast<int>(i), seg});
         }

@@ -3,8 +3,10 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 
 namespace lanemap::loc {
 
@@ -172,6 +174,20 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         std::nth_element(strengths.begin(), strengths.begin() + static_cast<long>(strengths.size() / 2), strengths.end());
         median = std::max(strengths[strengths.size() / 2], 1e-3f);
     }
+    // Runs of paint longer than any dash: each chain's extent on the ground.
+    std::unordered_map<int, std::array<float, 4>> extent; // chain: min x, max x, min y, max y
+    if (o_.solid_run_m > 0)
+        for (const auto& d : dets) {
+            if (d.chain < 0) continue;
+            auto [it, fresh] = extent.try_emplace(d.chain, std::array<float, 4>{d.x, d.x, d.y, d.y});
+            auto& e = it->second;
+            if (!fresh) e = {std::min(e[0], d.x), std::max(e[1], d.x), std::min(e[2], d.y), std::max(e[3], d.y)};
+        }
+    auto solid_run = [&](int chain) {
+        if (chain < 0 || o_.solid_run_m <= 0) return false;
+        const auto& e = extent.at(chain);
+        return std::hypot(e[1] - e[0], e[3] - e[2]) > o_.solid_run_m;
+    };
     const std::size_t stride = std::max<std::size_t>(1, (dets.size() + o_.max_points - 1) / std::max<std::size_t>(o_.max_points, 1));
     for (std::size_t i = 0; i < dets.size(); i += stride) {
         const auto& d = dets[i];
@@ -182,7 +198,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         // ... and the map's error there is not the map's error here: beyond r0 a point tells of the
         // lines over map_correlation_m farther on, which may lie off where the car is.
         if (r > r0 && o_.map_correlation_m > 0) range_w *= std::exp(-((r - r0) / o_.map_correlation_m) * ((r - r0) / o_.map_correlation_m));
-        pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0) * range_w));
+        pts.push_back(IcpPoint::at({d.x, d.y}, d.angle, std::clamp(static_cast<double>(d.strength / median), 0.2, 3.0) * range_w, solid_run(d.chain)));
     }
     const int errors_before = local_map_->errors();
     const auto& segs = local_map_->around({prior.x, prior.y});

@@ -65,7 +65,7 @@ const std::vector<IcpSegment>& LocalMap::around(const Point2& p) {
         for (const auto& s : segs) {
             if (s.style == MarkingStyle::none) continue; // unpainted edges are not seen
             const auto a = projection_.forward(s.a), b = projection_.forward(s.b);
-            segments_.push_back({{a.x, a.y}, {b.x, b.y}});
+            segments_.push_back({{a.x, a.y}, {b.x, b.y}, s.style == MarkingStyle::dashed});
         }
     } catch (const std::runtime_error& e) { // lanemap::Error and TileError
         ++errors_;

@@ -52,13 +52,14 @@ expect_error "import over the drive itself" "$LANEMAP" import-kitti "$DRIVE" -o 
 
 # The drive replayed against the OSM map. Measured 2026-12-21 (seed 1): lateral RMS 0.22 m against the
 # degraded GNSS's 0.38 m (0.49 m before the creep test held the lines against dead reckoning: the 2015
-# line bends 0.2-0.7 m off the 2011 paint along the drive), heading 0.11 deg, the ICP used on 70 % of
-# frames; the map found off by -0.42 m over 66 m (its lines right of the paint). The floors hold the
+# line bends 0.2-0.7 m off the 2011 paint along the drive), heading 0.11 deg, the ICP used on 84 % of
+# frames (70 % before solid runs stopped matching dashed lines: a lane to the left was the cheapest at
+# the end and refused); the map found off by -0.42 m over 80 m (its lines right of the paint). The floors hold the
 # localizer to that and to what it must do where the map does not fit: never snap to another line,
 # stay in the right lane, say why in TRAJ.csv, report where the map lies off.
 "$LANEMAP" localize ka.sqlite --log log -o traj.csv -q || fail "localize"
 "$LANEMAP" evaluate traj.csv --truth log/ground_truth.csv --map ka.sqlite --log log --every 5 --json >eval.json
-check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.3 m, no frame over 1.5 m, heading RMS <= 0.2 deg, ICP used on >= 60 % of frames, along <= 2 x GNSS; every fallback has its reason; the map found 0.2-0.7 m right of the paint" python3 - eval.json traj.csv <<'PY'
+check "real drive: right lane on >= 99 % of frames, lateral RMS <= 0.3 m, no frame over 1.5 m, heading RMS <= 0.2 deg, ICP used on >= 70 % of frames, along <= 2 x GNSS; every fallback has its reason; the map found 0.2-0.7 m right of the paint" python3 - eval.json traj.csv <<'PY'
 import csv, json, sys
 e = json.load(open(sys.argv[1])); rows = list(csv.DictReader(open(sys.argv[2])))
 print({k: e[k] for k in ("lateral_m", "heading_deg", "right_lane", "icp_used", "diverged_frames", "fallbacks", "detections")})
@@ -66,7 +67,7 @@ reasons = all(r["fallback"] != "" for r in rows if r["icp_used"] == "0")
 # Along the road the map gives little; the pose must not drift along it (6.1 m RMS when the lines'
 # slight bend counted as a fix along the road on every frame): within twice the GNSS's error.
 ok = (e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 0.3 and e["lateral_m"]["max"] <= 1.5 and e["heading_deg"]["rms"] <= 0.2
-      and e["icp_used"] >= 0.6 and reasons and e["longitudinal_m"]["rms"] <= 2 * e["gnss"]["longitudinal_m"]["rms"])
+      and e["icp_used"] >= 0.7 and reasons and e["longitudinal_m"]["rms"] <= 2 * e["gnss"]["longitudinal_m"]["rms"])
 ok = ok and any(f["kind"] == "map_offset" and -0.7 <= f["offset_m"] <= -0.2 and f["length_m"] >= 20 for f in e["map_findings"])
 d = e["detections"]
 # The map measured from the paint: some hundreds of points per frame, the offset of the 2015 OSM lines

@@ -142,3 +142,36 @@ TEST(Icp, MapErrorMovesTheFusedPoseTowardsThePrior) {
 }
 
 } // namespace
+
+TEST(Icp, ASolidRunDoesNotMatchADashedLine) {
+    // A one-way road of two lanes: a solid edge line right (y = -1.75), the dashed line between the
+    // lanes (y = 1.75), a solid edge line left (y = 5.25). The car is in the right lane and sees its
+    // own lane's two lines: the solid edge as one long run, the dashed line as dashes.
+    std::vector<IcpSegment> segs;
+    for (double x = -20; x < 80; x += 10) {
+        segs.push_back({{x, -1.75}, {x + 10, -1.75}, false});
+        segs.push_back({{x, 1.75}, {x + 10, 1.75}, true});
+        segs.push_back({{x, 5.25}, {x + 10, 5.25}, false});
+    }
+    std::vector<IcpPoint> pts;
+    for (double x = 5; x < 35; x += 0.1) {
+        pts.push_back(IcpPoint::at({x, -1.75}, 0.0, 1.0, true)); // the solid run
+        if (std::fmod(x, 9.0) < 3.0) pts.push_back(IcpPoint::at({x, 1.75}, 0.0, 1.0, false)); // 3 m dashes
+    }
+    const Pose2 truth{0, 0, 0}, alias{0, 3.5, 0}; // the car's lines a lane to the left fit the map too
+    const Eigen::Matrix3d prior = weak_prior();
+    const auto at_truth = icp_register(pts, segs, truth, truth, prior);
+    const auto at_alias = icp_register(pts, segs, alias, alias, prior);
+    EXPECT_NEAR(at_truth.pose.y, 0.0, 0.01);
+    EXPECT_EQ(at_truth.matched, static_cast<int>(pts.size()));
+    // A lane over, the solid run would lie on the dashed line: it matches nothing there (its points
+    // are farther than the initial range from the other lines), so the alias costs more.
+    EXPECT_LT(at_alias.matched, static_cast<int>(pts.size()) / 2);
+    EXPECT_GT(at_alias.cost, at_truth.cost + 1.0);
+    // Without the runs' evidence the two fit alike: the lanes cannot be told apart by the lines.
+    for (auto& p : pts) p.solid = false;
+    const auto blind_truth = icp_register(pts, segs, truth, truth, prior);
+    const auto blind_alias = icp_register(pts, segs, alias, alias, prior);
+    EXPECT_EQ(blind_alias.matched, blind_truth.matched);
+    EXPECT_NEAR(blind_alias.cost, blind_truth.cost, 1e-6);
+}

@@ -22,14 +22,18 @@ struct IcpPoint {
     Eigen::Vector2d p;   ///< vehicle frame (x ahead, y left), metres
     Eigen::Vector2d dir; ///< unit direction of the marking at p, vehicle frame (sign irrelevant)
     double weight = 1;   ///< > 0, e.g. the ridge strength over its median
+    /// Seen as part of a solid line: its run of paint is longer than any dash (see
+    /// LocalizeOptions::solid_run_m). It does not match a dashed line of the map.
+    bool solid = false;
     /// From the marking's direction as an angle, radians counter-clockwise from x.
-    static IcpPoint at(Eigen::Vector2d p, double angle, double weight = 1) {
-        return {p, {std::cos(angle), std::sin(angle)}, weight};
+    static IcpPoint at(Eigen::Vector2d p, double angle, double weight = 1, bool solid = false) {
+        return {p, {std::cos(angle), std::sin(angle)}, weight, solid};
     }
 };
 
 struct IcpSegment {
     Eigen::Vector2d a, b; ///< local frame, metres
+    bool dashed = false;  ///< of a line the map draws dashed (style dashed only: a double line has a solid half)
 };
 
 struct IcpOptions {

@@ -138,6 +138,13 @@ struct LocalizeOptions {
     /// ground is known worse in proportion to the distance (on curves and oblique lines, where the
     /// error along the view shows, it matters most).
     double full_weight_range_m = 15.0;
+    /// A run of paint seen unbroken over more than this (metres, its chain's extent on the ground) is
+    /// no dash: the longest dashes painted are 9 m (the Netherlands' 9-3 motorway lines; Germany 6 m,
+    /// the United States 3 m). Its points do not match a line the map draws dashed, so that a lane a
+    /// width over, where the car's solid edge line would lie on the dashed line between two lanes, is
+    /// no longer as good a fit as the car's own. Gaps prove nothing (worn or hidden paint), runs do.
+    /// 0 turns it off.
+    double solid_run_m = 10.0;
 };
 
 /// Why a frame's pose is the prior and not the registration (TRAJ.csv column `fallback`).
