@@ -525,7 +525,20 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // half a lane off, or paint lost and found again a lane over, locks onto the neighbouring lane's
     // lines, which fit as well as its own, and the gates then keep it there. Fixes lying on one side by
     // more than lane_watch_share of a lane on average over lane_watch_s (their own error is a few
-    // decimetres to a metre) move the pose a lane towards them.
+    // decimetres to a metre) move the pose a lane towards them, where the lines allow it: not where,
+    // on any frame of that window, the registration in the pose's lane was a fit and the one started
+    // a lane towards the fixes cost more than lane_watch_cost_margin above it or came back (a GNSS bias of 2 m
+    // moved a right pose a lane left, where the lines matched 144 points against 771 in its own lane,
+    // and every registration after was refused as a jump back).
+    // The registrations of this frame: [0] from the prior, [1] a lane left, [2] a lane right. The
+    // lines hold the pose in its lane against a side where the one started there costs more, or
+    // came back to the pose's lane (the lines there lead back: nothing fits a lane over).
+    for (int side = 0; side < 2 && results.size() > 2 && is_fit(results[0].first); ++side) {
+        const IcpResult& r0 = results[0].first;
+        const IcpResult& rs = results[static_cast<std::size_t>(side + 1)].first;
+        const double apart = across.dot(Eigen::Vector2d(rs.pose.x - r0.pose.x, rs.pose.y - r0.pose.y));
+        if (rs.cost > r0.cost + o_.lane_watch_cost_margin || std::fabs(apart) < 0.5 * o_.lane_width) lane_objected_[side] = time;
+    }
     if (use_fix && started_) {
         const Eigen::Vector2d across_now(-std::sin(pose_.theta), std::cos(pose_.theta));
         lane_watch_.push_back({time, across_now.dot(Eigen::Vector2d(g.x - pose_.x, g.y - pose_.y))});
@@ -533,7 +546,9 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         if (lane_watch_.size() >= 2 && time - lane_watch_.front()[0] >= 0.9 * o_.lane_watch_s) {
             double mean = 0;
             for (const auto& w : lane_watch_) mean += w[1] / static_cast<double>(lane_watch_.size());
-            if (std::fabs(mean) > o_.lane_watch_share * o_.lane_width) {
+            const int toward = mean > 0 ? 0 : 1; // left, right
+            const bool lines_object = time - lane_objected_[toward] < o_.lane_watch_s;
+            if (std::fabs(mean) > o_.lane_watch_share * o_.lane_width && !lines_object) {
                 const double shift = mean > 0 ? o_.lane_width : -o_.lane_width;
                 pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
                 strong_rel_ += shift * across_now;

@@ -77,6 +77,21 @@ print(f, "whole drive:", e["lateral_m"])
 sys.exit(0 if f["lateral_rms_m"] <= 0.10 and e["lateral_m"]["max"] <= 0.30 and e["right_lane"] == 1.0 else 1)
 PY
 
+# A GNSS bias of 2 m (seed 5: the fixes 2.2-2.8 m left of the car for 20 s). The lane watch moved the
+# pose a lane towards them at 23 s, where the lines matched 771 points in the car's lane and 144 a lane
+# left, and every registration after was refused as a jump back: lateral RMS 1.72 m, right lane 77 %.
+# Now the lines hold the pose in its lane. Measured 2026-12-21: 0.177 m, right lane 99.3 % (the first
+# frames, on the first fix).
+"$LANEMAP" simulate town.sqlite -o bias --frames 300 --seed 5 --fault gnss_bias=2 -q || fail "simulate gnss_bias=2"
+"$LANEMAP" localize town.sqlite --log bias -o bias.csv -q || fail "localize gnss_bias=2"
+"$LANEMAP" evaluate bias.csv --truth bias/ground_truth.csv --json >bias.json || fail "evaluate gnss_bias=2"
+check "gnss_bias=2 on seed 5: the lines keep the car in its lane (right lane >= 99 %, lateral RMS <= 0.30 m, no lane_from_gnss)" python3 - bias.json <<'PY'
+import json, sys
+e = json.load(open(sys.argv[1]))
+print(e["lateral_m"], e["right_lane"], e["fallbacks"])
+sys.exit(0 if e["right_lane"] >= 0.99 and e["lateral_m"]["rms"] <= 0.30 and "lane_from_gnss" not in e["fallbacks"] else 1)
+PY
+
 run shift map_shift=1.0 --frames-from base
 check "map_shift=1.0: the given map is in the log" test -f shift/given_map.sqlite
 check "map_shift=1.0: found with its offset within 0.2 m, lateral RMS there <= 0.15 m, right lane 100 %" python3 - shift.json <<'PY'

@@ -124,6 +124,11 @@ struct LocalizeOptions {
     /// moves the pose a lane: above half, so that a GNSS bias of a little more than half a lane (2 m
     /// in a street canyon) does not move a right pose.
     double lane_watch_s = 10.0, lane_watch_share = 0.7;
+    /// ... unless the lines say otherwise: on a frame of that window the registration in the pose's
+    /// lane was a fit and the one started a lane towards the fixes cost more than this above it, or
+    /// settled back in the pose's lane (IcpResult::cost; all of a frame's points unmatched cost about 8.5, so 1.0 is about an eighth
+    /// of them explained worse). A bias does not move the car out of a lane its lines hold it in.
+    double lane_watch_cost_margin = 1.0;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
     /// Where the prior's sigma along the road exceeds this (metres; with GNSS about 1 m, after 12 s
@@ -237,6 +242,9 @@ private:
     double since_registration_m_ = -1; ///< metres driven since the last registration that moved the pose; -1 before the first
     Oxts last_oxts_;
     int pending_lane_ = 0, pending_lane_count_ = 0; ///< the side (+1 left, -1 right) a lane over that fitted, on how many frames in a row
+    /// When the lines last held the pose in its lane against a lane to the left [0] and to the right [1]
+    /// (seconds; see LocalizeOptions::lane_watch_cost_margin).
+    std::array<double, 2> lane_objected_{-1e300, -1e300};
     std::deque<std::array<double, 2>> lane_watch_; ///< time, fix minus pose across the heading (metres)
     bool map_disagrees_ = false; ///< the last frames' lines lay off the prior: the map is wrong there
     Eigen::Vector2d map_offset_ = Eigen::Vector2d::Zero(); ///< while the map disagrees: where its lines lie from the paint, metres
