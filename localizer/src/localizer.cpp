@@ -525,14 +525,12 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // half a lane off, or paint lost and found again a lane over, locks onto the neighbouring lane's
     // lines, which fit as well as its own, and the gates then keep it there. Fixes lying on one side by
     // more than lane_watch_share of a lane on average over lane_watch_s (their own error is a few
-    // decimetres to a metre) move the pose a lane towards them, where the lines allow it: not where,
-    // on any frame of that window, the registration in the pose's lane was a fit and the one started
-    // a lane towards the fixes cost more than lane_watch_cost_margin above it or came back (a GNSS bias of 2 m
-    // moved a right pose a lane left, where the lines matched 144 points against 771 in its own lane,
-    // and every registration after was refused as a jump back).
-    // The registrations of this frame: [0] from the prior, [1] a lane left, [2] a lane right. The
-    // lines hold the pose in its lane against a side where the one started there costs more, or
-    // came back to the pose's lane (the lines there lead back: nothing fits a lane over).
+    // decimetres to a metre) move the pose a lane towards them, unless the lines held it in its lane
+    // on a frame of that window: a GNSS bias of 2 m moved a right pose a lane left, where the lines
+    // matched 144 points against 771 in its own lane, and every registration after was refused as a
+    // jump back. They hold it against a side where the registration started a lane over (results
+    // [1] left, [2] right; [0] from the prior, a fit) costs more by lane_watch_cost_margin, or came
+    // back to the pose's lane (nothing fits a lane over).
     for (int side = 0; side < 2 && results.size() > 2 && is_fit(results[0].first); ++side) {
         const IcpResult& r0 = results[0].first;
         const IcpResult& rs = results[static_cast<std::size_t>(side + 1)].first;

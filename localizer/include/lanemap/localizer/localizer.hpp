@@ -126,8 +126,9 @@ struct LocalizeOptions {
     double lane_watch_s = 10.0, lane_watch_share = 0.7;
     /// ... unless the lines say otherwise: on a frame of that window the registration in the pose's
     /// lane was a fit and the one started a lane towards the fixes cost more than this above it, or
-    /// settled back in the pose's lane (IcpResult::cost; all of a frame's points unmatched cost about 8.5, so 1.0 is about an eighth
-    /// of them explained worse). A bias does not move the car out of a lane its lines hold it in.
+    /// settled back in the pose's lane (IcpResult::cost; all of a frame's points unmatched cost
+    /// about 8.5, so 1.0 is about an eighth of them explained worse). A bias does not move the car
+    /// out of a lane its lines hold it in.
     double lane_watch_cost_margin = 1.0;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
