@@ -243,11 +243,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         const Eigen::Vector2d at = Eigen::Vector2d(prior.x, prior.y) + o_.lane_width * (st.left * across + st.ahead * along);
         results.emplace_back(icp_register(pts, segs, {at.x(), at.y(), prior.theta}, prior, info, o_.icp), st.hypothesis);
     }
+    const auto across_of = [&](const IcpResult& r) { return across.dot(Eigen::Vector2d(r.pose.x - prior.x, r.pose.y - prior.y)); };
     std::size_t pick = 0;
     for (std::size_t i = 1; i < results.size(); ++i)
         if (results[i].first.cost < results[pick].first.cost) pick = i;
     if (!is_fit(results[pick].first)) {
-        const auto across_of = [&](const IcpResult& r) { return across.dot(Eigen::Vector2d(r.pose.x - prior.x, r.pose.y - prior.y)); };
         const double lane_of_best = across_of(results[pick].first);
         std::size_t other = results.size();
         for (std::size_t i = 0; i < results.size(); ++i)
@@ -531,11 +531,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // jump back. They hold it against a side where the registration started a lane over (results
     // [1] left, [2] right; [0] from the prior, a fit) costs more by lane_watch_cost_margin, or came
     // back to the pose's lane (nothing fits a lane over).
-    for (int side = 0; side < 2 && results.size() > 2 && is_fit(results[0].first); ++side) {
+    for (int k = 0; k < 2 && results.size() > 2 && is_fit(results[0].first); ++k) { // k: 0 left, 1 right
         const IcpResult& r0 = results[0].first;
-        const IcpResult& rs = results[static_cast<std::size_t>(side + 1)].first;
-        const double apart = across.dot(Eigen::Vector2d(rs.pose.x - r0.pose.x, rs.pose.y - r0.pose.y));
-        if (rs.cost > r0.cost + o_.lane_watch_cost_margin || std::fabs(apart) < 0.5 * o_.lane_width) lane_objected_[side] = time;
+        const IcpResult& rs = results[static_cast<std::size_t>(k + 1)].first;
+        const double apart = across_of(rs) - across_of(r0);
+        if (rs.cost > r0.cost + o_.lane_watch_cost_margin || std::fabs(apart) < 0.5 * o_.lane_width) lane_objected_[k] = time;
     }
     if (use_fix && started_) {
         const Eigen::Vector2d across_now(-std::sin(pose_.theta), std::cos(pose_.theta));

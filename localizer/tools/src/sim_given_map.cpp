@@ -98,9 +98,8 @@ Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m, con
     // Between 40 and 70 % of the drive; where none such is painted, anywhere it fits from a tenth on.
     std::vector<double> starts;
     for (double s = 0.4 * drive_m; s <= 0.7 * drive_m; s += 2.0) starts.push_back(s);
-    if (!painted.empty())
-        for (double s = 0.1 * drive_m; s + length <= drive_m; s += 2.0)
-            if (s < 0.4 * drive_m || s > 0.7 * drive_m) starts.push_back(s);
+    for (double s = 0.1 * drive_m; s + length <= drive_m; s += 2.0)
+        if (s < 0.4 * drive_m || s > 0.7 * drive_m) starts.push_back(s);
     for (const double s : starts) {
         const RouteSample here = route_at(route, s);
         bool straight = true;
@@ -108,11 +107,10 @@ Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m, con
             const RouteSample r = route_at(route, b);
             straight = r.road_id == here.road_id && std::fabs(std::remainder(r.heading - here.heading, 2 * std::numbers::pi)) < 5.0 * std::numbers::pi / 180;
         }
-        if (straight && (painted.empty() || (painted_share(s, s + 10) >= 1.0 && painted_share(s, s + length) >= kPaintedShare))) return {s, s + length};
+        if (straight && painted_share(s, s + 10) >= 1.0 && painted_share(s, s + length) >= kPaintedShare) return {s, s + length};
     }
     // No such stretch (a drive whose painted road is all entered through a turn): nothing is shifted.
-    if (!painted.empty()) return {};
-    return {0.4 * drive_m, 0.4 * drive_m + length};
+    return {};
 }
 
 std::vector<Stretch> missing_stretches(double drive_m, double share) {
@@ -181,7 +179,7 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
     }
     std::vector<char> painted(crossings.size());
     for (std::size_t k = 0; k < crossings.size(); ++k) painted[k] = !crossings[k].empty();
-    const Stretch shift = shift_stretch(route, drive_m, painted);
+    const Stretch shift = faults.map_shift_m != 0 ? shift_stretch(route, drive_m, painted) : Stretch{};
     // Restriped: the stretch is the longest run of metres with a carriageway of the same lanes (gaps
     // of 3 m bridged), at most 30 % of the drive.
     Stretch restripe;
@@ -237,7 +235,7 @@ nlohmann::ordered_json write_given_map(const std::string& world, const std::stri
             bool gone = false;
             if (r) {
                 if (faults.map_shift_m != 0) {
-                    const double w = shift.to > shift.from ? std::clamp(std::min(r->s - shift.from, shift.to - r->s) / kRamp, 0.0, 1.0) : 0.0;
+                    const double w = std::clamp(std::min(r->s - shift.from, shift.to - r->s) / kRamp, 0.0, 1.0);
                     if (w > 0) {
                         p.x -= std::sin(r->heading) * faults.map_shift_m * w, p.y += std::cos(r->heading) * faults.map_shift_m * w;
                         moved = true;

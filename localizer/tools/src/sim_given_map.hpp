@@ -20,10 +20,10 @@ struct Stretch {
 };
 /// The shifted stretch: 30 % of the drive, starting between 40 and 70 % of it where the car has
 /// driven straight along one road for 40 m and the map has lines along the drive (painted[k]: at
-/// metre k of the route; empty: not asked) on its first 10 m and on 70 % of it; where no such start
-/// lies in that window, the first such from a tenth of the drive on; none (from == to: nothing is
-/// shifted) where the drive has no such stretch at all.
-Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m, const std::vector<char>& painted = {});
+/// metre k of the route) on its first 10 m and on 70 % of it; where no such start lies in that
+/// window, the first such from a tenth of the drive on; none (from == to: nothing is shifted) where
+/// the drive has no such stretch at all.
+Stretch shift_stretch(const std::vector<RouteSample>& route, double drive_m, const std::vector<char>& painted);
 std::vector<Stretch> missing_stretches(double drive_m, double share);
 
 /// Copies `world` to `out` and applies the map faults of `faults` to the copy's markings near the
