@@ -146,6 +146,8 @@ else()
   lanemap_cli_test(faults faults.sh)
 endif()
 set_tests_properties(cli.faults PROPERTIES TIMEOUT 1200)
+# A 60 s drive with 30 % of its paint (about 1.5 minutes).
+lanemap_cli_test(faults_paint faults_paint.sh)
 if(TARGET lanemap_editor_view)
   lanemap_qt_test(test_editor_render unit/test_editor_render.cpp lanemap_editor_view)
   lanemap_cli_test(editor editor.sh $<TARGET_FILE:lanemap-editor>)

@@ -341,6 +341,7 @@ public:
                                      {"longitudinal_constrained_m", stats_json(e.longitudinal_constrained)},
                                      {"longitudinal_unconstrained_m", stats_json(e.longitudinal_unconstrained)},
                                      {"icp_used", e.icp_used}, {"diverged_frames", e.diverged}, {"fallbacks", e.fallbacks},
+                                     {"lane_moves", e.lane_moves},
                                      {"gnss", {{"lateral_m", stats_json(e.gnss_lateral)}, {"longitudinal_m", stats_json(e.gnss_longitudinal)}, {"right_lane", e.gnss_right_lane}}}};
             j["gnss"]["frames_without_fix"] = e.gnss_without_fix;
             j["gnss"]["rejected_frames"] = e.gnss_rejected_frames;
@@ -380,6 +381,11 @@ public:
         if (!e.fallbacks.empty()) {
             std::printf("the prior stood:");
             for (const auto& [why, n] : e.fallbacks) std::printf(" %s %d", why.c_str(), n);
+            std::printf("\n");
+        }
+        if (!e.lane_moves.empty()) {
+            std::printf("the pose moved a lane over:");
+            for (const auto& [why, n] : e.lane_moves) std::printf(" %s %d", why.c_str(), n);
             std::printf("\n");
         }
         if (e.gnss_without_fix || e.gnss_rejected_frames)

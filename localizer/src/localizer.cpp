@@ -355,9 +355,43 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             disagree_moves_.clear();
         }
     }
+    // The lines' watch (LocalizeOptions::lines_watch_s): this frame's vote, and whether the window
+    // has voted for the side.
+    auto lines_watch = [&]() {
+        const double lane = o_.lane_width, m = std::fabs(move_across);
+        int side = 0;
+        // (Not on a road seen restriped: its lines fit a lane over as well, and the lane is the one seen.)
+        if (restriped_since_m_ < 0 && is_fit(best) && best.matched >= o_.map_disagree_matches && m > 0.5 * lane && m < 1.5 * lane) {
+            bool own_holds = false; // a fit in the pose's lane that costs about as little
+            for (const auto& [r, h] : results)
+                if (std::fabs(across_of(r)) < 0.5 * lane && is_fit(r) && r.cost <= best.cost + o_.lane_watch_cost_margin) own_holds = true;
+            if (!own_holds) side = move_across > 0 ? 1 : -1;
+        }
+        lines_watch_.push_back({time, static_cast<double>(side)});
+        while (!lines_watch_.empty() && time - lines_watch_.front()[0] > o_.lines_watch_s) lines_watch_.pop_front();
+        if (side == 0 || time - lines_watch_.front()[0] < 0.9 * o_.lines_watch_s) return false;
+        int votes = 0;
+        for (const auto& w : lines_watch_) votes += w[1] == side;
+        if (votes < o_.lines_watch_share * static_cast<double>(lines_watch_.size())) return false;
+        // The lines alone do not move it (a road restriped ahead fits a lane over too): the fixes over
+        // the window lie on that side, by a quarter lane or more on average.
+        double sum = 0;
+        int n = 0;
+        for (const auto& w : lane_watch_)
+            if (time - w[0] <= o_.lines_watch_s) sum += w[1], ++n;
+        return n > 0 && side * sum / n > 0.25 * lane;
+    };
+    bool lines_moved = false;
     if (row.icp_used && std::fabs(move_across) > std::max(o_.min_across_gate_m, o_.across_gate_sigmas * s_across)) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
+        lines_moved = lines_watch();
+        if (lines_moved) {
+            row.icp_used = true, row.fallback = Fallback::lane_from_lines;
+            pending_lane_ = move_across > 0 ? 1 : -1, pending_lane_count_ = o_.lane_change_frames - 1; // seen over the watch
+        }
+    } else {
+        lines_watch_.push_back({time, 0.0});
     }
     // A registration on few points (a remnant of paint, or no paint at all: a kerb, the foot of a
     // wall, the lower edge of a parked car, matched to the line beside it) vouches for little: where
@@ -402,6 +436,11 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         }
     } else {
         pending_lane_ = 0, pending_lane_count_ = 0;
+    }
+    if (lines_moved && row.icp_used) {
+        // A lane over for good: what was learnt of the old lane's lines no longer holds.
+        lines_watch_.clear(), lane_watch_.clear(), creep_.clear();
+        map_disagrees_ = false, disagree_moves_.clear();
     }
     if (!row.icp_used) {
         best.pose = prior;
@@ -575,7 +614,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // bias what a well-held pose leaves of them, as the joint Gaussian says.)
     // (Without the state the bias stays zero: nothing to update.)
     if (o_.gnss_bias_state()) {
-        const bool learn = row.fallback == Fallback::lane_from_gnss ||
+        const bool learn = row.fallback == Fallback::lane_from_gnss || row.fallback == Fallback::lane_from_lines ||
                            (row.icp_used && row.fallback == Fallback::none && best.matched >= o_.map_disagree_matches);
         bias_.after_frame(mu, S, {prior.x, prior.y, prior.theta}, {pose_.x, pose_.y, pose_.theta}, cov_, learn);
     }
@@ -606,6 +645,7 @@ const char* to_string(Fallback f) {
     case Fallback::map_disagrees: return "map_disagrees";
     case Fallback::no_fix: return "no_fix";
     case Fallback::lane_from_gnss: return "lane_from_gnss";
+    case Fallback::lane_from_lines: return "lane_from_lines";
     case Fallback::restriped: return "restriped";
     case Fallback::weak_off: return "weak_off";
     }

@@ -109,6 +109,7 @@ Evaluation evaluate_trajectory(const std::string& traj_csv, const std::string& t
         e.diverged += std::fabs(b) > 1.0;
         e.icp_used += r.icp_used ? 1 : 0;
         if (!r.icp_used && !r.fallback.empty()) ++e.fallbacks[r.fallback];
+        if (r.fallback == "lane_from_gnss" || r.fallback == "lane_from_lines") ++e.lane_moves[r.fallback];
         gnss_in_lane += r.gnss_fix && std::fabs(gb) < 0.5 * t.lane_width;
         // A frame without a fix holds the last one: no GNSS error to show.
         const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -130,6 +130,16 @@ struct LocalizeOptions {
     /// about 8.5, so 1.0 is about an eighth of them explained worse). A bias does not move the car
     /// out of a lane its lines hold it in.
     double lane_watch_cost_margin = 1.0;
+    /// The lines' own watch: where for lines_watch_s (seconds) lines_watch_share of the frames had a
+    /// strong registration (map_disagree_matches points or more, a fit) a lane over on one side,
+    /// refused only as a jump across, while in the pose's lane nothing fitted or the fit cost more by
+    /// lane_watch_cost_margin, and the fixes over that time lie on that side (their mean offset a
+    /// quarter lane or more), the pose moves there (Fallback::lane_from_lines). A pose locked a lane
+    /// over (a first fix half a lane off, its neighbour's lines taken where paint was missing) is
+    /// otherwise held there by the covariance its own registrations shrank, for as long as it takes
+    /// the prior's sigma to grow past the gate (22 s on a town drive with 30 % of its paint). The
+    /// lines alone do not move it: ahead of a road restriped, its lines fit a lane over as well.
+    double lines_watch_s = 1.5, lines_watch_share = 0.9;
     int lane_change_frames = 3;   ///< frames in a row a neighbouring lane must fit before the pose moves there
     bool hypotheses = true;
     /// Where the prior's sigma along the road exceeds this (metres; with GNSS about 1 m, after 12 s
@@ -169,6 +179,7 @@ enum class Fallback {
                       ///< restriped, a line the map lacks): a registration that moves the car across is not used
     weak_off,         ///< a registration on fewer than map_disagree_matches points puts the car further across from
                       ///< where dead reckoning from the last strong one has it than the reckoning can have drifted
+    lane_from_lines,  ///< used: strong registrations a lane over, refused as jumps for lines_watch_s, moved the pose there
 };
 const char* to_string(Fallback f);
 
@@ -247,6 +258,7 @@ private:
     /// (seconds; see LocalizeOptions::lane_watch_cost_margin).
     std::array<double, 2> lane_objected_{-1e300, -1e300};
     std::deque<std::array<double, 2>> lane_watch_; ///< time, fix minus pose across the heading (metres)
+    std::deque<std::array<double, 2>> lines_watch_; ///< time, the side (+1 left, -1 right, 0 none) strong lines a lane over showed
     bool map_disagrees_ = false; ///< the last frames' lines lay off the prior: the map is wrong there
     Eigen::Vector2d map_offset_ = Eigen::Vector2d::Zero(); ///< while the map disagrees: where its lines lie from the paint, metres
     double unconfirmed_m_ = 0; ///< metres driven since lines confirmed the offset

@@ -29,6 +29,9 @@ struct Evaluation {
     double icp_used = 0;     ///< share of frames whose pose is the registration (not the prior)
     int diverged = 0;        ///< frames with |lateral error| over 1 m
     std::map<std::string, int> fallbacks; ///< why the prior stood, frames by reason (TRAJ.csv `fallback`)
+    /// frames where the pose moved a lane over by a watch: `lane_from_gnss` (the fixes) and
+    /// `lane_from_lines` (the lines, used), by kind
+    std::map<std::string, int> lane_moves;
     std::vector<double> s, lat_err, lon_err, gnss_lat_err, gnss_lon_err; ///< per frame, for plots
     /// Per frame (the same order): number, time (s), whether the record had a fix and it was used,
     /// why the prior stood. GNSS figures count only frames with a fix.
