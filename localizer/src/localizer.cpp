@@ -550,7 +550,10 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     }
     if (row.icp_used) {
         since_registration_m_ = 0;
-        if (best.matched >= o_.map_disagree_matches) {
+        // A registration vouches for the pose on many points that lie on the lines closely; one whose
+        // residual is near the gate matched something beside the paint too (a kerb, a car's chrome
+        // strip, found with worn paint), and its move counts as doubt like a weak one's.
+        if (best.matched >= o_.map_disagree_matches && best.residual_rms <= o_.vouch_residual_share * residual_gate) {
             const Eigen::Vector2d a2(-std::sin(best.pose.theta), std::cos(best.pose.theta));
             sigma_across_at_registration_ = std::sqrt(std::max(0.0, a2.dot(best.covariance.topLeftCorner<2, 2>() * a2)));
             since_strong_m_ = 0, weak_moves_m_ = 0;

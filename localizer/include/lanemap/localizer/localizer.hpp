@@ -97,6 +97,9 @@ struct LocalizeOptions {
     /// not. It agrees again when the move falls below map_agree_m. A few points, or moves that do not
     /// repeat, are a registration gone wrong (worn paint, one line matched to another), not a map.
     double map_disagree_m = 0.4, map_disagree_sigmas = 3.0, map_agree_m = 0.2, map_consistent_m = 0.2;
+    /// A registration vouches for the pose (the anchor of the tests above and of Fallback::weak_off)
+    /// on map_disagree_matches points or more with a residual RMS within this share of the fit gate.
+    double vouch_residual_share = 0.5;
     /// ... or when the lines crept off (a map off from a point along the road: the lines ahead lie off
     /// before those beside the car, a few decimetres a frame, each frame's prior holding the last
     /// frame's share): where the lines put the car, against the INS's dead reckoning, has moved by
