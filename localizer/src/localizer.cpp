@@ -355,23 +355,27 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
             disagree_moves_.clear();
         }
     }
-    // The lines' watch (LocalizeOptions::lines_watch_s): this frame's vote, and whether the window
-    // has voted for the side.
-    auto lines_watch = [&]() {
+    // The lines' watch (LocalizeOptions::lines_watch_s): this frame's vote (+1 left, -1 right: strong
+    // lines a lane over, refused as a jump, and no fit as good in the pose's lane), and whether the
+    // window has voted for that side.
+    const bool jumped = row.icp_used && std::fabs(move_across) > std::max(o_.min_across_gate_m, o_.across_gate_sigmas * s_across);
+    int lines_side = 0;
+    {
         const double lane = o_.lane_width, m = std::fabs(move_across);
-        int side = 0;
         // (Not on a road seen restriped: its lines fit a lane over as well, and the lane is the one seen.)
-        if (restriped_since_m_ < 0 && is_fit(best) && best.matched >= o_.map_disagree_matches && m > 0.5 * lane && m < 1.5 * lane) {
+        if (jumped && restriped_since_m_ < 0 && is_fit(best) && best.matched >= o_.map_disagree_matches && m > 0.5 * lane && m < 1.5 * lane) {
             bool own_holds = false; // a fit in the pose's lane that costs about as little
             for (const auto& [r, h] : results)
                 if (std::fabs(across_of(r)) < 0.5 * lane && is_fit(r) && r.cost <= best.cost + o_.lane_watch_cost_margin) own_holds = true;
-            if (!own_holds) side = move_across > 0 ? 1 : -1;
+            if (!own_holds) lines_side = move_across > 0 ? 1 : -1;
         }
-        lines_watch_.push_back({time, static_cast<double>(side)});
-        while (!lines_watch_.empty() && time - lines_watch_.front()[0] > o_.lines_watch_s) lines_watch_.pop_front();
-        if (side == 0 || time - lines_watch_.front()[0] < 0.9 * o_.lines_watch_s) return false;
+        lines_watch_.push_back({time, static_cast<double>(lines_side)});
+        while (time - lines_watch_.front()[0] > o_.lines_watch_s) lines_watch_.pop_front();
+    }
+    auto lines_agree = [&]() {
+        if (lines_side == 0 || time - lines_watch_.front()[0] < 0.9 * o_.lines_watch_s) return false;
         int votes = 0;
-        for (const auto& w : lines_watch_) votes += w[1] == side;
+        for (const auto& w : lines_watch_) votes += w[1] == lines_side;
         if (votes < o_.lines_watch_share * static_cast<double>(lines_watch_.size())) return false;
         // The lines alone do not move it (a road restriped ahead fits a lane over too): the fixes over
         // the window lie on that side, by a quarter lane or more on average.
@@ -379,19 +383,17 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         int n = 0;
         for (const auto& w : lane_watch_)
             if (time - w[0] <= o_.lines_watch_s) sum += w[1], ++n;
-        return n > 0 && side * sum / n > 0.25 * lane;
+        return n > 0 && lines_side * sum / n > 0.25 * o_.lane_width;
     };
     bool lines_moved = false;
-    if (row.icp_used && std::fabs(move_across) > std::max(o_.min_across_gate_m, o_.across_gate_sigmas * s_across)) {
+    if (jumped) {
         row.icp_used = false;
         row.fallback = Fallback::jump_across;
-        lines_moved = lines_watch();
+        lines_moved = lines_agree();
         if (lines_moved) {
             row.icp_used = true, row.fallback = Fallback::lane_from_lines;
-            pending_lane_ = move_across > 0 ? 1 : -1, pending_lane_count_ = o_.lane_change_frames - 1; // seen over the watch
+            pending_lane_ = lines_side, pending_lane_count_ = o_.lane_change_frames - 1; // seen over the watch
         }
-    } else {
-        lines_watch_.push_back({time, 0.0});
     }
     // A registration on few points (a remnant of paint, or no paint at all: a kerb, the foot of a
     // wall, the lower edge of a parked car, matched to the line beside it) vouches for little: where
