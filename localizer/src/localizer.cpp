@@ -363,7 +363,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     {
         const double lane = o_.lane_width, m = std::fabs(move_across);
         // (Not on a road seen restriped: its lines fit a lane over as well, and the lane is the one seen.)
-        if (jumped && restriped_since_m_ < 0 && is_fit(best) && best.matched >= o_.map_disagree_matches && m > 0.5 * lane && m < 1.5 * lane) {
+        // (A jump passed the fit test: row.icp_used is only ever cleared before this.)
+        if (jumped && restriped_since_m_ < 0 && best.matched >= o_.map_disagree_matches && m > 0.5 * lane && m < 1.5 * lane) {
             bool own_holds = false; // a fit in the pose's lane that costs about as little
             for (const auto& [r, h] : results)
                 if (std::fabs(across_of(r)) < 0.5 * lane && is_fit(r) && r.cost <= best.cost + o_.lane_watch_cost_margin) own_holds = true;
@@ -440,9 +441,8 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
         pending_lane_ = 0, pending_lane_count_ = 0;
     }
     if (lines_moved && row.icp_used) {
-        // A lane over for good: what was learnt of the old lane's lines no longer holds.
-        lines_watch_.clear(), lane_watch_.clear(), creep_.clear();
-        map_disagrees_ = false, disagree_moves_.clear();
+        lines_watch_.clear();
+        moved_a_lane();
     }
     if (!row.icp_used) {
         best.pose = prior;
@@ -595,8 +595,7 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
                 pose_.x += across_now.x() * shift, pose_.y += across_now.y() * shift;
                 strong_rel_ += shift * across_now;
                 row.fallback = Fallback::lane_from_gnss;
-                lane_watch_.clear(), creep_.clear();
-                map_disagrees_ = false, disagree_moves_.clear();
+                moved_a_lane();
             }
         }
     } else if (!row.gnss_fix) {
@@ -636,6 +635,13 @@ TrajRow Localizer::step(const RasterImage& frame, const Oxts& ox, double time) {
     // known to lie off the paint: its lines' offset explains what is seen there).
     if (!segs.empty() && !dets.empty() && row.fallback != Fallback::map_disagrees) row.unmapped_line = unmapped_line(dets, segs, pose_);
     return row;
+}
+
+void Localizer::moved_a_lane() {
+    // What was learnt against the old lane's lines no longer holds: the fixes' offsets, the creep's
+    // anchors, a map offset seen.
+    lane_watch_.clear(), creep_.clear();
+    map_disagrees_ = false, disagree_moves_.clear();
 }
 
 const char* to_string(Fallback f) {

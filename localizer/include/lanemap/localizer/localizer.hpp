@@ -244,6 +244,9 @@ public:
     const Detector& detector() const { return detector_; }
 
 private:
+    /// The pose moved a lane over (Fallback::lane_from_gnss, lane_from_lines): forget what was learnt
+    /// in the old lane.
+    void moved_a_lane();
     MapSource& map_;
     LocalizeOptions o_;
     Detector detector_;
